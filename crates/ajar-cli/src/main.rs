@@ -1,1 +1,115 @@
-fn main() {}
+//! `ajar`: the command line of the ajar system. Each subcommand runs one stage on saved inputs and
+//! writes what it found; `ajar --help` lists them.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+mod bench;
+mod robot;
+
+#[derive(Parser)]
+#[command(
+    name = "ajar",
+    version,
+    about = "Open cabinets and drawers with a Hello Robot Stretch RE2"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Inspect the robot model: joints and limits, forward kinematics, URDF export.
+    #[command(subcommand)]
+    Robot(RobotCommand),
+    /// Measure speed.
+    #[command(subcommand)]
+    Bench(BenchCommand),
+}
+
+#[derive(Subcommand)]
+enum RobotCommand {
+    /// Joints with types and limits; grasp-centre and camera poses at the zero configuration.
+    Info {
+        /// A Stretch URDF (nominal or a robot's calibrated stretch.urdf); default: built-in model.
+        #[arg(long)]
+        urdf: Option<PathBuf>,
+        /// Print JSON instead of text.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Pose of every link in base_link, as JSON.
+    Fk {
+        /// A Stretch URDF; default: built-in model.
+        #[arg(long)]
+        urdf: Option<PathBuf>,
+        /// Joint values by driver name, e.g. joint_lift=0.5,joint_arm=0.3 (unnamed joints are 0).
+        #[arg(long, default_value = "")]
+        q: String,
+    },
+    /// Write the model (built-in or loaded) as URDF with its collision primitives.
+    Urdf {
+        /// A Stretch URDF to read instead of the built-in model.
+        #[arg(long)]
+        urdf: Option<PathBuf>,
+        /// Output file; default: standard output.
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+}
+
+#[derive(Subcommand)]
+enum BenchCommand {
+    /// Median time of grasp-centre FK plus the whole-body Jacobian (built-in and URDF-loaded).
+    Robot {
+        /// URDF for the URDF-loaded measurement; default: the official file from ../shared if
+        /// found, else the built-in model exported to URDF and read back.
+        #[arg(long)]
+        urdf: Option<PathBuf>,
+        /// Print one JSON object.
+        #[arg(long)]
+        json: bool,
+        /// Number of timed batches per figure (the median is over these).
+        #[arg(long, default_value_t = 301)]
+        samples: usize,
+    },
+}
+
+/// Writes a command's output; a closed pipe (`ajar ... | head`) is not an error.
+fn write_stdout(text: &str) -> anyhow::Result<()> {
+    use std::io::Write;
+    let mut stdout = std::io::stdout().lock();
+    match stdout
+        .write_all(text.as_bytes())
+        .and_then(|()| stdout.flush())
+    {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(e.into()),
+        _ => Ok(()),
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Robot(RobotCommand::Info { urdf, json }) => robot::info(urdf.as_deref(), json),
+        Command::Robot(RobotCommand::Fk { urdf, q }) => robot::fk(urdf.as_deref(), &q),
+        Command::Robot(RobotCommand::Urdf { urdf, out }) => {
+            robot::export(urdf.as_deref(), out.as_deref())
+        }
+        Command::Bench(BenchCommand::Robot {
+            urdf,
+            json,
+            samples,
+        }) => bench::robot(urdf.as_deref(), json, samples),
+    };
+    match result.and_then(|text| write_stdout(&text)) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(error) => {
+            eprintln!("error: {error:#}");
+            ExitCode::from(2)
+        }
+    }
+}

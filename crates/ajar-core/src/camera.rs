@@ -179,7 +179,7 @@ impl RgbdFrame {
             return None;
         }
         let d = self.depth_mm[(v * self.intrinsics.width + u) as usize];
-        (d > 0).then(|| d as f64 * 1e-3)
+        (d > 0).then_some(d as f64 * 1e-3)
     }
 }
 

@@ -18,13 +18,12 @@ pub enum Error {
         fault: String,
     },
     /// Reading or writing a file failed.
-    #[error("{path}: {source}")]
+    #[error("{path}: {error}")]
     Io {
         /// The file.
         path: PathBuf,
-        /// The underlying error.
-        #[source]
-        source: std::io::Error,
+        /// The underlying error (kept out of the source chain: the message already shows it).
+        error: std::io::Error,
     },
     /// A request that is well formed but cannot be met (a target out of reach, a limit).
     #[error("{what}: {why}")]
@@ -46,10 +45,10 @@ impl Error {
     }
 
     /// Shorthand for [`Error::Io`].
-    pub fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
+    pub fn io(path: impl Into<PathBuf>, error: std::io::Error) -> Self {
         Error::Io {
             path: path.into(),
-            source,
+            error,
         }
     }
 

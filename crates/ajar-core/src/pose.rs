@@ -99,6 +99,24 @@ pub fn isometry_from_xyz_rpy(xyz: [f64; 3], rpy: [f64; 3]) -> Isometry3<f64> {
     )
 }
 
+/// URDF roll, pitch, yaw of a rotation (inverse of [`rotation_from_rpy`]).
+///
+/// Uses atan2 on every angle so that rotations near pitch = +-pi/2 (common in the Stretch URDFs,
+/// which write pi/2 as 1.5708) keep full precision.
+pub fn rpy_from_rotation(rotation: &UnitQuaternion<f64>) -> [f64; 3] {
+    let m = rotation.to_rotation_matrix().into_inner();
+    let cos_pitch = m[(0, 0)].hypot(m[(1, 0)]);
+    let pitch = (-m[(2, 0)]).atan2(cos_pitch);
+    if cos_pitch < 1e-9 {
+        // Gimbal lock: only roll -+ yaw is defined. Take yaw = 0, then R = Ry(p) Rx(r), whose
+        // second row is (0, cos r, -sin r).
+        return [(-m[(1, 2)]).atan2(m[(1, 1)]), pitch, 0.0];
+    }
+    let roll = m[(2, 1)].atan2(m[(2, 2)]);
+    let yaw = m[(1, 0)].atan2(m[(0, 0)]);
+    [roll, pitch, yaw]
+}
+
 /// Angle in radians between two rotations.
 pub fn rotation_angle_between(a: &UnitQuaternion<f64>, b: &UnitQuaternion<f64>) -> f64 {
     a.angle_to(b)
@@ -139,6 +157,21 @@ mod tests {
     }
 
     proptest! {
+        #[test]
+        fn rpy_round_trips_even_near_gimbal_lock(r in -3.1..3.1f64, p in -1.5707964..1.5707964f64, y in -3.1..3.1f64) {
+            let rotation = rotation_from_rpy(r, p, y);
+            let [r2, p2, y2] = rpy_from_rotation(&rotation);
+            prop_assert!(rotation_from_rpy(r2, p2, y2).angle_to(&rotation) < 1e-9);
+        }
+
+        #[test]
+        fn rpy_round_trips_at_gimbal_lock(r in -3.1..3.1f64, y in -3.1..3.1f64, sign in proptest::bool::ANY) {
+            let p = if sign { std::f64::consts::FRAC_PI_2 } else { -std::f64::consts::FRAC_PI_2 };
+            let rotation = rotation_from_rpy(r, p, y);
+            let [r2, p2, y2] = rpy_from_rotation(&rotation);
+            prop_assert!(rotation_from_rpy(r2, p2, y2).angle_to(&rotation) < 1e-9);
+        }
+
         #[test]
         fn pose_json_round_trips(x in -5.0..5.0f64, y in -5.0..5.0f64, z in -5.0..5.0f64,
                                  r in -3.1..3.1f64, p in -1.5..1.5f64, w in -3.1..3.1f64) {

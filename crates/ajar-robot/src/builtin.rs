@@ -62,6 +62,9 @@ pub fn builtin_tree() -> KinematicTree {
         .expect("the built-in model is valid")
 }
 
+// The URDF writes pi/2 as 1.5708 and pi as 3.1416; the table keeps its digits on purpose, since
+// the model must agree with the file, not with the exact constants.
+#[allow(clippy::approx_constant)]
 const JOINTS: &[JointRow] = &[
     JointRow {
         name: "joint_right_wheel",

@@ -291,7 +291,9 @@ impl StretchModel {
                 .map(|(name, _)| tree.joint_index(name))
                 .collect();
             let present = found.iter().all(Option::is_some);
-            if !present && !(joint.optional() && found.iter().all(Option::is_none)) {
+            // An optional joint may be absent as a whole (no dex wrist), never in part.
+            let absent_as_allowed = joint.optional() && found.iter().all(Option::is_none);
+            if !present && !absent_as_allowed {
                 let missing: Vec<&str> = parts
                     .iter()
                     .zip(&found)
@@ -697,4 +699,288 @@ fn attach_default_collision(tree: &mut KinematicTree) -> Result<()> {
         );
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use ajar_core::JointState;
+
+    fn pose_close(a: &Isometry3<f64>, b: &Isometry3<f64>, tol: f64) -> bool {
+        (a.translation.vector - b.translation.vector).norm() < tol
+            && a.rotation.angle_to(&b.rotation) < tol
+    }
+
+    #[test]
+    fn builtin_zero_pose_matches_the_design_figures() {
+        let model = StretchModel::builtin();
+        let grasp = model
+            .grasp_center(&Configuration::default())
+            .translation
+            .vector;
+        assert!(
+            (grasp - Vector3::new(-0.021, -0.409, 0.116)).norm() < 2e-3,
+            "{grasp:?}"
+        );
+        let camera = model.base_from_camera(0.0, 0.0);
+        assert!((camera.translation.vector - Vector3::new(0.045, -0.003, 1.322)).norm() < 2e-3);
+        // Optical frame: z looks forward (base +x), image x points down, image y left.
+        let r = camera.rotation;
+        assert!((r * Vector3::z() - Vector3::x()).norm() < 1e-3);
+        assert!((r * Vector3::x() - (-Vector3::z())).norm() < 1e-3);
+        assert!((r * Vector3::y() - Vector3::y()).norm() < 1e-3);
+        assert!(model.has_dex_wrist());
+        assert!((model.joint(DriverJoint::Arm).limits.upper - 0.52).abs() < 1e-12);
+    }
+
+    #[test]
+    fn directions_follow_the_design_conventions() {
+        let model = StretchModel::builtin();
+        let zero = Configuration::default();
+        let at = |q: Configuration| model.grasp_center(&q).translation.vector;
+        // The arm extends along -y; the lift raises z one for one (to the URDF's rounding of
+        // pi/2 as 1.5708, which tilts the arm by 7e-6 rad).
+        let out = at(Configuration { arm: 0.3, ..zero }) - at(zero);
+        assert!(
+            (out - Vector3::new(0.0, -0.3, 0.0)).norm() < 1e-5,
+            "{out:?}"
+        );
+        let up = at(Configuration { lift: 0.5, ..zero }) - at(zero);
+        assert!((up - Vector3::new(0.0, 0.0, 0.5)).norm() < 1e-5, "{up:?}");
+        // Positive yaw turns the gripper counter-clockwise from above: its tip moves toward +x.
+        let yawed = at(Configuration {
+            wrist_yaw: 0.3,
+            ..zero
+        }) - at(zero);
+        assert!(yawed.x > 0.05, "{yawed:?}");
+        // Negative pitch points the gripper down.
+        let pitched = at(Configuration {
+            wrist_pitch: -0.8,
+            ..zero
+        }) - at(zero);
+        assert!(pitched.z < -0.1, "{pitched:?}");
+    }
+
+    #[test]
+    fn compiled_chains_match_the_tree_walk() {
+        let model = StretchModel::builtin();
+        let q = Configuration {
+            lift: 0.8,
+            arm: 0.4,
+            wrist_yaw: 1.3,
+            wrist_pitch: -1.0,
+            wrist_roll: 2.0,
+            gripper: 0.1,
+            head_pan: -2.0,
+            head_tilt: 0.5,
+        };
+        let poses = model.link_poses(&q);
+        let find = |name: &str| poses.iter().find(|(n, _)| *n == name).unwrap().1;
+        assert!(pose_close(
+            &model.grasp_center(&q),
+            &find(GRASP_LINK),
+            1e-12
+        ));
+        assert!(pose_close(
+            &model.base_from_camera(q.head_pan, q.head_tilt),
+            &find(CAMERA_LINK),
+            1e-12
+        ));
+        let (world_from_grasp, _) =
+            model.grasp_center_whole_body(&BasePose::new(1.0, 2.0, 0.5), &q);
+        let expected = BasePose::new(1.0, 2.0, 0.5).world_from_base() * find(GRASP_LINK);
+        assert!(pose_close(&world_from_grasp, &expected, 1e-12));
+    }
+
+    #[test]
+    fn limits_are_checked_with_the_joint_named() {
+        let model = StretchModel::builtin();
+        let q = Configuration {
+            lift: 1.3,
+            ..Default::default()
+        };
+        let err = model.check_limits(&q).unwrap_err().to_string();
+        assert!(err.contains("joint_lift") && err.contains("1.3"), "{err}");
+        let q = Configuration {
+            wrist_roll: f64::NAN,
+            ..Default::default()
+        };
+        assert!(model
+            .check_limits(&q)
+            .unwrap_err()
+            .to_string()
+            .contains("joint_wrist_roll"));
+    }
+
+    #[test]
+    fn joint_states_map_onto_configurations() {
+        let model = StretchModel::builtin();
+        let mut state = JointState::from_positions([
+            ("joint_lift", 0.5),
+            ("joint_arm_l0", 0.05),
+            ("joint_arm_l1", 0.05),
+            ("joint_arm_l2", 0.05),
+            ("joint_arm_l3", 0.05),
+            ("joint_wrist_yaw", 0.1),
+            ("joint_wrist_pitch", -0.2),
+            ("joint_wrist_roll", 0.3),
+            ("joint_gripper_finger_left", 0.0),
+            ("joint_head_pan", -1.5),
+            ("joint_head_tilt", -0.5),
+        ]);
+        let q = model
+            .configuration_from_joint_state(&state, "/stretch/joint_states")
+            .unwrap();
+        assert!((q.arm - 0.2).abs() < 1e-12 && q.head_pan == -1.5);
+        state.name.remove(0);
+        state.position.remove(0);
+        let err = model
+            .configuration_from_joint_state(&state, "/stretch/joint_states")
+            .unwrap_err();
+        assert!(
+            err.to_string().contains("\"joint_lift\" is missing"),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn named_positions_accept_driver_and_free_joints_and_reject_the_rest() {
+        let model = StretchModel::builtin();
+        let named = |pairs: &[(&str, f64)]| -> Vec<(String, f64)> {
+            pairs.iter().map(|(n, v)| (n.to_string(), *v)).collect()
+        };
+        let q = model
+            .tree_positions_from_named(&named(&[
+                ("wrist_extension", 0.4),
+                ("joint_left_wheel", 1.0),
+            ]))
+            .unwrap();
+        let segment = model.tree().joint_index("joint_arm_l2").unwrap();
+        assert!((q[model.tree().dof_index(segment).unwrap()] - 0.1).abs() < 1e-12);
+        for (pairs, fault) in [
+            (named(&[("joint_elbow", 0.1)]), "unknown joint"),
+            (named(&[("joint_arm_l0", 0.1)]), "driven through joint_arm"),
+            (named(&[("joint_arm", 0.9)]), "outside its limits"),
+            (
+                named(&[("joint_lift", 0.1), ("joint_lift", 0.2)]),
+                "named twice",
+            ),
+        ] {
+            let err = model
+                .tree_positions_from_named(&pairs)
+                .unwrap_err()
+                .to_string();
+            assert!(err.contains(fault), "{err}");
+        }
+    }
+
+    #[test]
+    fn calibration_offsets_move_what_they_should() {
+        let nominal = StretchModel::builtin();
+        assert!(pose_close(
+            &nominal
+                .with_calibration(&Calibration::default())
+                .unwrap()
+                .base_from_camera(0.3, -0.4),
+            &nominal.base_from_camera(0.3, -0.4),
+            1e-12
+        ));
+        // A head pan offset is the same as panning further.
+        let pan = Calibration {
+            head_pan_offset_rad: 3f64.to_radians(),
+            ..Default::default()
+        };
+        let calibrated = nominal.with_calibration(&pan).unwrap();
+        assert!(pose_close(
+            &calibrated.base_from_camera(0.3, -0.4),
+            &nominal.base_from_camera(0.3 + 3f64.to_radians(), -0.4),
+            1e-12
+        ));
+        // 1.7 degrees of mast tilt moves a raised, extended grasp centre by centimetres but leaves
+        // the base alone.
+        let tilt = Calibration {
+            mast_tilt_rad: [0.0, 1.7f64.to_radians()],
+            ..Default::default()
+        };
+        let tilted = nominal.with_calibration(&tilt).unwrap();
+        let q = Configuration {
+            lift: 1.0,
+            arm: 0.4,
+            ..Default::default()
+        };
+        let shift = (tilted.grasp_center(&q).translation.vector
+            - nominal.grasp_center(&q).translation.vector)
+            .norm();
+        assert!(shift > 0.02 && shift < 0.06, "{shift}");
+        // The overlay replaces, not stacks.
+        let again = tilted.with_calibration(&tilt).unwrap();
+        assert!(pose_close(
+            &again.grasp_center(&q),
+            &tilted.grasp_center(&q),
+            1e-12
+        ));
+        let bad = Calibration {
+            camera_mount_xyz_m: [f64::NAN, 0.0, 0.0],
+            ..Default::default()
+        };
+        assert!(nominal
+            .with_calibration(&bad)
+            .unwrap_err()
+            .to_string()
+            .contains("camera_mount_xyz_m"));
+    }
+
+    #[test]
+    fn every_moving_link_of_the_builtin_has_collision_geometry() {
+        let model = StretchModel::builtin();
+        for name in [
+            "base_link",
+            "link_mast",
+            "link_lift",
+            "link_arm_l4",
+            "link_arm_l0",
+            "link_wrist_yaw",
+            "link_wrist_pitch",
+            "link_wrist_roll",
+            "link_straight_gripper",
+            "link_gripper_finger_left",
+            "link_head_tilt",
+        ] {
+            let link = &model.tree().links()[model.tree().link_index(name).unwrap()];
+            assert!(!link.collision.is_empty(), "{name}");
+        }
+        // Shapes follow their links: extending the arm moves the gripper's box by the same amount.
+        let at = |arm: f64| {
+            model
+                .collision_shapes(&Configuration {
+                    arm,
+                    ..Default::default()
+                })
+                .into_iter()
+                .find(|p| p.name == "link_straight_gripper")
+                .unwrap()
+                .frame_from_shape
+                .translation
+                .vector
+        };
+        assert!((at(0.5) - at(0.0) - Vector3::new(0.0, -0.5, 0.0)).norm() < 1e-5);
+        // At zero the gripper's box surrounds the segment between wrist and grasp centre.
+        let gripper = at(0.0);
+        assert!((gripper - Vector3::new(-0.0214, -0.22, 0.1155)).norm() < 1e-6);
+    }
+
+    #[test]
+    fn a_tree_that_is_not_a_stretch_is_rejected_by_name() {
+        let err = StretchModel::from_urdf_str(
+            r#"<robot name="x"><link name="base_link"/><link name="b"/>
+               <joint name="j" type="fixed"><parent link="base_link"/><child link="b"/></joint></robot>"#,
+            "other.urdf",
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(
+            err.starts_with("other.urdf") && err.contains("no link"),
+            "{err}"
+        );
+    }
 }

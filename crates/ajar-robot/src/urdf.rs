@@ -9,7 +9,7 @@ use std::path::Path;
 
 use nalgebra::{Unit, Vector3};
 
-use ajar_core::pose::isometry_from_xyz_rpy;
+use ajar_core::pose::{isometry_from_xyz_rpy, rpy_from_rotation};
 use ajar_core::{Error, Result, Shape};
 
 use crate::tree::{Joint, JointKind, KinematicTree, Link, LinkShape, PositionLimits};
@@ -160,9 +160,127 @@ fn convert_link(link: &urdf_rs::Link, source: &str) -> Result<Link> {
     })
 }
 
+/// Writes a tree as URDF text (joints, limits and primitive collision shapes; no inertia or
+/// visuals). Reading it back with [`parse_urdf`] gives the same kinematics.
+pub fn write_urdf(tree: &KinematicTree) -> String {
+    use std::fmt::Write;
+    let xyz_rpy = |pose: &nalgebra::Isometry3<f64>| {
+        let t = pose.translation.vector;
+        let [r, p, y] = rpy_from_rotation(&pose.rotation);
+        format!(
+            r#"<origin xyz="{:?} {:?} {:?}" rpy="{:?} {:?} {:?}"/>"#,
+            t.x, t.y, t.z, r, p, y
+        )
+    };
+    let mut out = String::new();
+    let _ = writeln!(out, r#"<?xml version="1.0"?>"#);
+    let _ = writeln!(out, r#"<robot name="{}">"#, xml_escape(&tree.name));
+    for link in tree.links() {
+        if link.collision.is_empty() {
+            let _ = writeln!(out, r#"  <link name="{}"/>"#, xml_escape(&link.name));
+            continue;
+        }
+        let _ = writeln!(out, r#"  <link name="{}">"#, xml_escape(&link.name));
+        for c in &link.collision {
+            let geometry = match c.shape {
+                Shape::Box { half_extents: h } => {
+                    format!(
+                        r#"<box size="{:?} {:?} {:?}"/>"#,
+                        2.0 * h.x,
+                        2.0 * h.y,
+                        2.0 * h.z
+                    )
+                }
+                Shape::Cylinder {
+                    radius,
+                    half_height,
+                } => {
+                    format!(
+                        r#"<cylinder radius="{radius:?}" length="{:?}"/>"#,
+                        2.0 * half_height
+                    )
+                }
+                Shape::Sphere { radius } => format!(r#"<sphere radius="{radius:?}"/>"#),
+            };
+            let _ = writeln!(
+                out,
+                "    <collision>{}<geometry>{geometry}</geometry></collision>",
+                xyz_rpy(&c.link_from_shape)
+            );
+        }
+        let _ = writeln!(out, "  </link>");
+    }
+    for joint in tree.joints() {
+        let kind = match joint.kind {
+            JointKind::Fixed => "fixed",
+            JointKind::Revolute => "revolute",
+            JointKind::Continuous => "continuous",
+            JointKind::Prismatic => "prismatic",
+        };
+        let a = joint.axis;
+        let _ = writeln!(
+            out,
+            r#"  <joint name="{}" type="{kind}">"#,
+            xml_escape(&joint.name)
+        );
+        let _ = writeln!(out, "    {}", xyz_rpy(&joint.origin));
+        let _ = writeln!(
+            out,
+            r#"    <parent link="{}"/>"#,
+            xml_escape(&tree.links()[joint.parent].name)
+        );
+        let _ = writeln!(
+            out,
+            r#"    <child link="{}"/>"#,
+            xml_escape(&tree.links()[joint.child].name)
+        );
+        let _ = writeln!(out, r#"    <axis xyz="{:?} {:?} {:?}"/>"#, a.x, a.y, a.z);
+        if let Some(l) = joint.limits {
+            let _ = writeln!(
+                out,
+                r#"    <limit lower="{:?}" upper="{:?}" effort="100" velocity="1"/>"#,
+                l.lower, l.upper
+            );
+        }
+        let _ = writeln!(out, "  </joint>");
+    }
+    out.push_str("</robot>\n");
+    out
+}
+
+fn xml_escape(text: &str) -> String {
+    text.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn written_urdf_reads_back_to_the_same_kinematics() {
+        let model = crate::StretchModel::builtin();
+        let text = write_urdf(model.tree());
+        let back = parse_urdf(&text, "export.urdf").unwrap();
+        assert_eq!(back.links().len(), model.tree().links().len());
+        assert_eq!(back.dof_count(), model.tree().dof_count());
+        let q: Vec<f64> = (0..back.dof_count()).map(|i| 0.05 * i as f64).collect();
+        let (a, b) = (
+            model.tree().link_poses(&q).unwrap(),
+            back.link_poses(&q).unwrap(),
+        );
+        for ((pa, pb), link) in a.iter().zip(&b).zip(back.links()) {
+            let (d, r) = (
+                (pa.translation.vector - pb.translation.vector).norm(),
+                pa.rotation.angle_to(&pb.rotation),
+            );
+            assert!(d < 1e-9 && r < 1e-9, "{}: {d} {r}", link.name);
+        }
+        let shapes = |t: &KinematicTree| t.links().iter().map(|l| l.collision.len()).sum::<usize>();
+        assert_eq!(shapes(&back), shapes(model.tree()));
+    }
 
     fn wrap(body: &str) -> String {
         format!(r#"<robot name="r">{body}</robot>"#)

@@ -230,7 +230,7 @@ proptest::proptest! {
     fn whole_body_jacobian_matches_finite_differences(
         x in -3.0..3.0f64, y in -3.0..3.0f64, yaw in -3.1..3.1f64,
         lift in 0.0..1.1f64, arm in 0.0..0.52f64, wrist_yaw in -1.75..4.0f64,
-        pitch in -1.57..0.56f64, roll in -3.14..3.14f64,
+        pitch in -1.57..0.56f64, roll in -3.0..3.0f64,
     ) {
         let q = Configuration { lift, arm, wrist_yaw, wrist_pitch: pitch, wrist_roll: roll, ..Default::default() };
         check_jacobian(&StretchModel::builtin(), BasePose::new(x, y, yaw), q);
