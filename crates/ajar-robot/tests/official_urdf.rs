@@ -265,3 +265,21 @@ fn jacobian_of_a_urdf_model_without_dex_wrist_has_empty_wrist_columns() {
         .to_string()
         .contains("joint_wrist_pitch"));
 }
+
+#[test]
+fn edited_official_urdfs_fail_with_the_fault_named() {
+    let Some(robots) = shared_robots() else { return };
+    let text = std::fs::read_to_string(dex_wrist_urdf(&robots)).unwrap();
+    let cases = [
+        (text.replace(r#"name="joint_lift""#, r#"name="joint_lift_renamed""#), "no joint \"joint_lift\""),
+        (text.replace(r#"xyz="-0.037385 0.1666 0""#, r#"xyz="-0.037385 nan 0""#), "joint \"joint_lift\" origin"),
+        (text.replace(r#"<child link="link_head"/>"#, r#"<child link="link_lift"/>"#), "child of both"),
+        (text.replace("</robot>", "<joint name=\"loop\" type=\"fixed\"><parent link=\"link_grasp_center\"/><child link=\"base_link\"/></joint></robot>"), "cycle"),
+        (text.replace("<robot", "<robt"), "not a valid URDF"),
+    ];
+    for (edited, fault) in cases {
+        let err = StretchModel::from_urdf_str(&edited, "edited.urdf").unwrap_err().to_string();
+        assert!(err.starts_with("edited.urdf"), "{err}");
+        assert!(err.contains(fault), "expected {fault:?} in {err}");
+    }
+}
