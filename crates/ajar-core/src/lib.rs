@@ -17,6 +17,7 @@ pub mod camera;
 pub mod error;
 pub mod geometry;
 pub mod joint_state;
+pub mod mask;
 pub mod pose;
 
 pub use articulation::{Articulation, ArticulationKind, HandleOrientation, HingeAxis};

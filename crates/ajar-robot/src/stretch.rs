@@ -648,6 +648,37 @@ impl StretchModel {
         isometry(r, t)
     }
 
+    /// Head pan and tilt that put `target_base` (a point in base_link) on the camera's optical
+    /// axis, clamped to the head's limits. Gauss-Newton on the target's normalised image
+    /// coordinates, started from the pan that faces the target.
+    pub fn head_angles_to_look_at(&self, target_base: &nalgebra::Point3<f64>) -> (f64, f64) {
+        let pan_limits = self.joint(DriverJoint::HeadPan).limits;
+        let tilt_limits = self.joint(DriverJoint::HeadTilt).limits;
+        let clamp = |v: f64, l: PositionLimits| v.clamp(l.lower, l.upper);
+        let residual = |pan: f64, tilt: f64| {
+            let p = self.base_from_camera(pan, tilt).inverse() * target_base;
+            nalgebra::Vector2::new(p.x.atan2(p.z), p.y.atan2(p.z))
+        };
+        let mut pan = clamp(target_base.y.atan2(target_base.x), pan_limits);
+        let mut tilt = 0.0;
+        for _ in 0..30 {
+            let r = residual(pan, tilt);
+            if r.norm() < 1e-10 {
+                break;
+            }
+            let h = 1e-6;
+            let d_pan = (residual(pan + h, tilt) - r) / h;
+            let d_tilt = (residual(pan, tilt + h) - r) / h;
+            let jacobian = nalgebra::Matrix2::from_columns(&[d_pan, d_tilt]);
+            let Some(step) = jacobian.try_inverse().map(|inv| inv * r) else {
+                break;
+            };
+            pan = clamp(pan - step.x, pan_limits);
+            tilt = clamp(tilt - step.y, tilt_limits);
+        }
+        (pan, tilt)
+    }
+
     /// Collision shapes of every link placed in base_link at a configuration.
     pub fn collision_shapes(&self, q: &Configuration) -> Vec<ajar_core::Primitive> {
         let poses = self
@@ -790,6 +821,24 @@ mod tests {
             model.grasp_center_whole_body(&BasePose::new(1.0, 2.0, 0.5), &q);
         let expected = BasePose::new(1.0, 2.0, 0.5).world_from_base() * find(GRASP_LINK);
         assert!(pose_close(&world_from_grasp, &expected, 1e-12));
+    }
+
+    #[test]
+    fn the_head_looks_at_what_it_is_asked_to() {
+        let model = StretchModel::builtin();
+        for target in [
+            nalgebra::Point3::new(1.5, 0.0, 0.8),
+            nalgebra::Point3::new(1.0, 0.6, 0.3),
+            nalgebra::Point3::new(0.8, -0.9, 1.2),
+            nalgebra::Point3::new(-0.5, -1.5, 0.5),
+        ] {
+            let (pan, tilt) = model.head_angles_to_look_at(&target);
+            let p = model.base_from_camera(pan, tilt).inverse() * target;
+            assert!(
+                p.z > 0.0 && (p.x / p.z).abs() < 1e-6 && (p.y / p.z).abs() < 1e-6,
+                "{target:?}: {p:?}"
+            );
+        }
     }
 
     #[test]

@@ -268,7 +268,9 @@ fn jacobian_of_a_urdf_model_without_dex_wrist_has_empty_wrist_columns() {
 
 #[test]
 fn edited_official_urdfs_fail_with_the_fault_named() {
-    let Some(robots) = shared_robots() else { return };
+    let Some(robots) = shared_robots() else {
+        return;
+    };
     let text = std::fs::read_to_string(dex_wrist_urdf(&robots)).unwrap();
     let cases = [
         (text.replace(r#"name="joint_lift""#, r#"name="joint_lift_renamed""#), "no joint \"joint_lift\""),
@@ -278,7 +280,9 @@ fn edited_official_urdfs_fail_with_the_fault_named() {
         (text.replace("<robot", "<robt"), "not a valid URDF"),
     ];
     for (edited, fault) in cases {
-        let err = StretchModel::from_urdf_str(&edited, "edited.urdf").unwrap_err().to_string();
+        let err = StretchModel::from_urdf_str(&edited, "edited.urdf")
+            .unwrap_err()
+            .to_string();
         assert!(err.starts_with("edited.urdf"), "{err}");
         assert!(err.contains(fault), "expected {fault:?} in {err}");
     }
