@@ -112,3 +112,69 @@ pub fn robot(urdf: Option<&Path>, json: bool, samples: usize) -> Result<String> 
         result.link_poses_median_us
     ))
 }
+
+#[derive(Serialize)]
+struct SimBench {
+    render_fps: f64,
+    render_ms_median: f64,
+    sensor_ms_median: f64,
+    triangles_scene_solids: usize,
+    threads: usize,
+}
+
+pub fn sim(json: bool, frames: usize) -> Result<String> {
+    use ajar_sim::camera::{capture, SensorNoise};
+    use ajar_sim::generate::{generate, GenerateParams};
+    use ajar_sim::render::{render, RenderSettings};
+    use ajar_sim::scene::Environment;
+    anyhow::ensure!(frames > 0, "--frames must be at least 1");
+    let scene = generate(
+        1,
+        &GenerateParams {
+            environment: Some(Environment::Kitchen),
+            ..Default::default()
+        },
+    );
+    let (view, _) = ajar_sim::view::sample_view(&scene, 1)?;
+    let solids = view.solids.clone();
+    let mut render_ms = Vec::with_capacity(frames);
+    let mut sensor_ms = Vec::with_capacity(frames);
+    for frame in 0..frames {
+        let start = Instant::now();
+        let rendered = render(
+            &solids,
+            &scene.lights,
+            &view.intrinsics,
+            &view.room_from_camera,
+            &RenderSettings::default(),
+        );
+        render_ms.push(start.elapsed().as_secs_f64() * 1e3);
+        let start = Instant::now();
+        black_box(capture(
+            &rendered,
+            &solids,
+            &SensorNoise::REALISTIC,
+            frame as u64,
+        ));
+        sensor_ms.push(start.elapsed().as_secs_f64() * 1e3);
+    }
+    let median = |v: &mut Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    let (r, s) = (median(&mut render_ms), median(&mut sensor_ms));
+    let result = SimBench {
+        render_fps: 1e3 / (r + s),
+        render_ms_median: r,
+        sensor_ms_median: s,
+        triangles_scene_solids: solids.len(),
+        threads: rayon::current_num_threads(),
+    };
+    if json {
+        return Ok(serde_json::to_string(&result)? + "\n");
+    }
+    Ok(format!(
+        "640x480 RGB-D of a kitchen ({} solids, {} threads): render {:.2} ms + sensor {:.2} ms median = {:.1} frames/s\n",
+        result.triangles_scene_solids, result.threads, r, s, result.render_fps
+    ))
+}

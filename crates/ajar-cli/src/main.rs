@@ -8,6 +8,7 @@ use clap::{Parser, Subcommand};
 
 mod bench;
 mod robot;
+mod scene;
 
 #[derive(Parser)]
 #[command(
@@ -25,9 +26,37 @@ enum Command {
     /// Inspect the robot model: joints and limits, forward kinematics, URDF export.
     #[command(subcommand)]
     Robot(RobotCommand),
+    /// Simulated scenes: render a generated room, or show a saved or imported one.
+    #[command(subcommand)]
+    Scene(SceneCommand),
     /// Measure speed.
     #[command(subcommand)]
     Bench(BenchCommand),
+}
+
+#[derive(Subcommand)]
+enum SceneCommand {
+    /// Generate a room from a seed, place the robot ~1.5 m from a front and render what it sees.
+    Render {
+        /// Scene seed (the same seed gives the same files).
+        #[arg(long)]
+        seed: u64,
+        /// Output folder.
+        #[arg(long)]
+        out: PathBuf,
+    },
+    /// The same for a saved scene file (JSON or TOML).
+    Show {
+        /// The scene.
+        #[arg(long)]
+        scene: PathBuf,
+        /// Seed for the robot's placement and the sensor.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// Output folder.
+        #[arg(long)]
+        out: PathBuf,
+    },
 }
 
 #[derive(Subcommand)]
@@ -63,6 +92,15 @@ enum RobotCommand {
 
 #[derive(Subcommand)]
 enum BenchCommand {
+    /// Frames per second of a 640x480 RGB-D render of a kitchen.
+    Sim {
+        /// Print one JSON object.
+        #[arg(long)]
+        json: bool,
+        /// Frames to time.
+        #[arg(long, default_value_t = 60)]
+        frames: usize,
+    },
     /// Median time of grasp-centre FK plus the whole-body Jacobian (built-in and URDF-loaded).
     Robot {
         /// URDF for the URDF-loaded measurement; default: the official file from ../shared if
@@ -99,6 +137,9 @@ fn main() -> ExitCode {
         Command::Robot(RobotCommand::Urdf { urdf, out }) => {
             robot::export(urdf.as_deref(), out.as_deref())
         }
+        Command::Scene(SceneCommand::Render { seed, out }) => scene::render(seed, &out),
+        Command::Scene(SceneCommand::Show { scene, seed, out }) => scene::show(&scene, seed, &out),
+        Command::Bench(BenchCommand::Sim { json, frames }) => bench::sim(json, frames),
         Command::Bench(BenchCommand::Robot {
             urdf,
             json,

@@ -22,6 +22,12 @@ pub enum DistortionModel {
     Equidistant,
 }
 
+impl DistortionModel {
+    fn is_plumb_bob(&self) -> bool {
+        *self == DistortionModel::PlumbBob
+    }
+}
+
 /// Pinhole intrinsics with ROS CameraInfo fields.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -41,8 +47,8 @@ pub struct CameraIntrinsics {
     /// Distortion coefficients (empty or all zero for an undistorted, aligned D435 stream).
     #[serde(default)]
     pub distortion: Vec<f64>,
-    /// The distortion model the coefficients belong to.
-    #[serde(default)]
+    /// The distortion model the coefficients belong to (omitted from files when `plumb_bob`).
+    #[serde(default, skip_serializing_if = "DistortionModel::is_plumb_bob")]
     pub distortion_model: DistortionModel,
 }
 

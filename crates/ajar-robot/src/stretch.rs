@@ -136,7 +136,8 @@ impl DriverJoint {
 }
 
 /// One value per driver joint (m or rad). Joints a model lacks stay at 0.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields, default)]
 pub struct Configuration {
     /// Lift height above its lowest position, m.
     pub lift: f64,

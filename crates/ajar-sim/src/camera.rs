@@ -74,17 +74,36 @@ fn uniform(seed: u64, index: u64) -> f64 {
     (mix(seed, index) >> 11) as f64 / (1u64 << 53) as f64
 }
 
-/// A standard normal draw from (seed, index).
-#[inline]
-fn gaussian(seed: u64, index: u64) -> f64 {
-    let u1 = uniform(seed, 2 * index).max(1e-12);
-    let u2 = uniform(seed, 2 * index + 1);
-    (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
-}
-
 /// Standard deviation of D435 depth at `z` metres.
 pub fn depth_sigma_m(z: f64) -> f64 {
     z * z * 0.08 / (615.0 * 0.05)
+}
+
+/// 65,536 standard normal values (Box-Muller on a fixed sequence), indexed by 16 bits of a hash.
+fn gaussian_table() -> &'static [f32; 65536] {
+    static TABLE: std::sync::OnceLock<Box<[f32; 65536]>> = std::sync::OnceLock::new();
+    TABLE.get_or_init(|| {
+        let mut table = Box::new([0f32; 65536]);
+        for (i, entry) in table.iter_mut().enumerate() {
+            let u1 = uniform(0x6761_7573, 2 * i as u64).max(1e-12);
+            let u2 = uniform(0x6761_7573, 2 * i as u64 + 1);
+            *entry = ((-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()) as f32;
+        }
+        table
+    })
+}
+
+/// Four independent standard normal draws from one hash of (seed, index).
+#[inline]
+fn gaussians(table: &[f32; 65536], seed: u64, index: u64) -> [f32; 4] {
+    let h = mix(seed, index);
+    [0, 1, 2, 3].map(|k| table[((h >> (16 * k)) & 0xffff) as usize])
+}
+
+/// One standard normal draw from (seed, index).
+#[inline]
+fn fast_gaussian(seed: u64, index: u64) -> f64 {
+    gaussians(gaussian_table(), seed, index)[0] as f64
 }
 
 /// What the camera delivers: colour and depth in millimetres (0 = no reading).
@@ -94,6 +113,7 @@ pub fn capture(
     noise: &SensorNoise,
     seed: u64,
 ) -> (Vec<u8>, Vec<u16>) {
+    use rayon::prelude::*;
     let (w, h) = (rendered.width, rendered.height);
     let mut depth_mm = vec![0u16; w * h];
     let hole_seed = seed ^ 0x5151;
@@ -101,8 +121,9 @@ pub fn capture(
         .iter()
         .map(|s| loses_depth(s.material.kind, s.material.color))
         .collect();
-    for v in 0..h {
-        for u in 0..w {
+    let depth_at = |x: usize, y: usize| rendered.depth_m[y * w + x] as f64;
+    depth_mm.par_chunks_mut(w).enumerate().for_each(|(v, row)| {
+        for (u, out) in row.iter_mut().enumerate() {
             let i = v * w + u;
             let z = rendered.depth_m[i] as f64;
             if z <= 0.0 || !(0.28..=6.0).contains(&z) {
@@ -110,18 +131,15 @@ pub fn capture(
             }
             let index = i as u64;
             if noise.holes > 0.0 {
-                // Depth edges: a 4-neighbour more than 4 cm away.
-                let neighbour_jump =
-                    [(1i64, 0i64), (-1, 0), (0, 1), (0, -1)]
-                        .iter()
-                        .any(|&(du, dv)| {
-                            let (x, y) = (u as i64 + du, v as i64 + dv);
-                            if x < 0 || y < 0 || x >= w as i64 || y >= h as i64 {
-                                return false;
-                            }
-                            let zn = rendered.depth_m[y as usize * w + x as usize] as f64;
-                            zn <= 0.0 || (zn - z).abs() > 0.04
-                        });
+                // Depth edges: a 4-neighbour more than 4 cm away (or empty).
+                let jump = |x: usize, y: usize| {
+                    let zn = depth_at(x, y);
+                    zn <= 0.0 || (zn - z).abs() > 0.04
+                };
+                let neighbour_jump = (u + 1 < w && jump(u + 1, v))
+                    || (u > 0 && jump(u - 1, v))
+                    || (v + 1 < h && jump(u, v + 1))
+                    || (v > 0 && jump(u, v - 1));
                 let mut p_hole = 0.002;
                 if neighbour_jump {
                     p_hole += 0.55;
@@ -143,17 +161,23 @@ pub fn capture(
                     continue;
                 }
             }
-            let noisy = z + noise.depth_noise * depth_sigma_m(z) * gaussian(seed, index);
-            depth_mm[i] = (noisy * 1000.0).round().clamp(1.0, 65535.0) as u16;
+            let noisy = z + noise.depth_noise * depth_sigma_m(z) * fast_gaussian(seed, index);
+            *out = (noisy * 1000.0 + 0.5).clamp(1.0, 65535.0) as u16;
         }
-    }
+    });
     let mut rgb = rendered.rgb.clone();
     if noise.colour_sigma > 0.0 {
         let colour_seed = seed ^ 0xc010;
-        for (k, c) in rgb.iter_mut().enumerate() {
-            let n = noise.colour_sigma * gaussian(colour_seed, k as u64);
-            *c = (*c as f64 + n).round().clamp(0.0, 255.0) as u8;
-        }
+        let sigma = noise.colour_sigma as f32;
+        let table = gaussian_table();
+        rgb.par_chunks_mut(3 * w).enumerate().for_each(|(v, row)| {
+            for (u, pixel) in row.chunks_exact_mut(3).enumerate() {
+                let n = gaussians(table, colour_seed, (v * w + u) as u64);
+                for (c, value) in pixel.iter_mut().enumerate() {
+                    *value = (*value as f32 + sigma * n[c] + 0.5).clamp(0.0, 255.0) as u8;
+                }
+            }
+        });
     }
     (rgb, depth_mm)
 }
@@ -165,7 +189,7 @@ mod tests {
     #[test]
     fn gaussian_draws_have_unit_variance() {
         let n = 20_000;
-        let draws: Vec<f64> = (0..n).map(|i| gaussian(9, i)).collect();
+        let draws: Vec<f64> = (0..n).map(|i| fast_gaussian(9, i)).collect();
         let mean = draws.iter().sum::<f64>() / n as f64;
         let var = draws.iter().map(|d| (d - mean).powi(2)).sum::<f64>() / n as f64;
         assert!(

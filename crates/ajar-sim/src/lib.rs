@@ -10,8 +10,10 @@
 
 pub mod camera;
 pub mod generate;
+pub mod labels;
 pub mod mesh;
 pub mod render;
 pub mod scene;
 pub mod texture;
+pub mod view;
 pub mod world;

@@ -120,9 +120,7 @@ pub fn render(
         .for_each(|(band, (depth_band, solid_band))| {
             let v0 = (band * band_rows) as i32;
             let v1 = v0 + (depth_band.len() / width) as i32;
-            for tri in triangles.iter().filter(|t| t.v_max >= v0 && t.v_min < v1) {
-                rasterise(tri, width, v0, v1, depth_band, solid_band);
-            }
+            rasterise_band(&triangles, width, v0, v1, depth_band, solid_band);
         });
 
     let shade: Vec<ShadeSolid> = solids
@@ -169,6 +167,7 @@ pub fn render(
         intrinsics.cy as f32,
     );
 
+    let table = srgb_table();
     let mut rgb = vec![0u8; width * height * 3];
     let mut depth_m = vec![0f32; width * height];
     rgb.par_chunks_mut(width * 3)
@@ -186,7 +185,7 @@ pub fn render(
                 let p = Vector3::new((u as f32 - cx) / fx * z, (v as f32 - cy) / fy * z, z);
                 let colour = shade_point(&shade[id as usize], &p, &lights_camera, settings);
                 for c in 0..3 {
-                    rgb_row[u * 3 + c] = to_srgb8(colour[c] * settings.exposure);
+                    rgb_row[u * 3 + c] = to_srgb8(table, colour[c] * settings.exposure);
                 }
             }
         });
@@ -298,6 +297,21 @@ fn clip_and_emit(
     }
 }
 
+/// Rasterises every triangle that touches the rows [v0, v1) into that band.
+#[inline(never)]
+fn rasterise_band(
+    triangles: &[ScreenTriangle],
+    width: usize,
+    v0: i32,
+    v1: i32,
+    depth: &mut [f32],
+    solid: &mut [u32],
+) {
+    for tri in triangles.iter().filter(|t| t.v_max >= v0 && t.v_min < v1) {
+        rasterise(tri, width, v0, v1, depth, solid);
+    }
+}
+
 /// Rasterises one triangle into the rows [v0, v1) of a band.
 fn rasterise(
     t: &ScreenTriangle,
@@ -333,25 +347,44 @@ fn rasterise(
     };
     for py in row_min..=row_max {
         let y = py as f32;
+        // Each edge function is linear in x along the row: w(x) = w(x0) + d (x - x0). Solving
+        // w >= 0 for each edge bounds the span of inside pixels, so only those are visited.
         let x0 = u_min as f32;
-        // Weights of a (opposite edge bc), b (edge ca), c (edge ab) and their steps in x.
-        let mut wa = edge(ub, vb, uc, vc, x0, y);
-        let mut wb = edge(uc, vc, ua, va, x0, y);
-        let mut wc = edge(ua, va, ub, vb, x0, y);
-        let (da, db, dc) = (-(vc - vb), -(va - vc), -(vb - va));
-        let row = ((py - v0) as usize) * width;
-        for px in u_min..=u_max {
-            if wa >= 0.0 && wb >= 0.0 && wc >= 0.0 {
-                let inv_z = (wa * za + wb * zb + wc * zc) * inv_area;
-                let i = row + px as usize;
-                if inv_z > depth[i] {
-                    depth[i] = inv_z;
-                    solid[i] = t.solid;
-                }
+        let edges = [
+            (edge(ub, vb, uc, vc, x0, y), -(vc - vb)),
+            (edge(uc, vc, ua, va, x0, y), -(va - vc)),
+            (edge(ua, va, ub, vb, x0, y), -(vb - va)),
+        ];
+        let (mut lo, mut hi) = (u_min as f32, u_max as f32);
+        for &(w0, d) in &edges {
+            if d > 0.0 {
+                lo = lo.max(x0 - w0 / d);
+            } else if d < 0.0 {
+                hi = hi.min(x0 - w0 / d);
+            } else if w0 < 0.0 {
+                hi = lo - 1.0;
             }
-            wa += da;
-            wb += db;
-            wc += dc;
+        }
+        let (start, end) = (
+            (lo.ceil() as i32).max(u_min),
+            (hi.floor() as i32).min(u_max),
+        );
+        if start > end {
+            continue;
+        }
+        let row = ((py - v0) as usize) * width;
+        for px in start..=end {
+            let dx = (px - u_min) as f32;
+            // Round-off at the span's ends can make a weight a hair negative: clamp.
+            let wa = (edges[0].0 + edges[0].1 * dx).max(0.0);
+            let wb = (edges[1].0 + edges[1].1 * dx).max(0.0);
+            let wc = (edges[2].0 + edges[2].1 * dx).max(0.0);
+            let inv_z = (wa * za + wb * zb + wc * zc) * inv_area;
+            let i = row + px as usize;
+            if inv_z > depth[i] {
+                depth[i] = inv_z;
+                solid[i] = t.solid;
+            }
         }
     }
 }
@@ -413,7 +446,13 @@ fn shade_point(
         let lambert = normal.dot(&l).max(0.0) * intensity / d2;
         let half = (l + view).normalize();
         let spec = if surf.specular > 0.0 && lambert > 0.0 {
-            surf.specular * normal.dot(&half).max(0.0).powf(surf.shininess) * intensity / d2
+            {
+                let mut highlight = normal.dot(&half).max(0.0);
+                for _ in 0..surf.shininess_log2 {
+                    highlight *= highlight;
+                }
+                surf.specular * highlight * intensity / d2
+            }
         } else {
             0.0
         };
@@ -425,16 +464,30 @@ fn shade_point(
     [0, 1, 2].map(|c| surf.albedo[c] * diffuse[c] + specular[c])
 }
 
-/// Linear [0, 1+] to 8-bit sRGB.
+/// Entries of the linear-to-sRGB table over [0, 1].
+const SRGB_STEPS: usize = 4096;
+
+/// Linear [0, 1] to 8-bit sRGB, tabulated (the curve's `powf` per channel was a third of a frame).
+fn srgb_table() -> &'static [u8; SRGB_STEPS + 1] {
+    static TABLE: std::sync::OnceLock<[u8; SRGB_STEPS + 1]> = std::sync::OnceLock::new();
+    TABLE.get_or_init(|| {
+        let mut table = [0u8; SRGB_STEPS + 1];
+        for (i, entry) in table.iter_mut().enumerate() {
+            let x = i as f32 / SRGB_STEPS as f32;
+            let s = if x <= 0.003_130_8 {
+                12.92 * x
+            } else {
+                1.055 * x.powf(1.0 / 2.4) - 0.055
+            };
+            *entry = (s * 255.0 + 0.5) as u8;
+        }
+        table
+    })
+}
+
 #[inline]
-fn to_srgb8(linear: f32) -> u8 {
-    let x = linear.clamp(0.0, 1.0);
-    let s = if x <= 0.003_130_8 {
-        12.92 * x
-    } else {
-        1.055 * x.powf(1.0 / 2.4) - 0.055
-    };
-    (s * 255.0 + 0.5) as u8
+fn to_srgb8(table: &[u8; SRGB_STEPS + 1], linear: f32) -> u8 {
+    table[(linear.clamp(0.0, 1.0) * SRGB_STEPS as f32 + 0.5) as usize]
 }
 
 #[cfg(test)]

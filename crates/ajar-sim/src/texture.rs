@@ -41,8 +41,8 @@ pub struct Surface {
     pub albedo: [f32; 3],
     /// Specular strength (0 = matte).
     pub specular: f32,
-    /// Blinn-Phong exponent.
-    pub shininess: f32,
+    /// Blinn-Phong exponent as a power of two: the highlight is (n.h)^(2^shininess_log2).
+    pub shininess_log2: u32,
 }
 
 /// Appearance at `p` (solid frame, metres). `grain` orders the local axes: `grain[0]` runs along
@@ -69,31 +69,31 @@ pub fn surface(
             Surface {
                 albedo: scale(f),
                 specular: 0.05,
-                shininess: 20.0,
+                shininess_log2: 4,
             }
         }
         MaterialKind::Laminate => Surface {
             albedo: scale(0.96 + 0.06 * noise2(along * 300.0, a * 300.0 + b * 300.0, pattern_seed)),
             specular: 0.12,
-            shininess: 40.0,
+            shininess_log2: 5,
         },
         MaterialKind::Paint => Surface {
             albedo: scale(0.97 + 0.05 * noise2(along * 40.0, (a + b) * 40.0, pattern_seed)),
             specular: 0.06,
-            shininess: 15.0,
+            shininess_log2: 4,
         },
         MaterialKind::Metal => {
             let brushed = noise2(along * 8.0, (a + b) * 400.0, pattern_seed);
             Surface {
                 albedo: scale(0.8 + 0.25 * brushed),
                 specular: 0.9,
-                shininess: 60.0,
+                shininess_log2: 6,
             }
         }
         MaterialKind::Plastic => Surface {
             albedo: scale(1.0),
             specular: 0.3,
-            shininess: 30.0,
+            shininess_log2: 5,
         },
         MaterialKind::Tile => {
             // 0.3 m tiles on the local x-y plane with 6 mm grout.
@@ -104,7 +104,7 @@ pub fn surface(
             Surface {
                 albedo: if grout { scale(0.55) } else { scale(tint) },
                 specular: if grout { 0.0 } else { 0.25 },
-                shininess: 50.0,
+                shininess_log2: 6,
             }
         }
         MaterialKind::Carpet => {
@@ -113,13 +113,13 @@ pub fn surface(
             Surface {
                 albedo: scale(0.8 + 0.35 * n),
                 specular: 0.0,
-                shininess: 1.0,
+                shininess_log2: 0,
             }
         }
         MaterialKind::Plaster => Surface {
             albedo: scale(0.94 + 0.08 * noise2(along * 6.0, (a + b) * 6.0, pattern_seed)),
             specular: 0.0,
-            shininess: 1.0,
+            shininess_log2: 0,
         },
     }
 }
