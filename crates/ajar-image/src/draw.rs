@@ -64,9 +64,9 @@ pub fn draw_disc(img: &mut RgbImage, (cx, cy): (f64, f64), radius: f64, rgb: [u8
 pub fn blend_mask(img: &mut RgbImage, mask: &[bool], rgb: [u8; 3], alpha: f32) {
     for (i, &on) in mask.iter().enumerate().take(img.width * img.height) {
         if on {
-            for c in 0..3 {
-                let old = img.data[3 * i + c] as f32;
-                img.data[3 * i + c] = (old + (rgb[c] as f32 - old) * alpha).round() as u8;
+            for (value, &target) in img.data[3 * i..3 * i + 3].iter_mut().zip(&rgb) {
+                let old = *value as f32;
+                *value = (old + (target as f32 - old) * alpha).round() as u8;
             }
         }
     }
@@ -121,7 +121,7 @@ mod tests {
         draw_text(&mut img, 0, 0, "ab", [255, 255, 255], 1);
         draw_line(&mut img, (f64::NAN, 0.0), (1.0, 1.0), [1, 1, 1], 1);
         assert_eq!(img.get(18, 8), [0, 255, 0]);
-        assert!(img.data.iter().any(|&c| c == 255));
+        assert!(img.data.contains(&255));
         let mut mask = vec![false; 200];
         mask[0] = true;
         blend_mask(&mut img, &mask, [0, 0, 255], 1.0);

@@ -13,17 +13,20 @@
 //!   joints) and for the head camera;
 //! * a [`Calibration`] overlay that turns a nominal model into a calibrated one.
 //!
-//! What it is not: a planner, a simulator or a driver. The `Robot` trait that backends implement
-//! lives here too once backends exist; this crate never talks to hardware itself.
+//! * the [`Robot`] trait that every backend (the simulator, ROS 2) implements.
+//!
+//! What it is not: a planner, a simulator or a driver; this crate never talks to hardware itself.
 
 pub mod builtin;
 pub mod calibration;
 mod chain;
 pub mod limits;
+pub mod robot;
 pub mod stretch;
 pub mod tree;
 pub mod urdf;
 
 pub use calibration::Calibration;
+pub use robot::{JointGoal, MoveOutcome, Robot};
 pub use stretch::{Configuration, DriverJoint, StretchModel, WholeBodyJacobian, WHOLE_BODY_DOFS};
 pub use tree::{Joint, JointKind, KinematicTree, Link, LinkShape, PositionLimits};

@@ -40,7 +40,7 @@ pub const WHOLE_BODY_DOFS: [&str; 7] = [
 pub type WholeBodyJacobian = SMatrix<f64, 6, 7>;
 
 /// The joints stretch_driver commands and reports.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, serde::Deserialize)]
 pub enum DriverJoint {
     /// `joint_lift`, m.
     Lift,

@@ -151,7 +151,7 @@ fn fronts_from_rows(
         _ => HandleKind::EdgePull,
     };
     let handle_mat = handle_material(rng);
-    let diameter = rng.random_range(0.01..0.018);
+    let diameter = rng.random_range(0.01..0.016);
     let standoff = rng.random_range(0.025..0.05);
     let thickness = rng.random_range(0.016..0.022);
     let door_bars_vertical = rng.random_bool(0.75);
@@ -330,7 +330,7 @@ struct Layout {
 }
 
 fn kitchen_base(rng: &mut ChaCha8Rng) -> Layout {
-    let width = pick(rng, &[0.4, 0.45, 0.5, 0.6, 0.8, 0.9]) as f64;
+    let width: f64 = pick(rng, &[0.4, 0.45, 0.5, 0.6, 0.8, 0.9]);
     let height = rng.random_range(0.86..0.9);
     let plinth = 0.1;
     let face = height - plinth - 0.01;
@@ -376,7 +376,7 @@ fn fix_door_heights(rows: Vec<Row>, width: f64) -> Vec<Row> {
 }
 
 fn kitchen_wall(rng: &mut ChaCha8Rng) -> Layout {
-    let width = pick(rng, &[0.4, 0.5, 0.6, 0.8]) as f64;
+    let width: f64 = pick(rng, &[0.4, 0.5, 0.6, 0.8]);
     let height = rng.random_range(0.6..0.75);
     let rows = vec![(height - 0.01, doors(rng, width))];
     Layout {

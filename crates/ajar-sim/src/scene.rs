@@ -694,3 +694,106 @@ fn unique<'a>(seen: &mut Vec<&'a str>, id: &'a str, field: &str) -> Result<()> {
     seen.push(id);
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::generate::{generate, GenerateParams};
+
+    fn sample() -> Scene {
+        generate(5, &GenerateParams::default())
+    }
+
+    #[test]
+    fn json_and_toml_round_trip() {
+        let scene = sample();
+        // Compared without Debug output: a mismatch would print the whole scene twice.
+        assert!(
+            Scene::from_json_str(&scene.to_json(), "s.json").unwrap() == scene,
+            "JSON round trip"
+        );
+        let toml = scene.to_toml().unwrap();
+        assert!(
+            Scene::from_toml_str(&toml, "s.toml").unwrap() == scene,
+            "TOML round trip"
+        );
+    }
+
+    #[test]
+    fn unknown_fields_and_impossible_values_name_the_field() {
+        let json = sample().to_json();
+        let unknown = json.replacen("\"depth\":", "\"dept\": 1.0, \"depth\":", 1);
+        let err = Scene::from_json_str(&unknown, "kitchen.json")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.starts_with("kitchen.json") && err.contains("dept"),
+            "{err}"
+        );
+
+        let mut negative = sample();
+        negative.units[1].fronts[0].width = -0.2;
+        let err = negative.validate().unwrap_err().to_string();
+        assert!(
+            err.contains("units[1].fronts[0].width") && err.contains("positive"),
+            "{err}"
+        );
+
+        let mut nan = sample();
+        nan.room.size[1] = f64::NAN;
+        assert!(nan
+            .validate()
+            .unwrap_err()
+            .to_string()
+            .contains("room.size"));
+
+        let mut handle = sample();
+        if let Some(h) = handle.units[0].fronts[0].handle.as_mut() {
+            h.u = 1.5;
+        }
+        assert!(handle
+            .validate()
+            .unwrap_err()
+            .to_string()
+            .contains("units[0].fronts[0].handle.u"));
+
+        let mut version = sample();
+        version.schema_version = 7;
+        assert!(version
+            .validate()
+            .unwrap_err()
+            .to_string()
+            .contains("schema_version"));
+
+        let mut door = sample();
+        let front = &mut door.units[0].fronts[0];
+        front.kind = FrontKind::Door;
+        front.hinge = None;
+        front.drawer_depth = None;
+        assert!(door.validate().unwrap_err().to_string().contains("hinge"));
+
+        let mut duplicate = sample();
+        let id = duplicate.units[0].id.clone();
+        duplicate.units[1].id = id;
+        assert!(duplicate
+            .validate()
+            .unwrap_err()
+            .to_string()
+            .contains("used twice"));
+    }
+
+    #[test]
+    fn loading_names_the_file() {
+        let dir = std::env::temp_dir().join(format!("ajar-scene-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let bad = dir.join("bad.toml");
+        std::fs::write(&bad, "schema_version = 1\nname = \"x\"\n").unwrap();
+        let err = Scene::load(&bad).unwrap_err().to_string();
+        assert!(err.contains("bad.toml") && err.contains("room"), "{err}");
+        let err = Scene::load(&dir.join("scene.yaml"))
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("scene.yaml"), "{err}");
+        let _ = std::fs::remove_dir_all(dir);
+    }
+}

@@ -425,67 +425,9 @@ pub fn solids(scene: &Scene, q: &[f64]) -> Vec<Solid> {
 
     for (index, (unit, front)) in scene.fronts().enumerate() {
         let joint = q.get(index).copied().unwrap_or(front.joint.initial);
-        let (size, centre) = panel_at_rest(unit, front);
-        let frame = room_from_unit(unit) * unit_from_panel(front, &size, &centre, joint);
-        // The panel spans x in [-thickness, 0] of its frame (the outer face is x = 0).
-        push(
-            &mut out,
-            cuboid(Vector3::new(-size.x / 2.0, 0.0, 0.0), size),
-            &frame,
-            front.material,
-            Part::Front(index),
-        );
-        if let Some(depth) = front.drawer_depth {
-            let tray = Material {
-                color: unit.carcass_material.color,
-                ..unit.carcass_material
-            };
-            let (tw, th) = (size.y - 0.04, (size.z - 0.04).max(0.04));
-            let x0 = -size.x - depth / 2.0;
-            let board = 0.012;
-            for side in [-1.0, 1.0] {
-                push(
-                    &mut out,
-                    cuboid(
-                        Vector3::new(x0, side * (tw / 2.0 - board / 2.0), -0.01),
-                        Vector3::new(depth, board, th),
-                    ),
-                    &frame,
-                    tray,
-                    Part::Front(index),
-                );
-            }
-            push(
-                &mut out,
-                cuboid(
-                    Vector3::new(x0, 0.0, -th / 2.0 - 0.01 + board / 2.0),
-                    Vector3::new(depth, tw, board),
-                ),
-                &frame,
-                tray,
-                Part::Front(index),
-            );
-            push(
-                &mut out,
-                cuboid(
-                    Vector3::new(-size.x - depth + board / 2.0, 0.0, -0.01),
-                    Vector3::new(board, tw, th),
-                ),
-                &frame,
-                tray,
-                Part::Front(index),
-            );
-        }
-        if let Some(handle) = front.handle {
-            for piece in handle_pieces(front, &size) {
-                push(
-                    &mut out,
-                    piece,
-                    &frame,
-                    handle.material,
-                    Part::Handle(index),
-                );
-            }
+        let frame = room_from_panel(unit, front, joint);
+        for (shape, panel_from_shape, material, part) in front_parts(unit, front, index) {
+            push(&mut out, (shape, panel_from_shape), &frame, material, part);
         }
     }
 
@@ -513,6 +455,68 @@ pub fn solids(scene: &Scene, q: &[f64]) -> Vec<Solid> {
         );
     }
     out
+}
+
+/// `room_from_panel` of a front at joint value `q` (see the module docs for the panel frame).
+pub fn room_from_panel(unit: &Unit, front: &Front, q: f64) -> Isometry3<f64> {
+    let (size, centre) = panel_at_rest(unit, front);
+    room_from_unit(unit) * unit_from_panel(front, &size, &centre, q)
+}
+
+/// The primitives that move with a front, in its panel frame: the panel (its outer face at
+/// x = 0), a drawer's tray, and the handle.
+pub fn front_parts(
+    unit: &Unit,
+    front: &Front,
+    index: usize,
+) -> Vec<(Shape, Isometry3<f64>, Material, Part)> {
+    let (size, _) = panel_at_rest(unit, front);
+    let mut parts = Vec::new();
+    let (shape, pose) = cuboid(Vector3::new(-size.x / 2.0, 0.0, 0.0), size);
+    parts.push((shape, pose, front.material, Part::Front(index)));
+    if let Some(depth) = front.drawer_depth {
+        let tray = unit.carcass_material;
+        let (tw, th) = (size.y - 0.04, (size.z - 0.04).max(0.04));
+        let x0 = -size.x - depth / 2.0;
+        let board = 0.012;
+        let mut add = |(shape, pose): (Shape, Isometry3<f64>)| {
+            parts.push((shape, pose, tray, Part::Front(index)))
+        };
+        for side in [-1.0, 1.0] {
+            add(cuboid(
+                Vector3::new(x0, side * (tw / 2.0 - board / 2.0), -0.01),
+                Vector3::new(depth, board, th),
+            ));
+        }
+        add(cuboid(
+            Vector3::new(x0, 0.0, -th / 2.0 - 0.01 + board / 2.0),
+            Vector3::new(depth, tw, board),
+        ));
+        add(cuboid(
+            Vector3::new(-size.x - depth + board / 2.0, 0.0, -0.01),
+            Vector3::new(board, tw, th),
+        ));
+    }
+    if let Some(handle) = front.handle {
+        for (shape, pose) in handle_pieces(front, &size) {
+            parts.push((shape, pose, handle.material, Part::Handle(index)));
+        }
+    }
+    parts
+}
+
+/// The grip of a front's handle in its panel frame: the two ends of the grip axis and the grip
+/// diameter (a knob's "axis" is its short cylinder across the face). `None` without a handle.
+pub fn handle_grip(unit: &Unit, front: &Front) -> Option<(Vector3<f64>, Vector3<f64>, f64)> {
+    let (size, _) = panel_at_rest(unit, front);
+    let handle = front.handle?;
+    let c = handle_in_panel(front, &size)?;
+    let half = match (handle.kind, handle.orientation) {
+        (HandleKind::Knob, _) => Vector3::new(0.0, 0.0, handle.diameter / 2.0),
+        (_, BarOrientation::Horizontal) => Vector3::new(0.0, handle.length / 2.0, 0.0),
+        (_, BarOrientation::Vertical) => Vector3::new(0.0, 0.0, handle.length / 2.0),
+    };
+    Some((c - half, c + half, handle.diameter))
 }
 
 /// The handle's primitives in the panel frame.

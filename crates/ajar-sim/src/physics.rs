@@ -1,0 +1,738 @@
+//! Physics of the world the robot acts on: fronts on their joints, the robot's arm pressing on
+//! them, and a friction grasp on a handle.
+//!
+//! Why not a general rigid-body engine: everything that moves here is either a 1-DoF front or a
+//! position-controlled robot joint, and the quantities the pipeline reads are efforts and grasp
+//! forces. So each front is integrated in its own joint coordinate (semi-implicit Euler with
+//! spring, viscous damping, Coulomb stiction/friction and inelastic limits), and contacts are
+//! penalty springs between spheres that cover the robot's arm and gripper and the boxes and
+//! cylinders of the scene. A contact force F at point p acts on a front as the generalised force
+//! `F . axis` (drawer) or `((p - a) x F) . axis` (door), and on the robot as `F . axis_lift` and
+//! `F . axis_arm`, which the motor model turns into stall and `effort_pct`. Nothing sleeps, every
+//! body is stepped every step, and the result is a pure function of the inputs.
+//!
+//! The grasp is a spring between a point fixed in the gripper and a point fixed on the handle,
+//! capped by what friction holds: `mu x squeeze x quality`, where quality falls for a shallow grasp
+//! (the bar near the fingertips) and near the bar's ends. Past the cap the bar slides in the
+//! fingers; once it slides out of them, the grasp is lost and a sprung front swings back.
+
+use nalgebra::{Isometry3, Point3, Translation3, Unit, UnitQuaternion, Vector3};
+
+use ajar_core::{BasePose, Shape};
+use ajar_robot::{Configuration, StretchModel};
+
+use crate::scene::{FrontKind, Scene};
+use crate::world::{front_parts, handle_grip, room_from_panel, solids, Part};
+
+/// Tunable constants of the contact, motor and grasp models (SI units).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PhysicsParams {
+    /// Integration step (s).
+    pub dt: f64,
+    /// Penalty stiffness of robot-world contacts (N/m).
+    pub contact_stiffness: f64,
+    /// Penalty damping (N s/m).
+    pub contact_damping: f64,
+    /// Arm motor: force per amp (N/A, stretch_body's arm `force_N_per_A`).
+    pub arm_force_per_amp: f64,
+    /// Lift motor: force per amp (N/A).
+    pub lift_force_per_amp: f64,
+    /// Current drawn by a moving joint against its own friction (A).
+    pub motion_current: f64,
+    /// Current the lift draws to hold the arm up (A).
+    pub lift_gravity_current: f64,
+    /// Gripper squeeze force (N).
+    pub squeeze_force: f64,
+    /// Friction coefficient between finger pads and handles.
+    pub pad_friction: f64,
+    /// Stiffness of the grasp spring (N/m).
+    pub grasp_stiffness: f64,
+    /// Time constant of the effort filter (s).
+    pub effort_filter_s: f64,
+}
+
+impl Default for PhysicsParams {
+    fn default() -> Self {
+        Self {
+            dt: 0.001,
+            contact_stiffness: 20_000.0,
+            contact_damping: 80.0,
+            arm_force_per_amp: 55.9,
+            lift_force_per_amp: 75.0,
+            motion_current: 0.25,
+            lift_gravity_current: 0.9,
+            squeeze_force: 35.0,
+            pad_friction: 1.0,
+            grasp_stiffness: 3000.0,
+            effort_filter_s: 0.02,
+        }
+    }
+}
+
+/// Full-scale motor current of the effort_pct scale (A).
+pub const EFFORT_FULL_SCALE_A: f64 = 4.35;
+
+/// How a front moves, in the room frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum JointAxis {
+    /// Slides along a unit direction.
+    Slide(Vector3<f64>),
+    /// Turns about a line.
+    Hinge {
+        point: Point3<f64>,
+        direction: Vector3<f64>,
+    },
+}
+
+#[derive(Debug, Clone)]
+struct FrontBody {
+    axis: JointAxis,
+    inertia: f64,
+    stiffness: f64,
+    rest: f64,
+    damping: f64,
+    friction: f64,
+    lower: f64,
+    upper: f64,
+    /// Collision parts in the panel frame.
+    parts: Vec<(Shape, Isometry3<f64>)>,
+    unit: usize,
+    /// `room_from_panel` when closed (q = 0).
+    closed_panel: Isometry3<f64>,
+    /// Handle grip axis ends in the panel frame and diameter.
+    grip: Option<(Vector3<f64>, Vector3<f64>, f64)>,
+}
+
+/// The state of one front.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct FrontState {
+    /// Joint position (m or rad).
+    pub q: f64,
+    /// Joint velocity.
+    pub qd: f64,
+}
+
+/// A held handle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Grasp {
+    /// Which front (scene order).
+    pub front: usize,
+    /// The held point in the gripper's grasp frame (x toward the fingertips, y across the
+    /// fingers, z along the pads).
+    pub in_gripper: Vector3<f64>,
+    /// The held point in the front's panel frame.
+    pub in_panel: Vector3<f64>,
+    /// Largest force friction holds (N).
+    pub capacity_n: f64,
+    /// How far the handle has slid in the fingers (m).
+    pub slipped_m: f64,
+}
+
+/// A sphere covering part of a robot link, in the link frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct ContactSphere {
+    link: usize,
+    centre: Point3<f64>,
+    radius: f64,
+}
+
+/// What the robot's joints felt in the last step.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct JointLoads {
+    /// External force along the lift's motion (N, positive = pushing the lift up).
+    pub lift_n: f64,
+    /// External force along the arm's extension (N, positive = pulling the arm out).
+    pub arm_n: f64,
+    /// Largest single contact force this step (N).
+    pub max_contact_n: f64,
+}
+
+/// The physical world: scene fronts and the robot's body.
+pub struct Physics {
+    /// Constants.
+    pub params: PhysicsParams,
+    fronts: Vec<FrontBody>,
+    /// Front joint states (scene order).
+    pub state: Vec<FrontState>,
+    /// Fixed geometry the arm can touch (carcasses, countertops, clutter, walls, floor).
+    statics: Vec<(Shape, Isometry3<f64>, Point3<f64>, f64)>,
+    spheres: Vec<ContactSphere>,
+    previous_sphere_world: Vec<Point3<f64>>,
+    /// The robot model the world moves (the true one).
+    pub model: StretchModel,
+    /// The robot's base pose in the room.
+    pub base: BasePose,
+    /// The robot's true joint positions.
+    pub joints: Configuration,
+    /// The current grasp, if any.
+    pub grasp: Option<Grasp>,
+    /// Loads from the last step.
+    pub loads: JointLoads,
+    /// Simulated time (s).
+    pub time_s: f64,
+}
+
+fn sphere_contact(
+    shape: &Shape,
+    world_from_shape: &Isometry3<f64>,
+    centre: &Point3<f64>,
+    radius: f64,
+) -> Option<(f64, Vector3<f64>, Point3<f64>)> {
+    let c = world_from_shape.inverse_transform_point(centre);
+    let (depth, normal_local, surface_local) = match *shape {
+        Shape::Box { half_extents: h } => {
+            let q = Point3::new(
+                c.x.clamp(-h.x, h.x),
+                c.y.clamp(-h.y, h.y),
+                c.z.clamp(-h.z, h.z),
+            );
+            let d = c - q;
+            let dist = d.norm();
+            if dist > 1e-12 {
+                (radius - dist, d / dist, q)
+            } else {
+                // Centre inside: leave through the nearest face.
+                let margins = [h.x - c.x.abs(), h.y - c.y.abs(), h.z - c.z.abs()];
+                let axis = (0..3)
+                    .min_by(|&a, &b| margins[a].total_cmp(&margins[b]))
+                    .unwrap_or(0);
+                let mut n = Vector3::zeros();
+                n[axis] = if c[axis] >= 0.0 { 1.0 } else { -1.0 };
+                let mut s = c;
+                s[axis] = n[axis] * h[axis];
+                (radius + margins[axis], n, s)
+            }
+        }
+        Shape::Cylinder {
+            radius: r,
+            half_height: hh,
+        } => {
+            let rho = c.x.hypot(c.y);
+            let radial = if rho > 1e-12 {
+                Vector3::new(c.x / rho, c.y / rho, 0.0)
+            } else {
+                Vector3::x()
+            };
+            let q = Point3::from(radial * rho.min(r) + Vector3::new(0.0, 0.0, c.z.clamp(-hh, hh)));
+            let d = c - q;
+            let dist = d.norm();
+            if dist > 1e-12 {
+                (radius - dist, d / dist, q)
+            } else if r - rho < hh - c.z.abs() {
+                (
+                    radius + r - rho,
+                    radial,
+                    Point3::from(radial * r + Vector3::new(0.0, 0.0, c.z)),
+                )
+            } else {
+                let n = Vector3::new(0.0, 0.0, c.z.signum());
+                (
+                    radius + hh - c.z.abs(),
+                    n,
+                    Point3::new(c.x, c.y, hh * c.z.signum()),
+                )
+            }
+        }
+        Shape::Sphere { radius: r } => {
+            let d = c.coords;
+            let dist = d.norm().max(1e-12);
+            (radius + r - dist, d / dist, Point3::from(d / dist * r))
+        }
+    };
+    (depth > 0.0).then(|| {
+        (
+            depth,
+            world_from_shape.rotation * normal_local,
+            world_from_shape * surface_local,
+        )
+    })
+}
+
+/// Spheres along the longest axis of each box or cylinder of the moving arm's links.
+fn arm_spheres(model: &StretchModel) -> Vec<ContactSphere> {
+    let tree = model.tree();
+    let arm_links = [
+        "link_arm_l0",
+        "link_arm_l1",
+        "link_arm_l2",
+        "link_arm_l3",
+        "link_arm_l4",
+        "link_wrist_yaw",
+        "link_wrist_pitch",
+        "link_wrist_roll",
+        "link_straight_gripper",
+        "link_gripper_finger_left",
+        "link_gripper_finger_right",
+        "link_gripper_fingertip_left",
+        "link_gripper_fingertip_right",
+        "link_gripper",
+    ];
+    let mut out = Vec::new();
+    for (l, link) in tree.links().iter().enumerate() {
+        if !arm_links.contains(&link.name.as_str()) {
+            continue;
+        }
+        for shape in &link.collision {
+            let (half, along) = match shape.shape {
+                Shape::Box { half_extents: h } => {
+                    let axis = (0..3).max_by(|&a, &b| h[a].total_cmp(&h[b])).unwrap_or(0);
+                    let mut others: Vec<f64> =
+                        (0..3).filter(|&a| a != axis).map(|a| h[a]).collect();
+                    others.sort_by(f64::total_cmp);
+                    let mut dir = Vector3::zeros();
+                    dir[axis] = 1.0;
+                    ((h[axis], others[0]), dir)
+                }
+                Shape::Cylinder {
+                    radius,
+                    half_height,
+                } => ((half_height, radius), Vector3::z()),
+                Shape::Sphere { radius } => ((0.0, radius), Vector3::z()),
+            };
+            let (length, radius) = half;
+            let n = ((2.0 * (length - radius).max(0.0) / radius).ceil() as usize).max(1) + 1;
+            for k in 0..n {
+                let t = if n == 1 {
+                    0.0
+                } else {
+                    -1.0 + 2.0 * k as f64 / (n - 1) as f64
+                };
+                let local = along * (t * (length - radius).max(0.0));
+                out.push(ContactSphere {
+                    link: l,
+                    centre: shape.link_from_shape * Point3::from(local),
+                    radius,
+                });
+            }
+        }
+    }
+    out
+}
+
+impl Physics {
+    /// A world for `scene` with fronts at their initial values and the robot at `base` holding
+    /// `joints`, simulated with `model` (the true robot).
+    pub fn new(
+        scene: &Scene,
+        model: StretchModel,
+        base: BasePose,
+        joints: Configuration,
+        params: PhysicsParams,
+    ) -> Physics {
+        let mut fronts = Vec::new();
+        let mut state = Vec::new();
+        let truths = crate::world::front_truths(scene, &[]);
+        for (index, (unit, front)) in scene.fronts().enumerate() {
+            let u = scene
+                .units
+                .iter()
+                .position(|x| std::ptr::eq(x, unit))
+                .unwrap_or(0);
+            let closed = room_from_panel(unit, front, 0.0);
+            let axis = match (front.kind, truths[index].axis_room) {
+                (FrontKind::Door, Some(a)) => JointAxis::Hinge {
+                    point: a.point,
+                    direction: a.direction.into_inner(),
+                },
+                _ => JointAxis::Slide(closed.rotation * Vector3::x()),
+            };
+            let width = front.width - front.gap;
+            let inertia = match front.kind {
+                FrontKind::Drawer => front.joint.mass,
+                FrontKind::Door => front.joint.mass * width * width / 3.0,
+            };
+            let recoil = front.joint.recoil;
+            fronts.push(FrontBody {
+                axis,
+                inertia,
+                stiffness: recoil.map_or(0.0, |r| r.stiffness),
+                rest: recoil.map_or(0.0, |r| r.rest),
+                damping: front.joint.damping,
+                friction: front.joint.friction,
+                lower: front.joint.lower,
+                upper: front.joint.upper,
+                parts: front_parts(unit, front, index)
+                    .into_iter()
+                    .map(|(s, p, _, _)| (s, p))
+                    .collect(),
+                unit: u,
+                closed_panel: room_from_panel(unit, front, 0.0),
+                grip: handle_grip(unit, front),
+            });
+            state.push(FrontState {
+                q: front.joint.initial,
+                qd: 0.0,
+            });
+        }
+        let statics = solids(scene, &[])
+            .into_iter()
+            .filter(|s| {
+                matches!(
+                    s.part,
+                    Part::Carcass(_) | Part::Clutter | Part::Wall | Part::Floor
+                )
+            })
+            .map(|s| {
+                let centre = Point3::from(s.room_from_shape.translation.vector);
+                (
+                    s.shape,
+                    s.room_from_shape,
+                    centre,
+                    s.shape.bounding_radius(),
+                )
+            })
+            .collect();
+        let spheres = arm_spheres(&model);
+        let mut physics = Physics {
+            params,
+            fronts,
+            state,
+            statics,
+            previous_sphere_world: Vec::new(),
+            spheres,
+            model,
+            base,
+            joints,
+            grasp: None,
+            loads: JointLoads::default(),
+            time_s: 0.0,
+        };
+        physics.previous_sphere_world = physics.sphere_world();
+        physics
+    }
+
+    /// Front joint positions (scene order).
+    pub fn front_positions(&self) -> Vec<f64> {
+        self.state.iter().map(|s| s.q).collect()
+    }
+
+    /// Index of the unit a front belongs to.
+    pub fn front_unit(&self, front: usize) -> usize {
+        self.fronts[front].unit
+    }
+
+    fn sphere_world(&self) -> Vec<Point3<f64>> {
+        let poses = self
+            .model
+            .tree()
+            .link_poses(&self.model.tree_positions(&self.joints))
+            .expect("positions fit the tree");
+        let room_from_base = self.base.world_from_base();
+        self.spheres
+            .iter()
+            .map(|s| room_from_base * (poses[s.link] * s.centre))
+            .collect()
+    }
+
+    /// `room_from_panel` of a front at joint value `q`.
+    pub fn room_from_panel_at(&self, front: usize, q: f64) -> Isometry3<f64> {
+        let body = &self.fronts[front];
+        match body.axis {
+            JointAxis::Slide(axis) => {
+                Isometry3::translation(axis.x * q, axis.y * q, axis.z * q) * body.closed_panel
+            }
+            JointAxis::Hinge { point, direction } => {
+                let rotation = UnitQuaternion::from_axis_angle(&Unit::new_normalize(direction), q);
+                Isometry3::from_parts(Translation3::from(point.coords), rotation)
+                    * Isometry3::translation(-point.x, -point.y, -point.z)
+                    * body.closed_panel
+            }
+        }
+    }
+
+    /// `room_from_grasp`: the true grasp-centre frame in the room.
+    pub fn room_from_grasp(&self) -> Isometry3<f64> {
+        self.base.world_from_base() * self.model.grasp_center(&self.joints)
+    }
+
+    /// Generalised force on front `i` of a force `force` applied at `point` (room frame).
+    fn generalised(&self, i: usize, point: &Point3<f64>, force: &Vector3<f64>) -> f64 {
+        match self.fronts[i].axis {
+            JointAxis::Slide(axis) => force.dot(&axis),
+            JointAxis::Hinge {
+                point: a,
+                direction,
+            } => (point - a).cross(force).dot(&direction),
+        }
+    }
+
+    /// Velocity of a point rigidly attached to front `i` (room frame).
+    fn point_velocity(&self, i: usize, point: &Point3<f64>) -> Vector3<f64> {
+        let qd = self.state[i].qd;
+        match self.fronts[i].axis {
+            JointAxis::Slide(axis) => axis * qd,
+            JointAxis::Hinge {
+                point: a,
+                direction,
+            } => direction.cross(&(point - a)) * qd,
+        }
+    }
+
+    /// The grasp the fingers would make if they closed now: a handle's grip lying between the
+    /// pads, with a friction capacity from how well centred it is, and the grip's diameter (where
+    /// the fingers stop).
+    pub fn grasp_candidate(&self) -> Option<(Grasp, f64)> {
+        let room_from_grasp = self.room_from_grasp();
+        let mut best: Option<(f64, Grasp, f64)> = None;
+        for (i, body) in self.fronts.iter().enumerate() {
+            let Some((a, b, diameter)) = body.grip else {
+                continue;
+            };
+            let room_from_panel = self.room_from_panel_at(i, self.state[i].q);
+            let (a_room, b_room) = (
+                room_from_panel * Point3::from(a),
+                room_from_panel * Point3::from(b),
+            );
+            let g = Point3::from(room_from_grasp.translation.vector);
+            let ab = b_room - a_room;
+            let t = ((g - a_room).dot(&ab) / ab.norm_squared().max(1e-12)).clamp(0.0, 1.0);
+            let on_axis = a_room + ab * t;
+            let local = room_from_grasp.inverse_transform_point(&on_axis);
+            // Between the pads: across the fingers within half the open span, along the approach
+            // within the pads, and the grip not lying along the closing direction.
+            let bar_dir = room_from_grasp.inverse_transform_vector(&ab.normalize());
+            let across_ok = local.y.abs() < 0.03;
+            let depth_ok = (-0.035..0.02).contains(&local.x);
+            let aligned = bar_dir.y.abs() < 0.7 || ab.norm() < 0.05;
+            if !(across_ok && depth_ok && aligned) {
+                continue;
+            }
+            let shallow = ((local.x.abs() - 0.005).max(0.0) / 0.015).min(1.0);
+            let depth_quality = 1.0 - shallow;
+            let end_distance = (t.min(1.0 - t) * ab.norm()).max(0.0);
+            let along_quality = if ab.norm() < 0.05 {
+                1.0
+            } else {
+                (0.3 + 0.7 * (end_distance / (0.2 * ab.norm())).min(1.0)).min(1.0)
+            };
+            let capacity = self.params.pad_friction
+                * self.params.squeeze_force
+                * depth_quality
+                * along_quality;
+            let score = local.coords.norm();
+            if best.as_ref().is_none_or(|(s, _, _)| score < *s) {
+                best = Some((
+                    score,
+                    Grasp {
+                        front: i,
+                        in_gripper: Vector3::new(local.x, 0.0, local.z),
+                        in_panel: room_from_panel.inverse_transform_point(&on_axis).coords,
+                        capacity_n: capacity,
+                        slipped_m: 0.0,
+                    },
+                    diameter,
+                ));
+            }
+        }
+        best.map(|(_, grasp, diameter)| (grasp, diameter))
+    }
+
+    /// Opening between the fingertips across the gripper (m, from the true model). The URDF's
+    /// rigid fingers cross past closed, which reads as a negative opening.
+    pub fn gripper_aperture(&self) -> f64 {
+        let tree = self.model.tree();
+        let poses = tree
+            .link_poses(&self.model.tree_positions(&self.joints))
+            .expect("positions fit the tree");
+        let across = self.model.grasp_center(&self.joints).rotation * Vector3::y();
+        match (
+            tree.link_index("link_gripper_fingertip_left"),
+            tree.link_index("link_gripper_fingertip_right"),
+        ) {
+            (Some(l), Some(r)) => {
+                (poses[l].translation.vector - poses[r].translation.vector).dot(&across)
+            }
+            _ => 0.0,
+        }
+    }
+
+    /// Lets go of any handle.
+    pub fn release(&mut self) {
+        self.grasp = None;
+    }
+
+    /// Advances the world by one step with the robot's joints and base moving at the given
+    /// velocities (the motor model may slow the lift and arm when something pushes back).
+    /// Returns the velocities actually applied to (lift, arm).
+    pub fn step(
+        &mut self,
+        joint_velocity: &Configuration,
+        base_velocity: (f64, f64),
+    ) -> (f64, f64) {
+        let dt = self.params.dt;
+        let k = self.params.contact_stiffness;
+        let c = self.params.contact_damping;
+        let room_from_base = self.base.world_from_base();
+        let (_, jacobian) = self.model.grasp_center_whole_body(&self.base, &self.joints);
+        let lift_axis = Vector3::new(jacobian[(0, 2)], jacobian[(1, 2)], jacobian[(2, 2)]);
+        let arm_axis = Vector3::new(jacobian[(0, 3)], jacobian[(1, 3)], jacobian[(2, 3)]);
+        let spheres = self.sphere_world();
+        let mut generalised = vec![0.0; self.fronts.len()];
+        let mut robot_force = Vector3::zeros();
+        let mut max_contact: f64 = 0.0;
+        // Bounding sphere of the arm's contact spheres, to skip far geometry.
+        let (lo, hi) = spheres.iter().fold(
+            (
+                Vector3::repeat(f64::INFINITY),
+                Vector3::repeat(f64::NEG_INFINITY),
+            ),
+            |(lo, hi), p| (lo.inf(&p.coords), hi.sup(&p.coords)),
+        );
+        let centre = Point3::from((lo + hi) / 2.0);
+        let reach = (hi - lo).norm() / 2.0 + 0.05;
+        let front_poses: Vec<Isometry3<f64>> = (0..self.fronts.len())
+            .map(|i| self.room_from_panel_at(i, self.state[i].q))
+            .collect();
+        for (s, (sphere, p)) in self.spheres.iter().zip(&spheres).enumerate() {
+            let v_sphere = (p - self.previous_sphere_world.get(s).copied().unwrap_or(*p)) / dt;
+            for (shape, pose, shape_centre, radius) in &self.statics {
+                if (shape_centre - centre).norm() > reach + radius {
+                    continue;
+                }
+                if let Some((depth, normal, _)) = sphere_contact(shape, pose, p, sphere.radius) {
+                    let f = (k * depth - c * v_sphere.dot(&normal)).max(0.0);
+                    robot_force += normal * f;
+                    max_contact = max_contact.max(f);
+                }
+            }
+            for (i, body) in self.fronts.iter().enumerate() {
+                for (shape, panel_from_shape) in &body.parts {
+                    let pose = front_poses[i] * panel_from_shape;
+                    if (Point3::from(pose.translation.vector) - centre).norm()
+                        > reach + shape.bounding_radius()
+                    {
+                        continue;
+                    }
+                    if let Some((depth, normal, surface)) =
+                        sphere_contact(shape, &pose, p, sphere.radius)
+                    {
+                        let v_rel = v_sphere - self.point_velocity(i, &surface);
+                        let f = (k * depth - c * v_rel.dot(&normal)).max(0.0);
+                        robot_force += normal * f;
+                        generalised[i] -= self.generalised(i, &surface, &(normal * f));
+                        max_contact = max_contact.max(f);
+                    }
+                }
+            }
+        }
+        // The grasp spring.
+        if let Some(mut grasp) = self.grasp {
+            let room_from_grasp = room_from_base * self.model.grasp_center(&self.joints);
+            let held = front_poses[grasp.front] * Point3::from(grasp.in_panel);
+            let finger = room_from_grasp * Point3::from(grasp.in_gripper);
+            let stretch = finger - held;
+            let mut force = stretch * self.params.grasp_stiffness;
+            if force.norm() > grasp.capacity_n {
+                // Friction gives: the handle slides in the fingers until the spring holds.
+                let keep = grasp.capacity_n / self.params.grasp_stiffness;
+                let new_finger = held + stretch.normalize() * keep;
+                let moved = room_from_grasp.inverse_transform_point(&new_finger).coords;
+                grasp.slipped_m += (moved - grasp.in_gripper).norm();
+                grasp.in_gripper = moved;
+                force = (new_finger - held) * self.params.grasp_stiffness;
+            }
+            generalised[grasp.front] += self.generalised(grasp.front, &held, &force);
+            robot_force -= force;
+            // Out past the fingertips, or torn sideways out of the pads: the grasp is lost.
+            let out = grasp.in_gripper;
+            self.grasp = if out.x > 0.025 || out.y.abs() > 0.03 || out.z.abs() > 0.04 {
+                None
+            } else {
+                Some(grasp)
+            };
+        }
+        self.previous_sphere_world = spheres;
+
+        // Fronts.
+        for (i, body) in self.fronts.iter().enumerate() {
+            let st = &mut self.state[i];
+            let drive = generalised[i] - body.stiffness * (st.q - body.rest) - body.damping * st.qd;
+            if st.qd.abs() < 1e-4 && drive.abs() <= body.friction {
+                st.qd = 0.0;
+            } else {
+                let direction = if st.qd.abs() >= 1e-4 {
+                    st.qd.signum()
+                } else {
+                    drive.signum()
+                };
+                let new_qd = st.qd + (drive - body.friction * direction) / body.inertia * dt;
+                // Kinetic friction stops a front; it never reverses it within a step.
+                st.qd = if st.qd != 0.0 && new_qd.signum() != st.qd.signum() {
+                    0.0
+                } else {
+                    new_qd
+                };
+            }
+            st.q += st.qd * dt;
+            if st.q < body.lower {
+                st.q = body.lower;
+                st.qd = st.qd.max(0.0);
+            } else if st.q > body.upper {
+                st.q = body.upper;
+                st.qd = st.qd.min(0.0);
+            }
+        }
+
+        // The robot: position-controlled joints, slowed when the load nears the motor's limit.
+        let lift_load = robot_force.dot(&lift_axis);
+        let arm_load = robot_force.dot(&arm_axis);
+        self.loads = JointLoads {
+            lift_n: lift_load,
+            arm_n: arm_load,
+            max_contact_n: max_contact,
+        };
+        let stall = |velocity: f64, load: f64, full: f64| {
+            if velocity * load < 0.0 {
+                velocity * (1.0 - load.abs() / full).max(0.0)
+            } else {
+                velocity
+            }
+        };
+        let lift_v = stall(
+            joint_velocity.lift,
+            lift_load,
+            EFFORT_FULL_SCALE_A * self.params.lift_force_per_amp,
+        );
+        let arm_v = stall(
+            joint_velocity.arm,
+            arm_load,
+            EFFORT_FULL_SCALE_A * self.params.arm_force_per_amp,
+        );
+        let q = &mut self.joints;
+        q.lift += lift_v * dt;
+        q.arm += arm_v * dt;
+        q.wrist_yaw += joint_velocity.wrist_yaw * dt;
+        q.wrist_pitch += joint_velocity.wrist_pitch * dt;
+        q.wrist_roll += joint_velocity.wrist_roll * dt;
+        q.gripper += joint_velocity.gripper * dt;
+        q.head_pan += joint_velocity.head_pan * dt;
+        q.head_tilt += joint_velocity.head_tilt * dt;
+        let (forward, turn) = base_velocity;
+        let yaw = self.base.yaw + 0.5 * turn * dt;
+        self.base.x += forward * yaw.cos() * dt;
+        self.base.y += forward * yaw.sin() * dt;
+        self.base.yaw += turn * dt;
+        self.time_s += dt;
+        (lift_v, arm_v)
+    }
+
+    /// Effort on the driver's scale for the lift and arm given the velocities they moved at.
+    pub fn efforts_pct(&self, lift_velocity: f64, arm_velocity: f64) -> (f64, f64) {
+        let p = &self.params;
+        let moving = |v: f64| {
+            if v.abs() > 1e-6 {
+                p.motion_current * v.signum()
+            } else {
+                0.0
+            }
+        };
+        // The motor pushes against the external load: its current carries the load's opposite.
+        let lift_a = p.lift_gravity_current + moving(lift_velocity)
+            - self.loads.lift_n / p.lift_force_per_amp;
+        let arm_a = moving(arm_velocity) - self.loads.arm_n / p.arm_force_per_amp;
+        (
+            100.0 * lift_a / EFFORT_FULL_SCALE_A,
+            100.0 * arm_a / EFFORT_FULL_SCALE_A,
+        )
+    }
+}

@@ -1,0 +1,331 @@
+//! The physics the opening skill depends on: contact effort and guarded moves, recoil, friction
+//! grasps that hold or slip, and fronts that never sleep through a push.
+
+use std::time::Duration;
+
+use ajar_core::BasePose;
+use ajar_robot::{Configuration, DriverJoint, JointGoal, MoveOutcome, Robot, StretchModel};
+use ajar_sim::camera::d435_intrinsics;
+use ajar_sim::scene::*;
+use ajar_sim::sim_robot::SimRobot;
+use ajar_sim::world::front_truths;
+use nalgebra::{Point3, Vector3};
+use rand::SeedableRng;
+
+fn material(kind: MaterialKind) -> Material {
+    Material {
+        kind,
+        color: [0.6, 0.5, 0.4],
+    }
+}
+
+/// A room with one base unit against the wall y = 0: a drawer on top (horizontal bar) and a
+/// left-hinged door below (vertical bar).
+fn test_scene(drawer_spring: Option<f64>, drawer_friction: f64) -> Scene {
+    let handle = |orientation| Handle {
+        kind: HandleKind::Bar,
+        orientation,
+        length: 0.2,
+        diameter: 0.012,
+        standoff: 0.035,
+        u: 0.5,
+        v: 0.5,
+        material: material(MaterialKind::Metal),
+    };
+    let drawer = Front {
+        id: "unit/drawer".into(),
+        kind: FrontKind::Drawer,
+        hinge: None,
+        left: 0.0,
+        bottom: 0.55,
+        width: 0.5,
+        height: 0.2,
+        gap: 0.004,
+        thickness: 0.02,
+        material: material(MaterialKind::Paint),
+        handle: Some(handle(BarOrientation::Horizontal)),
+        joint: FrontJoint {
+            lower: 0.0,
+            upper: 0.4,
+            initial: 0.0,
+            damping: 4.0,
+            friction: drawer_friction,
+            recoil: drawer_spring.map(|stiffness| Recoil {
+                stiffness,
+                rest: 0.0,
+            }),
+            mass: 2.0,
+        },
+        drawer_depth: Some(0.45),
+    };
+    let door = Front {
+        id: "unit/door".into(),
+        kind: FrontKind::Door,
+        hinge: Some(Hinge::Left),
+        left: 0.0,
+        bottom: 0.1,
+        width: 0.5,
+        height: 0.45,
+        gap: 0.004,
+        thickness: 0.02,
+        material: material(MaterialKind::Paint),
+        handle: Some(Handle {
+            u: 0.85,
+            ..handle(BarOrientation::Vertical)
+        }),
+        joint: FrontJoint {
+            lower: 0.0,
+            upper: 1.9,
+            initial: 0.0,
+            damping: 0.5,
+            friction: 0.1,
+            recoil: Some(Recoil {
+                stiffness: 2.0,
+                rest: 0.0,
+            }),
+            mass: 3.0,
+        },
+        drawer_depth: None,
+    };
+    Scene {
+        schema_version: SCHEMA_VERSION,
+        name: "physics test".into(),
+        environment: Environment::Custom,
+        room: Room {
+            size: [4.0, 4.0, 2.6],
+            floor: FloorType::Tile,
+            floor_material: material(MaterialKind::Tile),
+            wall_material: material(MaterialKind::Plaster),
+        },
+        lights: vec![],
+        units: vec![Unit {
+            id: "unit".into(),
+            pose: UnitPose {
+                x: 2.0,
+                y: 0.55,
+                yaw: std::f64::consts::FRAC_PI_2,
+            },
+            width: 0.5,
+            depth: 0.55,
+            height: 0.78,
+            elevation: 0.0,
+            carcass_material: material(MaterialKind::Wood),
+            plinth: 0.05,
+            countertop: None,
+            fronts: vec![drawer, door],
+        }],
+        clutter: vec![],
+    }
+}
+
+/// A robot whose grasp centre sits `gap` metres in front of `target` (room frame, on a front
+/// facing +y) with the arm out `arm` and the fingers open, wrist rolled for a horizontal bar.
+fn robot_reaching(scene: Scene, target: Point3<f64>, gap: f64, arm: f64, roll: f64) -> SimRobot {
+    let model = StretchModel::builtin();
+    let mut joints = Configuration {
+        arm,
+        gripper: 0.3,
+        wrist_roll: roll,
+        ..Default::default()
+    };
+    // The arm points along base -y; facing a front whose normal is +y means base yaw 0.
+    let at_zero_lift = model.grasp_center(&joints).translation.vector;
+    joints.lift = target.z - at_zero_lift.z;
+    let base = BasePose::new(
+        target.x - at_zero_lift.x,
+        target.y + gap - at_zero_lift.y,
+        0.0,
+    );
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+    let intrinsics = d435_intrinsics(&mut rng);
+    SimRobot::new(scene, model.clone(), model, intrinsics, base, joints, 1)
+}
+
+fn handle_point(scene: &Scene, front: usize) -> Point3<f64> {
+    front_truths(scene, &[])[front].handle_room
+}
+
+#[test]
+fn pushing_a_closed_drawer_raises_the_arm_effort_and_a_guarded_move_stops() {
+    let scene = test_scene(None, 2.0);
+    // Aim 4 cm to the side of the drawer handle, at the panel's face height.
+    let mut panel = handle_point(&scene, 0);
+    panel.x += 0.15;
+    panel.y -= 0.035; // the handle's stand-off: aim at the face itself
+    let mut robot = robot_reaching(scene, panel, 0.03, 0.2, std::f64::consts::FRAC_PI_2);
+    let before = robot.joint_state().unwrap();
+    let outcome = robot
+        .move_joints(
+            &[JointGoal::to(DriverJoint::Arm, 0.35).guarded(40.0)],
+            Duration::from_secs(5),
+        )
+        .unwrap();
+    let MoveOutcome::Contact { joint, effort_pct } = outcome else {
+        panic!("expected a contact, got {outcome:?}");
+    };
+    assert_eq!(joint, "joint_arm");
+    assert!(effort_pct > 40.0, "{effort_pct}");
+    let arm = robot.physics.joints.arm;
+    let travelled = arm - before.position_of("joint_arm").unwrap();
+    assert!(
+        travelled > 0.02 && travelled < 0.06,
+        "the arm moved {travelled} m"
+    );
+    assert!(
+        robot.physics.state[0].q.abs() < 1e-9,
+        "a closed drawer cannot be pushed in"
+    );
+    assert!(robot.violations.is_empty());
+}
+
+#[test]
+fn free_motion_stays_below_the_contact_threshold() {
+    let scene = test_scene(None, 2.0);
+    let mut far = handle_point(&scene, 0);
+    far.x += 0.15;
+    let mut robot = robot_reaching(scene, far, 0.5, 0.0, 0.0);
+    let outcome = robot
+        .move_joints(
+            &[JointGoal::to(DriverJoint::Arm, 0.3).guarded(40.0)],
+            Duration::from_secs(5),
+        )
+        .unwrap();
+    assert_eq!(outcome, MoveOutcome::Reached);
+    assert!(robot.efforts_pct().1.abs() < 15.0);
+}
+
+#[test]
+fn a_released_door_with_a_recoil_spring_swings_shut() {
+    let scene = test_scene(None, 2.0);
+    let far = Point3::new(3.5, 3.0, 0.5);
+    let mut robot = robot_reaching(scene, far, 0.0, 0.0, 0.0);
+    robot.physics.state[1].q = 1.0;
+    robot
+        .move_joints(
+            &[JointGoal::to(DriverJoint::HeadPan, 0.0)],
+            Duration::from_millis(10),
+        )
+        .unwrap();
+    let mut t = 0.0;
+    while t < 6.0 {
+        robot.physics.step(&Configuration::default(), (0.0, 0.0));
+        t += robot.physics.params.dt;
+    }
+    assert!(
+        robot.physics.state[1].q < 0.05,
+        "door still at {}",
+        robot.physics.state[1].q
+    );
+}
+
+/// Grasps the drawer handle with the grasp centre `depth_offset` metres off the bar along the
+/// approach (0 = centred in the pads), then pulls the arm in by 0.12 m against a 200 N/m spring
+/// (20 N at 0.1 m). Returns (grasp held at the end, drawer opening).
+fn grasp_and_pull(depth_offset: f64) -> (bool, f64) {
+    let scene = test_scene(Some(200.0), 0.5);
+    let handle = handle_point(&scene, 0);
+    let mut robot = robot_reaching(
+        scene,
+        handle,
+        depth_offset,
+        0.25,
+        std::f64::consts::FRAC_PI_2,
+    );
+    let close = robot
+        .move_joints(
+            &[JointGoal::to(DriverJoint::Gripper, -0.25)],
+            Duration::from_secs(3),
+        )
+        .unwrap();
+    assert_eq!(close, MoveOutcome::Reached);
+    assert!(
+        robot.physics.grasp.is_some(),
+        "the gripper closed on nothing"
+    );
+    let pull = JointGoal {
+        velocity: Some(0.05),
+        ..JointGoal::to(DriverJoint::Arm, 0.13)
+    };
+    robot.move_joints(&[pull], Duration::from_secs(6)).unwrap();
+    let held = robot.physics.grasp.is_some();
+    // Let a lost drawer spring back.
+    robot
+        .move_joints(
+            &[JointGoal::to(DriverJoint::HeadPan, 0.1)],
+            Duration::from_secs(2),
+        )
+        .unwrap();
+    (held, robot.physics.state[0].q)
+}
+
+#[test]
+fn a_centred_grasp_holds_a_20_newton_pull_and_an_off_centre_one_slips() {
+    let (held, opening) = grasp_and_pull(0.0);
+    assert!(held, "the centred grasp was lost");
+    assert!(
+        opening > 0.09,
+        "the centred grasp opened the drawer only {opening} m"
+    );
+    let (held, opening) = grasp_and_pull(0.014);
+    assert!(!held, "the shallow grasp held a 20 N pull");
+    assert!(
+        opening < 0.05,
+        "the drawer stayed open {opening} m after the grasp was lost"
+    );
+}
+
+#[test]
+fn no_front_sleeps_through_a_slow_push() {
+    // An open drawer pushed closed at 1 cm/s moves as soon as the fingers touch it.
+    let scene = test_scene(None, 0.5);
+    let mut panel = handle_point(&scene, 0);
+    panel.x += 0.15;
+    panel.y -= 0.035;
+    panel.y += 0.1; // the drawer starts 10 cm open
+    let mut robot = robot_reaching(scene, panel, 0.01, 0.2, std::f64::consts::FRAC_PI_2);
+    robot.physics.state[0].q = 0.1;
+    let push = JointGoal {
+        velocity: Some(0.01),
+        ..JointGoal::to(DriverJoint::Arm, 0.25)
+    };
+    robot.move_joints(&[push], Duration::from_secs(6)).unwrap();
+    let q = robot.physics.state[0].q;
+    assert!(q < 0.07, "the drawer did not follow the push: {q}");
+    let _ = Vector3::<f64>::zeros();
+}
+
+#[test]
+fn commands_outside_the_limits_are_refused_and_logged() {
+    let scene = test_scene(None, 2.0);
+    let mut robot = robot_reaching(scene, Point3::new(3.0, 3.0, 0.5), 0.0, 0.0, 0.0);
+    for goal in [
+        JointGoal::to(DriverJoint::Lift, 1.5),
+        JointGoal {
+            velocity: Some(2.0),
+            ..JointGoal::to(DriverJoint::Arm, 0.1)
+        },
+        JointGoal::to(DriverJoint::Arm, 0.1).guarded(120.0),
+        JointGoal::to(DriverJoint::WristYaw, 0.1).guarded(30.0),
+    ] {
+        assert!(robot.move_joints(&[goal], Duration::from_secs(1)).is_err());
+    }
+    assert_eq!(robot.violations.len(), 4);
+    assert!(robot
+        .translate_base(f64::NAN, Duration::from_secs(1))
+        .is_err());
+}
+
+#[test]
+fn carpet_makes_rotations_fall_short() {
+    let mut shortfalls = Vec::new();
+    for floor in [FloorType::Tile, FloorType::Carpet] {
+        let mut scene = test_scene(None, 2.0);
+        scene.room.floor = floor;
+        let mut robot = robot_reaching(scene, Point3::new(2.0, 2.6, 0.5), 0.0, 0.0, 0.0);
+        let start = robot.true_base().yaw;
+        robot.rotate_base(1.0, Duration::from_secs(30)).unwrap();
+        shortfalls.push(1.0 - (robot.true_base().yaw - start));
+    }
+    assert!(shortfalls[0] < 0.02, "tile {}", shortfalls[0]);
+    assert!(shortfalls[1] > 0.04, "carpet {}", shortfalls[1]);
+}
