@@ -116,6 +116,9 @@ pub fn robot(urdf: Option<&Path>, json: bool, samples: usize) -> Result<String> 
 #[derive(Serialize)]
 struct SimBench {
     render_fps: f64,
+    physics_realtime_factor: f64,
+    physics_fronts: usize,
+    physics_step_us_median: f64,
     render_ms_median: f64,
     sensor_ms_median: f64,
     triangles_scene_solids: usize,
@@ -163,8 +166,31 @@ pub fn sim(json: bool, frames: usize) -> Result<String> {
         v[v.len() / 2]
     };
     let (r, s) = (median(&mut render_ms), median(&mut sensor_ms));
+
+    // Physics: the arm pushes a closed drawer (guarded, so it stops on contact and pushes again).
+    use ajar_robot::{DriverJoint, JointGoal, Robot};
+    let (mut robot, _) = ajar_sim::sim_robot::pushing_benchmark(3)?;
+    let fronts = robot.physics.state.len();
+    let start = Instant::now();
+    let simulated_start = robot.physics.time_s;
+    let arm = robot.physics.joints.arm;
+    for _ in 0..4 {
+        robot.move_joints(
+            &[JointGoal::to(DriverJoint::Arm, arm + 0.1).guarded(60.0)],
+            std::time::Duration::from_secs(2),
+        )?;
+        robot.move_joints(
+            &[JointGoal::to(DriverJoint::Arm, arm)],
+            std::time::Duration::from_secs(2),
+        )?;
+    }
+    let wall = start.elapsed().as_secs_f64();
+    let simulated = robot.physics.time_s - simulated_start;
     let result = SimBench {
         render_fps: 1e3 / (r + s),
+        physics_realtime_factor: simulated / wall,
+        physics_fronts: fronts,
+        physics_step_us_median: wall / (simulated / robot.physics.params.dt) * 1e6,
         render_ms_median: r,
         sensor_ms_median: s,
         triangles_scene_solids: solids.len(),
@@ -174,7 +200,15 @@ pub fn sim(json: bool, frames: usize) -> Result<String> {
         return Ok(serde_json::to_string(&result)? + "\n");
     }
     Ok(format!(
-        "640x480 RGB-D of a kitchen ({} solids, {} threads): render {:.2} ms + sensor {:.2} ms median = {:.1} frames/s\n",
-        result.triangles_scene_solids, result.threads, r, s, result.render_fps
+        "640x480 RGB-D of a kitchen ({} solids, {} threads): render {:.2} ms + sensor {:.2} ms median = {:.1} frames/s\n\
+         physics, kitchen with {} fronts, arm pushing a drawer: {:.1} x real time ({:.1} us per 1 ms step)\n",
+        result.triangles_scene_solids,
+        result.threads,
+        r,
+        s,
+        result.render_fps,
+        result.physics_fronts,
+        result.physics_realtime_factor,
+        result.physics_step_us_median
     ))
 }

@@ -290,7 +290,15 @@ fn arm_spheres(model: &StretchModel) -> Vec<ContactSphere> {
                 Shape::Sphere { radius } => ((0.0, radius), Vector3::z()),
             };
             let (length, radius) = half;
-            let n = ((2.0 * (length - radius).max(0.0) / radius).ceil() as usize).max(1) + 1;
+            // Spheres overlap by half a radius; the long telescoping tubes get spheres as wide as
+            // the tube (their two cross dimensions differ by millimetres).
+            let radius = if link.name.starts_with("link_arm_l") && link.name != "link_arm_l0" {
+                radius * 1.2
+            } else {
+                radius
+            };
+            let n =
+                ((2.0 * (length - radius).max(0.0) / (1.5 * radius)).ceil() as usize).max(1) + 1;
             for k in 0..n {
                 let t = if n == 1 {
                     0.0
@@ -570,7 +578,11 @@ impl Physics {
         let mut generalised = vec![0.0; self.fronts.len()];
         let mut robot_force = Vector3::zeros();
         let mut max_contact: f64 = 0.0;
-        // Bounding sphere of the arm's contact spheres, to skip far geometry.
+        let front_poses: Vec<Isometry3<f64>> = (0..self.fronts.len())
+            .map(|i| self.room_from_panel_at(i, self.state[i].q))
+            .collect();
+        // Only geometry near the arm can touch it: gather it once per step, with poses.
+        let max_radius = self.spheres.iter().map(|s| s.radius).fold(0.0, f64::max);
         let (lo, hi) = spheres.iter().fold(
             (
                 Vector3::repeat(f64::INFINITY),
@@ -578,40 +590,49 @@ impl Physics {
             ),
             |(lo, hi), p| (lo.inf(&p.coords), hi.sup(&p.coords)),
         );
-        let centre = Point3::from((lo + hi) / 2.0);
-        let reach = (hi - lo).norm() / 2.0 + 0.05;
-        let front_poses: Vec<Isometry3<f64>> = (0..self.fronts.len())
-            .map(|i| self.room_from_panel_at(i, self.state[i].q))
-            .collect();
-        for (s, (sphere, p)) in self.spheres.iter().zip(&spheres).enumerate() {
-            let v_sphere = (p - self.previous_sphere_world.get(s).copied().unwrap_or(*p)) / dt;
-            for (shape, pose, shape_centre, radius) in &self.statics {
-                if (shape_centre - centre).norm() > reach + radius {
-                    continue;
-                }
-                if let Some((depth, normal, _)) = sphere_contact(shape, pose, p, sphere.radius) {
-                    let f = (k * depth - c * v_sphere.dot(&normal)).max(0.0);
-                    robot_force += normal * f;
-                    max_contact = max_contact.max(f);
+        let (lo, hi) = (lo.add_scalar(-max_radius), hi.add_scalar(max_radius));
+        let near_box = |centre: &Point3<f64>, radius: f64| {
+            let closest = centre.coords.sup(&lo).inf(&hi);
+            (closest - centre.coords).norm_squared() <= radius * radius
+        };
+        // (shape, pose, bounding centre, bounding radius, front it belongs to)
+        let mut candidates: Vec<(Shape, Isometry3<f64>, Point3<f64>, f64, Option<usize>)> =
+            Vec::new();
+        for (shape, pose, centre, radius) in &self.statics {
+            if near_box(centre, *radius) {
+                candidates.push((*shape, *pose, *centre, *radius, None));
+            }
+        }
+        for (i, body) in self.fronts.iter().enumerate() {
+            for (shape, panel_from_shape) in &body.parts {
+                let pose = front_poses[i] * panel_from_shape;
+                let centre = Point3::from(pose.translation.vector);
+                let radius = shape.bounding_radius();
+                if near_box(&centre, radius) {
+                    candidates.push((*shape, pose, centre, radius, Some(i)));
                 }
             }
-            for (i, body) in self.fronts.iter().enumerate() {
-                for (shape, panel_from_shape) in &body.parts {
-                    let pose = front_poses[i] * panel_from_shape;
-                    if (Point3::from(pose.translation.vector) - centre).norm()
-                        > reach + shape.bounding_radius()
-                    {
-                        continue;
-                    }
-                    if let Some((depth, normal, surface)) =
-                        sphere_contact(shape, &pose, p, sphere.radius)
-                    {
-                        let v_rel = v_sphere - self.point_velocity(i, &surface);
-                        let f = (k * depth - c * v_rel.dot(&normal)).max(0.0);
-                        robot_force += normal * f;
-                        generalised[i] -= self.generalised(i, &surface, &(normal * f));
-                        max_contact = max_contact.max(f);
-                    }
+        }
+        for (s, (sphere, p)) in self.spheres.iter().zip(&spheres).enumerate() {
+            let v_sphere = (p - self.previous_sphere_world.get(s).copied().unwrap_or(*p)) / dt;
+            for (shape, pose, centre, radius, owner) in &candidates {
+                let reach = radius + sphere.radius;
+                if (centre - p).norm_squared() > reach * reach {
+                    continue;
+                }
+                let Some((depth, normal, surface)) = sphere_contact(shape, pose, p, sphere.radius)
+                else {
+                    continue;
+                };
+                let v_rel = match owner {
+                    Some(i) => v_sphere - self.point_velocity(*i, &surface),
+                    None => v_sphere,
+                };
+                let f = (k * depth - c * v_rel.dot(&normal)).max(0.0);
+                robot_force += normal * f;
+                max_contact = max_contact.max(f);
+                if let Some(i) = owner {
+                    generalised[*i] -= self.generalised(*i, &surface, &(normal * f));
                 }
             }
         }

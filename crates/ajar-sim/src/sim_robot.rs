@@ -344,3 +344,85 @@ impl Robot for SimRobot {
         Ok(())
     }
 }
+
+/// A base pose and lift height that put the grasp centre `gap` metres out along `normal` (a
+/// horizontal outward normal in the room) from `target`, with the arm pointing at it: the arm
+/// extends along base -y, so the base's yaw is `atan2(-n.x, n.y)`. `joints` gives the arm, wrist
+/// and gripper; its lift is replaced.
+pub fn reaching_pose(
+    model: &StretchModel,
+    joints: &Configuration,
+    target: &nalgebra::Point3<f64>,
+    normal: &nalgebra::Vector3<f64>,
+    gap: f64,
+) -> (BasePose, Configuration) {
+    let yaw = (-normal.x).atan2(normal.y);
+    let mut q = *joints;
+    q.lift = 0.0;
+    let offset = model.grasp_center(&q).translation.vector;
+    q.lift = target.z - offset.z;
+    let rotated = nalgebra::Rotation3::from_axis_angle(&nalgebra::Vector3::z_axis(), yaw) * offset;
+    let n = nalgebra::Vector3::new(normal.x, normal.y, 0.0).normalize();
+    let spot = target.coords + n * gap - rotated;
+    (BasePose::new(spot.x, spot.y, yaw), q)
+}
+
+/// The physics benchmark: a generated kitchen with at least 12 fronts and the robot's arm about
+/// to push the panel of a closed drawer. Returns the robot and the drawer's index.
+pub fn pushing_benchmark(seed: u64) -> Result<(SimRobot, usize)> {
+    use crate::generate::{generate, GenerateParams};
+    use crate::scene::{Environment, FrontKind};
+    for s in seed..seed + 50 {
+        let scene = generate(
+            s,
+            &GenerateParams {
+                environment: Some(Environment::Kitchen),
+                ..Default::default()
+            },
+        );
+        if scene.fronts().count() < 12 {
+            continue;
+        }
+        let truths = crate::world::front_truths(&scene, &[]);
+        let Some((index, _)) = scene
+            .fronts()
+            .enumerate()
+            .find(|(_, (u, f))| f.kind == FrontKind::Drawer && u.elevation == 0.0)
+        else {
+            continue;
+        };
+        let truth = &truths[index];
+        // Aim at the panel beside the handle.
+        let side = nalgebra::Vector3::z().cross(&truth.normal_room).normalize();
+        let target = truth.room_from_panel.translation.vector + side * (truth.panel_size.y * 0.3);
+        let model = StretchModel::builtin();
+        let joints = Configuration {
+            arm: 0.2,
+            gripper: 0.3,
+            wrist_roll: std::f64::consts::FRAC_PI_2,
+            ..Default::default()
+        };
+        let (base, joints) = reaching_pose(
+            &model,
+            &joints,
+            &nalgebra::Point3::from(target),
+            &truth.normal_room,
+            0.03,
+        );
+        if base_fits(&scene, &base).is_err()
+            || !model.joint(DriverJoint::Lift).limits.contains(joints.lift)
+        {
+            continue;
+        }
+        let mut rng = ChaCha8Rng::seed_from_u64(s);
+        let intrinsics = crate::camera::d435_intrinsics(&mut rng);
+        return Ok((
+            SimRobot::new(scene, model.clone(), model, intrinsics, base, joints, s),
+            index,
+        ));
+    }
+    Err(Error::Infeasible {
+        what: "building the physics benchmark".into(),
+        why: format!("no kitchen with 12 fronts and a reachable drawer from seed {seed}"),
+    })
+}
