@@ -128,6 +128,10 @@ pub struct Grasp {
     pub slipped_m: f64,
 }
 
+/// Geometry near the arm in one step: shape, pose, bounding centre and radius, and the front it
+/// belongs to (`None` for fixed geometry).
+type Candidate = (Shape, Isometry3<f64>, Point3<f64>, f64, Option<usize>);
+
 /// A sphere covering part of a robot link, in the link frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct ContactSphere {
@@ -595,9 +599,7 @@ impl Physics {
             let closest = centre.coords.sup(&lo).inf(&hi);
             (closest - centre.coords).norm_squared() <= radius * radius
         };
-        // (shape, pose, bounding centre, bounding radius, front it belongs to)
-        let mut candidates: Vec<(Shape, Isometry3<f64>, Point3<f64>, f64, Option<usize>)> =
-            Vec::new();
+        let mut candidates: Vec<Candidate> = Vec::new();
         for (shape, pose, centre, radius) in &self.statics {
             if near_box(centre, *radius) {
                 candidates.push((*shape, *pose, *centre, *radius, None));
