@@ -10,6 +10,7 @@
 
 pub mod camera;
 pub mod generate;
+pub mod import;
 pub mod labels;
 pub mod mesh;
 pub mod physics;

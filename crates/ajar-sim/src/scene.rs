@@ -393,16 +393,18 @@ pub enum ClutterShape {
 }
 
 impl Scene {
-    /// Reads a scene from a `.json` or `.toml` file and validates it.
+    /// Reads a scene from a `.json` or `.toml` file and validates it; a `.urdf` file is imported
+    /// as one articulated object in a plain room (see [`crate::import`]).
     pub fn load(path: &Path) -> Result<Scene> {
         let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
         let source = path.display().to_string();
         match path.extension().and_then(|e| e.to_str()) {
             Some("json") => Scene::from_json_str(&text, &source),
             Some("toml") => Scene::from_toml_str(&text, &source),
+            Some("urdf") => crate::import::scene_with_urdf_object(path),
             other => Err(Error::invalid(
                 source,
-                format!("unknown scene file type {other:?}; expected .json or .toml"),
+                format!("unknown scene file type {other:?}; expected .json, .toml or .urdf"),
             )),
         }
     }

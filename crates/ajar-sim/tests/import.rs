@@ -1,0 +1,89 @@
+//! Importing a PartNet-Mobility style cabinet from URDF.
+
+use std::path::PathBuf;
+
+use ajar_core::ArticulationKind;
+use ajar_sim::scene::{BarOrientation, FrontKind, Hinge, Scene};
+use ajar_sim::view::sample_view;
+
+fn cabinet() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/cabinet/cabinet.urdf")
+}
+
+#[test]
+fn a_urdf_cabinet_becomes_a_unit_with_a_door_and_a_drawer() {
+    let scene = Scene::load(&cabinet()).unwrap();
+    let unit = &scene.units[0];
+    assert!(
+        (unit.width - 0.6).abs() < 1e-6
+            && (unit.depth - 0.5).abs() < 1e-6
+            && (unit.height - 0.8).abs() < 1e-6
+    );
+    let door = unit
+        .fronts
+        .iter()
+        .find(|f| f.kind == FrontKind::Door)
+        .unwrap();
+    let drawer = unit
+        .fronts
+        .iter()
+        .find(|f| f.kind == FrontKind::Drawer)
+        .unwrap();
+    // The body faces -x; a viewer there looking toward +x has -y on the right, where the hinge is.
+    assert_eq!(door.hinge, Some(Hinge::Right));
+    // The file opens toward negative angles; the import flips them to ajar's positive opening.
+    assert!((door.joint.upper - 1.8).abs() < 1e-9 && door.joint.lower == 0.0);
+    assert!((door.joint.damping - 0.3).abs() < 1e-12);
+    let door_handle = door.handle.unwrap();
+    assert_eq!(door_handle.orientation, BarOrientation::Vertical);
+    assert!(
+        door_handle.u < 0.2,
+        "the door handle sits near the free (left) edge: u = {}",
+        door_handle.u
+    );
+    assert!((drawer.joint.upper - 0.35).abs() < 1e-9);
+    assert!((drawer.joint.mass - 1.5).abs() < 1e-12);
+    let drawer_handle = drawer.handle.unwrap();
+    assert_eq!(drawer_handle.orientation, BarOrientation::Horizontal);
+    assert!(
+        (drawer_handle.length - 0.2).abs() < 1e-6,
+        "mesh bounds give the bar's length"
+    );
+    assert!((drawer.bottom + drawer.height / 2.0 - 0.68).abs() < 1e-6);
+}
+
+#[test]
+fn an_imported_cabinet_renders_with_labels() {
+    let scene = Scene::load(&cabinet()).unwrap();
+    let (view, _) = sample_view(&scene, 4).unwrap();
+    let kinds: Vec<ArticulationKind> = view.labels.objects.iter().map(|o| o.kind).collect();
+    assert!(!kinds.is_empty());
+    assert!(
+        kinds
+            .iter()
+            .all(|k| matches!(k, ArticulationKind::RightHinged | ArticulationKind::Drawer)),
+        "{kinds:?}"
+    );
+}
+
+#[test]
+fn broken_urdf_objects_name_the_problem() {
+    let dir = std::env::temp_dir().join(format!("ajar-import-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let text = std::fs::read_to_string(cabinet()).unwrap();
+    let missing_mesh = dir.join("missing.urdf");
+    std::fs::write(&missing_mesh, &text).unwrap();
+    let err = Scene::load(&missing_mesh).unwrap_err().to_string();
+    assert!(
+        err.contains("handle.obj") && err.contains("drawer"),
+        "{err}"
+    );
+    let no_joints = dir.join("static.urdf");
+    std::fs::write(&no_joints, r#"<robot name="s"><link name="a"><visual><geometry><box size="1 1 1"/></geometry></visual></link></robot>"#).unwrap();
+    let err = Scene::load(&no_joints).unwrap_err().to_string();
+    assert!(
+        err.contains("static.urdf") && err.contains("revolute or prismatic"),
+        "{err}"
+    );
+    let _ = std::fs::remove_dir_all(dir);
+}
