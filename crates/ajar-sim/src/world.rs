@@ -606,3 +606,44 @@ pub fn planning_scene(
         })
         .collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::generate::{generate, GenerateParams};
+
+    #[test]
+    fn doors_open_outward_and_drawers_slide_out() {
+        let scene = generate(11, &GenerateParams::default());
+        let closed = front_truths(&scene, &[]);
+        let open: Vec<f64> = scene.fronts().map(|(_, f)| f.joint.upper * 0.5).collect();
+        let opened = front_truths(&scene, &open);
+        for (c, o) in closed.iter().zip(&opened) {
+            // The handle moves into the room, along the closed front's normal.
+            let moved = (o.handle_room - c.handle_room).dot(&c.normal_room);
+            assert!(moved > 0.02, "{}: handle moved {moved} m outward", c.id);
+            if let Some(axis) = c.axis_room {
+                // A hinge keeps the handle at its radius.
+                let r = |p: &Point3<f64>| {
+                    let v = p - axis.point;
+                    (v - axis.direction.into_inner() * v.dot(&axis.direction)).norm()
+                };
+                assert!((r(&o.handle_room) - r(&c.handle_room)).abs() < 1e-9);
+            }
+        }
+    }
+
+    #[test]
+    fn the_planning_scene_keeps_nearby_geometry_and_names_it() {
+        let scene = generate(11, &GenerateParams::default());
+        let truth = &front_truths(&scene, &[])[0];
+        let near = planning_scene(&scene, &[], &truth.handle_room, 1.0);
+        assert!(near.iter().any(|p| p.name == truth.id));
+        assert!(near.iter().any(|p| p.name == format!("{}/handle", truth.id)));
+        assert!(near.iter().any(|p| p.name == "floor"));
+        let all = solids(&scene, &[]).len();
+        let tiny = planning_scene(&scene, &[], &Point3::new(-50.0, -50.0, 0.0), 0.1);
+        assert!(tiny.len() < all, "far away only the floor and walls remain");
+        assert!(tiny.iter().all(|p| p.name == "floor" || p.name == "wall"));
+    }
+}
