@@ -4,7 +4,10 @@ use std::path::PathBuf;
 use std::process::Command;
 
 fn ajar(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_ajar")).args(args).output().expect("ajar runs");
+    let out = Command::new(env!("CARGO_BIN_EXE_ajar"))
+        .args(args)
+        .output()
+        .expect("ajar runs");
     (
         out.status.success(),
         String::from_utf8_lossy(&out.stdout).into_owned(),
@@ -18,36 +21,80 @@ fn temp(name: &str) -> PathBuf {
     dir
 }
 
-const FILES: [&str; 6] = ["scene.json", "rgb.png", "depth.png", "intrinsics.json", "labels.json", "overlay.png"];
+const FILES: [&str; 6] = [
+    "scene.json",
+    "rgb.png",
+    "depth.png",
+    "intrinsics.json",
+    "labels.json",
+    "overlay.png",
+];
 
 #[test]
 fn render_writes_every_file_and_the_same_seed_gives_the_same_bytes() {
     let (a, b) = (temp("render-a"), temp("render-b"));
     for dir in [&a, &b] {
-        let (ok, stdout, stderr) = ajar(&["scene", "render", "--seed", "7", "--out", dir.to_str().unwrap()]);
+        let (ok, stdout, stderr) = ajar(&[
+            "scene",
+            "render",
+            "--seed",
+            "7",
+            "--out",
+            dir.to_str().unwrap(),
+        ]);
         assert!(ok, "{stderr}");
         assert!(stdout.contains("target"), "{stdout}");
     }
     for file in FILES {
-        let (x, y) = (std::fs::read(a.join(file)).unwrap(), std::fs::read(b.join(file)).unwrap());
+        let (x, y) = (
+            std::fs::read(a.join(file)).unwrap(),
+            std::fs::read(b.join(file)).unwrap(),
+        );
         assert!(x == y, "{file} differs between two runs of the same seed");
     }
-    let intrinsics: serde_json::Value = serde_json::from_slice(&std::fs::read(a.join("intrinsics.json")).unwrap()).unwrap();
+    let intrinsics: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(a.join("intrinsics.json")).unwrap()).unwrap();
     for key in ["width", "height", "fx", "fy", "cx", "cy", "distortion"] {
         assert!(intrinsics.get(key).is_some(), "intrinsics.json lacks {key}");
     }
     assert_eq!(intrinsics["width"], 640);
-    let labels: serde_json::Value = serde_json::from_slice(&std::fs::read(a.join("labels.json")).unwrap()).unwrap();
+    let labels: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(a.join("labels.json")).unwrap()).unwrap();
     let object = &labels["objects"][0];
-    for key in ["id", "kind", "handle_orientation", "handle_px", "handle_camera", "handle_base", "normal_camera", "axis_camera", "radius", "corners_px", "mask_rle", "visible_fraction"] {
+    for key in [
+        "id",
+        "kind",
+        "handle_orientation",
+        "handle_px",
+        "handle_camera",
+        "handle_base",
+        "normal_camera",
+        "axis_camera",
+        "radius",
+        "corners_px",
+        "mask_rle",
+        "visible_fraction",
+    ] {
         assert!(object.get(key).is_some(), "labels.json objects lack {key}");
     }
     // A saved scene shows the same way.
     let c = temp("show");
     let scene = a.join("scene.json");
-    let (ok, _, stderr) = ajar(&["scene", "show", "--scene", scene.to_str().unwrap(), "--seed", "7", "--out", c.to_str().unwrap()]);
+    let (ok, _, stderr) = ajar(&[
+        "scene",
+        "show",
+        "--scene",
+        scene.to_str().unwrap(),
+        "--seed",
+        "7",
+        "--out",
+        c.to_str().unwrap(),
+    ]);
     assert!(ok, "{stderr}");
-    assert_eq!(std::fs::read(a.join("rgb.png")).unwrap(), std::fs::read(c.join("rgb.png")).unwrap());
+    assert_eq!(
+        std::fs::read(a.join("rgb.png")).unwrap(),
+        std::fs::read(c.join("rgb.png")).unwrap()
+    );
     for dir in [a, b, c] {
         let _ = std::fs::remove_dir_all(dir);
     }
@@ -58,13 +105,33 @@ fn a_bad_scene_file_is_an_error_naming_the_field() {
     let dir = temp("bad");
     std::fs::create_dir_all(&dir).unwrap();
     let good = dir.join("good");
-    assert!(ajar(&["scene", "render", "--seed", "2", "--out", good.to_str().unwrap()]).0);
+    assert!(
+        ajar(&[
+            "scene",
+            "render",
+            "--seed",
+            "2",
+            "--out",
+            good.to_str().unwrap()
+        ])
+        .0
+    );
     let text = std::fs::read_to_string(good.join("scene.json")).unwrap();
     let bad = dir.join("bad.json");
     std::fs::write(&bad, text.replacen("\"width\": ", "\"width\": -", 1)).unwrap();
-    let (ok, _, stderr) = ajar(&["scene", "show", "--scene", bad.to_str().unwrap(), "--out", dir.join("x").to_str().unwrap()]);
+    let (ok, _, stderr) = ajar(&[
+        "scene",
+        "show",
+        "--scene",
+        bad.to_str().unwrap(),
+        "--out",
+        dir.join("x").to_str().unwrap(),
+    ]);
     assert!(!ok);
-    assert!(stderr.contains("bad.json") && stderr.contains("width") && !stderr.contains("panicked"), "{stderr}");
+    assert!(
+        stderr.contains("bad.json") && stderr.contains("width") && !stderr.contains("panicked"),
+        "{stderr}"
+    );
     let _ = std::fs::remove_dir_all(dir);
 }
 

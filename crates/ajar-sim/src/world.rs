@@ -639,7 +639,9 @@ mod tests {
         let truth = &front_truths(&scene, &[])[0];
         let near = planning_scene(&scene, &[], &truth.handle_room, 1.0);
         assert!(near.iter().any(|p| p.name == truth.id));
-        assert!(near.iter().any(|p| p.name == format!("{}/handle", truth.id)));
+        assert!(near
+            .iter()
+            .any(|p| p.name == format!("{}/handle", truth.id)));
         assert!(near.iter().any(|p| p.name == "floor"));
         let all = solids(&scene, &[]).len();
         let tiny = planning_scene(&scene, &[], &Point3::new(-50.0, -50.0, 0.0), 0.1);
