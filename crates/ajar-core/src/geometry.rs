@@ -75,3 +75,111 @@ pub struct Primitive {
     /// Where the shape sits in the enclosing frame.
     pub frame_from_shape: Isometry3<f64>,
 }
+
+/// Signed distance from `point` to the surface of `shape` placed by `frame_from_shape` (negative
+/// inside), with the outward unit normal at the closest surface point and that point, all in the
+/// enclosing frame. Exact for boxes, cylinders and spheres.
+pub fn distance_to_point(
+    shape: &Shape,
+    frame_from_shape: &Isometry3<f64>,
+    point: &nalgebra::Point3<f64>,
+) -> (f64, Vector3<f64>, nalgebra::Point3<f64>) {
+    use nalgebra::Point3;
+    let c = frame_from_shape.inverse_transform_point(point);
+    let (distance, normal, surface) = match *shape {
+        Shape::Box { half_extents: h } => {
+            let q = Point3::new(
+                c.x.clamp(-h.x, h.x),
+                c.y.clamp(-h.y, h.y),
+                c.z.clamp(-h.z, h.z),
+            );
+            let d = c - q;
+            let dist = d.norm();
+            if dist > 1e-12 {
+                (dist, d / dist, q)
+            } else {
+                // Inside: leave through the nearest face.
+                let margins = [h.x - c.x.abs(), h.y - c.y.abs(), h.z - c.z.abs()];
+                let axis = (0..3)
+                    .min_by(|&a, &b| margins[a].total_cmp(&margins[b]))
+                    .unwrap_or(0);
+                let mut n = Vector3::zeros();
+                n[axis] = if c[axis] >= 0.0 { 1.0 } else { -1.0 };
+                let mut s = c;
+                s[axis] = n[axis] * h[axis];
+                (-margins[axis], n, s)
+            }
+        }
+        Shape::Cylinder {
+            radius: r,
+            half_height: hh,
+        } => {
+            let rho = c.x.hypot(c.y);
+            let radial = if rho > 1e-12 {
+                Vector3::new(c.x / rho, c.y / rho, 0.0)
+            } else {
+                Vector3::x()
+            };
+            let q = Point3::from(radial * rho.min(r) + Vector3::new(0.0, 0.0, c.z.clamp(-hh, hh)));
+            let d = c - q;
+            let dist = d.norm();
+            if dist > 1e-12 {
+                (dist, d / dist, q)
+            } else if r - rho < hh - c.z.abs() {
+                (
+                    rho - r,
+                    radial,
+                    Point3::from(radial * r + Vector3::new(0.0, 0.0, c.z)),
+                )
+            } else {
+                let n = Vector3::new(0.0, 0.0, if c.z >= 0.0 { 1.0 } else { -1.0 });
+                (c.z.abs() - hh, n, Point3::new(c.x, c.y, hh * n.z))
+            }
+        }
+        Shape::Sphere { radius: r } => {
+            let d = c.coords;
+            let dist = d.norm();
+            let n = if dist > 1e-12 { d / dist } else { Vector3::z() };
+            (dist - r, n, Point3::from(n * r))
+        }
+    };
+    (
+        distance,
+        frame_from_shape.rotation * normal,
+        frame_from_shape * surface,
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Point3;
+    use proptest::prelude::*;
+
+    proptest! {
+        #[test]
+        fn box_distance_matches_brute_force(x in -1.0..1.0f64, y in -1.0..1.0f64, z in -1.0..1.0f64) {
+            let shape = Shape::Box { half_extents: Vector3::new(0.3, 0.2, 0.1) };
+            let pose = Isometry3::new(Vector3::new(0.1, -0.2, 0.3), Vector3::new(0.2, 0.4, -0.3));
+            let p = Point3::new(x, y, z);
+            let (d, n, s) = distance_to_point(&shape, &pose, &p);
+            // The closest point is on the surface and the point lies along the normal from it.
+            let local = pose.inverse_transform_point(&s);
+            let on_face = [local.x.abs() - 0.3, local.y.abs() - 0.2, local.z.abs() - 0.1].iter().any(|m| m.abs() < 1e-9);
+            prop_assert!(on_face);
+            prop_assert!(((p - s) - n * d).norm() < 1e-9);
+        }
+
+        #[test]
+        fn cylinder_distance_is_consistent(x in -1.0..1.0f64, y in -1.0..1.0f64, z in -1.0..1.0f64) {
+            let shape = Shape::Cylinder { radius: 0.2, half_height: 0.3 };
+            let pose = Isometry3::new(Vector3::new(0.0, 0.1, 0.0), Vector3::new(0.5, 0.0, 0.2));
+            let p = Point3::new(x, y, z);
+            let (d, n, s) = distance_to_point(&shape, &pose, &p);
+            prop_assert!(((p - s) - n * d).norm() < 1e-9);
+            let local = pose.inverse_transform_point(&p);
+            let inside = local.x.hypot(local.y) < 0.2 && local.z.abs() < 0.3;
+            prop_assert_eq!(inside, d < 0.0);
+        }
+    }
+}

@@ -28,5 +28,7 @@ pub mod urdf;
 
 pub use calibration::Calibration;
 pub use robot::{JointGoal, MoveOutcome, Robot};
-pub use stretch::{Configuration, DriverJoint, StretchModel, WholeBodyJacobian, WHOLE_BODY_DOFS};
+pub use stretch::{
+    CollisionSphere, Configuration, DriverJoint, StretchModel, WholeBodyJacobian, WHOLE_BODY_DOFS,
+};
 pub use tree::{Joint, JointKind, KinematicTree, Link, LinkShape, PositionLimits};

@@ -198,6 +198,17 @@ impl Configuration {
     }
 }
 
+/// A sphere covering part of a link, in the link's frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CollisionSphere {
+    /// Index of the link in the tree.
+    pub link: usize,
+    /// Centre in the link frame.
+    pub centre: nalgebra::Point3<f64>,
+    /// Radius (m).
+    pub radius: f64,
+}
+
 /// What the model knows about one driver joint.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct DriverJointInfo {
@@ -678,6 +689,63 @@ impl StretchModel {
             tilt = clamp(tilt - step.y, tilt_limits);
         }
         (pan, tilt)
+    }
+
+    /// Spheres covering the collision shapes of the named links (all links if `links` is empty),
+    /// in their link frames: each box or cylinder becomes a row of spheres along its longest axis,
+    /// as wide as its thinner cross dimension and overlapping by a quarter. Contact and clearance
+    /// checks against spheres are exact and cheap; the row covers the shape to within a few mm.
+    pub fn collision_spheres(&self, links: &[&str]) -> Vec<CollisionSphere> {
+        let mut out = Vec::new();
+        for (l, link) in self.tree.links().iter().enumerate() {
+            if !links.is_empty() && !links.contains(&link.name.as_str()) {
+                continue;
+            }
+            for shape in &link.collision {
+                let (length, radius, along) = match shape.shape {
+                    ajar_core::Shape::Box { half_extents: h } => {
+                        let axis = (0..3).max_by(|&a, &b| h[a].total_cmp(&h[b])).unwrap_or(0);
+                        let thinner = (0..3)
+                            .filter(|&a| a != axis)
+                            .map(|a| h[a])
+                            .fold(f64::INFINITY, f64::min);
+                        // The telescoping tubes are nearly square: spheres as wide as the tube.
+                        let wider = (0..3)
+                            .filter(|&a| a != axis)
+                            .map(|a| h[a])
+                            .fold(0.0, f64::max);
+                        let radius = if wider < 1.3 * thinner {
+                            wider
+                        } else {
+                            thinner
+                        };
+                        let mut dir = Vector3::zeros();
+                        dir[axis] = 1.0;
+                        (h[axis], radius, dir)
+                    }
+                    ajar_core::Shape::Cylinder {
+                        radius,
+                        half_height,
+                    } => (half_height, radius, Vector3::z()),
+                    ajar_core::Shape::Sphere { radius } => (0.0, radius, Vector3::z()),
+                };
+                let span = (length - radius).max(0.0);
+                let n = ((2.0 * span / (1.5 * radius)).ceil() as usize).max(1) + 1;
+                for k in 0..n {
+                    let t = if n == 1 {
+                        0.0
+                    } else {
+                        -1.0 + 2.0 * k as f64 / (n - 1) as f64
+                    };
+                    out.push(CollisionSphere {
+                        link: l,
+                        centre: shape.link_from_shape * nalgebra::Point3::from(along * (t * span)),
+                        radius,
+                    });
+                }
+            }
+        }
+        out
     }
 
     /// Collision shapes of every link placed in base_link at a configuration.

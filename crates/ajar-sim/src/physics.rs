@@ -19,7 +19,7 @@
 use nalgebra::{Isometry3, Point3, Translation3, Unit, UnitQuaternion, Vector3};
 
 use ajar_core::{BasePose, Shape};
-use ajar_robot::{Configuration, StretchModel};
+use ajar_robot::{CollisionSphere, Configuration, StretchModel};
 
 use crate::scene::{FrontKind, Scene};
 use crate::world::{front_parts, handle_grip, room_from_panel, solids, Part};
@@ -132,14 +132,6 @@ pub struct Grasp {
 /// belongs to (`None` for fixed geometry).
 type Candidate = (Shape, Isometry3<f64>, Point3<f64>, f64, Option<usize>);
 
-/// A sphere covering part of a robot link, in the link frame.
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct ContactSphere {
-    link: usize,
-    centre: Point3<f64>,
-    radius: f64,
-}
-
 /// What the robot's joints felt in the last step.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct JointLoads {
@@ -160,7 +152,7 @@ pub struct Physics {
     pub state: Vec<FrontState>,
     /// Fixed geometry the arm can touch (carcasses, countertops, clutter, walls, floor).
     statics: Vec<(Shape, Isometry3<f64>, Point3<f64>, f64)>,
-    spheres: Vec<ContactSphere>,
+    spheres: Vec<CollisionSphere>,
     previous_sphere_world: Vec<Point3<f64>>,
     /// The robot model the world moves (the true one).
     pub model: StretchModel,
@@ -176,150 +168,36 @@ pub struct Physics {
     pub time_s: f64,
 }
 
+/// Penetration of a sphere into a shape: (depth, outward normal, surface point), if touching.
 fn sphere_contact(
     shape: &Shape,
     world_from_shape: &Isometry3<f64>,
     centre: &Point3<f64>,
     radius: f64,
 ) -> Option<(f64, Vector3<f64>, Point3<f64>)> {
-    let c = world_from_shape.inverse_transform_point(centre);
-    let (depth, normal_local, surface_local) = match *shape {
-        Shape::Box { half_extents: h } => {
-            let q = Point3::new(
-                c.x.clamp(-h.x, h.x),
-                c.y.clamp(-h.y, h.y),
-                c.z.clamp(-h.z, h.z),
-            );
-            let d = c - q;
-            let dist = d.norm();
-            if dist > 1e-12 {
-                (radius - dist, d / dist, q)
-            } else {
-                // Centre inside: leave through the nearest face.
-                let margins = [h.x - c.x.abs(), h.y - c.y.abs(), h.z - c.z.abs()];
-                let axis = (0..3)
-                    .min_by(|&a, &b| margins[a].total_cmp(&margins[b]))
-                    .unwrap_or(0);
-                let mut n = Vector3::zeros();
-                n[axis] = if c[axis] >= 0.0 { 1.0 } else { -1.0 };
-                let mut s = c;
-                s[axis] = n[axis] * h[axis];
-                (radius + margins[axis], n, s)
-            }
-        }
-        Shape::Cylinder {
-            radius: r,
-            half_height: hh,
-        } => {
-            let rho = c.x.hypot(c.y);
-            let radial = if rho > 1e-12 {
-                Vector3::new(c.x / rho, c.y / rho, 0.0)
-            } else {
-                Vector3::x()
-            };
-            let q = Point3::from(radial * rho.min(r) + Vector3::new(0.0, 0.0, c.z.clamp(-hh, hh)));
-            let d = c - q;
-            let dist = d.norm();
-            if dist > 1e-12 {
-                (radius - dist, d / dist, q)
-            } else if r - rho < hh - c.z.abs() {
-                (
-                    radius + r - rho,
-                    radial,
-                    Point3::from(radial * r + Vector3::new(0.0, 0.0, c.z)),
-                )
-            } else {
-                let n = Vector3::new(0.0, 0.0, c.z.signum());
-                (
-                    radius + hh - c.z.abs(),
-                    n,
-                    Point3::new(c.x, c.y, hh * c.z.signum()),
-                )
-            }
-        }
-        Shape::Sphere { radius: r } => {
-            let d = c.coords;
-            let dist = d.norm().max(1e-12);
-            (radius + r - dist, d / dist, Point3::from(d / dist * r))
-        }
-    };
-    (depth > 0.0).then(|| {
-        (
-            depth,
-            world_from_shape.rotation * normal_local,
-            world_from_shape * surface_local,
-        )
-    })
+    let (distance, normal, surface) =
+        ajar_core::geometry::distance_to_point(shape, world_from_shape, centre);
+    let depth = radius - distance;
+    (depth > 0.0).then_some((depth, normal, surface))
 }
 
-/// Spheres along the longest axis of each box or cylinder of the moving arm's links.
-fn arm_spheres(model: &StretchModel) -> Vec<ContactSphere> {
-    let tree = model.tree();
-    let arm_links = [
-        "link_arm_l0",
-        "link_arm_l1",
-        "link_arm_l2",
-        "link_arm_l3",
-        "link_arm_l4",
-        "link_wrist_yaw",
-        "link_wrist_pitch",
-        "link_wrist_roll",
-        "link_straight_gripper",
-        "link_gripper_finger_left",
-        "link_gripper_finger_right",
-        "link_gripper_fingertip_left",
-        "link_gripper_fingertip_right",
-        "link_gripper",
-    ];
-    let mut out = Vec::new();
-    for (l, link) in tree.links().iter().enumerate() {
-        if !arm_links.contains(&link.name.as_str()) {
-            continue;
-        }
-        for shape in &link.collision {
-            let (half, along) = match shape.shape {
-                Shape::Box { half_extents: h } => {
-                    let axis = (0..3).max_by(|&a, &b| h[a].total_cmp(&h[b])).unwrap_or(0);
-                    let mut others: Vec<f64> =
-                        (0..3).filter(|&a| a != axis).map(|a| h[a]).collect();
-                    others.sort_by(f64::total_cmp);
-                    let mut dir = Vector3::zeros();
-                    dir[axis] = 1.0;
-                    ((h[axis], others[0]), dir)
-                }
-                Shape::Cylinder {
-                    radius,
-                    half_height,
-                } => ((half_height, radius), Vector3::z()),
-                Shape::Sphere { radius } => ((0.0, radius), Vector3::z()),
-            };
-            let (length, radius) = half;
-            // Spheres overlap by half a radius; the long telescoping tubes get spheres as wide as
-            // the tube (their two cross dimensions differ by millimetres).
-            let radius = if link.name.starts_with("link_arm_l") && link.name != "link_arm_l0" {
-                radius * 1.2
-            } else {
-                radius
-            };
-            let n =
-                ((2.0 * (length - radius).max(0.0) / (1.5 * radius)).ceil() as usize).max(1) + 1;
-            for k in 0..n {
-                let t = if n == 1 {
-                    0.0
-                } else {
-                    -1.0 + 2.0 * k as f64 / (n - 1) as f64
-                };
-                let local = along * (t * (length - radius).max(0.0));
-                out.push(ContactSphere {
-                    link: l,
-                    centre: shape.link_from_shape * Point3::from(local),
-                    radius,
-                });
-            }
-        }
-    }
-    out
-}
+/// The moving arm's links, whose spheres touch the world.
+const ARM_LINKS: [&str; 14] = [
+    "link_arm_l0",
+    "link_arm_l1",
+    "link_arm_l2",
+    "link_arm_l3",
+    "link_arm_l4",
+    "link_wrist_yaw",
+    "link_wrist_pitch",
+    "link_wrist_roll",
+    "link_straight_gripper",
+    "link_gripper_finger_left",
+    "link_gripper_finger_right",
+    "link_gripper_fingertip_left",
+    "link_gripper_fingertip_right",
+    "link_gripper",
+];
 
 impl Physics {
     /// A world for `scene` with fronts at their initial values and the robot at `base` holding
@@ -394,7 +272,7 @@ impl Physics {
                 )
             })
             .collect();
-        let spheres = arm_spheres(&model);
+        let spheres = model.collision_spheres(&ARM_LINKS);
         let mut physics = Physics {
             params,
             fronts,
