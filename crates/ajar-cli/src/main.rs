@@ -7,6 +7,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod bench;
+mod plan;
 mod robot;
 mod scene;
 
@@ -29,6 +30,25 @@ enum Command {
     /// Simulated scenes: render a generated room, or show a saved or imported one.
     #[command(subcommand)]
     Scene(SceneCommand),
+    /// Plan the opening of an articulation: navigation target and whole-body trajectory.
+    Plan {
+        /// Articulation JSON (base frame = base_link where the robot stands now).
+        #[arg(long)]
+        articulation: PathBuf,
+        /// Planning scene: a scene file (JSON, TOML, URDF; its room frame taken as the start
+        /// frame) or a JSON list of primitives.
+        #[arg(long)]
+        scene: Option<PathBuf>,
+        /// A Stretch URDF; default: built-in model.
+        #[arg(long)]
+        urdf: Option<PathBuf>,
+        /// `ajar` (ours) or `baseline` (the authors' recipe).
+        #[arg(long, default_value = "ajar")]
+        solver: String,
+        /// Output folder for plan.json and plan.png.
+        #[arg(long)]
+        out: PathBuf,
+    },
     /// Measure speed.
     #[command(subcommand)]
     Bench(BenchCommand),
@@ -101,6 +121,18 @@ enum BenchCommand {
         #[arg(long, default_value_t = 60)]
         frames: usize,
     },
+    /// Success rate and median plan time of both solvers on the seeded benchmark set.
+    Plan {
+        /// Number of articulations.
+        #[arg(long, default_value_t = 1000)]
+        n: usize,
+        /// Print one JSON object.
+        #[arg(long)]
+        json: bool,
+        /// Run ours only (the baseline can take minutes).
+        #[arg(long)]
+        skip_baseline: bool,
+    },
     /// Median time of grasp-centre FK plus the whole-body Jacobian (built-in and URDF-loaded).
     Robot {
         /// URDF for the URDF-loaded measurement; default: the official file from ../shared if
@@ -114,6 +146,14 @@ enum BenchCommand {
         #[arg(long, default_value_t = 301)]
         samples: usize,
     },
+}
+
+fn parse_solver(name: &str) -> anyhow::Result<ajar_planning::Solver> {
+    match name {
+        "ajar" => Ok(ajar_planning::Solver::Ajar),
+        "baseline" => Ok(ajar_planning::Solver::Baseline),
+        other => anyhow::bail!("--solver: unknown solver {other:?}; use ajar or baseline"),
+    }
 }
 
 /// Writes a command's output; a closed pipe (`ajar ... | head`) is not an error.
@@ -140,6 +180,19 @@ fn main() -> ExitCode {
         Command::Scene(SceneCommand::Render { seed, out }) => scene::render(seed, &out),
         Command::Scene(SceneCommand::Show { scene, seed, out }) => scene::show(&scene, seed, &out),
         Command::Bench(BenchCommand::Sim { json, frames }) => bench::sim(json, frames),
+        Command::Bench(BenchCommand::Plan {
+            n,
+            json,
+            skip_baseline,
+        }) => plan::bench(n, json, skip_baseline),
+        Command::Plan {
+            articulation,
+            scene,
+            urdf,
+            solver,
+            out,
+        } => parse_solver(&solver)
+            .and_then(|s| plan::run(&articulation, scene.as_deref(), urdf.as_deref(), s, &out)),
         Command::Bench(BenchCommand::Robot {
             urdf,
             json,

@@ -692,56 +692,75 @@ impl StretchModel {
     }
 
     /// Spheres covering the collision shapes of the named links (all links if `links` is empty),
-    /// in their link frames: each box or cylinder becomes a row of spheres along its longest axis,
-    /// as wide as its thinner cross dimension and overlapping by a quarter. Contact and clearance
-    /// checks against spheres are exact and cheap; the row covers the shape to within a few mm.
-    pub fn collision_spheres(&self, links: &[&str]) -> Vec<CollisionSphere> {
+    /// in their link frames.
+    ///
+    /// Each box is cut into a grid of cells no thicker than its thinnest dimension (its second
+    /// thinnest when the two are within 30%, as for the nearly square telescoping tubes); a
+    /// cylinder into slices along its axis. With `conservative`, each cell gets the sphere through
+    /// its corners, so the spheres contain the shape (what clearance checks need); otherwise the
+    /// sphere inscribed in the cell's cross-section, which hugs the faces (what contact needs).
+    pub fn collision_spheres(&self, links: &[&str], conservative: bool) -> Vec<CollisionSphere> {
         let mut out = Vec::new();
         for (l, link) in self.tree.links().iter().enumerate() {
             if !links.is_empty() && !links.contains(&link.name.as_str()) {
                 continue;
             }
             for shape in &link.collision {
-                let (length, radius, along) = match shape.shape {
+                let (half, thickness) = match shape.shape {
                     ajar_core::Shape::Box { half_extents: h } => {
-                        let axis = (0..3).max_by(|&a, &b| h[a].total_cmp(&h[b])).unwrap_or(0);
-                        let thinner = (0..3)
-                            .filter(|&a| a != axis)
-                            .map(|a| h[a])
-                            .fold(f64::INFINITY, f64::min);
-                        // The telescoping tubes are nearly square: spheres as wide as the tube.
-                        let wider = (0..3)
-                            .filter(|&a| a != axis)
-                            .map(|a| h[a])
-                            .fold(0.0, f64::max);
-                        let radius = if wider < 1.3 * thinner {
-                            wider
-                        } else {
-                            thinner
-                        };
-                        let mut dir = Vector3::zeros();
-                        dir[axis] = 1.0;
-                        (h[axis], radius, dir)
+                        let mut sorted = [h.x, h.y, h.z];
+                        sorted.sort_by(f64::total_cmp);
+                        (
+                            h,
+                            if sorted[1] < 1.3 * sorted[0] {
+                                sorted[1]
+                            } else {
+                                sorted[0]
+                            },
+                        )
                     }
                     ajar_core::Shape::Cylinder {
                         radius,
                         half_height,
-                    } => (half_height, radius, Vector3::z()),
-                    ajar_core::Shape::Sphere { radius } => (0.0, radius, Vector3::z()),
+                    } => (Vector3::new(radius, radius, half_height), radius),
+                    ajar_core::Shape::Sphere { radius } => (Vector3::repeat(radius), radius),
                 };
-                let span = (length - radius).max(0.0);
-                let n = ((2.0 * span / (1.5 * radius)).ceil() as usize).max(1) + 1;
-                for k in 0..n {
-                    let t = if n == 1 {
-                        0.0
-                    } else {
-                        -1.0 + 2.0 * k as f64 / (n - 1) as f64
-                    };
+                if let ajar_core::Shape::Sphere { radius } = shape.shape {
                     out.push(CollisionSphere {
                         link: l,
-                        centre: shape.link_from_shape * nalgebra::Point3::from(along * (t * span)),
+                        centre: shape.link_from_shape * nalgebra::Point3::origin(),
                         radius,
                     });
+                    continue;
+                }
+                let round = matches!(shape.shape, ajar_core::Shape::Cylinder { .. });
+                // Cells per axis and their half sizes; a cylinder is one cell across.
+                let counts = Vector3::from_fn(|axis, _| {
+                    if round && axis < 2 {
+                        1
+                    } else {
+                        (half[axis] / thickness - 1e-9).ceil().max(1.0) as usize
+                    }
+                });
+                let cell = Vector3::from_fn(|axis, _| half[axis] / counts[axis] as f64);
+                let radius = if conservative {
+                    cell.norm()
+                } else {
+                    cell.iter().copied().fold(f64::INFINITY, f64::min)
+                };
+                let centre = |axis: usize, k: usize| -half[axis] + cell[axis] * (2 * k + 1) as f64;
+                for i in 0..counts.x {
+                    for j in 0..counts.y {
+                        for k in 0..counts.z {
+                            let local =
+                                nalgebra::Point3::new(centre(0, i), centre(1, j), centre(2, k));
+                            out.push(CollisionSphere {
+                                link: l,
+                                centre: shape.link_from_shape * local,
+                                radius,
+                            });
+                        }
+                    }
                 }
             }
         }
@@ -1085,6 +1104,51 @@ mod tests {
         // At zero the gripper's box surrounds the segment between wrist and grasp centre.
         let gripper = at(0.0);
         assert!((gripper - Vector3::new(-0.0214, -0.22, 0.1155)).norm() < 1e-6);
+    }
+
+    #[test]
+    fn conservative_spheres_contain_the_shapes_and_tight_ones_stay_inside() {
+        let model = StretchModel::builtin();
+        let tree = model.tree();
+        let loose = model.collision_spheres(&[], true);
+        let tight = model.collision_spheres(&[], false);
+        for (l, link) in tree.links().iter().enumerate() {
+            for shape in &link.collision {
+                let ajar_core::Shape::Box { half_extents: h } = shape.shape else {
+                    continue;
+                };
+                // Every point of a 5 x 5 x 5 grid over the box lies in some conservative sphere.
+                for i in 0..5 {
+                    for j in 0..5 {
+                        for k in 0..5 {
+                            let f = |n: usize, e: f64| -e + 2.0 * e * n as f64 / 4.0;
+                            let p = shape.link_from_shape
+                                * nalgebra::Point3::new(f(i, h.x), f(j, h.y), f(k, h.z));
+                            let covered = loose
+                                .iter()
+                                .filter(|s| s.link == l)
+                                .any(|s| (s.centre - p).norm() <= s.radius + 1e-9);
+                            assert!(covered, "{}: point {p:?} uncovered", link.name);
+                        }
+                    }
+                }
+                // Tight spheres do not stick out of their box by more than a hair.
+                for s in tight.iter().filter(|s| s.link == l) {
+                    let c = shape.link_from_shape.inverse_transform_point(&s.centre);
+                    if c.x.abs() <= h.x + 1e-9 && c.y.abs() <= h.y + 1e-9 && c.z.abs() <= h.z + 1e-9
+                    {
+                        for axis in 0..3 {
+                            assert!(
+                                c[axis].abs() + s.radius <= h[axis] + 1e-6
+                                    || h[axis] < s.radius + 1e-9,
+                                "{}",
+                                link.name
+                            );
+                        }
+                    }
+                }
+            }
+        }
     }
 
     #[test]

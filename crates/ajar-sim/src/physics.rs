@@ -272,7 +272,7 @@ impl Physics {
                 )
             })
             .collect();
-        let spheres = model.collision_spheres(&ARM_LINKS);
+        let spheres = model.collision_spheres(&ARM_LINKS, false);
         let mut physics = Physics {
             params,
             fronts,

@@ -1,0 +1,454 @@
+//! The whole planning stage: articulation and scene in, navigation target and trajectory out.
+
+use std::time::Instant;
+
+use nalgebra::{Point3, Unit, Vector3};
+use serde::{Deserialize, Serialize};
+
+use ajar_core::{
+    Articulation, ArticulationKind, BasePose, Error, HandleOrientation, HingeAxis, Primitive,
+    Result,
+};
+use ajar_robot::{Configuration, StretchModel};
+
+use crate::baseline::{self, BaselineSettings};
+use crate::collision::{Clearance, CollisionModel};
+use crate::navigation;
+use crate::seqik::{Problem, SeqIkSettings, Vars};
+use crate::trajectory::{end_effector_targets, EeTarget, TrajectorySettings};
+
+/// A hinge axis in an articulation file.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AxisFile {
+    /// A point on the axis (m).
+    pub point: [f64; 3],
+    /// Its direction.
+    pub direction: [f64; 3],
+}
+
+/// The articulation file `ajar plan` reads (base frame = base_link where the robot stands now).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ArticulationFile {
+    /// `drawer`, `left_hinged` or `right_hinged`.
+    pub kind: ArticulationKind,
+    /// Handle grasp point (m).
+    pub handle_base: [f64; 3],
+    /// Outward normal of the front.
+    pub normal_base: [f64; 3],
+    /// `horizontal` or `vertical` (or `knob`).
+    pub handle_orientation: HandleOrientation,
+    /// Hinge axis, `null` for drawers.
+    #[serde(default)]
+    pub axis_base: Option<AxisFile>,
+    /// Handle-to-axis distance (m), `null` for drawers.
+    #[serde(default)]
+    pub radius: Option<f64>,
+}
+
+fn finite3(field: &str, v: &[f64; 3]) -> Result<()> {
+    if let Some(bad) = v.iter().find(|x| !x.is_finite()) {
+        return Err(Error::invalid(
+            field,
+            format!("{bad} is not a finite number"),
+        ));
+    }
+    Ok(())
+}
+
+impl ArticulationFile {
+    /// Parses and validates JSON; `source` names the file in errors.
+    pub fn from_json(text: &str, source: &str) -> Result<Articulation> {
+        let file: ArticulationFile =
+            serde_json::from_str(text).map_err(|e| Error::invalid(source, e.to_string()))?;
+        file.to_articulation().map_err(|e| e.within(source))
+    }
+
+    /// Checks the fields and builds the articulation.
+    pub fn to_articulation(&self) -> Result<Articulation> {
+        finite3("handle_base", &self.handle_base)?;
+        finite3("normal_base", &self.normal_base)?;
+        let normal = Vector3::from(self.normal_base);
+        if normal.norm() < 1e-6 {
+            return Err(Error::invalid("normal_base", "is the zero vector"));
+        }
+        let hinged = matches!(
+            self.kind,
+            ArticulationKind::LeftHinged | ArticulationKind::RightHinged
+        );
+        let hinge_axis = match (&self.axis_base, hinged) {
+            (Some(axis), _) => {
+                finite3("axis_base.point", &axis.point)?;
+                finite3("axis_base.direction", &axis.direction)?;
+                let d = Vector3::from(axis.direction);
+                if d.norm() < 1e-6 {
+                    return Err(Error::invalid("axis_base.direction", "is the zero vector"));
+                }
+                Some(HingeAxis {
+                    point: Point3::from(axis.point),
+                    direction: Unit::new_normalize(d),
+                })
+            }
+            (None, true) => return Err(Error::invalid("axis_base", "a door needs its hinge axis")),
+            (None, false) => None,
+        };
+        if hinged {
+            match self.radius {
+                Some(r) if r.is_finite() && r > 0.0 => {}
+                Some(r) => {
+                    return Err(Error::invalid(
+                        "radius",
+                        format!("must be a positive distance, got {r}"),
+                    ))
+                }
+                None => return Err(Error::invalid("radius", "a door needs a radius")),
+            }
+        }
+        let articulation = Articulation {
+            frame: "base_link".into(),
+            kind: self.kind,
+            handle_position: Point3::from(self.handle_base),
+            handle_orientation: self.handle_orientation,
+            surface_normal: Unit::new_normalize(normal),
+            hinge_axis,
+            radius: self.radius,
+        };
+        articulation.validate("articulation")?;
+        Ok(articulation)
+    }
+}
+
+/// Which SeqIK.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Solver {
+    /// Ours.
+    Ajar,
+    /// The authors' recipe.
+    Baseline,
+}
+
+/// Settings of a plan.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlanSettings {
+    /// Waypoints.
+    pub trajectory: TrajectorySettings,
+    /// Solver.
+    pub solver: Solver,
+    /// Ours.
+    pub seqik: SeqIkSettings,
+    /// The baseline's.
+    pub baseline: BaselineSettings,
+    /// Search nearby base poses when the table's falls short (ours only; the authors did not).
+    pub search: bool,
+}
+
+impl Default for PlanSettings {
+    fn default() -> Self {
+        Self {
+            trajectory: TrajectorySettings::default(),
+            solver: Solver::Ajar,
+            seqik: SeqIkSettings::default(),
+            baseline: BaselineSettings::default(),
+            search: true,
+        }
+    }
+}
+
+/// Whole-body joint values of a waypoint; the base pose is in the start frame.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct WholeBodyQ {
+    /// Base x (m).
+    pub base_x: f64,
+    /// Base y (m).
+    pub base_y: f64,
+    /// Base yaw (rad).
+    pub base_yaw: f64,
+    /// Lift (m).
+    pub joint_lift: f64,
+    /// Arm (m).
+    pub joint_arm: f64,
+    /// Wrist yaw (rad).
+    pub joint_wrist_yaw: f64,
+    /// Wrist pitch (rad).
+    pub joint_wrist_pitch: f64,
+    /// Wrist roll (rad).
+    pub joint_wrist_roll: f64,
+}
+
+impl WholeBodyQ {
+    fn new(base: &BasePose, q: &Configuration) -> Self {
+        Self {
+            base_x: base.x,
+            base_y: base.y,
+            base_yaw: base.yaw,
+            joint_lift: q.lift,
+            joint_arm: q.arm,
+            joint_wrist_yaw: q.wrist_yaw,
+            joint_wrist_pitch: q.wrist_pitch,
+            joint_wrist_roll: q.wrist_roll,
+        }
+    }
+
+    /// The base pose.
+    pub fn base(&self) -> BasePose {
+        BasePose::new(self.base_x, self.base_y, self.base_yaw)
+    }
+
+    /// The joint configuration (gripper and head at 0).
+    pub fn configuration(&self) -> Configuration {
+        Configuration {
+            lift: self.joint_lift,
+            arm: self.joint_arm,
+            wrist_yaw: self.joint_wrist_yaw,
+            wrist_pitch: self.joint_wrist_pitch,
+            wrist_roll: self.joint_wrist_roll,
+            ..Default::default()
+        }
+    }
+}
+
+/// One waypoint of a plan.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct WaypointResult {
+    /// The grasp-centre target (start frame).
+    pub target_base: [f64; 3],
+    /// Within 5 mm and 3 degrees, inside the limits and clear of the scene.
+    pub reached: bool,
+    /// The solution.
+    pub q: WholeBodyQ,
+    /// Grasp-centre position error (m).
+    pub position_residual_m: f64,
+    /// Gripper yaw error (rad).
+    pub yaw_residual_rad: f64,
+    /// No robot sphere intersects the scene.
+    pub collision_free: bool,
+    /// Smallest clearance within the margin (m), if any.
+    pub clearance_m: Option<f64>,
+    /// Why not reached (`joint limit: ...`, `collision: ...`, `unreachable: ...`), or null.
+    pub reason: Option<String>,
+    /// How open the front is here (m or rad).
+    pub opening: f64,
+}
+
+/// A plan.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Plan {
+    /// Where the base should stand first (start frame).
+    pub navigation_target: BasePose,
+    /// Whether the authors' table pose was kept.
+    pub table_target_used: bool,
+    /// Base poses tried.
+    pub base_poses_tried: usize,
+    /// Solver used.
+    pub solver: Solver,
+    /// Waypoints.
+    pub waypoints: Vec<WaypointResult>,
+    /// How many were reached.
+    pub reached_count: usize,
+    /// Wall time of the whole plan (ms).
+    pub plan_ms: f64,
+}
+
+impl Plan {
+    /// The paper's success criterion: at least 7 of 10 waypoints reached (and so collision-free).
+    pub fn success(&self) -> bool {
+        self.reached_count >= 7
+    }
+}
+
+/// Position and yaw tolerances of a reached waypoint.
+pub const POSITION_TOLERANCE_M: f64 = 0.005;
+/// Yaw tolerance (rad), 3 degrees.
+pub const YAW_TOLERANCE_RAD: f64 = 3.0 * std::f64::consts::PI / 180.0;
+
+fn judge(
+    position: f64,
+    yaw: f64,
+    clearance: &Option<Clearance>,
+    at_limit: Option<&str>,
+) -> (bool, bool, Option<String>) {
+    let collision_free = clearance.as_ref().is_none_or(|c| c.distance >= 0.0);
+    let close = position < POSITION_TOLERANCE_M && yaw < YAW_TOLERANCE_RAD;
+    let reason = if !collision_free {
+        clearance.as_ref().map(|c| {
+            format!(
+                "collision: {} with {} ({:.1} cm)",
+                c.link,
+                c.obstacle,
+                c.distance * 100.0
+            )
+        })
+    } else if close {
+        None
+    } else if let Some(joint) = at_limit {
+        Some(format!(
+            "joint limit: {joint} (residual {:.1} cm, {:.1} deg)",
+            position * 100.0,
+            yaw.to_degrees()
+        ))
+    } else {
+        Some(format!(
+            "unreachable: residual {:.1} cm, {:.1} deg",
+            position * 100.0,
+            yaw.to_degrees()
+        ))
+    };
+    (close && collision_free, collision_free, reason)
+}
+
+/// Solves every waypoint from one navigation pose.
+fn solve_from(
+    model: &StretchModel,
+    collision: &CollisionModel,
+    targets: &[EeTarget],
+    nav: &BasePose,
+    settings: &PlanSettings,
+) -> Vec<WaypointResult> {
+    let mut out = Vec::with_capacity(targets.len());
+    match settings.solver {
+        Solver::Ajar => {
+            let problem = Problem {
+                model,
+                collision,
+                nav: *nav,
+                settings: settings.seqik,
+            };
+            let mut previous: Vars = problem.initial_guess(&targets[0]);
+            for (k, target) in targets.iter().enumerate() {
+                let solution = problem.solve(target, &previous, &previous);
+                let (reached, collision_free, reason) = judge(
+                    solution.position_residual,
+                    solution.yaw_residual,
+                    &solution.clearance,
+                    solution.at_limit,
+                );
+                out.push(WaypointResult {
+                    target_base: [target.position.x, target.position.y, target.position.z],
+                    reached,
+                    q: WholeBodyQ::new(&solution.base, &solution.q),
+                    position_residual_m: solution.position_residual,
+                    yaw_residual_rad: solution.yaw_residual,
+                    collision_free,
+                    clearance_m: solution.clearance.as_ref().map(|c| c.distance),
+                    reason,
+                    opening: target.opening,
+                });
+                // A failed waypoint does not drag the next from a bad start.
+                if reached || k == 0 {
+                    previous = solution.vars;
+                }
+            }
+        }
+        Solver::Baseline => {
+            let zero = Configuration {
+                wrist_roll: targets[0].roll,
+                ..Default::default()
+            };
+            let mut q = zero;
+            q.lift =
+                (targets[0].position.z - model.grasp_center(&zero).translation.z).clamp(0.0, 1.1);
+            let mut base = *nav;
+            for target in targets {
+                let s = baseline::solve(
+                    model,
+                    collision,
+                    &settings.baseline,
+                    target,
+                    &base,
+                    &q,
+                    settings.seqik.margin,
+                );
+                let (reached, collision_free, reason) =
+                    judge(s.position_residual, s.yaw_residual, &s.clearance, None);
+                out.push(WaypointResult {
+                    target_base: [target.position.x, target.position.y, target.position.z],
+                    reached,
+                    q: WholeBodyQ::new(&s.base, &s.q),
+                    position_residual_m: s.position_residual,
+                    yaw_residual_rad: s.yaw_residual,
+                    collision_free,
+                    clearance_m: s.clearance.as_ref().map(|c| c.distance),
+                    reason,
+                    opening: target.opening,
+                });
+                base = s.base;
+                q = s.q;
+            }
+        }
+    }
+    out
+}
+
+/// Whether the head can see the handle from a base pose (pan and tilt within limits put it on
+/// the optical axis).
+fn handle_in_view(model: &StretchModel, nav: &BasePose, handle: &Point3<f64>) -> bool {
+    let handle_base = nav.world_from_base().inverse() * handle;
+    let (pan, tilt) = model.head_angles_to_look_at(&handle_base);
+    let p = model.base_from_camera(pan, tilt).inverse() * handle_base;
+    p.z > 0.2 && (p.x / p.z).abs() < 0.05 && (p.y / p.z).abs() < 0.05
+}
+
+/// Plans the opening of `articulation` (start frame) among `scene` (start frame).
+pub fn plan(
+    model: &StretchModel,
+    articulation: &Articulation,
+    scene: &[Primitive],
+    settings: &PlanSettings,
+) -> Result<Plan> {
+    let start = Instant::now();
+    articulation.validate("articulation")?;
+    let targets = end_effector_targets(articulation, &settings.trajectory)?;
+    let collision = CollisionModel::new(model, scene, articulation);
+    let table = navigation::table_target(articulation)?;
+    let handle = articulation.handle_position;
+    let all = targets.len();
+    let score = |waypoints: &[WaypointResult]| waypoints.iter().filter(|w| w.reached).count();
+    let mut best_nav = table;
+    let mut waypoints = solve_from(model, &collision, &targets, &table, settings);
+    let mut best = if handle_in_view(model, &table, &handle) {
+        score(&waypoints)
+    } else {
+        0
+    };
+    let mut tried = 1;
+    let mut table_used = true;
+    if settings.search && settings.solver == Solver::Ajar && best < all {
+        let candidates = navigation::candidates(articulation)?;
+        let mut best_waypoints = None;
+        let found = navigation::search(&candidates, all, |nav| {
+            if !handle_in_view(model, nav, &handle) {
+                return 0;
+            }
+            let w = solve_from(model, &collision, &targets, nav, settings);
+            let s = score(&w);
+            if s > best {
+                best = s;
+                best_waypoints = Some((*nav, w));
+            }
+            s
+        });
+        if let Some((_, _, n)) = found {
+            tried += n;
+        }
+        if let Some((nav, w)) = best_waypoints {
+            best_nav = nav;
+            waypoints = w;
+            table_used = false;
+        }
+    }
+    if best == 0 && waypoints.iter().all(|w| !w.reached) {
+        // Nothing reachable: still report what was tried, with reasons.
+    }
+    let reached_count = waypoints.iter().filter(|w| w.reached).count();
+    Ok(Plan {
+        navigation_target: best_nav,
+        table_target_used: table_used,
+        base_poses_tried: tried,
+        solver: settings.solver,
+        waypoints,
+        reached_count,
+        plan_ms: start.elapsed().as_secs_f64() * 1e3,
+    })
+}
