@@ -8,7 +8,7 @@ use anyhow::{Context, Result};
 use serde::Serialize;
 
 use ajar_core::Primitive;
-use ajar_image::{draw_disc, draw_line, draw_polygon, draw_text, write_png_rgb8, RgbImage};
+use ajar_image::{draw_disc, draw_line, draw_text, write_png_rgb8, RgbImage};
 use ajar_planning::benchset;
 use ajar_planning::{plan, ArticulationFile, Plan, PlanSettings, Solver};
 use ajar_robot::StretchModel;
@@ -82,117 +82,128 @@ pub fn run(
     ))
 }
 
-/// Top-down (left) and side (right) views of the robot at each waypoint against the scene.
+/// The 12 edges of a box primitive, projected by `project`.
+fn draw_box(
+    img: &mut RgbImage,
+    pose: &nalgebra::Isometry3<f64>,
+    half: &nalgebra::Vector3<f64>,
+    project: &dyn Fn(&nalgebra::Point3<f64>) -> (f64, f64),
+    colour: [u8; 3],
+) {
+    let corner = |i: usize| {
+        let s = |bit: usize| if i & bit == 0 { -1.0 } else { 1.0 };
+        pose * nalgebra::Point3::new(s(1) * half.x, s(2) * half.y, s(4) * half.z)
+    };
+    for a in 0..8usize {
+        for bit in [1usize, 2, 4] {
+            let b = a | bit;
+            if b != a {
+                draw_line(img, project(&corner(a)), project(&corner(b)), colour, 1);
+            }
+        }
+    }
+}
+
+/// Top-down (left) and side (right) views of the robot at the first, middle and last waypoints
+/// against the scene, with every waypoint's target.
 fn draw_plan(model: &StretchModel, result: &Plan, scene: &[Primitive]) -> RgbImage {
+    use nalgebra::{Point3, Vector3};
     let (w, h) = (1200usize, 600usize);
     let mut img = RgbImage::new(w, h);
     img.data.iter_mut().for_each(|c| *c = 245);
-    let targets: Vec<nalgebra::Point3<f64>> = result
+    let targets: Vec<Point3<f64>> = result
         .waypoints
         .iter()
-        .map(|wp| nalgebra::Point3::from(wp.target_base))
+        .map(|wp| Point3::from(wp.target_base))
         .collect();
-    let centre = targets
+    let nav = result.navigation_target;
+    let middle = (targets.iter().fold(Vector3::zeros(), |a, p| a + p.coords)
+        / targets.len().max(1) as f64
+        + Vector3::new(nav.x, nav.y, 0.0))
+        / 2.0;
+    let scale = 260.0; // pixels per metre
+    let top = move |p: &Point3<f64>| {
+        (
+            300.0 + (p.x - middle.x) * scale,
+            300.0 - (p.y - middle.y) * scale,
+        )
+    };
+    // Side view: look along the base's heading at the navigation target (the arm reaches sideways).
+    let across = Vector3::new(-nav.yaw.sin(), nav.yaw.cos(), 0.0);
+    let side = move |p: &Point3<f64>| {
+        (
+            900.0 - (p.coords - middle).dot(&across) * scale,
+            560.0 - p.z * scale * 0.75,
+        )
+    };
+    for primitive in scene
         .iter()
-        .fold(nalgebra::Vector3::zeros(), |a, p| a + p.coords)
-        / targets.len().max(1) as f64;
-    let scale = 220.0; // pixels per metre
-                       // Top view: x right, y up; side view: horizontal distance along the first approach, z up.
-    let top = |p: &nalgebra::Point3<f64>| {
-        (
-            300.0 + (p.x - centre.x) * scale,
-            300.0 - (p.y - centre.y) * scale,
-        )
-    };
-    let approach = result
-        .waypoints
-        .first()
-        .map(|wp| {
-            let base = wp.q.base();
-            let d = nalgebra::Vector3::new(
-                nalgebra::Point3::from(wp.target_base).x - base.x,
-                nalgebra::Point3::from(wp.target_base).y - base.y,
-                0.0,
-            );
-            if d.norm() > 1e-6 {
-                d.normalize()
-            } else {
-                nalgebra::Vector3::x()
-            }
-        })
-        .unwrap_or(nalgebra::Vector3::x());
-    let side = |p: &nalgebra::Point3<f64>| {
-        (
-            900.0 + (p.coords - centre).dot(&approach) * scale,
-            560.0 - p.z * scale * 0.8,
-        )
-    };
-    for primitive in scene.iter().filter(|p| p.name != "floor") {
-        if let ajar_core::Shape::Box { half_extents: he } = primitive.shape {
-            let corners: Vec<nalgebra::Point3<f64>> =
-                [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)]
-                    .iter()
-                    .map(|(a, b)| {
-                        primitive.frame_from_shape * nalgebra::Point3::new(a * he.x, b * he.y, 0.0)
-                    })
-                    .collect();
+        .filter(|p| p.name != "floor" && p.name != "wall")
+    {
+        if let ajar_core::Shape::Box { half_extents } = primitive.shape {
             let colour = if primitive.name.starts_with("target") {
                 [200, 80, 60]
             } else {
-                [120, 120, 120]
+                [150, 150, 150]
             };
-            draw_polygon(
+            draw_box(
                 &mut img,
-                &corners.iter().map(top).collect::<Vec<_>>(),
+                &primitive.frame_from_shape,
+                &half_extents,
+                &top,
                 colour,
-                1,
+            );
+            draw_box(
+                &mut img,
+                &primitive.frame_from_shape,
+                &half_extents,
+                &side,
+                colour,
             );
         }
     }
     draw_line(&mut img, (600.0, 0.0), (600.0, h as f64), [0, 0, 0], 1);
+    let n = result.waypoints.len();
     for (k, wp) in result.waypoints.iter().enumerate() {
-        let colour = if wp.reached {
-            [40, 160, 60]
+        if k == 0 || k == n / 2 || k + 1 == n {
+            let colour = match (wp.reached, k) {
+                (false, _) => [220, 40, 40],
+                (true, 0) => [20, 120, 40],
+                (true, k) if k + 1 == n => [30, 90, 200],
+                _ => [120, 170, 120],
+            };
+            let s_from_base = wp.q.base().world_from_base();
+            for p in model.collision_shapes(&wp.q.configuration()) {
+                if let ajar_core::Shape::Box { half_extents } = p.shape {
+                    let pose = s_from_base * p.frame_from_shape;
+                    draw_box(&mut img, &pose, &half_extents, &top, colour);
+                    draw_box(&mut img, &pose, &half_extents, &side, colour);
+                }
+            }
+        }
+        let t = Point3::from(wp.target_base);
+        let marker = if wp.reached {
+            [30, 30, 200]
         } else {
             [220, 40, 40]
         };
-        let shapes = model.collision_shapes(&wp.q.configuration());
-        let s_from_base = wp.q.base().world_from_base();
-        for p in &shapes {
-            let c = s_from_base * nalgebra::Point3::from(p.frame_from_shape.translation.vector);
-            let faded = if k == 0 || k + 1 == result.waypoints.len() {
-                colour
-            } else {
-                [
-                    colour[0] / 2 + 100,
-                    colour[1] / 2 + 100,
-                    colour[2] / 2 + 100,
-                ]
-            };
-            draw_disc(&mut img, top(&c), 1.5, faded);
-            draw_disc(&mut img, side(&c), 1.5, faded);
-        }
-        let t = nalgebra::Point3::from(wp.target_base);
-        draw_disc(&mut img, top(&t), 3.0, [30, 30, 200]);
-        draw_disc(&mut img, side(&t), 3.0, [30, 30, 200]);
+        draw_disc(&mut img, top(&t), 3.0, marker);
+        draw_disc(&mut img, side(&t), 3.0, marker);
     }
-    let nav = result.navigation_target;
-    let n = nalgebra::Point3::new(nav.x, nav.y, 0.0);
-    let heading = nalgebra::Point3::new(
+    let start = Point3::new(nav.x, nav.y, 0.0);
+    let heading = Point3::new(
         nav.x + 0.3 * nav.yaw.cos(),
         nav.y + 0.3 * nav.yaw.sin(),
         0.0,
     );
-    draw_line(&mut img, top(&n), top(&heading), [0, 0, 0], 2);
+    draw_line(&mut img, top(&start), top(&heading), [0, 0, 0], 2);
     draw_text(
         &mut img,
         8,
         8,
         &format!(
-            "top view  {} of {} reached  ({:?})",
-            result.reached_count,
-            result.waypoints.len(),
-            result.solver
+            "top view: {} of {} reached ({:?}); first green, middle pale, last blue",
+            result.reached_count, n, result.solver
         ),
         [255, 255, 255],
         1,
@@ -201,7 +212,7 @@ fn draw_plan(model: &StretchModel, result: &Plan, scene: &[Primitive]) -> RgbIma
         &mut img,
         608,
         8,
-        "side view along the approach",
+        "side view, looking along the base's heading",
         [255, 255, 255],
         1,
     );
