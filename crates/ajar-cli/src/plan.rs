@@ -226,6 +226,8 @@ struct PlanBench {
     baseline_success_rate: f64,
     ajar_median_ms: f64,
     baseline_median_ms: f64,
+    ajar_p90_ms: f64,
+    baseline_p90_ms: f64,
     ajar_failure_reasons: BTreeMap<String, usize>,
     baseline_failure_reasons: BTreeMap<String, usize>,
     ajar_table_pose_kept: f64,
@@ -245,7 +247,7 @@ pub fn bench(n: usize, json: bool, skip_baseline: bool) -> Result<String> {
     anyhow::ensure!(n > 0, "--n must be at least 1");
     let model = StretchModel::builtin();
     let cases = benchset::cases(0, n);
-    let run = |solver: Solver| -> Result<(f64, f64, BTreeMap<String, usize>, f64)> {
+    let run = |solver: Solver| -> Result<(f64, f64, f64, BTreeMap<String, usize>, f64)> {
         let settings = PlanSettings {
             solver,
             ..PlanSettings::default()
@@ -285,6 +287,8 @@ pub fn bench(n: usize, json: bool, skip_baseline: bool) -> Result<String> {
         baseline_success_rate: b_rate,
         ajar_median_ms: a_ms,
         baseline_median_ms: b_ms,
+        ajar_p90_ms: a_p90,
+        baseline_p90_ms: b_p90,
         ajar_failure_reasons: a_reasons,
         baseline_failure_reasons: b_reasons,
         ajar_table_pose_kept: a_kept,
@@ -293,14 +297,16 @@ pub fn bench(n: usize, json: bool, skip_baseline: bool) -> Result<String> {
         return Ok(serde_json::to_string(&result)? + "\n");
     }
     Ok(format!(
-        "{n} articulations: ajar {:.1}% success, {:.3} ms median (table pose kept {:.0}%), failures {:?}\n\
-         baseline {:.1}% success, {:.3} ms median, failures {:?}\n",
+        "{n} articulations: ajar {:.1}% success, {:.3} ms median, {:.2} ms p90 (table pose kept {:.0}%), failures {:?}\n\
+         baseline {:.1}% success, {:.3} ms median, {:.2} ms p90, failures {:?}\n",
         100.0 * result.ajar_success_rate,
         result.ajar_median_ms,
+        result.ajar_p90_ms,
         100.0 * result.ajar_table_pose_kept,
         result.ajar_failure_reasons,
         100.0 * result.baseline_success_rate,
         result.baseline_median_ms,
+        result.baseline_p90_ms,
         result.baseline_failure_reasons
     ))
 }

@@ -1,5 +1,6 @@
-//! A 10-waypoint whole-body plan with collision checking, ours and the authors' recipe, on the
-//! first cases of the benchmark set.
+//! A 10-waypoint whole-body plan with collision checking from the table's base pose (no search),
+//! ours and the authors' recipe, for a drawer and for a door of the benchmark set. `ajar bench
+//! plan` reports the distribution over the whole set, search included.
 
 use std::hint::black_box;
 
@@ -9,23 +10,24 @@ use criterion::{criterion_group, criterion_main, Criterion};
 
 fn planning(c: &mut Criterion) {
     let model = StretchModel::builtin();
-    let cases = benchset::cases(0, 64);
-    for solver in [Solver::Ajar, Solver::Baseline] {
-        let settings = PlanSettings {
-            solver,
-            ..PlanSettings::default()
-        };
-        let mut i = 0;
-        c.bench_function(&format!("plan/{solver:?}").to_lowercase(), |b| {
-            b.iter(|| {
-                let case = &cases[i % cases.len()];
-                i += 1;
-                black_box(
-                    plan(&model, &case.articulation, &case.scene, &settings)
-                        .expect("benchmark cases are valid"),
-                )
-            })
-        });
+    // Case 0 is a drawer, case 2 a right-hinged door; both reach 10 of 10 from the table pose.
+    for (name, seed) in [("drawer", 0u64), ("door", 2)] {
+        let case = benchset::case(seed);
+        for solver in [Solver::Ajar, Solver::Baseline] {
+            let settings = PlanSettings {
+                solver,
+                search: false,
+                ..PlanSettings::default()
+            };
+            c.bench_function(&format!("plan/{name}/{solver:?}").to_lowercase(), |b| {
+                b.iter(|| {
+                    black_box(
+                        plan(&model, &case.articulation, &case.scene, &settings)
+                            .expect("benchmark cases are valid"),
+                    )
+                })
+            });
+        }
     }
 }
 
