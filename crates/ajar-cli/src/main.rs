@@ -7,6 +7,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod bench;
+mod perceive;
 mod plan;
 mod robot;
 mod scene;
@@ -48,6 +49,27 @@ enum Command {
         /// Output folder for plan.json and plan.png.
         #[arg(long)]
         out: PathBuf,
+    },
+    /// Lift 2-D detections to articulations with the aligned depth image.
+    Perceive {
+        /// Colour image (PNG, raw orientation).
+        #[arg(long)]
+        rgb: PathBuf,
+        /// Aligned depth (16-bit PNG, mm).
+        #[arg(long)]
+        depth: PathBuf,
+        /// Intrinsics JSON (width, height, fx, fy, cx, cy, distortion).
+        #[arg(long)]
+        intrinsics: PathBuf,
+        /// Detections: the simulator's labels.json or a detector's output in that shape.
+        #[arg(long)]
+        detections: Option<PathBuf>,
+        /// Joint state JSON (names, positions): adds the base frame and the true "up".
+        #[arg(long)]
+        joint_state: Option<PathBuf>,
+        /// Output folder for articulations.json and overlay.png (default: JSON to stdout).
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
     /// Measure speed.
     #[command(subcommand)]
@@ -121,6 +143,15 @@ enum BenchCommand {
         #[arg(long, default_value_t = 60)]
         frames: usize,
     },
+    /// Accuracy of lifting (ours and the authors') on simulated views, and its speed.
+    Lift {
+        /// Number of views.
+        #[arg(long, default_value_t = 500)]
+        n: usize,
+        /// Print one JSON object.
+        #[arg(long)]
+        json: bool,
+    },
     /// Success rate and median plan time of both solvers on the seeded benchmark set.
     Plan {
         /// Number of articulations.
@@ -180,6 +211,22 @@ fn main() -> ExitCode {
         Command::Scene(SceneCommand::Render { seed, out }) => scene::render(seed, &out),
         Command::Scene(SceneCommand::Show { scene, seed, out }) => scene::show(&scene, seed, &out),
         Command::Bench(BenchCommand::Sim { json, frames }) => bench::sim(json, frames),
+        Command::Bench(BenchCommand::Lift { n, json }) => perceive::bench_lift(n, json),
+        Command::Perceive {
+            rgb,
+            depth,
+            intrinsics,
+            detections,
+            joint_state,
+            out,
+        } => perceive::perceive(
+            &rgb,
+            &depth,
+            &intrinsics,
+            detections.as_deref(),
+            joint_state.as_deref(),
+            out.as_deref(),
+        ),
         Command::Bench(BenchCommand::Plan {
             n,
             json,

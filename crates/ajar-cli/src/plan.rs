@@ -271,13 +271,14 @@ pub fn bench(n: usize, json: bool, skip_baseline: bool) -> Result<String> {
         Ok((
             successes as f64 / n as f64,
             times[n / 2],
+            times[(n * 9 / 10).min(n - 1)],
             reasons,
             kept as f64 / n as f64,
         ))
     };
-    let (a_rate, a_ms, a_reasons, a_kept) = run(Solver::Ajar)?;
-    let (b_rate, b_ms, b_reasons, _) = if skip_baseline {
-        (f64::NAN, f64::NAN, BTreeMap::new(), 0.0)
+    let (a_rate, a_ms, a_p90, a_reasons, a_kept) = run(Solver::Ajar)?;
+    let (b_rate, b_ms, b_p90, b_reasons, _) = if skip_baseline {
+        (f64::NAN, f64::NAN, f64::NAN, BTreeMap::new(), 0.0)
     } else {
         run(Solver::Baseline)?
     };

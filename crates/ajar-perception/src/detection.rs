@@ -1,0 +1,97 @@
+//! 2-D detections and the file they come in.
+//!
+//! The detections file is the simulator's `labels.json` or a detector's output in the same
+//! shape: `{"objects": [{"kind", "handle_px": [u, v], "handle_orientation", "mask_rle", "score"?},
+//! ...]}`. Other fields (the simulator's ground truth) are ignored here.
+
+use serde::Deserialize;
+
+use ajar_core::mask::{decode_rle, CocoRle};
+use ajar_core::{ArticulationKind, Error, HandleOrientation, Result};
+
+/// One detected front, in raw image pixels.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Detection {
+    /// Articulation type.
+    pub kind: ArticulationKind,
+    /// Row-major instance mask of the image size.
+    pub mask: Vec<bool>,
+    /// Handle keypoint (u, v).
+    pub handle_px: [f64; 2],
+    /// Handle orientation.
+    pub handle_orientation: HandleOrientation,
+    /// Confidence in [0, 1] (1 for ground truth).
+    pub score: f64,
+    /// An id carried through from the file, if any.
+    pub id: Option<String>,
+}
+
+#[derive(Deserialize)]
+struct Entry {
+    #[serde(default)]
+    id: Option<String>,
+    kind: ArticulationKind,
+    handle_px: [f64; 2],
+    handle_orientation: HandleOrientation,
+    mask_rle: CocoRle,
+    #[serde(default)]
+    score: Option<f64>,
+}
+
+#[derive(Deserialize)]
+struct File {
+    objects: Vec<Entry>,
+}
+
+/// Reads detections for a `width` x `height` image; `source` names the file in errors.
+pub fn read_detections(
+    text: &str,
+    width: usize,
+    height: usize,
+    source: &str,
+) -> Result<Vec<Detection>> {
+    let file: File =
+        serde_json::from_str(text).map_err(|e| Error::invalid(source, e.to_string()))?;
+    let mut out = Vec::with_capacity(file.objects.len());
+    for (i, entry) in file.objects.into_iter().enumerate() {
+        let at = format!("{source}: objects[{i}]");
+        if entry.mask_rle.size != [height, width] {
+            return Err(Error::invalid(
+                format!("{at}.mask_rle"),
+                format!(
+                    "mask is {}x{}, the image is {width}x{height}",
+                    entry.mask_rle.size[1], entry.mask_rle.size[0]
+                ),
+            ));
+        }
+        let mask = decode_rle(&entry.mask_rle, &format!("{at}.mask_rle"))?;
+        let [u, v] = entry.handle_px;
+        if !(u.is_finite() && v.is_finite())
+            || u < 0.0
+            || v < 0.0
+            || u > width as f64 - 1.0
+            || v > height as f64 - 1.0
+        {
+            return Err(Error::invalid(
+                format!("{at}.handle_px"),
+                format!("({u}, {v}) lies outside the {width}x{height} image"),
+            ));
+        }
+        let score = entry.score.unwrap_or(1.0);
+        if !(0.0..=1.0).contains(&score) {
+            return Err(Error::invalid(
+                format!("{at}.score"),
+                format!("{score} is not in [0, 1]"),
+            ));
+        }
+        out.push(Detection {
+            kind: entry.kind,
+            mask,
+            handle_px: entry.handle_px,
+            handle_orientation: entry.handle_orientation,
+            score,
+            id: entry.id,
+        });
+    }
+    Ok(out)
+}
