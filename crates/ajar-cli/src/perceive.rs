@@ -14,7 +14,9 @@ use ajar_image::{
     draw_disc, draw_line, draw_polygon, draw_text, read_png_gray16, read_png_rgb8, upright,
     upright_from_raw, write_png_rgb8, RgbImage,
 };
-use ajar_perception::{lift_authors, lift_ours, read_detections, Detection, LiftSettings, Lifted};
+use ajar_perception::{
+    keypoint_inside, lift_authors, lift_ours, read_detections, Detection, LiftSettings, Lifted,
+};
 use ajar_robot::StretchModel;
 
 #[derive(Serialize)]
@@ -107,11 +109,16 @@ pub fn perceive(
         None => None,
     };
     let settings = LiftSettings {
-        up_camera: base_from_camera.map_or(-Vector3::x(), |t| t.inverse().rotation * Vector3::z()),
+        up_camera: base_from_camera.map(|t| t.inverse().rotation * Vector3::z()),
         ..LiftSettings::default()
     };
     let mut lifted = Vec::new();
+    let mut skipped = Vec::new();
     for (i, d) in dets.iter().enumerate() {
+        if !keypoint_inside(d, w, h) {
+            skipped.push(serde_json::json!({"index": i, "reason": format!("handle keypoint {:?} lies outside the image", d.handle_px)}));
+            continue;
+        }
         let l = lift_ours(&[&depth_mm], &k, d, &settings)
             .map_err(|e| e.within(&format!("{}: objects[{i}]", detections.display())))?;
         lifted.push(l);
@@ -138,9 +145,9 @@ pub fn perceive(
             }
         })
         .collect();
-    let json =
-        serde_json::to_string_pretty(&serde_json::json!({ "articulations": articulations }))?
-            + "\n";
+    let json = serde_json::to_string_pretty(
+        &serde_json::json!({ "articulations": articulations, "skipped": skipped }),
+    )? + "\n";
     match out {
         Some(dir) => {
             std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
@@ -154,8 +161,9 @@ pub fn perceive(
                 &picture.data,
             )?;
             Ok(format!(
-                "lifted {} detections; wrote {}\n",
+                "lifted {} detections ({} skipped: keypoint outside the image); wrote {}\n",
                 lifted.len(),
+                skipped.len(),
                 dir.display()
             ))
         }
@@ -349,7 +357,7 @@ pub fn bench_lift(n: usize, json: bool) -> Result<String> {
     let mut seed = 1_000_000u64;
     while views < n {
         seed += 1;
-        let floor = if seed % 2 == 0 {
+        let floor = if seed.is_multiple_of(2) {
             FloorType::Tile
         } else {
             FloorType::Carpet
@@ -431,7 +439,7 @@ pub fn bench_lift(n: usize, json: bool) -> Result<String> {
             .rotation
             * Vector3::z();
         let settings = LiftSettings {
-            up_camera: up,
+            up_camera: Some(up),
             seed,
             ..LiftSettings::default()
         };

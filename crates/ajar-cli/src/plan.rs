@@ -233,6 +233,9 @@ struct PlanBench {
     ajar_table_pose_kept: f64,
 }
 
+/// One solver over the set: success rate, median and p90 ms, failure reasons, table pose kept.
+type SolverRun = (f64, f64, f64, BTreeMap<String, usize>, f64);
+
 fn reason_class(plan: &Plan) -> String {
     let first = plan
         .waypoints
@@ -247,7 +250,7 @@ pub fn bench(n: usize, json: bool, skip_baseline: bool) -> Result<String> {
     anyhow::ensure!(n > 0, "--n must be at least 1");
     let model = StretchModel::builtin();
     let cases = benchset::cases(0, n);
-    let run = |solver: Solver| -> Result<(f64, f64, f64, BTreeMap<String, usize>, f64)> {
+    let run = |solver: Solver| -> Result<SolverRun> {
         let settings = PlanSettings {
             solver,
             ..PlanSettings::default()

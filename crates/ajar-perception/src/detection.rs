@@ -43,7 +43,16 @@ struct File {
     objects: Vec<Entry>,
 }
 
-/// Reads detections for a `width` x `height` image; `source` names the file in errors.
+/// Whether the handle keypoint lies inside a `width` x `height` image (the authors skip
+/// detections whose keypoint does not; so does `ajar perceive`, and lifting refuses them).
+pub fn keypoint_inside(detection: &Detection, width: usize, height: usize) -> bool {
+    let [u, v] = detection.handle_px;
+    u >= 0.0 && v >= 0.0 && u <= width as f64 - 1.0 && v <= height as f64 - 1.0
+}
+
+/// Reads detections for a `width` x `height` image; `source` names the file in errors. A
+/// keypoint outside the image is kept (see [`keypoint_inside`]); a mask of the wrong size, a
+/// broken RLE or a score outside [0, 1] is an error.
 pub fn read_detections(
     text: &str,
     width: usize,
@@ -66,15 +75,10 @@ pub fn read_detections(
         }
         let mask = decode_rle(&entry.mask_rle, &format!("{at}.mask_rle"))?;
         let [u, v] = entry.handle_px;
-        if !(u.is_finite() && v.is_finite())
-            || u < 0.0
-            || v < 0.0
-            || u > width as f64 - 1.0
-            || v > height as f64 - 1.0
-        {
+        if !(u.is_finite() && v.is_finite()) {
             return Err(Error::invalid(
                 format!("{at}.handle_px"),
-                format!("({u}, {v}) lies outside the {width}x{height} image"),
+                format!("({u}, {v}) is not a finite pixel"),
             ));
         }
         let score = entry.score.unwrap_or(1.0);

@@ -15,5 +15,5 @@ pub mod lift;
 pub mod plane;
 pub mod quad;
 
-pub use detection::{read_detections, Detection};
+pub use detection::{keypoint_inside, read_detections, Detection};
 pub use lift::{lift_authors, lift_ours, LiftSettings, Lifted};

@@ -29,11 +29,18 @@ use crate::detection::Detection;
 use crate::plane::{self, Plane};
 use crate::quad::{quad_authors, quad_ours, Px};
 
+/// Stand-off assumed when the handle's own depth is missing (m).
+const TYPICAL_STANDOFF_M: f64 = 0.035;
+/// Radius of a typical bar handle (m): the visible surface is this far in front of its axis.
+const BAR_RADIUS_M: f64 = 0.006;
+
 /// Settings of the lifting.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LiftSettings {
-    /// World up in the camera frame (from the robot model at the current head pose).
-    pub up_camera: Vector3<f64>,
+    /// World up in the camera frame (from the robot model at the current head pose). `None`
+    /// when unknown: the normal is then not made horizontal, and corners are ordered with the
+    /// Stretch's raw mounting (image -x is up at zero tilt) projected onto the front.
+    pub up_camera: Option<Vector3<f64>>,
     /// RANSAC inlier threshold (m).
     pub plane_threshold: f64,
     /// RANSAC iterations.
@@ -47,8 +54,7 @@ pub struct LiftSettings {
 impl Default for LiftSettings {
     fn default() -> Self {
         Self {
-            // The Stretch's head camera is rolled 90 degrees: at zero tilt, image x points down.
-            up_camera: -Vector3::x(),
+            up_camera: None,
             plane_threshold: 0.01,
             ransac_iterations: 150,
             max_points: 2000,
@@ -165,21 +171,34 @@ fn mask_points(
         .collect())
 }
 
-/// Turns the normal toward the camera and makes it horizontal (perpendicular to up).
+/// Turns the normal toward the camera and, when up is known, makes it horizontal.
 fn upright_normal(
     plane: &Plane,
-    up: &Vector3<f64>,
+    up: Option<&Vector3<f64>>,
     toward_camera_from: &Point3<f64>,
 ) -> Unit<Vector3<f64>> {
     let mut n = plane.normal.into_inner();
     if n.dot(&(-toward_camera_from.coords)) < 0.0 {
         n = -n;
     }
-    let horizontal = n - up * n.dot(up);
-    if horizontal.norm() > 0.3 {
-        Unit::new_normalize(horizontal)
+    if let Some(up) = up {
+        let horizontal = n - up * n.dot(up);
+        if horizontal.norm() > 0.3 {
+            return Unit::new_normalize(horizontal);
+        }
+    }
+    Unit::new_normalize(n)
+}
+
+/// The up direction used to order corners: the given one, or the Stretch's raw mounting (image -x
+/// at zero tilt), in both cases projected onto the front's plane.
+fn ordering_up(up: Option<&Vector3<f64>>, normal: &Vector3<f64>) -> Vector3<f64> {
+    let up = up.copied().unwrap_or(-Vector3::x());
+    let on_plane = up - normal * up.dot(normal);
+    if on_plane.norm() > 1e-6 {
+        on_plane.normalize()
     } else {
-        Unit::new_normalize(n)
+        up
     }
 }
 
@@ -265,7 +284,8 @@ pub fn lift_ours(
     let centroid = Point3::from(
         points.iter().fold(Vector3::zeros(), |a, p| a + p.coords) / points.len() as f64,
     );
-    let normal = upright_normal(&plane, &settings.up_camera, &centroid);
+    let normal = upright_normal(&plane, settings.up_camera.as_ref(), &centroid);
+    let up = ordering_up(settings.up_camera.as_ref(), &normal);
     // Re-anchor the (now upright) plane on the RANSAC inliers' centroid.
     let inliers: Vec<&Point3<f64>> = points
         .iter()
@@ -285,53 +305,41 @@ pub fn lift_ours(
             Error::invalid("detection mask", "a corner's ray misses the front's plane")
         })?;
     }
-    let corners = order_corners(lifted, &normal, &settings.up_camera);
-    // The handle: its own depth pixels near the keypoint, proud of the face.
+    let corners = order_corners(lifted, &normal, &up);
+    // The handle: its own depth pixels right at the keypoint (a 5 px disc, which a bar fills at
+    // these distances). Their median height above the face is robust to the sensor's noise; the
+    // grip axis lies a bar's radius behind the visible surface.
     let [hu, hv] = detection.handle_px;
-    let mut proud: Vec<Point3<f64>> = Vec::new();
-    let r = 8i64;
+    let mut heights: Vec<f64> = Vec::new();
+    let r = 2i64;
     for dv in -r..=r {
         for du in -r..=r {
             let (u, v) = (hu.round() as i64 + du, hv.round() as i64 + dv);
             if u < 0 || v < 0 || u >= w as i64 || v >= h as i64 || du * du + dv * dv > r * r {
                 continue;
             }
-            let i = v as usize * w + u as usize;
-            if let Some(z) = depth_at(frames, i) {
-                let p = Point3::from(ray(k, u as f64, v as f64) * z);
-                let height = face.distance(&p);
-                if (0.008..0.09).contains(&height) {
-                    proud.push(p);
-                }
+            if let Some(z) = depth_at(frames, v as usize * w + u as usize) {
+                heights.push(face.distance(&Point3::from(ray(k, u as f64, v as f64) * z)));
             }
         }
     }
+    heights.sort_by(f64::total_cmp);
+    let measured = (heights.len() >= 4)
+        .then(|| heights[heights.len() / 2])
+        .filter(|h| (0.01..0.1).contains(h));
+    let standoff = measured.map_or(TYPICAL_STANDOFF_M, |h| {
+        (h - BAR_RADIUS_M).clamp(0.008, 0.09)
+    });
     let keypoint_ray = ray(k, hu, hv).normalize();
-    let handle = if proud.len() >= 3 {
-        // The keypoint's ray at the proud pixels' median height above the face, moved back by a
-        // bar's radius (the visible surface is in front of the grip axis).
-        let mut heights: Vec<f64> = proud.iter().map(|p| face.distance(p)).collect();
-        heights.sort_by(f64::total_cmp);
-        let surface_height = heights[heights.len() / 2];
-        let standoff = (surface_height - 0.006).max(0.005);
-        let lifted_plane = Plane {
-            normal,
-            offset: face.offset + standoff,
-        };
-        lifted_plane
-            .intersect_ray(&keypoint_ray)
-            .unwrap_or_else(|| {
-                face.intersect_ray(&keypoint_ray).unwrap_or(centroid)
-                    + normal.into_inner() * standoff
-            })
-    } else {
-        let on_face = face.intersect_ray(&keypoint_ray).ok_or_else(|| {
-            Error::invalid("detection handle_px", "its ray misses the front's plane")
-        })?;
-        on_face + normal.into_inner() * 0.035
+    let lifted_plane = Plane {
+        normal,
+        offset: face.offset + standoff,
     };
+    let handle = lifted_plane
+        .intersect_ray(&keypoint_ray)
+        .ok_or_else(|| Error::invalid("detection handle_px", "its ray misses the front's plane"))?;
     // Hinge side: the handle sits near the free edge. Left-to-right position on the front.
-    let right = (-normal.into_inner()).cross(&settings.up_camera);
+    let right = (-normal.into_inner()).cross(&up);
     let left_x = ((corners[0].coords + corners[3].coords) / 2.0).dot(&right);
     let right_x = ((corners[1].coords + corners[2].coords) / 2.0).dot(&right);
     let s = (handle.coords.dot(&right) - left_x) / (right_x - left_x).abs().max(1e-6);
@@ -378,7 +386,8 @@ pub fn lift_authors(
     let centroid = Point3::from(
         points.iter().fold(Vector3::zeros(), |a, p| a + p.coords) / points.len() as f64,
     );
-    let normal = upright_normal(&plane, &settings.up_camera, &centroid);
+    let normal = upright_normal(&plane, settings.up_camera.as_ref(), &centroid);
+    let up = ordering_up(settings.up_camera.as_ref(), &normal);
     let at_pixel = |px: Px| -> Option<Point3<f64>> {
         let (u, v) = (
             px[0].round().clamp(0.0, w as f64 - 1.0),
@@ -396,7 +405,7 @@ pub fn lift_authors(
             .or_else(|| plane.intersect_ray(&ray(k, px[0], px[1])))
             .ok_or_else(|| Error::invalid("detection mask", "a corner has no depth"))?;
     }
-    let corners = order_corners(lifted, &normal, &settings.up_camera);
+    let corners = order_corners(lifted, &normal, &up);
     let handle = at_pixel(detection.handle_px)
         .or_else(|| plane.intersect_ray(&ray(k, detection.handle_px[0], detection.handle_px[1])))
         .ok_or_else(|| Error::invalid("detection handle_px", "no depth at the keypoint"))?;
@@ -404,7 +413,7 @@ pub fn lift_authors(
     let radius = axis.map(|(a, b)| {
         let mid = (a.coords + b.coords) / 2.0;
         let d = handle.coords - mid;
-        (d - settings.up_camera * d.dot(&settings.up_camera)).norm()
+        (d - up * d.dot(&up)).norm()
     });
     Ok(Lifted {
         articulation: articulation(detection.kind, detection, handle, normal, axis, radius),

@@ -14,10 +14,32 @@ fn cross(o: Px, a: Px, b: Px) -> f64 {
 }
 
 /// Pixel centres on the mask's boundary (mask pixels with a 4-neighbour outside the mask).
+/// The rows and columns (inclusive) a row-major mask touches, `None` if it is empty.
+pub fn mask_bounds(mask: &[bool], width: usize) -> Option<(usize, usize, usize, usize)> {
+    let rows: Vec<usize> = mask
+        .chunks(width)
+        .enumerate()
+        .filter(|(_, row)| row.contains(&true))
+        .map(|(v, _)| v)
+        .collect();
+    let (&v0, &v1) = (rows.first()?, rows.last()?);
+    let (mut u0, mut u1) = (width, 0);
+    for row in mask.chunks(width).take(v1 + 1).skip(v0) {
+        if let (Some(a), Some(b)) = (row.iter().position(|&m| m), row.iter().rposition(|&m| m)) {
+            (u0, u1) = (u0.min(a), u1.max(b));
+        }
+    }
+    Some((u0, v0, u1, v1))
+}
+
 pub fn boundary(mask: &[bool], width: usize, height: usize) -> Vec<Px> {
     let mut out = Vec::new();
-    for v in 0..height {
-        for u in 0..width {
+    // Only the rows and columns the mask touches.
+    let Some((u0, v0, u1, v1)) = mask_bounds(mask, width) else {
+        return out;
+    };
+    for v in v0..=v1.min(height - 1) {
+        for u in u0..=u1.min(width - 1) {
             if !mask[v * width + u] {
                 continue;
             }
@@ -76,7 +98,8 @@ fn area(q: &[Px]) -> f64 {
 }
 
 /// The largest-area quadrilateral with vertices on `hull` (in hull order), or `None` for fewer
-/// than four hull vertices. Long hulls are thinned to at most 64 evenly spaced vertices first.
+/// than four hull vertices. Long hulls are thinned to at most 64 evenly spaced vertices for the
+/// search, and each corner is then refined on the full hull.
 pub fn max_area_quad(hull: &[Px]) -> Option<[Px; 4]> {
     if hull.len() < 4 {
         return None;
@@ -89,27 +112,31 @@ pub fn max_area_quad(hull: &[Px]) -> Option<[Px; 4]> {
     }
     let tri = |a: usize, b: usize, c: usize| cross(h[a], h[b], h[c]).abs() / 2.0;
     let mut best = (0.0, [0usize; 4]);
+    // On a convex polygon the area of (i, j, k) is unimodal in j, and the best j moves forward
+    // with k: climb from the previous best instead of scanning (O(n^2) overall).
     for i in 0..n {
+        let mut j = i + 1;
+        let mut l = i + 3;
         for k in i + 2..n {
-            // Best j strictly between i and k, best l after k (wrapping to i).
-            let (mut bj, mut aj) = (i + 1, 0.0);
-            for j in i + 1..k {
-                let a = tri(i, j, k);
-                if a > aj {
-                    (bj, aj) = (j, a);
-                }
+            if j >= k {
+                j = k - 1;
             }
-            let (mut bl, mut al) = (None, 0.0);
-            for l in (k + 1..n).chain(0..i) {
-                let a = tri(k, l, i);
-                if a > al {
-                    (bl, al) = (Some(l), a);
-                }
+            while j + 1 < k && tri(i, j + 1, k) >= tri(i, j, k) {
+                j += 1;
             }
-            if let Some(l) = bl {
-                if aj + al > best.0 {
-                    best = (aj + al, [i, bj, k, l]);
-                }
+            if l <= k {
+                l = k + 1;
+            }
+            // l runs over k+1 .. i+n (indices wrap).
+            while l + 1 < i + n && tri(k, (l + 1) % n, i) >= tri(k, l % n, i) {
+                l += 1;
+            }
+            if l >= i + n {
+                continue;
+            }
+            let total = tri(i, j, k) + tri(k, l % n, i);
+            if total > best.0 {
+                best = (total, [i, j, k, l % n]);
             }
         }
     }
@@ -185,9 +212,70 @@ pub fn perimeter(polygon: &[Px]) -> f64 {
         .sum()
 }
 
-/// Ours: the largest quadrilateral on the mask's hull.
+/// Moves each corner to the intersection of lines fitted to the boundary pixels along its two
+/// sides, which puts corners at sub-pixel accuracy even where a sharp corner has no pixel.
+pub fn refine_corners(corners: [Px; 4], boundary: &[Px]) -> [Px; 4] {
+    // (point on the line, unit direction) per side i = corner i -> corner i + 1.
+    let mut lines = Vec::with_capacity(4);
+    for i in 0..4 {
+        let (a, b) = (corners[i], corners[(i + 1) % 4]);
+        let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+        let length = dx.hypot(dy).max(1e-9);
+        let (ux, uy) = (dx / length, dy / length);
+        let near: Vec<Px> = boundary
+            .iter()
+            .filter(|p| {
+                let (px, py) = (p[0] - a[0], p[1] - a[1]);
+                let along = px * ux + py * uy;
+                let off = (px * uy - py * ux).abs();
+                off < 1.5 && along > 0.15 * length && along < 0.85 * length
+            })
+            .copied()
+            .collect();
+        if near.len() < 3 {
+            lines.push(None);
+            continue;
+        }
+        let n = near.len() as f64;
+        let (mx, my) = (
+            near.iter().map(|p| p[0]).sum::<f64>() / n,
+            near.iter().map(|p| p[1]).sum::<f64>() / n,
+        );
+        let (mut sxx, mut sxy, mut syy) = (0.0, 0.0, 0.0);
+        for p in &near {
+            let (x, y) = (p[0] - mx, p[1] - my);
+            sxx += x * x;
+            sxy += x * y;
+            syy += y * y;
+        }
+        let angle = 0.5 * (2.0 * sxy).atan2(sxx - syy);
+        lines.push(Some(([mx, my], [angle.cos(), angle.sin()])));
+    }
+    let mut out = corners;
+    for (i, corner) in out.iter_mut().enumerate() {
+        let (Some((p, d)), Some((q, e))) = (lines[(i + 3) % 4], lines[i]) else {
+            continue;
+        };
+        let denom = d[0] * e[1] - d[1] * e[0];
+        if denom.abs() < 1e-6 {
+            continue;
+        }
+        let t = ((q[0] - p[0]) * e[1] - (q[1] - p[1]) * e[0]) / denom;
+        let candidate = [p[0] + d[0] * t, p[1] + d[1] * t];
+        // Keep the refinement local: a far jump means a side's fit went wrong.
+        if (candidate[0] - corner[0]).hypot(candidate[1] - corner[1]) < 4.0 {
+            *corner = candidate;
+        }
+    }
+    out
+}
+
+/// Ours: the largest quadrilateral on the mask's hull, its corners refined by intersecting lines
+/// fitted to the mask's sides.
 pub fn quad_ours(mask: &[bool], width: usize, height: usize) -> Option<[Px; 4]> {
-    max_area_quad(&convex_hull(&boundary(mask, width, height)))
+    let edge = boundary(mask, width, height);
+    let corners = max_area_quad(&convex_hull(&edge))?;
+    Some(refine_corners(corners, &edge))
 }
 
 /// The authors': Douglas-Peucker on the hull at 0.02 x perimeter, falling back to ours when that

@@ -1,0 +1,151 @@
+//! `ajar perceive` on a simulated view, and `ajar bench lift`.
+
+use std::process::Command;
+
+fn ajar(args: &[&str]) -> (bool, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_ajar"))
+        .args(args)
+        .output()
+        .expect("ajar runs");
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn perceive_lifts_the_simulators_labels_close_to_the_truth() {
+    let dir = std::env::temp_dir().join(format!("ajar-perceive-{}", std::process::id()));
+    let view = dir.join("view");
+    assert!(
+        ajar(&[
+            "scene",
+            "render",
+            "--seed",
+            "12",
+            "--out",
+            view.to_str().unwrap()
+        ])
+        .0
+    );
+    let f = |name: &str| view.join(name).to_str().unwrap().to_string();
+    let out = dir.join("out");
+    // The joint state the robot reported for this view (from view.json).
+    let view_file: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(view.join("view.json")).unwrap()).unwrap();
+    let joints = &view_file["joints"];
+    let state = serde_json::json!({
+        "name": ["joint_lift", "joint_arm", "joint_wrist_yaw", "joint_wrist_pitch", "joint_wrist_roll", "joint_gripper_finger_left", "joint_head_pan", "joint_head_tilt"],
+        "position": [joints["lift"], joints["arm"], joints["wrist_yaw"], joints["wrist_pitch"], joints["wrist_roll"], joints["gripper"], joints["head_pan"], joints["head_tilt"]],
+    });
+    std::fs::write(view.join("joint_state.json"), state.to_string()).unwrap();
+    let (ok, stdout, stderr) = ajar(&[
+        "perceive",
+        "--rgb",
+        &f("rgb.png"),
+        "--depth",
+        &f("depth.png"),
+        "--intrinsics",
+        &f("intrinsics.json"),
+        "--detections",
+        &f("labels.json"),
+        "--joint-state",
+        &f("joint_state.json"),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(ok, "{stderr}");
+    assert!(stdout.contains("lifted"), "{stdout}");
+    let result: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("articulations.json")).unwrap()).unwrap();
+    let labels: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(view.join("labels.json")).unwrap()).unwrap();
+    let lifted = result["articulations"].as_array().unwrap();
+    let skipped = result["skipped"].as_array().unwrap();
+    let truth: Vec<&serde_json::Value> = labels["objects"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|o| {
+            let (u, v) = (
+                o["handle_px"][0].as_f64().unwrap(),
+                o["handle_px"][1].as_f64().unwrap(),
+            );
+            (0.0..=639.0).contains(&u) && (0.0..=479.0).contains(&v)
+        })
+        .collect();
+    assert_eq!(lifted.len(), truth.len());
+    assert_eq!(
+        lifted.len() + skipped.len(),
+        labels["objects"].as_array().unwrap().len()
+    );
+    let (mut close, mut checked) = (0, 0);
+    for (a, t) in lifted.iter().zip(truth) {
+        for key in [
+            "kind",
+            "score",
+            "handle_orientation",
+            "handle_camera",
+            "normal_camera",
+            "axis_camera",
+            "radius",
+            "corners_camera",
+        ] {
+            assert!(a.get(key).is_some(), "{key}");
+        }
+        let d: f64 = (0..3)
+            .map(|i| {
+                (a["handle_camera"][i].as_f64().unwrap() - t["handle_camera"][i].as_f64().unwrap())
+                    .powi(2)
+            })
+            .sum::<f64>()
+            .sqrt();
+        // Fronts cut by the image border or with a hidden handle are lifted but not scored.
+        if t["handle_visible"].as_bool().unwrap() && t["visible_fraction"].as_f64().unwrap() > 0.6 {
+            checked += 1;
+            close += usize::from(d < 0.03);
+        }
+    }
+    assert!(
+        checked >= 1 && close == checked,
+        "only {close} of {checked} visible handles within 3 cm"
+    );
+    assert!(std::fs::metadata(out.join("overlay.png")).unwrap().len() > 1000);
+    // Images of different sizes are refused with both names.
+    let (ok, _, stderr) = ajar(&[
+        "perceive",
+        "--rgb",
+        &f("overlay.png"),
+        "--depth",
+        &f("depth.png"),
+        "--intrinsics",
+        &f("intrinsics.json"),
+        "--detections",
+        &f("labels.json"),
+    ]);
+    assert!(
+        !ok && stderr.contains("overlay.png") && stderr.contains("depth.png"),
+        "{stderr}"
+    );
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
+fn bench_lift_reports_both_methods() {
+    let (ok, stdout, stderr) = ajar(&["bench", "lift", "--n", "3", "--json"]);
+    assert!(ok, "{stderr}");
+    let bench: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    assert_eq!(bench["n"], 3);
+    for method in ["ours", "authors"] {
+        for key in [
+            "handle_err_m",
+            "normal_err_deg",
+            "axis_err_deg",
+            "radius_err_m",
+        ] {
+            assert!(bench[method][key].get("median").is_some(), "{method}.{key}");
+        }
+    }
+    assert!(bench["lift_ms_median"].as_f64().unwrap() > 0.0);
+}
