@@ -137,9 +137,8 @@ mod tests {
             })
             .collect();
         // 20% outliers (a handle standing 4 cm proud, depth spikes).
-        for k in 0..400 {
-            let p = points[k];
-            points[k] = p + normal.into_inner() * rng.random_range(0.03..0.3);
+        for p in points.iter_mut().take(400) {
+            *p += normal.into_inner() * rng.random_range(0.03..0.3);
         }
         let plane = ransac(&points, 0.01, 200, &mut rng).unwrap();
         let angle = plane.normal.dot(&normal).abs().min(1.0).acos().to_degrees();
