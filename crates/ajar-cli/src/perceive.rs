@@ -353,6 +353,8 @@ pub fn bench_lift(n: usize, json: bool) -> Result<String> {
     let mut variants: BTreeMap<i64, Errors> = BTreeMap::new();
     let (mut ours_failures, mut authors_failures) = (0, 0);
     let mut lift_ms = Vec::new();
+    let mut frame_ms = Vec::new();
+    let mut detections_per_frame = Vec::new();
     let mut views = 0;
     let mut seed = 1_000_000u64;
     while views < n {
@@ -424,6 +426,23 @@ pub fn bench_lift(n: usize, json: bool) -> Result<String> {
         }
         views += 1;
         let (w, h) = (view.rendered.width, view.rendered.height);
+        // Speed: every detection of the frame (ground truth 2-D), ours, as `ajar perceive` would.
+        let all: Vec<Detection> = view
+            .labels
+            .objects
+            .iter()
+            .filter_map(|o| {
+                let d = Detection {
+                    kind: o.kind,
+                    mask: ajar_core::mask::decode_rle(&o.mask_rle, &o.id).ok()?,
+                    handle_px: o.handle_px,
+                    handle_orientation: o.handle_orientation,
+                    score: 1.0,
+                    id: None,
+                };
+                keypoint_inside(&d, w, h).then_some(d)
+            })
+            .collect();
         let mask = ajar_core::mask::decode_rle(&label.mask_rle, &label.id)?;
         let detection = Detection {
             kind: label.kind,
@@ -445,6 +464,12 @@ pub fn bench_lift(n: usize, json: bool) -> Result<String> {
         };
         let kind = format!("{:?}", label.kind).to_lowercase();
         let entry = by_kind.entry(kind).or_default();
+        let frame_start = Instant::now();
+        for d in &all {
+            let _ = lift_ours(&[&view.depth_mm], &intrinsics, d, &settings);
+        }
+        frame_ms.push(frame_start.elapsed().as_secs_f64() * 1e3);
+        detections_per_frame.push(all.len() as f64);
         let start = Instant::now();
         match lift_ours(&[&view.depth_mm], &intrinsics, &detection, &settings) {
             Ok(l) => {
@@ -478,7 +503,9 @@ pub fn bench_lift(n: usize, json: bool) -> Result<String> {
         "n": views,
         "ours": method_stats(&ours, ours_failures),
         "authors": method_stats(&authors, authors_failures),
-        "lift_ms_median": stat(&lift_ms).median,
+        "lift_ms_median": stat(&frame_ms).median,
+        "lift_one_detection_ms_median": stat(&lift_ms).median,
+        "detections_per_frame_median": stat(&detections_per_frame).median,
         "ours_mask_eroded_5px": method_stats(variants.get(&-5).unwrap_or(&Errors::default()), 0),
         "ours_mask_dilated_5px": method_stats(variants.get(&5).unwrap_or(&Errors::default()), 0),
         "by_kind": by_kind.iter().map(|(k, (o, a))| (k.clone(), serde_json::json!({"ours": method_stats(o, 0), "authors": method_stats(a, 0), "n": o.handle.len()}))).collect::<BTreeMap<_, _>>(),
@@ -523,6 +550,11 @@ pub fn bench_lift(n: usize, json: bool) -> Result<String> {
     if let Some(e) = variants.get(&5) {
         text += &row("ours, mask dilated 5 px", e);
     }
-    text += &format!("lifting one detection: {:.2} ms median; failures ours {ours_failures}, authors {authors_failures}\n", stat(&lift_ms).median);
+    text += &format!(
+        "lifting all detections of a frame: {:.2} ms median ({} per frame); one detection {:.2} ms; failures ours {ours_failures}, authors {authors_failures}\n",
+        stat(&frame_ms).median,
+        stat(&detections_per_frame).median,
+        stat(&lift_ms).median
+    );
     Ok(text)
 }

@@ -27,7 +27,7 @@ use ajar_core::{Articulation, ArticulationKind, CameraIntrinsics, Error, HingeAx
 
 use crate::detection::Detection;
 use crate::plane::{self, Plane};
-use crate::quad::{quad_authors, quad_ours, Px};
+use crate::quad::{quad_authors, Px};
 
 /// Stand-off assumed when the handle's own depth is missing (m).
 const TYPICAL_STANDOFF_M: f64 = 0.035;
@@ -98,7 +98,7 @@ fn check_inputs(
     frames: &[&[u16]],
     k: &CameraIntrinsics,
     detection: &Detection,
-) -> Result<(usize, usize)> {
+) -> Result<(usize, usize, Bounds)> {
     let (w, h) = (k.width as usize, k.height as usize);
     if frames.is_empty() {
         return Err(Error::invalid("depth", "no depth frame given"));
@@ -118,9 +118,9 @@ fn check_inputs(
             format!("{} pixels for a {w}x{h} image", detection.mask.len()),
         ));
     }
-    if !detection.mask.iter().any(|&m| m) {
+    let Some(bounds) = crate::quad::mask_bounds(&detection.mask, w) else {
         return Err(Error::invalid("detection mask", "is empty"));
-    }
+    };
     let [u, v] = detection.handle_px;
     if !(u.is_finite() && v.is_finite())
         || u < 0.0
@@ -133,22 +133,23 @@ fn check_inputs(
             format!("({u}, {v}) lies outside the {w}x{h} image"),
         ));
     }
-    Ok((w, h))
+    Ok((w, h, bounds))
 }
+
+type Bounds = (usize, usize, usize, usize);
 
 fn mask_points(
     frames: &[&[u16]],
     k: &CameraIntrinsics,
     mask: &[bool],
+    (u0, v0, u1, v1): Bounds,
     max: usize,
     rng: &mut ChaCha8Rng,
 ) -> Result<Vec<Point3<f64>>> {
     let w = k.width as usize;
-    let mut indices: Vec<usize> = mask
-        .iter()
-        .enumerate()
-        .filter(|(i, &m)| m && depth_at(frames, *i).is_some())
-        .map(|(i, _)| i)
+    let mut indices: Vec<usize> = (v0..=v1)
+        .flat_map(|v| (u0..=u1).map(move |u| v * w + u))
+        .filter(|&i| mask[i] && depth_at(frames, i).is_some())
         .collect();
     if indices.len() < 10 {
         return Err(Error::invalid(
@@ -159,8 +160,15 @@ fn mask_points(
             ),
         ));
     }
+    // An even spread over the mask (every k-th valid pixel), then a light shuffle so that any
+    // prefix is itself spread out (RANSAC scores hypotheses on a prefix).
+    if indices.len() > max {
+        let stride = indices.len() as f64 / max as f64;
+        indices = (0..max)
+            .map(|k| indices[(k as f64 * stride) as usize])
+            .collect();
+    }
     indices.shuffle(rng);
-    indices.truncate(max);
     Ok(indices
         .iter()
         .map(|&i| {
@@ -271,9 +279,16 @@ pub fn lift_ours(
     detection: &Detection,
     settings: &LiftSettings,
 ) -> Result<Lifted> {
-    let (w, h) = check_inputs(frames, k, detection)?;
+    let (w, h, bounds) = check_inputs(frames, k, detection)?;
     let mut rng = ChaCha8Rng::seed_from_u64(settings.seed);
-    let points = mask_points(frames, k, &detection.mask, settings.max_points, &mut rng)?;
+    let points = mask_points(
+        frames,
+        k,
+        &detection.mask,
+        bounds,
+        settings.max_points,
+        &mut rng,
+    )?;
     let plane = plane::ransac(
         &points,
         settings.plane_threshold,
@@ -297,7 +312,7 @@ pub fn lift_ours(
         normal,
         offset: normal.dot(&anchor),
     };
-    let quad = quad_ours(&detection.mask, w, h)
+    let quad = crate::quad::quad_ours_within(&detection.mask, w, h, bounds)
         .ok_or_else(|| Error::invalid("detection mask", "too small to have four corners"))?;
     let mut lifted = [Point3::origin(); 4];
     for (c, px) in lifted.iter_mut().zip(quad.iter()) {
@@ -370,9 +385,9 @@ pub fn lift_authors(
     detection: &Detection,
     settings: &LiftSettings,
 ) -> Result<Lifted> {
-    let (w, h) = check_inputs(frames, k, detection)?;
+    let (w, h, bounds) = check_inputs(frames, k, detection)?;
     let mut rng = ChaCha8Rng::seed_from_u64(settings.seed);
-    let points = mask_points(frames, k, &detection.mask, 1000, &mut rng)?;
+    let points = mask_points(frames, k, &detection.mask, bounds, 1000, &mut rng)?;
     let mut plane = plane::fit(&points)
         .ok_or_else(|| Error::invalid("depth", "the points inside the mask do not span a plane"))?;
     for _ in 0..5 {

@@ -16,13 +16,10 @@ fn cross(o: Px, a: Px, b: Px) -> f64 {
 /// Pixel centres on the mask's boundary (mask pixels with a 4-neighbour outside the mask).
 /// The rows and columns (inclusive) a row-major mask touches, `None` if it is empty.
 pub fn mask_bounds(mask: &[bool], width: usize) -> Option<(usize, usize, usize, usize)> {
-    let rows: Vec<usize> = mask
-        .chunks(width)
-        .enumerate()
-        .filter(|(_, row)| row.contains(&true))
-        .map(|(v, _)| v)
-        .collect();
-    let (&v0, &v1) = (rows.first()?, rows.last()?);
+    // An OR-fold without early exit vectorises; most rows of a detection's mask are empty.
+    let occupied = |row: &[bool]| row.iter().fold(false, |a, &b| a | b);
+    let v0 = mask.chunks(width).position(occupied)?;
+    let v1 = mask.chunks(width).rposition(occupied)?;
     let (mut u0, mut u1) = (width, 0);
     for row in mask.chunks(width).take(v1 + 1).skip(v0) {
         if let (Some(a), Some(b)) = (row.iter().position(|&m| m), row.iter().rposition(|&m| m)) {
@@ -32,26 +29,38 @@ pub fn mask_bounds(mask: &[bool], width: usize) -> Option<(usize, usize, usize, 
     Some((u0, v0, u1, v1))
 }
 
+/// Pixel centres on the mask's boundary (mask pixels with a 4-neighbour outside the mask).
 pub fn boundary(mask: &[bool], width: usize, height: usize) -> Vec<Px> {
+    match mask_bounds(mask, width) {
+        Some(bounds) => boundary_within(mask, width, height, bounds),
+        None => Vec::new(),
+    }
+}
+
+/// [`boundary`] for a mask whose bounds (from [`mask_bounds`]) are known.
+pub fn boundary_within(
+    mask: &[bool],
+    width: usize,
+    height: usize,
+    (u0, v0, u1, v1): (usize, usize, usize, usize),
+) -> Vec<Px> {
     let mut out = Vec::new();
-    // Only the rows and columns the mask touches.
-    let Some((u0, v0, u1, v1)) = mask_bounds(mask, width) else {
-        return out;
-    };
     for v in v0..=v1.min(height - 1) {
+        let row = v * width;
         for u in u0..=u1.min(width - 1) {
-            if !mask[v * width + u] {
+            let i = row + u;
+            if !mask[i] {
                 continue;
             }
-            let outside = |du: i64, dv: i64| {
-                let (x, y) = (u as i64 + du, v as i64 + dv);
-                x < 0
-                    || y < 0
-                    || x >= width as i64
-                    || y >= height as i64
-                    || !mask[y as usize * width + x as usize]
-            };
-            if outside(1, 0) || outside(-1, 0) || outside(0, 1) || outside(0, -1) {
+            let edge = u == 0
+                || u + 1 == width
+                || v == 0
+                || v + 1 == height
+                || !mask[i - 1]
+                || !mask[i + 1]
+                || !mask[i - width]
+                || !mask[i + width];
+            if edge {
                 out.push([u as f64, v as f64]);
             }
         }
@@ -273,7 +282,17 @@ pub fn refine_corners(corners: [Px; 4], boundary: &[Px]) -> [Px; 4] {
 /// Ours: the largest quadrilateral on the mask's hull, its corners refined by intersecting lines
 /// fitted to the mask's sides.
 pub fn quad_ours(mask: &[bool], width: usize, height: usize) -> Option<[Px; 4]> {
-    let edge = boundary(mask, width, height);
+    quad_ours_within(mask, width, height, mask_bounds(mask, width)?)
+}
+
+/// [`quad_ours`] for a mask whose bounds are known.
+pub fn quad_ours_within(
+    mask: &[bool],
+    width: usize,
+    height: usize,
+    bounds: (usize, usize, usize, usize),
+) -> Option<[Px; 4]> {
+    let edge = boundary_within(mask, width, height, bounds);
     let corners = max_area_quad(&convex_hull(&edge))?;
     Some(refine_corners(corners, &edge))
 }
