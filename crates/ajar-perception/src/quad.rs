@@ -13,7 +13,6 @@ fn cross(o: Px, a: Px, b: Px) -> f64 {
     (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
 }
 
-/// Pixel centres on the mask's boundary (mask pixels with a 4-neighbour outside the mask).
 /// The rows and columns (inclusive) a row-major mask touches, `None` if it is empty.
 pub fn mask_bounds(mask: &[bool], width: usize) -> Option<(usize, usize, usize, usize)> {
     // An OR-fold without early exit vectorises; most rows of a detection's mask are empty.
