@@ -1,18 +1,8 @@
 //! `ajar perceive` on a simulated view, and `ajar bench lift`.
 
-use std::process::Command;
+mod common;
 
-fn ajar(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_ajar"))
-        .args(args)
-        .output()
-        .expect("ajar runs");
-    (
-        out.status.success(),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+use common::ajar;
 
 #[test]
 fn perceive_lifts_the_simulators_labels_close_to_the_truth() {

@@ -1,18 +1,8 @@
 //! `ajar plan` and `ajar bench plan` through the real binary.
 
-use std::process::Command;
+mod common;
 
-fn ajar(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_ajar"))
-        .args(args)
-        .output()
-        .expect("ajar runs");
-    (
-        out.status.success(),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+use common::ajar;
 
 fn example(name: &str) -> String {
     format!("{}/../../docs/examples/{name}", env!("CARGO_MANIFEST_DIR"))

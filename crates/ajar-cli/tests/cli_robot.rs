@@ -1,18 +1,8 @@
 //! End-to-end tests of `ajar robot` and `ajar bench robot` through the real binary.
 
-use std::process::Command;
+mod common;
 
-fn ajar(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_ajar"))
-        .args(args)
-        .output()
-        .expect("ajar runs");
-    (
-        out.status.success(),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+use common::ajar;
 
 const REACH: &str = "joint_lift=0.5,joint_arm=0.3,joint_wrist_yaw=0.2,joint_wrist_pitch=-0.4,\
                      joint_wrist_roll=1.0,joint_head_pan=-0.5,joint_head_tilt=-0.3";

@@ -1,19 +1,9 @@
 //! `ajar scene render|show` and `ajar bench sim` through the real binary.
 
 use std::path::PathBuf;
-use std::process::Command;
+mod common;
 
-fn ajar(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_ajar"))
-        .args(args)
-        .output()
-        .expect("ajar runs");
-    (
-        out.status.success(),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+use common::ajar;
 
 fn temp(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("ajar-cli-{name}-{}", std::process::id()));

@@ -298,6 +298,31 @@ fn judge(
     (close && collision_free, collision_free, reason)
 }
 
+/// Judges one solved waypoint and packs it for the report.
+#[allow(clippy::too_many_arguments)]
+fn waypoint_result(
+    target: &EeTarget,
+    base: &BasePose,
+    q: &Configuration,
+    position: f64,
+    yaw: f64,
+    clearance: &Option<Clearance>,
+    at_limit: Option<&str>,
+) -> WaypointResult {
+    let (reached, collision_free, reason) = judge(position, yaw, clearance, at_limit);
+    WaypointResult {
+        target_base: [target.position.x, target.position.y, target.position.z],
+        reached,
+        q: WholeBodyQ::new(base, q),
+        position_residual_m: position,
+        yaw_residual_rad: yaw,
+        collision_free,
+        clearance_m: clearance.as_ref().map(|c| c.distance),
+        reason,
+        opening: target.opening,
+    }
+}
+
 /// Solves every waypoint from one navigation pose.
 fn solve_from(
     model: &StretchModel,
@@ -318,23 +343,17 @@ fn solve_from(
             let mut previous: Vars = problem.initial_guess(&targets[0]);
             for (k, target) in targets.iter().enumerate() {
                 let solution = problem.solve(target, &previous, &previous);
-                let (reached, collision_free, reason) = judge(
+                let result = waypoint_result(
+                    target,
+                    &solution.base,
+                    &solution.q,
                     solution.position_residual,
                     solution.yaw_residual,
                     &solution.clearance,
                     solution.at_limit,
                 );
-                out.push(WaypointResult {
-                    target_base: [target.position.x, target.position.y, target.position.z],
-                    reached,
-                    q: WholeBodyQ::new(&solution.base, &solution.q),
-                    position_residual_m: solution.position_residual,
-                    yaw_residual_rad: solution.yaw_residual,
-                    collision_free,
-                    clearance_m: solution.clearance.as_ref().map(|c| c.distance),
-                    reason,
-                    opening: target.opening,
-                });
+                let reached = result.reached;
+                out.push(result);
                 // A failed waypoint does not drag the next from a bad start.
                 if reached || k == 0 {
                     previous = solution.vars;
@@ -347,8 +366,9 @@ fn solve_from(
                 ..Default::default()
             };
             let mut q = zero;
-            q.lift =
-                (targets[0].position.z - model.grasp_center(&zero).translation.z).clamp(0.0, 1.1);
+            let lift = model.joint(ajar_robot::DriverJoint::Lift).limits;
+            q.lift = (targets[0].position.z - model.grasp_center(&zero).translation.z)
+                .clamp(lift.lower, lift.upper);
             let mut base = *nav;
             for target in targets {
                 let s = baseline::solve(
@@ -360,19 +380,15 @@ fn solve_from(
                     &q,
                     settings.seqik.margin,
                 );
-                let (reached, collision_free, reason) =
-                    judge(s.position_residual, s.yaw_residual, &s.clearance, None);
-                out.push(WaypointResult {
-                    target_base: [target.position.x, target.position.y, target.position.z],
-                    reached,
-                    q: WholeBodyQ::new(&s.base, &s.q),
-                    position_residual_m: s.position_residual,
-                    yaw_residual_rad: s.yaw_residual,
-                    collision_free,
-                    clearance_m: s.clearance.as_ref().map(|c| c.distance),
-                    reason,
-                    opening: target.opening,
-                });
+                out.push(waypoint_result(
+                    target,
+                    &s.base,
+                    &s.q,
+                    s.position_residual,
+                    s.yaw_residual,
+                    &s.clearance,
+                    None,
+                ));
                 base = s.base;
                 q = s.q;
             }

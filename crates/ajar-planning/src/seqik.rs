@@ -286,14 +286,7 @@ impl Problem<'_> {
         }
         let (e, _) = self.task(&v, target);
         let (base, q) = self.pose(&v, target.roll);
-        let names = [
-            "base_translation",
-            "base_rotation",
-            "joint_lift",
-            "joint_arm",
-            "joint_wrist_yaw",
-            "joint_wrist_pitch",
-        ];
+        let names = ajar_robot::WHOLE_BODY_DOFS;
         let at_limit = (2..6)
             .find(|&k| (v[k] - lim.lower[k]).abs() < 1e-9 || (v[k] - lim.upper[k]).abs() < 1e-9)
             .map(|k| names[k]);
