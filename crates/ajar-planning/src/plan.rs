@@ -324,13 +324,23 @@ fn waypoint_result(
 }
 
 /// Solves every waypoint from one navigation pose.
+///
+/// With `must_beat`, gives up (returning the waypoints so far) once even reaching every remaining
+/// waypoint could not reach more than `must_beat`: the base-pose search only keeps improvements.
 fn solve_from(
     model: &StretchModel,
     collision: &CollisionModel,
     targets: &[EeTarget],
     nav: &BasePose,
     settings: &PlanSettings,
+    must_beat: Option<usize>,
 ) -> Vec<WaypointResult> {
+    let hopeless = |out: &[WaypointResult]| {
+        must_beat.is_some_and(|best| {
+            let reached = out.iter().filter(|w| w.reached).count();
+            reached + (targets.len() - out.len()) <= best
+        })
+    };
     let mut out = Vec::with_capacity(targets.len());
     match settings.solver {
         Solver::Ajar => {
@@ -357,6 +367,9 @@ fn solve_from(
                 // A failed waypoint does not drag the next from a bad start.
                 if reached || k == 0 {
                     previous = solution.vars;
+                }
+                if hopeless(&out) {
+                    break;
                 }
             }
         }
@@ -422,7 +435,7 @@ pub fn plan(
     let all = targets.len();
     let score = |waypoints: &[WaypointResult]| waypoints.iter().filter(|w| w.reached).count();
     let mut best_nav = table;
-    let mut waypoints = solve_from(model, &collision, &targets, &table, settings);
+    let mut waypoints = solve_from(model, &collision, &targets, &table, settings, None);
     let mut best = if handle_in_view(model, &table, &handle) {
         score(&waypoints)
     } else {
@@ -431,13 +444,17 @@ pub fn plan(
     let mut tried = 1;
     let mut table_used = true;
     if settings.search && settings.solver == Solver::Ajar && best < all {
-        let candidates = navigation::candidates(articulation)?;
+        // The table's own pose was just tried.
+        let candidates: Vec<BasePose> = navigation::candidates(articulation)?
+            .into_iter()
+            .filter(|c| *c != table)
+            .collect();
         let mut best_waypoints = None;
         let found = navigation::search(&candidates, all, |nav| {
             if !handle_in_view(model, nav, &handle) {
                 return 0;
             }
-            let w = solve_from(model, &collision, &targets, nav, settings);
+            let w = solve_from(model, &collision, &targets, nav, settings, Some(best));
             let s = score(&w);
             if s > best {
                 best = s;
