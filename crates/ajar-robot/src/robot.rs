@@ -10,7 +10,7 @@ use std::time::Duration;
 
 use serde::{Deserialize, Serialize};
 
-use ajar_core::{JointState, Result, RgbdFrame};
+use ajar_core::{BasePose, JointState, Result, RgbdFrame};
 
 use crate::stretch::DriverJoint;
 
@@ -86,6 +86,10 @@ pub trait Robot {
 
     /// Turns the base in place by `angle_rad` (positive = counter-clockwise from above).
     fn rotate_base(&mut self, angle_rad: f64, timeout: Duration) -> Result<MoveOutcome>;
+
+    /// Where the base believes it is: wheel odometry integrated since start-up, in the odometry
+    /// frame (`/odom` on the real robot). On carpet this drifts from the truth.
+    fn base_odometry(&mut self) -> Result<BasePose>;
 
     /// Stops every motion now.
     fn stop(&mut self) -> Result<()>;

@@ -46,6 +46,9 @@ pub struct SimRobot {
     pub violations: Vec<String>,
     /// Simulated time spent in motions (s).
     pub motion_time_s: f64,
+    /// The base pose odometry reports: the start pose plus every commanded motion, without the
+    /// floor's error.
+    odometry: BasePose,
 }
 
 impl SimRobot {
@@ -76,6 +79,7 @@ impl SimRobot {
             last_velocity: Configuration::default(),
             violations: Vec::new(),
             motion_time_s: 0.0,
+            odometry: BasePose::default(),
         }
     }
 
@@ -149,10 +153,13 @@ impl SimRobot {
         self.filtered_effort
     }
 
+    /// Drives the true base at (forward, turn) for `duration`; odometry integrates the commanded
+    /// `believed` (forward, turn) instead, as wheel encoders would on a slipping floor.
     fn drive_base(
         &mut self,
         forward: f64,
         turn: f64,
+        believed: (f64, f64),
         duration: f64,
         timeout: Duration,
     ) -> Result<MoveOutcome> {
@@ -165,6 +172,12 @@ impl SimRobot {
             }
             let before = self.physics.base;
             self.step(&still, (forward, turn));
+            let dt = self.physics.params.dt;
+            let o = &mut self.odometry;
+            let yaw = o.yaw + 0.5 * believed.1 * dt;
+            o.x += believed.0 * yaw.cos() * dt;
+            o.y += believed.0 * yaw.sin() * dt;
+            o.yaw += believed.1 * dt;
             if let Err(why) = base_fits(&self.scene, &self.physics.base) {
                 self.physics.base = before;
                 return Ok(MoveOutcome::Contact {
@@ -326,7 +339,13 @@ impl Robot for SimRobot {
         let (scale, drift_per_m) = self.floor_error(false);
         let duration = distance_m.abs() / speed;
         let forward = distance_m.signum() * speed * scale;
-        self.drive_base(forward, forward * drift_per_m, duration, timeout)
+        self.drive_base(
+            forward,
+            forward * drift_per_m,
+            (distance_m.signum() * speed, 0.0),
+            duration,
+            timeout,
+        )
     }
 
     fn rotate_base(&mut self, angle_rad: f64, timeout: Duration) -> Result<MoveOutcome> {
@@ -336,7 +355,17 @@ impl Robot for SimRobot {
         let rate = BASE.navigation_speed.1;
         let (scale, _) = self.floor_error(true);
         let duration = angle_rad.abs() / rate;
-        self.drive_base(0.0, angle_rad.signum() * rate * scale, duration, timeout)
+        self.drive_base(
+            0.0,
+            angle_rad.signum() * rate * scale,
+            (0.0, angle_rad.signum() * rate),
+            duration,
+            timeout,
+        )
+    }
+
+    fn base_odometry(&mut self) -> Result<BasePose> {
+        Ok(self.odometry)
     }
 
     fn stop(&mut self) -> Result<()> {

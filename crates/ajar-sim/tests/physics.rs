@@ -325,6 +325,8 @@ fn carpet_makes_rotations_fall_short() {
         let start = robot.true_base().yaw;
         robot.rotate_base(1.0, Duration::from_secs(30)).unwrap();
         shortfalls.push(1.0 - (robot.true_base().yaw - start));
+        // Odometry believes the command was carried out in full.
+        assert!((robot.base_odometry().unwrap().yaw - 1.0).abs() < 0.01);
     }
     assert!(shortfalls[0] < 0.02, "tile {}", shortfalls[0]);
     assert!(shortfalls[1] > 0.04, "carpet {}", shortfalls[1]);
