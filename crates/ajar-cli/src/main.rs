@@ -7,6 +7,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod bench;
+mod demo;
 mod perceive;
 mod plan;
 mod robot;
@@ -28,6 +29,15 @@ enum Command {
     /// Inspect the robot model: joints and limits, forward kinematics, URDF export.
     #[command(subcommand)]
     Robot(RobotCommand),
+    /// Open a cabinet in the simulator and write a report (report.html, episode.json, images).
+    Demo {
+        /// Scene seed.
+        #[arg(long, default_value_t = 12)]
+        seed: u64,
+        /// Output folder.
+        #[arg(long, default_value = "out/demo")]
+        out: PathBuf,
+    },
     /// Simulated scenes: render a generated room, or show a saved or imported one.
     #[command(subcommand)]
     Scene(SceneCommand),
@@ -208,6 +218,7 @@ fn main() -> ExitCode {
         Command::Robot(RobotCommand::Urdf { urdf, out }) => {
             robot::export(urdf.as_deref(), out.as_deref())
         }
+        Command::Demo { seed, out } => demo::demo(seed, &out),
         Command::Scene(SceneCommand::Render { seed, out }) => scene::render(seed, &out),
         Command::Scene(SceneCommand::Show { scene, seed, out }) => scene::show(&scene, seed, &out),
         Command::Bench(BenchCommand::Sim { json, frames }) => bench::sim(json, frames),

@@ -106,7 +106,7 @@ fn draw_box(
 
 /// Top-down (left) and side (right) views of the robot at the first, middle and last waypoints
 /// against the scene, with every waypoint's target.
-fn draw_plan(model: &StretchModel, result: &Plan, scene: &[Primitive]) -> RgbImage {
+pub fn draw_plan(model: &StretchModel, result: &Plan, scene: &[Primitive]) -> RgbImage {
     use nalgebra::{Point3, Vector3};
     let (w, h) = (1200usize, 600usize);
     let mut img = RgbImage::new(w, h);

@@ -6,10 +6,13 @@
 //! steps until contact; left-hinged doors retract, turn the base a degree and extend again).
 //! Every motion is bounded in distance, angle, steps and time, and ends with a reason.
 //!
-//! Not here yet: perception and planning glue, grasp, pull and the outcome (issue 6 continues).
+//! [`open_front`] chains them into one attempt: perceive, plan, navigate, look again and replan,
+//! pre-grasp, correct by touch, grasp, pull, with a stage and a reason for any failure.
 
 pub mod contact;
 pub mod navigate;
+pub mod skill;
 
 pub use contact::{correct_by_touch, CorrectionReport, CorrectionSettings};
 pub use navigate::{navigate, NavigationReport, NavigationSettings};
+pub use skill::{open_front, Attempt, SkillSettings, Stage};

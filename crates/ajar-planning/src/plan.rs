@@ -142,6 +142,9 @@ pub struct PlanSettings {
     pub baseline: BaselineSettings,
     /// Search nearby base poses when the table's falls short (ours only; the authors did not).
     pub search: bool,
+    /// Plan from this base pose instead of the table's (no search): for replanning where the
+    /// robot already stands.
+    pub fixed_navigation: Option<BasePose>,
 }
 
 impl Default for PlanSettings {
@@ -152,6 +155,7 @@ impl Default for PlanSettings {
             seqik: SeqIkSettings::default(),
             baseline: BaselineSettings::default(),
             search: true,
+            fixed_navigation: None,
         }
     }
 }
@@ -430,7 +434,10 @@ pub fn plan(
     articulation.validate("articulation")?;
     let targets = end_effector_targets(articulation, &settings.trajectory)?;
     let collision = CollisionModel::new(model, scene, articulation);
-    let table = navigation::table_target(articulation)?;
+    let table = match settings.fixed_navigation {
+        Some(pose) => pose,
+        None => navigation::table_target(articulation)?,
+    };
     let handle = articulation.handle_position;
     let all = targets.len();
     let score = |waypoints: &[WaypointResult]| waypoints.iter().filter(|w| w.reached).count();
@@ -443,7 +450,11 @@ pub fn plan(
     };
     let mut tried = 1;
     let mut table_used = true;
-    if settings.search && settings.solver == Solver::Ajar && best < all {
+    if settings.search
+        && settings.fixed_navigation.is_none()
+        && settings.solver == Solver::Ajar
+        && best < all
+    {
         // The table's own pose was just tried.
         let candidates: Vec<BasePose> = navigation::candidates(articulation)?
             .into_iter()

@@ -387,7 +387,9 @@ impl Physics {
             if !(across_ok && depth_ok && aligned) {
                 continue;
             }
-            let shallow = ((local.x.abs() - 0.005).max(0.0) / 0.015).min(1.0);
+            // Only a shallow grasp (the bar toward the fingertips) loses hold; a bar deeper toward
+            // the palm still lies between the pads.
+            let shallow = ((local.x - 0.005).max(0.0) / 0.015).min(1.0);
             let depth_quality = 1.0 - shallow;
             let end_distance = (t.min(1.0 - t) * ab.norm()).max(0.0);
             let along_quality = if ab.norm() < 0.05 {

@@ -26,6 +26,9 @@ use crate::view::{base_fits, render_view, Placement};
 /// How long a guarded joint's effort must stay past its threshold before it stops (s).
 pub const CONTACT_DWELL_S: f64 = 0.05;
 
+/// Gripper servo load reported while squeezing a handle (percent).
+pub const GRIPPER_HOLDING_LOAD_PCT: f64 = 35.0;
+
 /// The simulated robot in its world.
 pub struct SimRobot {
     /// The world.
@@ -86,6 +89,45 @@ impl SimRobot {
     /// The scene.
     pub fn scene(&self) -> &Scene {
         &self.scene
+    }
+
+    /// Ground-truth labels of what the head camera sees now (the "gt2d" detector).
+    pub fn current_labels(&self) -> crate::labels::Labels {
+        let placement = Placement {
+            base: self.physics.base,
+            joints: self.physics.joints,
+        };
+        render_view(
+            &self.scene,
+            &self.physics.front_positions(),
+            &placement,
+            &self.physics.model,
+            &self.intrinsics,
+            &SensorNoise::NONE,
+            &self.render_settings,
+            0,
+            None,
+        )
+        .labels
+    }
+
+    /// The planning scene near the robot in its current (true) base frame: the simulator's
+    /// geometry, as a map or a scan would give it.
+    pub fn planning_scene_in_base(&self, radius: f64) -> Vec<ajar_core::Primitive> {
+        let room_from_base = self.physics.base.world_from_base();
+        let centre = nalgebra::Point3::new(self.physics.base.x, self.physics.base.y, 0.5);
+        crate::world::planning_scene(
+            &self.scene,
+            &self.physics.front_positions(),
+            &centre,
+            radius,
+        )
+        .into_iter()
+        .map(|p| ajar_core::Primitive {
+            frame_from_shape: room_from_base.inverse() * p.frame_from_shape,
+            ..p
+        })
+        .collect()
     }
 
     /// The true base pose in the room (ground truth; a real robot only has odometry).
@@ -229,6 +271,14 @@ impl Robot for SimRobot {
             state.effort.push(match joint {
                 DriverJoint::Lift => self.filtered_effort.0,
                 DriverJoint::Arm => self.filtered_effort.1,
+                // The gripper servo's load (percent): squeezing a handle, or nothing.
+                DriverJoint::Gripper => {
+                    if self.physics.grasp.is_some() {
+                        GRIPPER_HOLDING_LOAD_PCT
+                    } else {
+                        0.0
+                    }
+                }
                 _ => 0.0,
             });
         }

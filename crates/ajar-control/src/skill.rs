@@ -1,0 +1,357 @@
+//! One attempt at opening a front: perceive, plan, navigate, look again, pre-grasp, touch, grasp,
+//! pull. Written against [`Robot`], with perception's 2-D detections and the planning scene coming
+//! from the caller (the simulator's ground truth today, the learned detector and a map later).
+
+use std::time::Duration;
+
+use nalgebra::{Point3, Vector3};
+use serde::Serialize;
+
+use ajar_core::{Articulation, BasePose, Error, Primitive, Result, RgbdFrame};
+use ajar_perception::{keypoint_inside, lift_ours, Detection, LiftSettings};
+use ajar_planning::{plan, Plan, PlanSettings};
+use ajar_robot::{Configuration, DriverJoint, JointGoal, MoveOutcome, Robot, StretchModel};
+
+use crate::contact::{correct_by_touch, CorrectionSettings};
+use crate::navigate::{navigate, NavigationSettings};
+
+/// Where an attempt failed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Stage {
+    /// No usable detection or lifting failed.
+    Perception,
+    /// No plan reaching 7 of 10 waypoints.
+    Planning,
+    /// The base could not get there.
+    Navigation,
+    /// Touch found nothing.
+    Contact,
+    /// The gripper closed on nothing.
+    Grasp,
+    /// The handle was lost or the front stopped following.
+    Pull,
+}
+
+/// Knobs of the skill.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SkillSettings {
+    /// Navigation bounds.
+    pub navigation: NavigationSettings,
+    /// Touch bounds.
+    pub correction: CorrectionSettings,
+    /// Correct by touch (off for the ablation).
+    pub contact_correction: bool,
+    /// How far short of the planned grasp the arm stops before touching (m).
+    pub approach_gap_m: f64,
+    /// Gripper angle when open / closed (rad).
+    pub gripper_open: f64,
+    /// Gripper angle commanded to close.
+    pub gripper_closed: f64,
+    /// Gripper load that means a handle is held (percent).
+    pub holding_load_pct: f64,
+    /// Timeout of a joint motion (s).
+    pub motion_timeout_s: f64,
+}
+
+impl Default for SkillSettings {
+    fn default() -> Self {
+        Self {
+            navigation: NavigationSettings::default(),
+            correction: CorrectionSettings::default(),
+            contact_correction: true,
+            approach_gap_m: 0.03,
+            gripper_open: 0.3,
+            gripper_closed: -0.25,
+            holding_load_pct: 10.0,
+            motion_timeout_s: 20.0,
+        }
+    }
+}
+
+/// What happened.
+#[derive(Debug, Clone, Serialize)]
+pub struct Attempt {
+    /// Waypoints executed (of the plan's).
+    pub waypoints_executed: usize,
+    /// Where it failed, if it did.
+    pub stage: Option<Stage>,
+    /// Why.
+    pub reason: Option<String>,
+    /// The target as first perceived (start base frame).
+    #[serde(skip)]
+    pub articulation: Option<Articulation>,
+    /// The plan executed (frame where the robot stood after navigating).
+    pub plan: Option<Plan>,
+    /// Camera frames: before navigation, after navigation, pre-grasp, mid-pull, after the pull.
+    #[serde(skip)]
+    pub frames: Vec<(String, RgbdFrame)>,
+    /// Contact correction found contact after this much extension (m).
+    pub contact_extension_m: Option<f64>,
+    /// How far the target had moved when seen again after navigating (m).
+    pub look_again_shift_m: Option<f64>,
+}
+
+impl Attempt {
+    fn fail(mut self, stage: Stage, reason: impl Into<String>) -> Attempt {
+        self.stage = Some(stage);
+        self.reason = Some(reason.into());
+        self
+    }
+}
+
+/// Lifts the detection nearest the image centre (where the head points) into base_link.
+fn perceive<R: Robot>(
+    robot: &mut R,
+    model: &StretchModel,
+    detect: &mut dyn FnMut(&mut R) -> Result<Vec<Detection>>,
+    expected: Option<&Point3<f64>>,
+) -> Result<(Articulation, RgbdFrame)> {
+    let frame = robot.camera_frame()?;
+    let state = robot.joint_state()?;
+    let q = model.configuration_from_joint_state(&state, "joint state")?;
+    let base_from_camera = model.base_from_camera(q.head_pan, q.head_tilt);
+    let up = base_from_camera.inverse().rotation * Vector3::z();
+    let k = &frame.intrinsics;
+    let (w, h) = (k.width as usize, k.height as usize);
+    let detections: Vec<Detection> = detect(robot)?
+        .into_iter()
+        .filter(|d| keypoint_inside(d, w, h))
+        .collect();
+    let settings = LiftSettings {
+        up_camera: Some(up),
+        ..LiftSettings::default()
+    };
+    let mut best: Option<(f64, Articulation)> = None;
+    for d in &detections {
+        let Ok(lifted) = lift_ours(&[&frame.depth_mm], k, d, &settings) else {
+            continue;
+        };
+        let a = lifted
+            .articulation
+            .transformed(&base_from_camera, "base_link");
+        let score = match expected {
+            Some(e) => (a.handle_position - e).norm(),
+            None => (d.handle_px[0] - k.cx).hypot(d.handle_px[1] - k.cy) / k.fx,
+        };
+        if best.as_ref().is_none_or(|(s, _)| score < *s) {
+            best = Some((score, a));
+        }
+    }
+    let (_, a) = best.ok_or_else(|| Error::Infeasible {
+        what: "perceiving the target".into(),
+        why: format!("none of {} detections could be lifted", detections.len()),
+    })?;
+    Ok((a, frame))
+}
+
+fn head_at<R: Robot>(robot: &mut R, model: &StretchModel, target_base: &Point3<f64>) -> Result<()> {
+    let (pan, tilt) = model.head_angles_to_look_at(target_base);
+    robot.move_joints(
+        &[
+            JointGoal::to(DriverJoint::HeadPan, pan),
+            JointGoal::to(DriverJoint::HeadTilt, tilt),
+        ],
+        Duration::from_secs(10),
+    )?;
+    Ok(())
+}
+
+/// The base motion between two whole-body poses (both in one frame), as a navigation target in
+/// the first one's base frame.
+fn relative(from: &BasePose, to: &BasePose) -> BasePose {
+    let p = from.world_from_base().inverse() * Point3::new(to.x, to.y, 0.0);
+    BasePose::new(p.x, p.y, to.yaw - from.yaw)
+}
+
+fn holding<R: Robot>(robot: &mut R, settings: &SkillSettings) -> Result<bool> {
+    let state = robot.joint_state()?;
+    Ok(state.effort_of(DriverJoint::Gripper.name()).unwrap_or(0.0) >= settings.holding_load_pct)
+}
+
+fn arm_goals(q: &Configuration) -> Vec<JointGoal> {
+    vec![
+        JointGoal::to(DriverJoint::Lift, q.lift),
+        JointGoal::to(DriverJoint::WristYaw, q.wrist_yaw),
+        JointGoal::to(DriverJoint::WristPitch, q.wrist_pitch),
+        JointGoal::to(DriverJoint::WristRoll, q.wrist_roll),
+    ]
+}
+
+/// One attempt. `detect` returns the 2-D detections of what the camera sees now; `scene` the
+/// planning scene in the robot's current base frame.
+pub fn open_front<R: Robot>(
+    robot: &mut R,
+    model: &StretchModel,
+    detect: &mut dyn FnMut(&mut R) -> Result<Vec<Detection>>,
+    scene: &mut dyn FnMut(&mut R) -> Result<Vec<Primitive>>,
+    settings: &SkillSettings,
+) -> Result<Attempt> {
+    let mut attempt = Attempt {
+        waypoints_executed: 0,
+        stage: None,
+        reason: None,
+        articulation: None,
+        plan: None,
+        frames: Vec::new(),
+        contact_extension_m: None,
+        look_again_shift_m: None,
+    };
+    let timeout = Duration::from_secs_f64(settings.motion_timeout_s);
+    // 1. Perceive from where the robot stands.
+    let (articulation, frame) = match perceive(robot, model, detect, None) {
+        Ok(x) => x,
+        Err(e) => return Ok(attempt.fail(Stage::Perception, e.to_string())),
+    };
+    attempt.frames.push(("before navigation".into(), frame));
+    attempt.articulation = Some(articulation.clone());
+    // 2. Plan, to know where to stand.
+    let first = match plan(
+        model,
+        &articulation,
+        &scene(robot)?,
+        &PlanSettings::default(),
+    ) {
+        Ok(p) if p.success() => p,
+        Ok(p) => {
+            return Ok(attempt.fail(
+                Stage::Planning,
+                format!(
+                    "only {} of {} waypoints reachable",
+                    p.reached_count,
+                    p.waypoints.len()
+                ),
+            ))
+        }
+        Err(e) => return Ok(attempt.fail(Stage::Planning, e.to_string())),
+    };
+    // 3. Drive there, arm in.
+    robot.move_joints(
+        &[
+            JointGoal::to(DriverJoint::Arm, 0.0),
+            JointGoal::to(DriverJoint::Gripper, settings.gripper_open),
+        ],
+        timeout,
+    )?;
+    let nav = first.navigation_target;
+    if let Err(e) = navigate(robot, &nav, &settings.navigation) {
+        return Ok(attempt.fail(Stage::Navigation, e.to_string()));
+    }
+    // 4. Look again where the handle should be, and replan from here.
+    let expected = nav.world_from_base().inverse() * articulation.handle_position;
+    head_at(robot, model, &expected)?;
+    let (seen, frame) = match perceive(robot, model, detect, Some(&expected)) {
+        Ok(x) => x,
+        Err(e) => return Ok(attempt.fail(Stage::Perception, format!("after navigating: {e}"))),
+    };
+    attempt.frames.push(("after navigation".into(), frame));
+    attempt.look_again_shift_m = Some((seen.handle_position - expected).norm());
+    let here = PlanSettings {
+        fixed_navigation: Some(BasePose::default()),
+        ..PlanSettings::default()
+    };
+    let mut plan_here = plan(model, &seen, &scene(robot)?, &here)?;
+    if !plan_here.success() {
+        // Where we ended up does not work (carpet, a moved target): let the search pick a pose.
+        plan_here = plan(model, &seen, &scene(robot)?, &PlanSettings::default())?;
+        if !plan_here.success() {
+            return Ok(attempt.fail(
+                Stage::Planning,
+                format!(
+                    "after navigating only {} waypoints reachable",
+                    plan_here.reached_count
+                ),
+            ));
+        }
+    }
+    let waypoints = plan_here.waypoints.clone();
+    attempt.plan = Some(plan_here);
+    // 5. Pre-grasp: base to the first waypoint's pose, wrist set, arm a little short.
+    let mut current = BasePose::default();
+    let w0 = &waypoints[0];
+    if let Err(e) = navigate(
+        robot,
+        &relative(&current, &w0.q.base()),
+        &settings.navigation,
+    ) {
+        return Ok(attempt.fail(Stage::Navigation, format!("to the pre-grasp pose: {e}")));
+    }
+    current = w0.q.base();
+    let q0 = w0.q.configuration();
+    robot.move_joints(&arm_goals(&q0), timeout)?;
+    let arm_upper = model.joint(DriverJoint::Arm).limits.upper;
+    let short = (q0.arm - settings.approach_gap_m).max(0.0);
+    robot.move_joints(
+        &[JointGoal::to(DriverJoint::Arm, short).guarded(settings.correction.contact_effort_pct)],
+        timeout,
+    )?;
+    attempt
+        .frames
+        .push(("pre-grasp".into(), robot.camera_frame()?));
+    // 6. The last centimetres by touch (or straight to the plan for the ablation).
+    if settings.contact_correction {
+        match correct_by_touch(robot, seen.kind, arm_upper, &settings.correction) {
+            Ok(report) => attempt.contact_extension_m = Some(report.extended_m),
+            Err(e) => return Ok(attempt.fail(Stage::Contact, e.to_string())),
+        }
+    } else {
+        robot.move_joints(&[JointGoal::to(DriverJoint::Arm, q0.arm)], timeout)?;
+    }
+    // 7. Grasp.
+    robot.move_joints(
+        &[JointGoal::to(DriverJoint::Gripper, settings.gripper_closed)],
+        timeout,
+    )?;
+    if !holding(robot, settings)? {
+        return Ok(attempt.fail(Stage::Grasp, "the gripper closed on nothing"));
+    }
+    attempt.waypoints_executed = 1;
+    // 8. Pull through the remaining waypoints; the arm keeps the offset touch found.
+    let arm_offset = robot
+        .joint_state()?
+        .position_of("joint_arm")
+        .unwrap_or(q0.arm)
+        - q0.arm;
+    for (k, w) in waypoints.iter().enumerate().skip(1) {
+        if !w.reached {
+            return Ok(attempt.fail(
+                Stage::Pull,
+                format!("waypoint {k} was not reachable in the plan"),
+            ));
+        }
+        let step = relative(&current, &w.q.base());
+        if let Err(e) = navigate(robot, &step, &settings.navigation) {
+            return Ok(attempt.fail(Stage::Pull, format!("base motion to waypoint {k}: {e}")));
+        }
+        current = w.q.base();
+        let q = w.q.configuration();
+        let mut goals = arm_goals(&q);
+        goals.push(JointGoal::to(
+            DriverJoint::Arm,
+            (q.arm + arm_offset).clamp(0.0, arm_upper),
+        ));
+        let outcome = robot.move_joints(&goals, timeout)?;
+        if !holding(robot, settings)? {
+            return Ok(attempt.fail(
+                Stage::Pull,
+                format!("the handle slipped out at waypoint {k}"),
+            ));
+        }
+        if outcome == MoveOutcome::Timeout {
+            return Ok(attempt.fail(
+                Stage::Pull,
+                format!("the front stopped following at waypoint {k}"),
+            ));
+        }
+        attempt.waypoints_executed = k + 1;
+        if k == waypoints.len() / 2 {
+            attempt
+                .frames
+                .push(("during the pull".into(), robot.camera_frame()?));
+        }
+    }
+    attempt
+        .frames
+        .push(("after the pull".into(), robot.camera_frame()?));
+    Ok(attempt)
+}
