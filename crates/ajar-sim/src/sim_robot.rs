@@ -272,13 +272,7 @@ impl Robot for SimRobot {
                 DriverJoint::Lift => self.filtered_effort.0,
                 DriverJoint::Arm => self.filtered_effort.1,
                 // The gripper servo's load (percent): squeezing a handle, or nothing.
-                DriverJoint::Gripper => {
-                    if self.physics.grasp.is_some() {
-                        GRIPPER_HOLDING_LOAD_PCT
-                    } else {
-                        0.0
-                    }
-                }
+                DriverJoint::Gripper if self.physics.grasp.is_some() => GRIPPER_HOLDING_LOAD_PCT,
                 _ => 0.0,
             });
         }
