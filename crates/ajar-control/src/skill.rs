@@ -178,6 +178,23 @@ fn arm_goals(q: &Configuration) -> Vec<JointGoal> {
     ]
 }
 
+/// The planning scene in the frame where the robot stood after navigating, given that it now
+/// stands at `current` in that frame.
+fn scene_in<R: Robot>(
+    robot: &mut R,
+    scene: &mut dyn FnMut(&mut R) -> Result<Vec<Primitive>>,
+    current: &BasePose,
+) -> Result<Vec<Primitive>> {
+    let frame_from_base = current.world_from_base();
+    Ok(scene(robot)?
+        .into_iter()
+        .map(|p| Primitive {
+            frame_from_shape: frame_from_base * p.frame_from_shape,
+            ..p
+        })
+        .collect())
+}
+
 /// One attempt. `detect` returns the 2-D detections of what the camera sees now; `scene` the
 /// planning scene in the robot's current base frame.
 pub fn open_front<R: Robot>(
@@ -306,12 +323,40 @@ pub fn open_front<R: Robot>(
         return Ok(attempt.fail(Stage::Grasp, "the gripper closed on nothing"));
     }
     attempt.waypoints_executed = 1;
-    // 8. Pull through the remaining waypoints; the arm keeps the offset touch found.
-    let arm_offset = robot
-        .joint_state()?
-        .position_of("joint_arm")
-        .unwrap_or(q0.arm)
-        - q0.arm;
+    // 8. Replan from where the hand actually holds the handle (touch moved it by centimetres):
+    //    the handle is where the grasp centre is now, and the hinge moves with it.
+    let state = robot.joint_state()?;
+    let q_now = model.configuration_from_joint_state(&state, "joint state")?;
+    let held =
+        current.world_from_base() * Point3::from(model.grasp_center(&q_now).translation.vector);
+    let shift = held - seen.handle_position;
+    let mut measured = seen.clone();
+    measured.handle_position = held;
+    if let Some(axis) = measured.hinge_axis.as_mut() {
+        axis.point += shift;
+    }
+    let from_here = PlanSettings {
+        fixed_navigation: Some(current),
+        ..PlanSettings::default()
+    };
+    let replanned = plan(
+        model,
+        &measured,
+        &scene_in(robot, scene, &current)?,
+        &from_here,
+    )?;
+    let waypoints =
+        if replanned.reached_count >= attempt.plan.as_ref().map_or(0, |p| p.reached_count) {
+            attempt.plan = Some(replanned);
+            attempt
+                .plan
+                .as_ref()
+                .map(|p| p.waypoints.clone())
+                .unwrap_or(waypoints)
+        } else {
+            waypoints
+        };
+    let arm_offset = 0.0;
     for (k, w) in waypoints.iter().enumerate().skip(1) {
         if !w.reached {
             return Ok(attempt.fail(

@@ -126,6 +126,8 @@ pub struct Grasp {
     pub capacity_n: f64,
     /// How far the handle has slid in the fingers (m).
     pub slipped_m: f64,
+    /// How far the fingers may slide along the grip before they come off its end (m).
+    pub along_margin_m: f64,
 }
 
 /// Geometry near the arm in one step: shape, pose, bounding centre and radius, and the front it
@@ -382,9 +384,12 @@ impl Physics {
             // within the pads, and the grip not lying along the closing direction.
             let bar_dir = room_from_grasp.inverse_transform_vector(&ab.normalize());
             let across_ok = local.y.abs() < 0.03;
-            let depth_ok = (-0.035..0.02).contains(&local.x);
+            // The fingers are long: a bar up to 10 cm toward the palm is still wrapped by them.
+            let depth_ok = (-0.10..0.02).contains(&local.x);
+            // And the grip must pass between the pads, not beside them.
+            let between_pads = local.z.abs() < 0.03;
             let aligned = bar_dir.y.abs() < 0.7 || ab.norm() < 0.05;
-            if !(across_ok && depth_ok && aligned) {
+            if !(across_ok && depth_ok && aligned && between_pads) {
                 continue;
             }
             // Only a shallow grasp (the bar toward the fingertips) loses hold; a bar deeper toward
@@ -411,6 +416,7 @@ impl Physics {
                         in_panel: room_from_panel.inverse_transform_point(&on_axis).coords,
                         capacity_n: capacity,
                         slipped_m: 0.0,
+                        along_margin_m: end_distance.max(0.02),
                     },
                     diameter,
                 ));
@@ -518,27 +524,30 @@ impl Physics {
                 }
             }
         }
-        // The grasp spring.
+        // The grasp spring. Across the fingers (grasp y, the closing direction) the squeeze holds
+        // the bar rigidly; along the approach (x) and along the pads (z) friction caps the force
+        // and the bar slides past it.
         if let Some(mut grasp) = self.grasp {
             let room_from_grasp = room_from_base * self.model.grasp_center(&self.joints);
             let held = front_poses[grasp.front] * Point3::from(grasp.in_panel);
             let finger = room_from_grasp * Point3::from(grasp.in_gripper);
-            let stretch = finger - held;
-            let mut force = stretch * self.params.grasp_stiffness;
-            if force.norm() > grasp.capacity_n {
+            let stretch_local = room_from_grasp.inverse_transform_vector(&(finger - held));
+            let k = self.params.grasp_stiffness;
+            let mut sliding = Vector3::new(stretch_local.x, 0.0, stretch_local.z) * k;
+            if sliding.norm() > grasp.capacity_n {
                 // Friction gives: the handle slides in the fingers until the spring holds.
-                let keep = grasp.capacity_n / self.params.grasp_stiffness;
-                let new_finger = held + stretch.normalize() * keep;
-                let moved = room_from_grasp.inverse_transform_point(&new_finger).coords;
-                grasp.slipped_m += (moved - grasp.in_gripper).norm();
-                grasp.in_gripper = moved;
-                force = (new_finger - held) * self.params.grasp_stiffness;
+                let excess = sliding.normalize() * (sliding.norm() - grasp.capacity_n) / k;
+                grasp.in_gripper -= excess;
+                grasp.slipped_m += excess.norm();
+                sliding = sliding.normalize() * grasp.capacity_n;
             }
+            let force_local = Vector3::new(sliding.x, stretch_local.y * k, sliding.z);
+            let force = room_from_grasp.rotation * force_local;
             generalised[grasp.front] += self.generalised(grasp.front, &held, &force);
             robot_force -= force;
-            // Out past the fingertips, or torn sideways out of the pads: the grasp is lost.
+            // Out past the fingertips, or slid off the pads along them: the grasp is lost.
             let out = grasp.in_gripper;
-            self.grasp = if out.x > 0.025 || out.y.abs() > 0.03 || out.z.abs() > 0.04 {
+            self.grasp = if out.x > 0.025 || out.z.abs() > grasp.along_margin_m {
                 None
             } else {
                 Some(grasp)

@@ -1,0 +1,29 @@
+//! `ajar demo`: the README's main command opens the default scene's target and writes a report.
+
+mod common;
+
+use common::ajar;
+
+#[test]
+fn the_demo_opens_the_default_drawer_and_writes_its_report() {
+    let out = std::env::temp_dir().join(format!("ajar-demo-{}", std::process::id()));
+    let (ok, stdout, stderr) = ajar(&["demo", "--out", out.to_str().unwrap()]);
+    assert!(ok, "{stderr}");
+    assert!(stdout.starts_with("opened"), "{stdout}");
+    let episode: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("episode.json")).unwrap()).unwrap();
+    assert_eq!(episode["success"], true);
+    assert!(episode["waypoints_executed"].as_u64().unwrap() >= 7);
+    assert!(
+        episode["opening"].as_f64().unwrap() > 0.2,
+        "{}",
+        episode["opening"]
+    );
+    for key in ["kind", "stage", "reason", "perception"] {
+        assert!(episode.get(key).is_some(), "{key}");
+    }
+    let html = std::fs::read_to_string(out.join("report.html")).unwrap();
+    assert!(html.contains("frame_0.png") && html.contains("plan.png"));
+    assert!(out.join("plan.png").is_file() && out.join("frame_0.png").is_file());
+    let _ = std::fs::remove_dir_all(out);
+}
