@@ -234,9 +234,13 @@ pub fn open_front<R: Robot>(
             return Ok(attempt.fail(
                 Stage::Planning,
                 format!(
-                    "only {} of {} waypoints reachable",
+                    "only {} of {} waypoints reachable (first failure: {})",
                     p.reached_count,
-                    p.waypoints.len()
+                    p.waypoints.len(),
+                    p.waypoints
+                        .iter()
+                        .find_map(|w| w.reason.clone())
+                        .unwrap_or_default()
                 ),
             ))
         }
@@ -275,8 +279,13 @@ pub fn open_front<R: Robot>(
             return Ok(attempt.fail(
                 Stage::Planning,
                 format!(
-                    "after navigating only {} waypoints reachable",
-                    plan_here.reached_count
+                    "after navigating only {} waypoints reachable (first failure: {})",
+                    plan_here.reached_count,
+                    plan_here
+                        .waypoints
+                        .iter()
+                        .find_map(|w| w.reason.clone())
+                        .unwrap_or_default()
                 ),
             ));
         }
