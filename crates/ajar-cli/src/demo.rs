@@ -117,12 +117,7 @@ pub fn demo(seed: u64, out: &Path) -> Result<String> {
             plan,
             &robot.planning_scene_in_base(3.0),
         );
-        write_png_rgb8(
-            &out.join("plan.png"),
-            picture.width,
-            picture.height,
-            &picture.data,
-        )?;
+        picture.write_png(&out.join("plan.png"))?;
     }
     let episode = Episode {
         seed,

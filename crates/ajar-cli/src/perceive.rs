@@ -12,7 +12,7 @@ use serde::Serialize;
 use ajar_core::{Articulation, ArticulationKind, CameraIntrinsics, JointState};
 use ajar_image::{
     draw_disc, draw_line, draw_polygon, draw_text, read_png_gray16, read_png_rgb8, upright,
-    upright_from_raw, write_png_rgb8, RgbImage,
+    upright_from_raw, RgbImage,
 };
 use ajar_perception::{
     keypoint_inside, lift_authors, lift_ours, read_detections, Detection, LiftSettings, Lifted,
@@ -154,12 +154,7 @@ pub fn perceive(
             std::fs::write(dir.join("articulations.json"), &json)
                 .with_context(|| format!("writing {}", dir.display()))?;
             let picture = overlay(&colour, w, h, &k, &lifted);
-            write_png_rgb8(
-                &dir.join("overlay.png"),
-                picture.width,
-                picture.height,
-                &picture.data,
-            )?;
+            picture.write_png(&dir.join("overlay.png"))?;
             Ok(format!(
                 "lifted {} detections ({} skipped: keypoint outside the image); wrote {}\n",
                 lifted.len(),

@@ -8,7 +8,7 @@ use anyhow::{Context, Result};
 use serde::Serialize;
 
 use ajar_core::Primitive;
-use ajar_image::{draw_disc, draw_line, draw_text, write_png_rgb8, RgbImage};
+use ajar_image::{draw_disc, draw_line, draw_text, RgbImage};
 use ajar_planning::benchset;
 use ajar_planning::{plan, ArticulationFile, Plan, PlanSettings, Solver};
 use ajar_robot::StretchModel;
@@ -63,12 +63,7 @@ pub fn run(
     )
     .with_context(|| format!("writing {}", out.display()))?;
     let picture = draw_plan(&model, &result, &primitives);
-    write_png_rgb8(
-        &out.join("plan.png"),
-        picture.width,
-        picture.height,
-        &picture.data,
-    )?;
+    picture.write_png(&out.join("plan.png"))?;
     Ok(format!(
         "{:?} plan: {} of {} waypoints reached from base ({:.2}, {:.2}, {:.0} deg), {:.2} ms; wrote {}\n",
         solver,

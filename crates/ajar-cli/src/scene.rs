@@ -45,12 +45,7 @@ pub fn write_view(
     write_json(&out.join("intrinsics.json"), &view.intrinsics)?;
     write_json(&out.join("labels.json"), &view.labels)?;
     let picture = overlay(view);
-    write_png_rgb8(
-        &out.join("overlay.png"),
-        picture.width,
-        picture.height,
-        &picture.data,
-    )?;
+    picture.write_png(&out.join("overlay.png"))?;
     write_png_rgb8(
         &out.join("rgb_upright.png"),
         h,
@@ -58,12 +53,7 @@ pub fn write_view(
         &upright(&view.rgb, w, h, 3),
     )?;
     let depth = depth_picture(view);
-    write_png_rgb8(
-        &out.join("depth_upright.png"),
-        depth.width,
-        depth.height,
-        &depth.data,
-    )?;
+    depth.write_png(&out.join("depth_upright.png"))?;
     let believed = StretchModel::builtin();
     let true_model = believed.with_calibration(calibration)?;
     let (pan, tilt) = (

@@ -365,7 +365,7 @@ pub fn open_front<R: Robot>(
         } else {
             waypoints
         };
-    let arm_offset = 0.0;
+    // 9. Pull through the remaining waypoints.
     for (k, w) in waypoints.iter().enumerate().skip(1) {
         if !w.reached {
             return Ok(attempt.fail(
@@ -380,10 +380,7 @@ pub fn open_front<R: Robot>(
         current = w.q.base();
         let q = w.q.configuration();
         let mut goals = arm_goals(&q);
-        goals.push(JointGoal::to(
-            DriverJoint::Arm,
-            (q.arm + arm_offset).clamp(0.0, arm_upper),
-        ));
+        goals.push(JointGoal::to(DriverJoint::Arm, q.arm.clamp(0.0, arm_upper)));
         let outcome = robot.move_joints(&goals, timeout)?;
         if !holding(robot, settings)? {
             return Ok(attempt.fail(

@@ -53,6 +53,11 @@ impl RgbImage {
         }
     }
 
+    /// Writes the image as an 8-bit RGB PNG.
+    pub fn write_png(&self, path: &std::path::Path) -> ajar_core::Result<()> {
+        write_png_rgb8(path, self.width, self.height, &self.data)
+    }
+
     /// Reads a pixel.
     pub fn get(&self, x: usize, y: usize) -> [u8; 3] {
         let i = 3 * (y * self.width + x);

@@ -482,9 +482,6 @@ pub fn plan(
             table_used = false;
         }
     }
-    if best == 0 && waypoints.iter().all(|w| !w.reached) {
-        // Nothing reachable: still report what was tried, with reasons.
-    }
     let reached_count = waypoints.iter().filter(|w| w.reached).count();
     Ok(Plan {
         navigation_target: best_nav,

@@ -270,68 +270,55 @@ pub fn solids(scene: &Scene, q: &[f64]) -> Vec<Solid> {
         })
     };
     let room = Isometry3::identity();
-    let floor = scene.room.floor_material;
-    let walls = scene.room.wall_material;
-    push(
-        &mut out,
-        cuboid(
-            Vector3::new(sx / 2.0, sy / 2.0, -0.05),
-            Vector3::new(sx + 2.0 * wall, sy + 2.0 * wall, 0.1),
+    let (floor, walls) = (scene.room.floor_material, scene.room.wall_material);
+    // Floor, ceiling and the four walls: (centre, size, material, part), each 10 cm thick.
+    let shell = [
+        (
+            [sx / 2.0, sy / 2.0, -0.05],
+            [sx + 2.0 * wall, sy + 2.0 * wall, 0.1],
+            floor,
+            Part::Floor,
         ),
-        &room,
-        floor,
-        Part::Floor,
-    );
-    push(
-        &mut out,
-        cuboid(
-            Vector3::new(sx / 2.0, sy / 2.0, sz + 0.05),
-            Vector3::new(sx + 2.0 * wall, sy + 2.0 * wall, 0.1),
+        (
+            [sx / 2.0, sy / 2.0, sz + 0.05],
+            [sx + 2.0 * wall, sy + 2.0 * wall, 0.1],
+            walls,
+            Part::Wall,
         ),
-        &room,
-        walls,
-        Part::Wall,
-    );
-    push(
-        &mut out,
-        cuboid(
-            Vector3::new(-wall / 2.0, sy / 2.0, sz / 2.0),
-            Vector3::new(wall, sy, sz),
+        (
+            [-wall / 2.0, sy / 2.0, sz / 2.0],
+            [wall, sy, sz],
+            walls,
+            Part::Wall,
         ),
-        &room,
-        walls,
-        Part::Wall,
-    );
-    push(
-        &mut out,
-        cuboid(
-            Vector3::new(sx + wall / 2.0, sy / 2.0, sz / 2.0),
-            Vector3::new(wall, sy, sz),
+        (
+            [sx + wall / 2.0, sy / 2.0, sz / 2.0],
+            [wall, sy, sz],
+            walls,
+            Part::Wall,
         ),
-        &room,
-        walls,
-        Part::Wall,
-    );
-    push(
-        &mut out,
-        cuboid(
-            Vector3::new(sx / 2.0, -wall / 2.0, sz / 2.0),
-            Vector3::new(sx, wall, sz),
+        (
+            [sx / 2.0, -wall / 2.0, sz / 2.0],
+            [sx, wall, sz],
+            walls,
+            Part::Wall,
         ),
-        &room,
-        walls,
-        Part::Wall,
-    );
-    push(
-        &mut out,
-        cuboid(
-            Vector3::new(sx / 2.0, sy + wall / 2.0, sz / 2.0),
-            Vector3::new(sx, wall, sz),
+        (
+            [sx / 2.0, sy + wall / 2.0, sz / 2.0],
+            [sx, wall, sz],
+            walls,
+            Part::Wall,
         ),
-        &room,
-        walls,
-        Part::Wall,
-    );
+    ];
+    for (centre, size, material, part) in shell {
+        push(
+            &mut out,
+            cuboid(Vector3::from(centre), Vector3::from(size)),
+            &room,
+            material,
+            part,
+        );
+    }
 
     for (u, unit) in scene.units.iter().enumerate() {
         let frame = room_from_unit(unit);
