@@ -8,6 +8,8 @@ use clap::{Parser, Subcommand};
 
 mod bench;
 mod demo;
+mod episode;
+mod eval;
 mod perceive;
 mod plan;
 mod robot;
@@ -36,6 +38,31 @@ enum Command {
         seed: u64,
         /// Output folder.
         #[arg(long, default_value = "out/demo")]
+        out: PathBuf,
+    },
+    /// Run seeded episodes in the simulator under one condition; write summary.json and
+    /// episodes.jsonl.
+    Eval {
+        /// Number of episodes (episode k uses the scene of seed S + k).
+        #[arg(long, default_value_t = 100)]
+        episodes: usize,
+        /// First seed S.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// Detections: `gt2d` (the simulator's 2-D labels) or `model` (the learned detector).
+        #[arg(long, default_value = "gt2d")]
+        perception: String,
+        /// Go straight to the planned grasp instead of closing the last centimetres by touch.
+        #[arg(long)]
+        no_contact_correction: bool,
+        /// Keep the base still after navigating: plan the pull with lift, arm and wrist only.
+        #[arg(long)]
+        arm_only: bool,
+        /// `ajar` (ours) or `baseline` (the authors' SeqIK recipe).
+        #[arg(long, default_value = "ajar")]
+        solver: String,
+        /// Output folder.
+        #[arg(long)]
         out: PathBuf,
     },
     /// Simulated scenes: render a generated room, or show a saved or imported one.
@@ -219,6 +246,23 @@ fn main() -> ExitCode {
             robot::export(urdf.as_deref(), out.as_deref())
         }
         Command::Demo { seed, out } => demo::demo(seed, &out),
+        Command::Eval {
+            episodes,
+            seed,
+            perception,
+            no_contact_correction,
+            arm_only,
+            solver,
+            out,
+        } => episode::Perception::parse(&perception).and_then(|perception| {
+            let condition = eval::Condition {
+                perception,
+                contact_correction: !no_contact_correction,
+                arm_only,
+                solver: parse_solver(&solver)?,
+            };
+            eval::eval(episodes, seed, &condition, &out)
+        }),
         Command::Scene(SceneCommand::Render { seed, out }) => scene::render(seed, &out),
         Command::Scene(SceneCommand::Show { scene, seed, out }) => scene::show(&scene, seed, &out),
         Command::Bench(BenchCommand::Sim { json, frames }) => bench::sim(json, frames),

@@ -31,6 +31,9 @@ pub enum Stage {
     Grasp,
     /// The handle was lost or the front stopped following.
     Pull,
+    /// The robot refused or failed a command (a driver error; in the simulator, a command
+    /// outside the joint, velocity or effort limits).
+    Robot,
 }
 
 /// Knobs of the skill.
@@ -52,6 +55,8 @@ pub struct SkillSettings {
     pub holding_load_pct: f64,
     /// Timeout of a joint motion (s).
     pub motion_timeout_s: f64,
+    /// Planning (solver, arm-only ablation); navigation is fixed by the skill where it replans.
+    pub planning: PlanSettings,
 }
 
 impl Default for SkillSettings {
@@ -65,6 +70,7 @@ impl Default for SkillSettings {
             gripper_closed: -0.25,
             holding_load_pct: 10.0,
             motion_timeout_s: 20.0,
+            planning: PlanSettings::default(),
         }
     }
 }
@@ -93,10 +99,10 @@ pub struct Attempt {
 }
 
 impl Attempt {
-    fn fail(mut self, stage: Stage, reason: impl Into<String>) -> Attempt {
+    fn fail(&mut self, stage: Stage, reason: impl Into<String>) -> Result<()> {
         self.stage = Some(stage);
         self.reason = Some(reason.into());
-        self
+        Ok(())
     }
 }
 
@@ -196,14 +202,15 @@ fn scene_in<R: Robot>(
 }
 
 /// One attempt. `detect` returns the 2-D detections of what the camera sees now; `scene` the
-/// planning scene in the robot's current base frame.
+/// planning scene in the robot's current base frame. A failing stage ends the attempt with its
+/// stage and reason; so does an error from the robot (stage `robot`), keeping what was done.
 pub fn open_front<R: Robot>(
     robot: &mut R,
     model: &StretchModel,
     detect: &mut dyn FnMut(&mut R) -> Result<Vec<Detection>>,
     scene: &mut dyn FnMut(&mut R) -> Result<Vec<Primitive>>,
     settings: &SkillSettings,
-) -> Result<Attempt> {
+) -> Attempt {
     let mut attempt = Attempt {
         waypoints_executed: 0,
         stage: None,
@@ -214,24 +221,36 @@ pub fn open_front<R: Robot>(
         contact_extension_m: None,
         look_again_shift_m: None,
     };
+    if let Err(e) = run_stages(robot, model, detect, scene, settings, &mut attempt) {
+        attempt.stage = Some(Stage::Robot);
+        attempt.reason = Some(e.to_string());
+        // Leave the robot still; a second error here has nothing left to report to.
+        let _ = robot.stop();
+    }
+    attempt
+}
+
+fn run_stages<R: Robot>(
+    robot: &mut R,
+    model: &StretchModel,
+    detect: &mut dyn FnMut(&mut R) -> Result<Vec<Detection>>,
+    scene: &mut dyn FnMut(&mut R) -> Result<Vec<Primitive>>,
+    settings: &SkillSettings,
+    attempt: &mut Attempt,
+) -> Result<()> {
     let timeout = Duration::from_secs_f64(settings.motion_timeout_s);
     // 1. Perceive from where the robot stands.
     let (articulation, frame) = match perceive(robot, model, detect, None) {
         Ok(x) => x,
-        Err(e) => return Ok(attempt.fail(Stage::Perception, e.to_string())),
+        Err(e) => return attempt.fail(Stage::Perception, e.to_string()),
     };
     attempt.frames.push(("before navigation".into(), frame));
     attempt.articulation = Some(articulation.clone());
     // 2. Plan, to know where to stand.
-    let first = match plan(
-        model,
-        &articulation,
-        &scene(robot)?,
-        &PlanSettings::default(),
-    ) {
+    let first = match plan(model, &articulation, &scene(robot)?, &settings.planning) {
         Ok(p) if p.success() => p,
         Ok(p) => {
-            return Ok(attempt.fail(
+            return attempt.fail(
                 Stage::Planning,
                 format!(
                     "only {} of {} waypoints reachable (first failure: {})",
@@ -242,9 +261,9 @@ pub fn open_front<R: Robot>(
                         .find_map(|w| w.reason.clone())
                         .unwrap_or_default()
                 ),
-            ))
+            )
         }
-        Err(e) => return Ok(attempt.fail(Stage::Planning, e.to_string())),
+        Err(e) => return attempt.fail(Stage::Planning, e.to_string()),
     };
     // 3. Drive there, arm in.
     robot.move_joints(
@@ -256,27 +275,33 @@ pub fn open_front<R: Robot>(
     )?;
     let nav = first.navigation_target;
     if let Err(e) = navigate(robot, &nav, &settings.navigation) {
-        return Ok(attempt.fail(Stage::Navigation, e.to_string()));
+        return attempt.fail(Stage::Navigation, e.to_string());
     }
     // 4. Look again where the handle should be, and replan from here.
     let expected = nav.world_from_base().inverse() * articulation.handle_position;
     head_at(robot, model, &expected)?;
     let (seen, frame) = match perceive(robot, model, detect, Some(&expected)) {
         Ok(x) => x,
-        Err(e) => return Ok(attempt.fail(Stage::Perception, format!("after navigating: {e}"))),
+        Err(e) => return attempt.fail(Stage::Perception, format!("after navigating: {e}")),
     };
     attempt.frames.push(("after navigation".into(), frame));
     attempt.look_again_shift_m = Some((seen.handle_position - expected).norm());
     let here = PlanSettings {
         fixed_navigation: Some(BasePose::default()),
-        ..PlanSettings::default()
+        ..settings.planning
     };
-    let mut plan_here = plan(model, &seen, &scene(robot)?, &here)?;
+    let mut plan_here = match plan(model, &seen, &scene(robot)?, &here) {
+        Ok(p) => p,
+        Err(e) => return attempt.fail(Stage::Planning, format!("after navigating: {e}")),
+    };
     if !plan_here.success() {
         // Where we ended up does not work (carpet, a moved target): let the search pick a pose.
-        plan_here = plan(model, &seen, &scene(robot)?, &PlanSettings::default())?;
+        plan_here = match plan(model, &seen, &scene(robot)?, &settings.planning) {
+            Ok(p) => p,
+            Err(e) => return attempt.fail(Stage::Planning, format!("after navigating: {e}")),
+        };
         if !plan_here.success() {
-            return Ok(attempt.fail(
+            return attempt.fail(
                 Stage::Planning,
                 format!(
                     "after navigating only {} waypoints reachable (first failure: {})",
@@ -287,7 +312,7 @@ pub fn open_front<R: Robot>(
                         .find_map(|w| w.reason.clone())
                         .unwrap_or_default()
                 ),
-            ));
+            );
         }
     }
     let waypoints = plan_here.waypoints.clone();
@@ -300,7 +325,7 @@ pub fn open_front<R: Robot>(
         &relative(&current, &w0.q.base()),
         &settings.navigation,
     ) {
-        return Ok(attempt.fail(Stage::Navigation, format!("to the pre-grasp pose: {e}")));
+        return attempt.fail(Stage::Navigation, format!("to the pre-grasp pose: {e}"));
     }
     current = w0.q.base();
     let q0 = w0.q.configuration();
@@ -318,7 +343,7 @@ pub fn open_front<R: Robot>(
     if settings.contact_correction {
         match correct_by_touch(robot, seen.kind, arm_upper, &settings.correction) {
             Ok(report) => attempt.contact_extension_m = Some(report.extended_m),
-            Err(e) => return Ok(attempt.fail(Stage::Contact, e.to_string())),
+            Err(e) => return attempt.fail(Stage::Contact, e.to_string()),
         }
     } else {
         robot.move_joints(&[JointGoal::to(DriverJoint::Arm, q0.arm)], timeout)?;
@@ -329,7 +354,7 @@ pub fn open_front<R: Robot>(
         timeout,
     )?;
     if !holding(robot, settings)? {
-        return Ok(attempt.fail(Stage::Grasp, "the gripper closed on nothing"));
+        return attempt.fail(Stage::Grasp, "the gripper closed on nothing");
     }
     attempt.waypoints_executed = 1;
     // 8. Replan from where the hand actually holds the handle (touch moved it by centimetres):
@@ -346,36 +371,34 @@ pub fn open_front<R: Robot>(
     }
     let from_here = PlanSettings {
         fixed_navigation: Some(current),
-        ..PlanSettings::default()
+        ..settings.planning
     };
-    let replanned = plan(
+    // A replan that fails or reaches fewer waypoints keeps the plan from before the touch.
+    let before = attempt.plan.as_ref().map_or(0, |p| p.reached_count);
+    let waypoints = match plan(
         model,
         &measured,
         &scene_in(robot, scene, &current)?,
         &from_here,
-    )?;
-    let waypoints =
-        if replanned.reached_count >= attempt.plan.as_ref().map_or(0, |p| p.reached_count) {
+    ) {
+        Ok(replanned) if replanned.reached_count >= before => {
+            let w = replanned.waypoints.clone();
             attempt.plan = Some(replanned);
-            attempt
-                .plan
-                .as_ref()
-                .map(|p| p.waypoints.clone())
-                .unwrap_or(waypoints)
-        } else {
-            waypoints
-        };
+            w
+        }
+        _ => waypoints,
+    };
     // 9. Pull through the remaining waypoints.
     for (k, w) in waypoints.iter().enumerate().skip(1) {
         if !w.reached {
-            return Ok(attempt.fail(
+            return attempt.fail(
                 Stage::Pull,
                 format!("waypoint {k} was not reachable in the plan"),
-            ));
+            );
         }
         let step = relative(&current, &w.q.base());
         if let Err(e) = navigate(robot, &step, &settings.navigation) {
-            return Ok(attempt.fail(Stage::Pull, format!("base motion to waypoint {k}: {e}")));
+            return attempt.fail(Stage::Pull, format!("base motion to waypoint {k}: {e}"));
         }
         current = w.q.base();
         let q = w.q.configuration();
@@ -383,16 +406,16 @@ pub fn open_front<R: Robot>(
         goals.push(JointGoal::to(DriverJoint::Arm, q.arm.clamp(0.0, arm_upper)));
         let outcome = robot.move_joints(&goals, timeout)?;
         if !holding(robot, settings)? {
-            return Ok(attempt.fail(
+            return attempt.fail(
                 Stage::Pull,
                 format!("the handle slipped out at waypoint {k}"),
-            ));
+            );
         }
         if outcome == MoveOutcome::Timeout {
-            return Ok(attempt.fail(
+            return attempt.fail(
                 Stage::Pull,
                 format!("the front stopped following at waypoint {k}"),
-            ));
+            );
         }
         attempt.waypoints_executed = k + 1;
         if k == waypoints.len() / 2 {
@@ -404,5 +427,5 @@ pub fn open_front<R: Robot>(
     attempt
         .frames
         .push(("after the pull".into(), robot.camera_frame()?));
-    Ok(attempt)
+    Ok(())
 }

@@ -42,6 +42,9 @@ pub struct SeqIkSettings {
     pub collision_rounds: usize,
     /// Weight of a collision residual.
     pub collision_weight: f64,
+    /// Keep the base where navigation put it (arm-only planning, an ablation): `d` and `phi`
+    /// are pinned at 0.
+    pub base_fixed: bool,
 }
 
 impl Default for SeqIkSettings {
@@ -54,6 +57,7 @@ impl Default for SeqIkSettings {
             margin: 0.01,
             collision_rounds: 3,
             collision_weight: 3.0,
+            base_fixed: false,
         }
     }
 }
@@ -99,7 +103,7 @@ struct Limits {
     upper: Vars,
 }
 
-fn limits(model: &StretchModel) -> Limits {
+fn limits(model: &StretchModel, base_fixed: bool) -> Limits {
     let l = |j: DriverJoint| model.joint(j).limits;
     let (lift, arm, yaw, pitch) = (
         l(DriverJoint::Lift),
@@ -107,9 +111,10 @@ fn limits(model: &StretchModel) -> Limits {
         l(DriverJoint::WristYaw),
         l(DriverJoint::WristPitch),
     );
+    let (d, phi) = if base_fixed { (0.0, 0.0) } else { (1.5, 1.2) };
     Limits {
-        lower: Vars::from([-1.5, -1.2, lift.lower, arm.lower, yaw.lower, pitch.lower]),
-        upper: Vars::from([1.5, 1.2, lift.upper, arm.upper, yaw.upper, pitch.upper]),
+        lower: Vars::from([-d, -phi, lift.lower, arm.lower, yaw.lower, pitch.lower]),
+        upper: Vars::from([d, phi, lift.upper, arm.upper, yaw.upper, pitch.upper]),
     }
 }
 
@@ -141,7 +146,7 @@ impl Problem<'_> {
             ..Default::default()
         };
         let lift = target.position.z - self.model.grasp_center(&zero).translation.z;
-        let lim = limits(self.model);
+        let lim = limits(self.model, self.settings.base_fixed);
         Vars::from([0.0, 0.0, lift, 0.25, 0.0, 0.0])
             .sup(&lim.lower)
             .inf(&lim.upper)
@@ -206,7 +211,7 @@ impl Problem<'_> {
 
     /// Solves one waypoint from `start`, staying near `previous` (smoothness).
     pub fn solve(&self, target: &EeTarget, start: &Vars, previous: &Vars) -> Solution {
-        let lim = limits(self.model);
+        let lim = limits(self.model, self.settings.base_fixed);
         let smooth = Vars::from(self.settings.smoothness);
         let mut v = start.sup(&lim.lower).inf(&lim.upper);
         let mut iterations = 0;

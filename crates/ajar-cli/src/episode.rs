@@ -1,0 +1,195 @@
+//! One simulated episode: a seeded room, the robot placed facing a target, one attempt of the
+//! skill, and the outcome judged from the simulator's joint. `ajar demo` runs one and draws it;
+//! `ajar eval` runs many.
+
+use std::time::Instant;
+
+use anyhow::{Context, Result};
+use serde::Serialize;
+
+use ajar_control::{open_front, Attempt, SkillSettings, Stage};
+use ajar_core::ArticulationKind;
+use ajar_perception::Detection;
+use ajar_robot::StretchModel;
+use ajar_sim::generate::{generate, GenerateParams};
+use ajar_sim::scene::FloorType;
+use ajar_sim::sim_robot::SimRobot;
+use ajar_sim::view::sample_view;
+
+/// Where the 2-D detections come from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Perception {
+    /// The simulator's labels of what the camera sees (masks, handle keypoints, orientations),
+    /// lifted to 3-D by the real geometry.
+    Gt2d,
+}
+
+impl Perception {
+    /// Parses `--perception`.
+    pub fn parse(name: &str) -> Result<Self> {
+        match name {
+            "gt2d" => Ok(Self::Gt2d),
+            "model" => anyhow::bail!(
+                "--perception model: the learned detector is not built yet (issue 7); use gt2d"
+            ),
+            other => anyhow::bail!("--perception: unknown source {other:?}; use gt2d or model"),
+        }
+    }
+}
+
+/// A door opened past this counts as open (the paper's criterion).
+pub const DOOR_OPEN_RAD: f64 = 60.0 * std::f64::consts::PI / 180.0;
+/// Waypoints that must be executed for a success (of 10).
+pub const WAYPOINTS_FOR_SUCCESS: usize = 7;
+
+/// What one episode did: a line of `episodes.jsonl`.
+#[derive(Debug, Clone, Serialize)]
+pub struct EpisodeRecord {
+    /// Scene seed.
+    pub seed: u64,
+    /// Target front.
+    pub target: String,
+    /// Its articulation type.
+    pub kind: ArticulationKind,
+    /// The floor the base drove on.
+    pub floor: FloorType,
+    /// At least 7 waypoints executed, and a door opened past 60 degrees.
+    pub success: bool,
+    /// Waypoints executed (of 10).
+    pub waypoints_executed: usize,
+    /// The front's final opening from the simulator's joint (m for drawers, degrees for doors).
+    pub opening: f64,
+    /// `m` or `deg`.
+    pub opening_unit: &'static str,
+    /// Where it failed: the skill's stage, or `pull` when every waypoint ran but the door did not
+    /// open far enough.
+    pub stage: Option<Stage>,
+    /// Why.
+    pub reason: Option<String>,
+    /// Where the detections came from.
+    pub perception: Perception,
+    /// Touch found the front after this much extension (m).
+    pub contact_extension_m: Option<f64>,
+    /// How far the target had moved in the robot's view after navigating (m).
+    pub look_again_shift_m: Option<f64>,
+    /// Commands the simulated robot refused as outside its limits.
+    pub limit_violations: Vec<String>,
+    /// Simulated motion time (s).
+    pub motion_time_s: f64,
+    /// Wall time of the episode (s).
+    pub wall_s: f64,
+}
+
+/// A finished episode.
+pub struct Episode {
+    /// The attempt with its frames and plan.
+    pub attempt: Attempt,
+    /// The robot and world as the attempt left them.
+    pub robot: SimRobot,
+    /// The outcome.
+    pub record: EpisodeRecord,
+}
+
+fn gt_detections(robot: &mut SimRobot) -> ajar_core::Result<Vec<Detection>> {
+    let labels = robot.current_labels();
+    labels
+        .objects
+        .iter()
+        .map(|o| {
+            Ok(Detection {
+                kind: o.kind,
+                mask: ajar_core::mask::decode_rle(&o.mask_rle, &o.id)?,
+                handle_px: o.handle_px,
+                handle_orientation: o.handle_orientation,
+                score: 1.0,
+                id: Some(o.id.clone()),
+            })
+        })
+        .collect()
+}
+
+/// Runs one episode on the scene generated from `seed` (calibration error, sensor noise, the
+/// room's floor and its fronts' recoil all come from the seed).
+pub fn run_episode(seed: u64, perception: Perception, settings: &SkillSettings) -> Result<Episode> {
+    let start = Instant::now();
+    let scene = generate(seed, &GenerateParams::default());
+    let floor = scene.room.floor;
+    let (view, calibration) =
+        sample_view(&scene, seed).with_context(|| format!("placing the robot (seed {seed})"))?;
+    let target_id = view
+        .labels
+        .target
+        .clone()
+        .with_context(|| format!("seed {seed}: the scene has no target"))?;
+    let target = scene
+        .fronts()
+        .position(|(_, f)| f.id == target_id)
+        .with_context(|| format!("seed {seed}: target front {target_id} missing"))?;
+    let believed = StretchModel::builtin();
+    let true_model = believed.with_calibration(&calibration)?;
+    let mut robot = SimRobot::new(
+        scene,
+        true_model,
+        believed.clone(),
+        view.intrinsics.clone(),
+        view.placement.base,
+        view.placement.joints,
+        seed,
+    );
+    let mut detect = match perception {
+        Perception::Gt2d => gt_detections,
+    };
+    let attempt = open_front(
+        &mut robot,
+        &believed,
+        &mut detect,
+        &mut |r: &mut SimRobot| Ok(r.planning_scene_in_base(3.0)),
+        settings,
+    );
+    let (_, front) = robot
+        .scene()
+        .fronts()
+        .nth(target)
+        .context("target front missing")?;
+    let kind = ajar_sim::world::articulation_kind(front);
+    let target_name = front.id.clone();
+    let opening = robot.physics.state[target].q;
+    let door = kind != ArticulationKind::Drawer;
+    let executed = attempt.waypoints_executed >= WAYPOINTS_FOR_SUCCESS;
+    let success = executed && (!door || opening > DOOR_OPEN_RAD);
+    let (stage, reason) = match (attempt.stage, &attempt.reason) {
+        (Some(stage), reason) => (Some(stage), reason.clone()),
+        (None, _) if success => (None, None),
+        (None, _) => (
+            Some(Stage::Pull),
+            Some(format!(
+                "every waypoint ran but the door opened only {:.0} degrees",
+                opening.to_degrees()
+            )),
+        ),
+    };
+    let record = EpisodeRecord {
+        seed,
+        target: target_name,
+        kind,
+        floor,
+        success,
+        waypoints_executed: attempt.waypoints_executed,
+        opening: if door { opening.to_degrees() } else { opening },
+        opening_unit: if door { "deg" } else { "m" },
+        stage,
+        reason,
+        perception,
+        contact_extension_m: attempt.contact_extension_m,
+        look_again_shift_m: attempt.look_again_shift_m,
+        limit_violations: robot.violations.clone(),
+        motion_time_s: robot.motion_time_s,
+        wall_s: start.elapsed().as_secs_f64(),
+    };
+    Ok(Episode {
+        attempt,
+        robot,
+        record,
+    })
+}
