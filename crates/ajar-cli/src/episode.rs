@@ -69,8 +69,12 @@ pub struct EpisodeRecord {
     pub reason: Option<String>,
     /// Where the detections came from.
     pub perception: Perception,
-    /// Touch found the front after this much extension (m).
+    /// How touch closed the last gap: by extending the arm or turning the base.
+    pub touch_motion: Option<ajar_control::TouchMotion>,
+    /// Touch found the front after this much extension (m) ...
     pub contact_extension_m: Option<f64>,
+    /// ... and this much base turn (degrees).
+    pub contact_turn_deg: Option<f64>,
     /// How far the target had moved in the robot's view after navigating (m).
     pub look_again_shift_m: Option<f64>,
     /// Commands the simulated robot refused as outside its limits.
@@ -181,7 +185,9 @@ pub fn run_episode(seed: u64, perception: Perception, settings: &SkillSettings) 
         stage,
         reason,
         perception,
+        touch_motion: attempt.touch_motion,
         contact_extension_m: attempt.contact_extension_m,
+        contact_turn_deg: attempt.contact_turn_rad.map(f64::to_degrees),
         look_again_shift_m: attempt.look_again_shift_m,
         limit_violations: robot.violations.clone(),
         motion_time_s: robot.motion_time_s,

@@ -1,18 +1,75 @@
 //! The last centimetre by touch.
 //!
-//! Perception leaves the handle a centimetre or two off; the arm finds it by feel. Drawers and
-//! right-hinged doors: extend the arm in 1 cm guarded steps until the arm's effort passes the
-//! threshold (the firmware's guarded contact). Left-hinged doors, where the arm runs nearly
-//! parallel to the front: retract 5 cm, turn the base 1 degree counter-clockwise, extend 5 cm
-//! guarded, until contact. The authors' loops had no bound; these stop after a set distance or
-//! angle and say so.
+//! Perception leaves the handle a centimetre or two off; the arm finds it by feel, moving the
+//! gripper along its approach direction until it meets the front:
+//!
+//! - [`TouchMotion::Extend`]: the approach runs along the arm (drawers and right-hinged doors in
+//!   the authors' stances): extend the arm in 1 cm guarded steps until the arm's effort passes
+//!   the threshold (the firmware's guarded contact).
+//! - [`TouchMotion::Turn`]: the approach runs across the arm (left-hinged doors in the authors'
+//!   stance, the arm nearly parallel to the front): retract 5 cm, turn the base 1 degree toward
+//!   the front, extend 5 cm guarded, until contact: the base stalls on the front, the wrist-yaw
+//!   servo's load changes, or the extension is stopped.
+//!
+//! The authors chose the motion by articulation type ([`TouchMotion::for_kind`]);
+//! [`TouchMotion::for_approach`] chooses it from where the gripper actually points, which is what
+//! matters once the planner is free to pick the stance. The authors' loops had no bound; these
+//! stop after a set distance or angle and say so.
 
 use std::time::Duration;
 
 use serde::Serialize;
 
+use nalgebra::Vector3;
+
 use ajar_core::{ArticulationKind, Error, Result};
-use ajar_robot::{DriverJoint, JointGoal, MoveOutcome, Robot};
+use ajar_robot::{Configuration, DriverJoint, JointGoal, MoveOutcome, Robot, StretchModel};
+
+/// How the gripper closes the last gap to the front.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum TouchMotion {
+    /// Extend the arm.
+    Extend,
+    /// Turn the base; `sense` +1 turns counter-clockwise (seen from above), -1 clockwise.
+    Turn {
+        /// Direction of the turn that moves the gripper toward the front.
+        sense: f64,
+    },
+}
+
+impl TouchMotion {
+    /// The authors' rule: extend for drawers and right-hinged doors, turn counter-clockwise for
+    /// left-hinged ones; `None` for kinds they did not handle.
+    pub fn for_kind(kind: ArticulationKind) -> Option<TouchMotion> {
+        match kind {
+            ArticulationKind::Drawer | ArticulationKind::RightHinged => Some(TouchMotion::Extend),
+            ArticulationKind::LeftHinged => Some(TouchMotion::Turn { sense: 1.0 }),
+            _ => None,
+        }
+    }
+
+    /// The motion that moves the grasp centre most nearly along the gripper's approach at `q`:
+    /// the arm (it extends along base -y) when the approach is within 45 degrees of it, else
+    /// the base turn whose sense carries the grasp centre forward along the approach.
+    pub fn for_approach(model: &StretchModel, q: &Configuration) -> TouchMotion {
+        let base_from_grasp = model.grasp_center(q);
+        let approach = base_from_grasp.rotation * Vector3::x();
+        if approach.dot(&-Vector3::y()) >= std::f64::consts::FRAC_1_SQRT_2 {
+            return TouchMotion::Extend;
+        }
+        let p = base_from_grasp.translation.vector;
+        // Velocity of the grasp centre for a unit counter-clockwise turn: z x p.
+        let turning = Vector3::new(-p.y, p.x, 0.0);
+        TouchMotion::Turn {
+            sense: if turning.dot(&approach) >= 0.0 {
+                1.0
+            } else {
+                -1.0
+            },
+        }
+    }
+}
 
 /// Bounds and thresholds of the correction.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -29,6 +86,9 @@ pub struct CorrectionSettings {
     pub retract_m: f64,
     /// Guarded-move threshold (effort_pct).
     pub contact_effort_pct: f64,
+    /// A change of the wrist-yaw servo's load past this means the gripper met something while
+    /// the base turned (effort_pct).
+    pub wrist_yaw_change_pct: f64,
     /// Timeout per motion (s).
     pub timeout_s: f64,
 }
@@ -42,6 +102,7 @@ impl Default for CorrectionSettings {
             max_turn_rad: 20f64.to_radians(),
             retract_m: 0.05,
             contact_effort_pct: 40.0,
+            wrist_yaw_change_pct: 10.0,
             timeout_s: 10.0,
         }
     }
@@ -67,6 +128,13 @@ fn arm_position(robot: &mut impl Robot) -> Result<f64> {
         .ok_or_else(|| Error::invalid("joint state", "joint_arm is missing"))
 }
 
+fn wrist_yaw_load(robot: &mut impl Robot) -> Result<f64> {
+    Ok(robot
+        .joint_state()?
+        .effort_of(DriverJoint::WristYaw.name())
+        .unwrap_or(0.0))
+}
+
 fn guarded_arm(
     robot: &mut impl Robot,
     to: f64,
@@ -81,7 +149,7 @@ fn guarded_arm(
 /// Moves until the gripper touches the front, within the settings' bounds.
 pub fn correct_by_touch(
     robot: &mut impl Robot,
-    kind: ArticulationKind,
+    motion: TouchMotion,
     arm_upper: f64,
     settings: &CorrectionSettings,
 ) -> Result<CorrectionReport> {
@@ -90,8 +158,8 @@ pub fn correct_by_touch(
         what: "contact correction".into(),
         why,
     };
-    match kind {
-        ArticulationKind::Drawer | ArticulationKind::RightHinged => {
+    match motion {
+        TouchMotion::Extend => {
             let steps = (settings.max_extension_m / settings.step_m).ceil() as usize;
             for k in 1..=steps {
                 let goal = (start + settings.step_m * k as f64).min(arm_upper);
@@ -115,22 +183,30 @@ pub fn correct_by_touch(
                 settings.max_extension_m * 100.0
             )))
         }
-        ArticulationKind::LeftHinged => {
+        TouchMotion::Turn { sense } => {
             let steps = (settings.max_turn_rad / settings.turn_step_rad).ceil() as usize;
             let timeout = Duration::from_secs_f64(settings.timeout_s);
+            let resting_load = wrist_yaw_load(robot)?;
             for k in 1..=steps {
                 let here = arm_position(robot)?;
                 let back = (here - settings.retract_m).max(0.0);
                 robot.move_joints(&[JointGoal::to(DriverJoint::Arm, back)], timeout)?;
-                robot.rotate_base(settings.turn_step_rad, timeout)?;
+                let turn = robot.rotate_base(sense * settings.turn_step_rad, timeout)?;
+                let load_change = (wrist_yaw_load(robot)? - resting_load).abs();
                 let out = (back + settings.retract_m).min(arm_upper);
-                if let MoveOutcome::Contact { effort_pct, .. } = guarded_arm(robot, out, settings)?
-                {
+                let extension = guarded_arm(robot, out, settings)?;
+                let effort = match (turn, extension) {
+                    (MoveOutcome::Contact { effort_pct, .. }, _)
+                    | (_, MoveOutcome::Contact { effort_pct, .. }) => Some(effort_pct),
+                    _ if load_change > settings.wrist_yaw_change_pct => Some(load_change),
+                    _ => None,
+                };
+                if let Some(contact_effort_pct) = effort {
                     return Ok(CorrectionReport {
                         extended_m: arm_position(robot)? - start,
-                        turned_rad: settings.turn_step_rad * k as f64,
+                        turned_rad: sense * settings.turn_step_rad * k as f64,
                         steps: k,
-                        contact_effort_pct: effort_pct,
+                        contact_effort_pct,
                     });
                 }
             }
@@ -139,6 +215,5 @@ pub fn correct_by_touch(
                 settings.max_turn_rad.to_degrees()
             )))
         }
-        other => Err(fail(format!("{other:?} fronts are not supported yet"))),
     }
 }

@@ -13,6 +13,6 @@ pub mod contact;
 pub mod navigate;
 pub mod skill;
 
-pub use contact::{correct_by_touch, CorrectionReport, CorrectionSettings};
+pub use contact::{correct_by_touch, CorrectionReport, CorrectionSettings, TouchMotion};
 pub use navigate::{navigate, NavigationReport, NavigationSettings};
 pub use skill::{open_front, Attempt, SkillSettings, Stage};

@@ -12,7 +12,7 @@ use ajar_perception::{keypoint_inside, lift_ours, Detection, LiftSettings};
 use ajar_planning::{plan, Plan, PlanSettings};
 use ajar_robot::{Configuration, DriverJoint, JointGoal, MoveOutcome, Robot, StretchModel};
 
-use crate::contact::{correct_by_touch, CorrectionSettings};
+use crate::contact::{correct_by_touch, CorrectionSettings, TouchMotion};
 use crate::navigate::{navigate, NavigationSettings};
 
 /// Where an attempt failed.
@@ -92,8 +92,12 @@ pub struct Attempt {
     /// Camera frames: before navigation, after navigation, pre-grasp, mid-pull, after the pull.
     #[serde(skip)]
     pub frames: Vec<(String, RgbdFrame)>,
+    /// How touch closed the last gap (chosen from where the gripper points at pre-grasp).
+    pub touch_motion: Option<TouchMotion>,
     /// Contact correction found contact after this much extension (m).
     pub contact_extension_m: Option<f64>,
+    /// ... and this much base turn (rad).
+    pub contact_turn_rad: Option<f64>,
     /// How far the target had moved when seen again after navigating (m).
     pub look_again_shift_m: Option<f64>,
 }
@@ -218,7 +222,9 @@ pub fn open_front<R: Robot>(
         articulation: None,
         plan: None,
         frames: Vec::new(),
+        touch_motion: None,
         contact_extension_m: None,
+        contact_turn_rad: None,
         look_again_shift_m: None,
     };
     if let Err(e) = run_stages(robot, model, detect, scene, settings, &mut attempt) {
@@ -250,18 +256,18 @@ fn run_stages<R: Robot>(
     let first = match plan(model, &articulation, &scene(robot)?, &settings.planning) {
         Ok(p) if p.success() => p,
         Ok(p) => {
-            return attempt.fail(
-                Stage::Planning,
-                format!(
-                    "only {} of {} waypoints reachable (first failure: {})",
-                    p.reached_count,
-                    p.waypoints.len(),
-                    p.waypoints
-                        .iter()
-                        .find_map(|w| w.reason.clone())
-                        .unwrap_or_default()
-                ),
-            )
+            let why = format!(
+                "only {} of {} waypoints reachable (first failure: {})",
+                p.reached_count,
+                p.waypoints.len(),
+                p.waypoints
+                    .iter()
+                    .find_map(|w| w.reason.clone())
+                    .unwrap_or_default()
+            );
+            // Kept for the report: where it tried to stand and what fell short.
+            attempt.plan = Some(p);
+            return attempt.fail(Stage::Planning, why);
         }
         Err(e) => return attempt.fail(Stage::Planning, e.to_string()),
     };
@@ -301,6 +307,7 @@ fn run_stages<R: Robot>(
             Err(e) => return attempt.fail(Stage::Planning, format!("after navigating: {e}")),
         };
         if !plan_here.success() {
+            attempt.plan = Some(plan_here.clone());
             return attempt.fail(
                 Stage::Planning,
                 format!(
@@ -331,7 +338,25 @@ fn run_stages<R: Robot>(
     let q0 = w0.q.configuration();
     robot.move_joints(&arm_goals(&q0), timeout)?;
     let arm_upper = model.joint(DriverJoint::Arm).limits.upper;
-    let short = (q0.arm - settings.approach_gap_m).max(0.0);
+    // Stop short of the handle along the approach: by the arm when it points at the front, by a
+    // small base turn when it runs along it.
+    let motion = TouchMotion::for_approach(model, &q0);
+    attempt.touch_motion = Some(motion);
+    let lever = model
+        .grasp_center(&q0)
+        .translation
+        .vector
+        .xy()
+        .norm()
+        .max(0.1);
+    let gap_turn = settings.approach_gap_m / lever;
+    let short = match motion {
+        TouchMotion::Extend => (q0.arm - settings.approach_gap_m).max(0.0),
+        TouchMotion::Turn { sense } => {
+            robot.rotate_base(-sense * gap_turn, timeout)?;
+            q0.arm
+        }
+    };
     robot.move_joints(
         &[JointGoal::to(DriverJoint::Arm, short).guarded(settings.correction.contact_effort_pct)],
         timeout,
@@ -341,12 +366,20 @@ fn run_stages<R: Robot>(
         .push(("pre-grasp".into(), robot.camera_frame()?));
     // 6. The last centimetres by touch (or straight to the plan for the ablation).
     if settings.contact_correction {
-        match correct_by_touch(robot, seen.kind, arm_upper, &settings.correction) {
-            Ok(report) => attempt.contact_extension_m = Some(report.extended_m),
+        match correct_by_touch(robot, motion, arm_upper, &settings.correction) {
+            Ok(report) => {
+                attempt.contact_extension_m = Some(report.extended_m);
+                attempt.contact_turn_rad = Some(report.turned_rad);
+            }
             Err(e) => return attempt.fail(Stage::Contact, e.to_string()),
         }
     } else {
-        robot.move_joints(&[JointGoal::to(DriverJoint::Arm, q0.arm)], timeout)?;
+        match motion {
+            TouchMotion::Extend => {
+                robot.move_joints(&[JointGoal::to(DriverJoint::Arm, q0.arm)], timeout)?
+            }
+            TouchMotion::Turn { sense } => robot.rotate_base(sense * gap_turn, timeout)?,
+        };
     }
     // 7. Grasp.
     robot.move_joints(

@@ -1,6 +1,8 @@
 //! The skill's first stages on the simulated Stretch.
 
-use ajar_control::{correct_by_touch, navigate, CorrectionSettings, NavigationSettings};
+use ajar_control::{
+    correct_by_touch, navigate, CorrectionSettings, NavigationSettings, TouchMotion,
+};
 use ajar_core::{ArticulationKind, BasePose};
 use ajar_robot::{Configuration, DriverJoint, Robot, StretchModel};
 use ajar_sim::generate::{generate, GenerateParams};
@@ -94,7 +96,7 @@ fn contact_correction_stops_at_contact() {
     let upper = robot.physics.model.joint(DriverJoint::Arm).limits.upper;
     let report = correct_by_touch(
         &mut robot,
-        ArticulationKind::Drawer,
+        TouchMotion::Extend,
         upper,
         &CorrectionSettings::default(),
     )
@@ -119,7 +121,7 @@ fn contact_correction_fails_cleanly_when_nothing_is_there() {
         .unwrap();
     let err = correct_by_touch(
         &mut robot,
-        ArticulationKind::RightHinged,
+        TouchMotion::Extend,
         upper,
         &CorrectionSettings::default(),
     )
@@ -137,7 +139,7 @@ fn contact_correction_fails_cleanly_when_nothing_is_there() {
     );
     let err = correct_by_touch(
         &mut robot,
-        ArticulationKind::LeftHinged,
+        TouchMotion::Turn { sense: 1.0 },
         upper,
         &CorrectionSettings::default(),
     )

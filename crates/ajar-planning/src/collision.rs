@@ -265,11 +265,13 @@ impl CollisionModel {
                     let sphere = &self.spheres[s];
                     let centre = s_from_link * sphere.centre;
                     let (d, normal, _) = distance_to_point(&o.shape, pose, &centre);
-                    // The fingers work right against the target's panel; give them a small allowance.
-                    let allowance = if o.moving && self.gripper[s] {
-                        0.01
-                    } else {
-                        0.0
+                    // The fingers work right against the target's panel (and the panels beside
+                    // it, coplanar with it): they keep no margin, only out of contact, and get a
+                    // small allowance on the target itself.
+                    let allowance = match (self.gripper[s], o.moving) {
+                        (true, true) => margin + 0.01,
+                        (true, false) => margin,
+                        (false, _) => 0.0,
                     };
                     let distance = d - sphere.radius + allowance;
                     if distance >= margin {

@@ -293,8 +293,16 @@ fn judge(
             yaw.to_degrees()
         ))
     } else {
+        let near = clearance.as_ref().map_or(String::new(), |c| {
+            format!(
+                "; {} within {:.1} cm of {}",
+                c.link,
+                c.distance * 100.0,
+                c.obstacle
+            )
+        });
         Some(format!(
-            "unreachable: residual {:.1} cm, {:.1} deg",
+            "unreachable: residual {:.1} cm, {:.1} deg{near}",
             position * 100.0,
             yaw.to_degrees()
         ))

@@ -143,6 +143,13 @@ pub struct JointLoads {
     pub arm_n: f64,
     /// Largest single contact force this step (N).
     pub max_contact_n: f64,
+    /// External torque about the wrist-yaw axis from contacts beyond it and the grasp (N m).
+    pub wrist_yaw_nm: f64,
+    /// External torque about the base's vertical axis (N m): what the wheels strain against
+    /// when the base turns with the gripper pressed on something.
+    pub base_yaw_nm: f64,
+    /// External force along the base's heading (N).
+    pub base_forward_n: f64,
 }
 
 /// The physical world: scene fronts and the robot's body.
@@ -155,6 +162,10 @@ pub struct Physics {
     /// Fixed geometry the arm can touch (carcasses, countertops, clutter, walls, floor).
     statics: Vec<(Shape, Isometry3<f64>, Point3<f64>, f64)>,
     spheres: Vec<CollisionSphere>,
+    /// Whether each sphere's link lies beyond the wrist-yaw joint (loads that servo).
+    beyond_wrist_yaw: Vec<bool>,
+    /// The wrist-yaw joint: its child link and axis in that link.
+    wrist_yaw: Option<(usize, Vector3<f64>)>,
     previous_sphere_world: Vec<Point3<f64>>,
     /// The robot model the world moves (the true one).
     pub model: StretchModel,
@@ -275,7 +286,19 @@ impl Physics {
             })
             .collect();
         let spheres = model.collision_spheres(&ARM_LINKS, false);
+        let tree = model.tree();
+        let wrist_joint = tree.joint_index("joint_wrist_yaw");
+        let wrist_yaw = wrist_joint.map(|j| {
+            let joint = &tree.joints()[j];
+            (joint.child, joint.axis.into_inner())
+        });
+        let beyond_wrist_yaw = spheres
+            .iter()
+            .map(|s| wrist_joint.is_some_and(|j| tree.path_to(s.link).contains(&j)))
+            .collect();
         let mut physics = Physics {
+            beyond_wrist_yaw,
+            wrist_yaw,
             params,
             fronts,
             state,
@@ -301,6 +324,31 @@ impl Physics {
     /// Index of the unit a front belongs to.
     pub fn front_unit(&self, front: usize) -> usize {
         self.fronts[front].unit
+    }
+
+    /// A point on the wrist-yaw axis and its direction (room frame); vertical through the arm's
+    /// end for a model without the joint.
+    fn wrist_yaw_axis(&self) -> (Point3<f64>, Vector3<f64>) {
+        let poses = self
+            .model
+            .tree()
+            .link_poses(&self.model.tree_positions(&self.joints))
+            .expect("positions fit the tree");
+        let room_from_base = self.base.world_from_base();
+        match self.wrist_yaw {
+            Some((link, axis)) => {
+                let room_from_link = room_from_base * poses[link];
+                (
+                    Point3::from(room_from_link.translation.vector),
+                    room_from_link.rotation * axis,
+                )
+            }
+            None => (
+                room_from_base
+                    * Point3::from(self.model.grasp_center(&self.joints).translation.vector),
+                Vector3::z(),
+            ),
+        }
     }
 
     fn sphere_world(&self) -> Vec<Point3<f64>> {
@@ -465,6 +513,11 @@ impl Physics {
         let lift_axis = Vector3::new(jacobian[(0, 2)], jacobian[(1, 2)], jacobian[(2, 2)]);
         let arm_axis = Vector3::new(jacobian[(0, 3)], jacobian[(1, 3)], jacobian[(2, 3)]);
         let spheres = self.sphere_world();
+        let (wrist_point, wrist_axis) = self.wrist_yaw_axis();
+        let base_point = Point3::new(self.base.x, self.base.y, 0.0);
+        let heading = Vector3::new(self.base.yaw.cos(), self.base.yaw.sin(), 0.0);
+        let mut wrist_torque = 0.0;
+        let mut base_torque = 0.0;
         let mut generalised = vec![0.0; self.fronts.len()];
         let mut robot_force = Vector3::zeros();
         let mut max_contact: f64 = 0.0;
@@ -518,6 +571,10 @@ impl Physics {
                 };
                 let f = (k * depth - c * v_rel.dot(&normal)).max(0.0);
                 robot_force += normal * f;
+                base_torque += (p - base_point).cross(&(normal * f)).z;
+                if self.beyond_wrist_yaw[s] {
+                    wrist_torque += (p - wrist_point).cross(&(normal * f)).dot(&wrist_axis);
+                }
                 max_contact = max_contact.max(f);
                 if let Some(i) = owner {
                     generalised[*i] -= self.generalised(*i, &surface, &(normal * f));
@@ -545,6 +602,8 @@ impl Physics {
             let force = room_from_grasp.rotation * force_local;
             generalised[grasp.front] += self.generalised(grasp.front, &held, &force);
             robot_force -= force;
+            base_torque -= (finger - base_point).cross(&force).z;
+            wrist_torque -= (finger - wrist_point).cross(&force).dot(&wrist_axis);
             // Out past the fingertips, or slid off the pads along them: the grasp is lost.
             let out = grasp.in_gripper;
             self.grasp = if out.x > 0.025 || out.z.abs() > grasp.along_margin_m {
@@ -592,6 +651,9 @@ impl Physics {
             lift_n: lift_load,
             arm_n: arm_load,
             max_contact_n: max_contact,
+            wrist_yaw_nm: wrist_torque,
+            base_yaw_nm: base_torque,
+            base_forward_n: robot_force.dot(&heading),
         };
         let stall = |velocity: f64, load: f64, full: f64| {
             if velocity * load < 0.0 {

@@ -29,6 +29,10 @@ pub const CONTACT_DWELL_S: f64 = 0.05;
 /// Gripper servo load reported while squeezing a handle (percent).
 pub const GRIPPER_HOLDING_LOAD_PCT: f64 = 35.0;
 
+/// Wrist-yaw servo torque that reads as 100 percent load (N m; the dex wrist's yaw servo stalls
+/// near 10 N m).
+pub const WRIST_YAW_FULL_SCALE_NM: f64 = 10.0;
+
 /// The simulated robot in its world.
 pub struct SimRobot {
     /// The world.
@@ -273,6 +277,9 @@ impl Robot for SimRobot {
                 DriverJoint::Arm => self.filtered_effort.1,
                 // The gripper servo's load (percent): squeezing a handle, or nothing.
                 DriverJoint::Gripper if self.physics.grasp.is_some() => GRIPPER_HOLDING_LOAD_PCT,
+                DriverJoint::WristYaw => {
+                    100.0 * self.physics.loads.wrist_yaw_nm / WRIST_YAW_FULL_SCALE_NM
+                }
                 _ => 0.0,
             });
         }
