@@ -48,8 +48,10 @@ pub const WAYPOINTS_FOR_SUCCESS: usize = 7;
 pub struct EpisodeRecord {
     /// Scene seed.
     pub seed: u64,
-    /// Target front.
+    /// The front the skill chose to open, and is judged on.
     pub target: String,
+    /// The front the robot was placed facing (its head aimed at that handle).
+    pub aimed_target: String,
     /// Its articulation type.
     pub kind: ArticulationKind,
     /// The floor the base drove on.
@@ -121,15 +123,11 @@ pub fn run_episode(seed: u64, perception: Perception, settings: &SkillSettings) 
     let floor = scene.room.floor;
     let (view, calibration) =
         sample_view(&scene, seed).with_context(|| format!("placing the robot (seed {seed})"))?;
-    let target_id = view
+    let aimed = view
         .labels
         .target
         .clone()
         .with_context(|| format!("seed {seed}: the scene has no target"))?;
-    let target = scene
-        .fronts()
-        .position(|(_, f)| f.id == target_id)
-        .with_context(|| format!("seed {seed}: target front {target_id} missing"))?;
     let believed = StretchModel::builtin();
     let true_model = believed.with_calibration(&calibration)?;
     let mut robot = SimRobot::new(
@@ -151,6 +149,14 @@ pub fn run_episode(seed: u64, perception: Perception, settings: &SkillSettings) 
         &mut |r: &mut SimRobot| Ok(r.planning_scene_in_base(3.0)),
         settings,
     );
+    // Judged on the front the skill chose to open (the detection nearest the image centre):
+    // beside a double door's twin, calibration error can put the other handle there.
+    let chosen = attempt.target_detection.clone().unwrap_or(aimed.clone());
+    let target = robot
+        .scene()
+        .fronts()
+        .position(|(_, f)| f.id == chosen)
+        .with_context(|| format!("seed {seed}: front {chosen} missing"))?;
     let (_, front) = robot
         .scene()
         .fronts()
@@ -176,6 +182,7 @@ pub fn run_episode(seed: u64, perception: Perception, settings: &SkillSettings) 
     let record = EpisodeRecord {
         seed,
         target: target_name,
+        aimed_target: aimed,
         kind,
         floor,
         success,

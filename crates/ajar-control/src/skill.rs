@@ -84,6 +84,9 @@ pub struct Attempt {
     pub stage: Option<Stage>,
     /// Why.
     pub reason: Option<String>,
+    /// The id of the detection chosen as the target (the one nearest the image centre), when
+    /// the detector names its detections.
+    pub target_detection: Option<String>,
     /// The target as first perceived (start base frame).
     #[serde(skip)]
     pub articulation: Option<Articulation>,
@@ -116,7 +119,7 @@ fn perceive<R: Robot>(
     model: &StretchModel,
     detect: &mut dyn FnMut(&mut R) -> Result<Vec<Detection>>,
     expected: Option<&Point3<f64>>,
-) -> Result<(Articulation, RgbdFrame)> {
+) -> Result<(Articulation, RgbdFrame, Option<String>)> {
     let frame = robot.camera_frame()?;
     let state = robot.joint_state()?;
     let q = model.configuration_from_joint_state(&state, "joint state")?;
@@ -132,7 +135,7 @@ fn perceive<R: Robot>(
         up_camera: Some(up),
         ..LiftSettings::default()
     };
-    let mut best: Option<(f64, Articulation)> = None;
+    let mut best: Option<(f64, Articulation, Option<String>)> = None;
     for d in &detections {
         let Ok(lifted) = lift_ours(&[&frame.depth_mm], k, d, &settings) else {
             continue;
@@ -144,15 +147,15 @@ fn perceive<R: Robot>(
             Some(e) => (a.handle_position - e).norm(),
             None => (d.handle_px[0] - k.cx).hypot(d.handle_px[1] - k.cy) / k.fx,
         };
-        if best.as_ref().is_none_or(|(s, _)| score < *s) {
-            best = Some((score, a));
+        if best.as_ref().is_none_or(|(s, _, _)| score < *s) {
+            best = Some((score, a, d.id.clone()));
         }
     }
-    let (_, a) = best.ok_or_else(|| Error::Infeasible {
+    let (_, a, id) = best.ok_or_else(|| Error::Infeasible {
         what: "perceiving the target".into(),
         why: format!("none of {} detections could be lifted", detections.len()),
     })?;
-    Ok((a, frame))
+    Ok((a, frame, id))
 }
 
 fn head_at<R: Robot>(robot: &mut R, model: &StretchModel, target_base: &Point3<f64>) -> Result<()> {
@@ -219,6 +222,7 @@ pub fn open_front<R: Robot>(
         waypoints_executed: 0,
         stage: None,
         reason: None,
+        target_detection: None,
         articulation: None,
         plan: None,
         frames: Vec::new(),
@@ -246,11 +250,12 @@ fn run_stages<R: Robot>(
 ) -> Result<()> {
     let timeout = Duration::from_secs_f64(settings.motion_timeout_s);
     // 1. Perceive from where the robot stands.
-    let (articulation, frame) = match perceive(robot, model, detect, None) {
+    let (articulation, frame, id) = match perceive(robot, model, detect, None) {
         Ok(x) => x,
         Err(e) => return attempt.fail(Stage::Perception, e.to_string()),
     };
     attempt.frames.push(("before navigation".into(), frame));
+    attempt.target_detection = id;
     attempt.articulation = Some(articulation.clone());
     // 2. Plan, to know where to stand.
     let first = match plan(model, &articulation, &scene(robot)?, &settings.planning) {
@@ -286,7 +291,7 @@ fn run_stages<R: Robot>(
     // 4. Look again where the handle should be, and replan from here.
     let expected = nav.world_from_base().inverse() * articulation.handle_position;
     head_at(robot, model, &expected)?;
-    let (seen, frame) = match perceive(robot, model, detect, Some(&expected)) {
+    let (seen, frame, _) = match perceive(robot, model, detect, Some(&expected)) {
         Ok(x) => x,
         Err(e) => return attempt.fail(Stage::Perception, format!("after navigating: {e}")),
     };

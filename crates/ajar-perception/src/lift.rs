@@ -244,6 +244,18 @@ fn hinge_for(
     }
 }
 
+/// The segment of the line along `up` through the midpoint of `a`-`b`, as long as `a`-`b`
+/// reaches along it, and pointing the same way.
+fn plumb_through(
+    a: &Point3<f64>,
+    b: &Point3<f64>,
+    up: &Vector3<f64>,
+) -> (Point3<f64>, Point3<f64>) {
+    let mid = Point3::from((a.coords + b.coords) / 2.0);
+    let half = up * ((b - a).dot(up) / 2.0);
+    (mid - half, mid + half)
+}
+
 fn distance_to_line(p: &Point3<f64>, a: &Point3<f64>, b: &Point3<f64>) -> f64 {
     let d = (b - a).normalize();
     let v = p - a;
@@ -367,7 +379,12 @@ pub fn lift_ours(
         kind = ArticulationKind::LeftHinged;
         corrected = true;
     }
-    let axis = hinge_for(kind, &corners);
+    // Cabinet hinges are plumb: with gravity known, the axis runs along it through the hinge
+    // edge's midpoint, instead of through two corners a few millimetres of depth noise tilt.
+    let axis = hinge_for(kind, &corners).map(|(a, b)| match settings.up_camera {
+        Some(_) => plumb_through(&a, &b, &up),
+        None => (a, b),
+    });
     let radius = axis.map(|(a, b)| distance_to_line(&handle, &a, &b));
     Ok(Lifted {
         articulation: articulation(kind, detection, handle, normal, axis, radius),

@@ -410,8 +410,10 @@ impl Physics {
 
     /// The grasp the fingers would make if they closed now: a handle's grip lying between the
     /// pads, with a friction capacity from how well centred it is, and the grip's diameter (where
-    /// the fingers stop).
-    pub fn grasp_candidate(&self) -> Option<(Grasp, f64)> {
+    /// the fingers stop). `capture_m`: how far across the fingers a grip may lie and still be
+    /// swept to the middle by a closing finger (about half the aperture the close started from,
+    /// less the finger's thickness); an off-centre grip is held less well.
+    pub fn grasp_candidate(&self, capture_m: f64) -> Option<(Grasp, f64)> {
         let room_from_grasp = self.room_from_grasp();
         let mut best: Option<(f64, Grasp, f64)> = None;
         for (i, body) in self.fronts.iter().enumerate() {
@@ -431,7 +433,7 @@ impl Physics {
             // Between the pads: across the fingers within half the open span, along the approach
             // within the pads, and the grip not lying along the closing direction.
             let bar_dir = room_from_grasp.inverse_transform_vector(&ab.normalize());
-            let across_ok = local.y.abs() < 0.03;
+            let across_ok = local.y.abs() < capture_m;
             // The fingers are long: a bar up to 10 cm toward the palm is still wrapped by them.
             let depth_ok = (-0.10..0.02).contains(&local.x);
             // And the grip must pass between the pads, not beside them.
@@ -450,10 +452,13 @@ impl Physics {
             } else {
                 (0.3 + 0.7 * (end_distance / (0.2 * ab.norm())).min(1.0)).min(1.0)
             };
+            // Swept in from off-centre, the bar sits on the finger's curve, not square on the pads.
+            let across_quality = 1.0 - 0.4 * (local.y.abs() / capture_m.max(1e-3)).min(1.0);
             let capacity = self.params.pad_friction
                 * self.params.squeeze_force
                 * depth_quality
-                * along_quality;
+                * along_quality
+                * across_quality;
             let score = local.coords.norm();
             if best.as_ref().is_none_or(|(s, _, _)| score < *s) {
                 best = Some((

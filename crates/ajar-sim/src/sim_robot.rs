@@ -29,6 +29,9 @@ pub const CONTACT_DWELL_S: f64 = 0.05;
 /// Gripper servo load reported while squeezing a handle (percent).
 pub const GRIPPER_HOLDING_LOAD_PCT: f64 = 35.0;
 
+/// Width of a finger's pad (m): a closing finger catches grips within half the aperture less this.
+pub const FINGER_WIDTH_M: f64 = 0.015;
+
 /// Wrist-yaw servo torque that reads as 100 percent load (N m; the dex wrist's yaw servo stalls
 /// near 10 N m).
 pub const WRIST_YAW_FULL_SCALE_NM: f64 = 10.0;
@@ -312,6 +315,30 @@ impl Robot for SimRobot {
     }
 
     fn move_joints(&mut self, goals: &[JointGoal], timeout: Duration) -> Result<MoveOutcome> {
+        if std::env::var("AJAR_DEBUG").is_ok() {
+            let g = self.physics.grasp.map(|g| {
+                (
+                    g.front,
+                    (g.capacity_n * 10.0).round() / 10.0,
+                    (g.slipped_m * 1000.0).round(),
+                    (g.in_gripper * 1000.0).map(|v| v.round()),
+                )
+            });
+            eprintln!(
+                "DEBUG move {:?} grasp {:?} fronts {:?} loads {:?}",
+                goals
+                    .iter()
+                    .map(|g| (g.joint.name(), (g.position * 1000.0).round() / 1000.0))
+                    .collect::<Vec<_>>(),
+                g,
+                self.physics
+                    .state
+                    .iter()
+                    .map(|s| (s.q * 100.0).round() / 100.0)
+                    .collect::<Vec<_>>(),
+                self.physics.loads
+            );
+        }
         for goal in goals {
             self.check_goal(goal)?;
         }
@@ -326,6 +353,8 @@ impl Robot for SimRobot {
         if opening {
             self.physics.release();
         }
+        // A closing finger sweeps across half the aperture it starts from, less its own width.
+        let capture_m = (self.physics.gripper_aperture() / 2.0 - FINGER_WIDTH_M).max(0.01);
         let mut active: Vec<JointGoal> = goals.to_vec();
         let mut dwell = vec![0.0f64; active.len()];
         for _ in 0..limit {
@@ -345,7 +374,7 @@ impl Robot for SimRobot {
             }
             self.step(&velocity, (0.0, 0.0));
             if closing && self.physics.grasp.is_none() {
-                if let Some((grasp, diameter)) = self.physics.grasp_candidate() {
+                if let Some((grasp, diameter)) = self.physics.grasp_candidate(capture_m) {
                     if self.physics.gripper_aperture() <= diameter + 0.002 {
                         // The fingers close on the grip and stop there.
                         self.physics.grasp = Some(grasp);
