@@ -55,6 +55,8 @@ pub struct SkillSettings {
     pub holding_load_pct: f64,
     /// Timeout of a joint motion (s).
     pub motion_timeout_s: f64,
+    /// How far the hand moves per increment of the pull (m).
+    pub pull_increment_m: f64,
     /// Planning (solver, arm-only ablation); navigation is fixed by the skill where it replans.
     pub planning: PlanSettings,
 }
@@ -70,6 +72,7 @@ impl Default for SkillSettings {
             gripper_closed: -0.25,
             holding_load_pct: 10.0,
             motion_timeout_s: 20.0,
+            pull_increment_m: 0.01,
             planning: PlanSettings::default(),
         }
     }
@@ -180,6 +183,35 @@ fn relative(from: &BasePose, to: &BasePose) -> BasePose {
 fn holding<R: Robot>(robot: &mut R, settings: &SkillSettings) -> Result<bool> {
     let state = robot.joint_state()?;
     Ok(state.effort_of(DriverJoint::Gripper.name()).unwrap_or(0.0) >= settings.holding_load_pct)
+}
+
+/// Joint values a fraction `t` of the way from `a` to `b` (arm, lift and wrist).
+fn lerp(a: &Configuration, b: &Configuration, t: f64) -> Configuration {
+    let mix = |x: f64, y: f64| x + (y - x) * t;
+    Configuration {
+        lift: mix(a.lift, b.lift),
+        arm: mix(a.arm, b.arm),
+        wrist_yaw: mix(a.wrist_yaw, b.wrist_yaw),
+        wrist_pitch: mix(a.wrist_pitch, b.wrist_pitch),
+        wrist_roll: mix(a.wrist_roll, b.wrist_roll),
+        ..*b
+    }
+}
+
+/// Increments that move the hand about `size_m` each between two waypoints (1 to 12): base
+/// turns count at the arm's reach (~0.6 m), wrist turns at the gripper's (~0.25 m).
+fn increments(step: &BasePose, a: &Configuration, b: &Configuration, size_m: f64) -> usize {
+    let travel = [
+        step.x.hypot(step.y),
+        step.yaw.abs() * 0.6,
+        (b.lift - a.lift).abs(),
+        (b.arm - a.arm).abs(),
+        (b.wrist_yaw - a.wrist_yaw).abs() * 0.25,
+        (b.wrist_pitch - a.wrist_pitch).abs() * 0.25,
+    ]
+    .into_iter()
+    .fold(0.0, f64::max);
+    ((travel / size_m.max(1e-3)).ceil() as usize).clamp(1, 12)
 }
 
 fn arm_goals(q: &Configuration) -> Vec<JointGoal> {
@@ -426,7 +458,11 @@ fn run_stages<R: Robot>(
         }
         _ => waypoints,
     };
-    // 9. Pull through the remaining waypoints.
+    // 9. Pull through the remaining waypoints. Between two waypoints the base (drive straight,
+    //    turn) and the joints move together in small increments, so the hand stays near the
+    //    planned path instead of swinging out while one joint moves after the other.
+    let state = robot.joint_state()?;
+    let mut q_from = model.configuration_from_joint_state(&state, "joint state")?;
     for (k, w) in waypoints.iter().enumerate().skip(1) {
         if !w.reached {
             return attempt.fail(
@@ -435,20 +471,53 @@ fn run_stages<R: Robot>(
             );
         }
         let step = relative(&current, &w.q.base());
-        if let Err(e) = navigate(robot, &step, &settings.navigation) {
-            return attempt.fail(Stage::Pull, format!("base motion to waypoint {k}: {e}"));
+        let mut q_to = w.q.configuration();
+        q_to.arm = q_to.arm.clamp(0.0, arm_upper);
+        q_to.gripper = q_from.gripper;
+        // A sideways step (the authors' solver pins x, y) needs the full rotate-drive-rotate.
+        let straight = step.y.abs() <= 0.01;
+        if !straight {
+            if let Err(e) = navigate(robot, &step, &settings.navigation) {
+                return attempt.fail(Stage::Pull, format!("base motion to waypoint {k}: {e}"));
+            }
+        }
+        let n = increments(&step, &q_from, &q_to, settings.pull_increment_m);
+        let mut outcome = MoveOutcome::Reached;
+        for i in 1..=n {
+            if straight {
+                let drive = [
+                    (step.x.abs() > 1e-4).then(|| robot.translate_base(step.x / n as f64, timeout)),
+                    (step.yaw.abs() > 1e-5)
+                        .then(|| robot.rotate_base(step.yaw / n as f64, timeout)),
+                ];
+                for moved in drive.into_iter().flatten() {
+                    match moved? {
+                        MoveOutcome::Reached => {}
+                        other => {
+                            return attempt.fail(
+                                Stage::Pull,
+                                format!("base motion to waypoint {k}: the base stopped: {other:?}"),
+                            )
+                        }
+                    }
+                }
+            }
+            let q = lerp(&q_from, &q_to, i as f64 / n as f64);
+            let mut goals = arm_goals(&q);
+            goals.push(JointGoal::to(DriverJoint::Arm, q.arm));
+            outcome = robot.move_joints(&goals, timeout)?;
+            if !holding(robot, settings)? {
+                return attempt.fail(
+                    Stage::Pull,
+                    format!("the handle slipped out at waypoint {k}"),
+                );
+            }
+            if outcome == MoveOutcome::Timeout {
+                break;
+            }
         }
         current = w.q.base();
-        let q = w.q.configuration();
-        let mut goals = arm_goals(&q);
-        goals.push(JointGoal::to(DriverJoint::Arm, q.arm.clamp(0.0, arm_upper)));
-        let outcome = robot.move_joints(&goals, timeout)?;
-        if !holding(robot, settings)? {
-            return attempt.fail(
-                Stage::Pull,
-                format!("the handle slipped out at waypoint {k}"),
-            );
-        }
+        q_from = q_to;
         if outcome == MoveOutcome::Timeout {
             return attempt.fail(
                 Stage::Pull,

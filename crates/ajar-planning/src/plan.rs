@@ -356,7 +356,7 @@ fn solve_from(
     let mut out = Vec::with_capacity(targets.len());
     match settings.solver {
         Solver::Ajar => {
-            let problem = Problem {
+            let mut problem = Problem {
                 model,
                 collision,
                 nav: *nav,
@@ -376,9 +376,14 @@ fn solve_from(
                 );
                 let reached = result.reached;
                 out.push(result);
-                // A failed waypoint does not drag the next from a bad start.
+                // A failed waypoint does not drag the next from a bad start. The next base moves
+                // from this one, along its heading and then turning: what a differential drive
+                // does between two waypoints, so the base motion executes as planned.
                 if reached || k == 0 {
+                    problem.nav = solution.base;
                     previous = solution.vars;
+                    previous[0] = 0.0;
+                    previous[1] = 0.0;
                 }
                 if hopeless(&out) {
                     break;

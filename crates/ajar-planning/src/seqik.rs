@@ -1,7 +1,10 @@
 //! SeqIK, ours: whole-body inverse kinematics through the waypoints, one after another.
 //!
-//! Variables per waypoint, relative to the navigation pose (x0, y0, yaw0): base translation `d`
-//! along the initial heading, base rotation `phi`, lift, arm, wrist yaw and wrist pitch; roll is
+//! Variables per waypoint, relative to a reference base pose (x0, y0, yaw0): base translation `d`
+//! along its heading, then base rotation `phi`, lift, arm, wrist yaw and wrist pitch. The
+//! reference is the navigation pose for the first waypoint and the previous waypoint's base after
+//! that, so every base step is one a differential drive makes directly (drive straight, then
+//! turn) and executes between waypoints as planned; roll is
 //! held at the handle's value and pitch is pulled to level, tilting only when a handle lies
 //! below (or above) what a level gripper can reach. The task is what the Stretch can
 //! meet: grasp-centre position (3) and gripper yaw (1). Each waypoint is a Levenberg-Marquardt
