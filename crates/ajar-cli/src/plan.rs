@@ -65,10 +65,11 @@ pub fn run(
     let picture = draw_plan(&model, &result, &primitives);
     picture.write_png(&out.join("plan.png"))?;
     Ok(format!(
-        "{:?} plan: {} of {} waypoints reached from base ({:.2}, {:.2}, {:.0} deg), {:.2} ms; wrote {}\n",
+        "{:?} plan: {} of {} waypoints reached ({} in a row) from base ({:.2}, {:.2}, {:.0} deg), {:.2} ms; wrote {}\n",
         solver,
         result.reached_count,
         result.waypoints.len(),
+        result.executable_count,
         result.navigation_target.x,
         result.navigation_target.y,
         result.navigation_target.yaw.to_degrees(),

@@ -294,8 +294,8 @@ fn run_stages<R: Robot>(
         Ok(p) if p.success() => p,
         Ok(p) => {
             let why = format!(
-                "only {} of {} waypoints reachable (first failure: {})",
-                p.reached_count,
+                "only the first {} of {} waypoints reachable (first failure: {})",
+                p.executable_count,
                 p.waypoints.len(),
                 p.waypoints
                     .iter()
@@ -348,8 +348,8 @@ fn run_stages<R: Robot>(
             return attempt.fail(
                 Stage::Planning,
                 format!(
-                    "after navigating only {} waypoints reachable (first failure: {})",
-                    plan_here.reached_count,
+                    "after navigating only the first {} waypoints reachable (first failure: {})",
+                    plan_here.executable_count,
                     plan_here
                         .waypoints
                         .iter()
@@ -444,14 +444,14 @@ fn run_stages<R: Robot>(
         ..settings.planning
     };
     // A replan that fails or reaches fewer waypoints keeps the plan from before the touch.
-    let before = attempt.plan.as_ref().map_or(0, |p| p.reached_count);
+    let before = attempt.plan.as_ref().map_or(0, |p| p.executable_count);
     let waypoints = match plan(
         model,
         &measured,
         &scene_in(robot, scene, &current)?,
         &from_here,
     ) {
-        Ok(replanned) if replanned.reached_count >= before => {
+        Ok(replanned) if replanned.executable_count >= before => {
             let w = replanned.waypoints.clone();
             attempt.plan = Some(replanned);
             w

@@ -3,8 +3,8 @@
 //! The robot is covered by spheres ([`ajar_robot::StretchModel::collision_spheres`]); the scene is
 //! a list of primitives in the start frame. The target front (the primitives nearest the handle
 //! and those named like it) moves along the trajectory, so each waypoint checks against the
-//! front's pose at that waypoint's opening. The gripper may touch the handle it holds; everything
-//! else must stay clear. A broad phase on bounding spheres keeps the check to the few primitives
+//! front's pose at that waypoint's opening. The gripper may touch the target front (it holds its
+//! handle and touch seeks its panel); everything else must stay clear. A broad phase on bounding spheres keeps the check to the few primitives
 //! near each robot sphere.
 
 use nalgebra::{Isometry3, Point3, Translation3, Unit, UnitQuaternion, Vector3};
@@ -32,8 +32,6 @@ struct Obstacle {
     pose: Isometry3<f64>,
     /// Moves with the target front.
     moving: bool,
-    /// The target's handle.
-    handle: bool,
 }
 
 /// The closest approach found by a check.
@@ -148,7 +146,6 @@ impl CollisionModel {
                     shape: p.shape,
                     pose: p.frame_from_shape,
                     moving,
-                    handle: moving && p.name.ends_with("handle"),
                 }
             })
             .collect();
@@ -259,20 +256,17 @@ impl CollisionModel {
                     continue;
                 }
                 for s in group.spheres.clone() {
-                    if o.handle && self.gripper[s] {
+                    // The gripper may touch the target front: touch seeks its panel, the fingers
+                    // wrap its handle and reach past the bar to the panel behind it.
+                    if o.moving && self.gripper[s] {
                         continue;
                     }
                     let sphere = &self.spheres[s];
                     let centre = s_from_link * sphere.centre;
                     let (d, normal, _) = distance_to_point(&o.shape, pose, &centre);
-                    // The fingers work right against the target's panel (and the panels beside
-                    // it, coplanar with it): they keep no margin, only out of contact, and get a
-                    // small allowance on the target itself.
-                    let allowance = match (self.gripper[s], o.moving) {
-                        (true, true) => margin + 0.01,
-                        (true, false) => margin,
-                        (false, _) => 0.0,
-                    };
+                    // The fingers work right beside the panels next to the target, coplanar with
+                    // it: they keep no margin from them, only out of contact.
+                    let allowance = if self.gripper[s] { margin } else { 0.0 };
                     let distance = d - sphere.radius + allowance;
                     if distance >= margin {
                         continue;

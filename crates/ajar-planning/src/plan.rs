@@ -251,14 +251,18 @@ pub struct Plan {
     pub waypoints: Vec<WaypointResult>,
     /// How many were reached.
     pub reached_count: usize,
+    /// How many were reached before the first that was not: the waypoints a robot can execute,
+    /// since it must pass through each in turn.
+    pub executable_count: usize,
     /// Wall time of the whole plan (ms).
     pub plan_ms: f64,
 }
 
 impl Plan {
-    /// The paper's success criterion: at least 7 of 10 waypoints reached (and so collision-free).
+    /// The paper's success criterion: at least 7 of 10 waypoints reached (and so collision-free),
+    /// counted as the robot executes them: the first 7 in a row.
     pub fn success(&self) -> bool {
-        self.reached_count >= 7
+        self.executable_count >= 7
     }
 }
 
@@ -335,10 +339,15 @@ fn waypoint_result(
     }
 }
 
+/// Waypoints reached before the first that was not.
+fn executable(waypoints: &[WaypointResult]) -> usize {
+    waypoints.iter().take_while(|w| w.reached).count()
+}
+
 /// Solves every waypoint from one navigation pose.
 ///
-/// With `must_beat`, gives up (returning the waypoints so far) once even reaching every remaining
-/// waypoint could not reach more than `must_beat`: the base-pose search only keeps improvements.
+/// With `must_beat`, gives up (returning the waypoints so far) once the executable prefix cannot
+/// grow past `must_beat`: the base-pose search only keeps improvements.
 fn solve_from(
     model: &StretchModel,
     collision: &CollisionModel,
@@ -347,10 +356,16 @@ fn solve_from(
     settings: &PlanSettings,
     must_beat: Option<usize>,
 ) -> Vec<WaypointResult> {
+    // The executable prefix ends at the first miss; until then it can still grow to all.
     let hopeless = |out: &[WaypointResult]| {
         must_beat.is_some_and(|best| {
-            let reached = out.iter().filter(|w| w.reached).count();
-            reached + (targets.len() - out.len()) <= best
+            let prefix = executable(out);
+            let most = if prefix < out.len() {
+                prefix
+            } else {
+                targets.len()
+            };
+            most <= best
         })
     };
     let mut out = Vec::with_capacity(targets.len());
@@ -360,6 +375,7 @@ fn solve_from(
                 model,
                 collision,
                 nav: *nav,
+                chained: false,
                 settings: settings.seqik,
             };
             let mut previous: Vars = problem.initial_guess(&targets[0]);
@@ -381,6 +397,7 @@ fn solve_from(
                 // does between two waypoints, so the base motion executes as planned.
                 if reached || k == 0 {
                     problem.nav = solution.base;
+                    problem.chained = true;
                     previous = solution.vars;
                     previous[0] = 0.0;
                     previous[1] = 0.0;
@@ -453,7 +470,7 @@ pub fn plan(
     };
     let handle = articulation.handle_position;
     let all = targets.len();
-    let score = |waypoints: &[WaypointResult]| waypoints.iter().filter(|w| w.reached).count();
+    let score = |waypoints: &[WaypointResult]| executable(waypoints);
     let mut best_nav = table;
     let mut waypoints = solve_from(model, &collision, &targets, &table, settings, None);
     let mut best = if handle_in_view(model, &table, &handle) {
@@ -496,6 +513,7 @@ pub fn plan(
         }
     }
     let reached_count = waypoints.iter().filter(|w| w.reached).count();
+    let executable_count = executable(&waypoints);
     Ok(Plan {
         navigation_target: best_nav,
         table_target_used: table_used,
@@ -503,6 +521,7 @@ pub fn plan(
         solver: settings.solver,
         waypoints,
         reached_count,
+        executable_count,
         plan_ms: start.elapsed().as_secs_f64() * 1e3,
     })
 }

@@ -48,6 +48,8 @@ pub struct SeqIkSettings {
     /// Keep the base where navigation put it (arm-only planning, an ablation): `d` and `phi`
     /// are pinned at 0.
     pub base_fixed: bool,
+    /// Largest base (drive m, turn rad) between two waypoints.
+    pub max_base_step: (f64, f64),
 }
 
 impl Default for SeqIkSettings {
@@ -61,6 +63,7 @@ impl Default for SeqIkSettings {
             collision_rounds: 3,
             collision_weight: 3.0,
             base_fixed: false,
+            max_base_step: (0.15, 0.35),
         }
     }
 }
@@ -95,8 +98,11 @@ pub struct Problem<'a> {
     pub model: &'a StretchModel,
     /// The scene.
     pub collision: &'a CollisionModel,
-    /// The navigation pose all variables are relative to.
+    /// The base pose the variables are relative to: the navigation pose for the first waypoint,
+    /// the previous waypoint's base after it.
     pub nav: BasePose,
+    /// Whether `nav` is the previous waypoint's base (steps are then bounded tighter).
+    pub chained: bool,
     /// Solver settings.
     pub settings: SeqIkSettings,
 }
@@ -106,7 +112,7 @@ struct Limits {
     upper: Vars,
 }
 
-fn limits(model: &StretchModel, base_fixed: bool) -> Limits {
+fn limits(model: &StretchModel, base_step: (f64, f64)) -> Limits {
     let l = |j: DriverJoint| model.joint(j).limits;
     let (lift, arm, yaw, pitch) = (
         l(DriverJoint::Lift),
@@ -114,7 +120,7 @@ fn limits(model: &StretchModel, base_fixed: bool) -> Limits {
         l(DriverJoint::WristYaw),
         l(DriverJoint::WristPitch),
     );
-    let (d, phi) = if base_fixed { (0.0, 0.0) } else { (1.5, 1.2) };
+    let (d, phi) = base_step;
     Limits {
         lower: Vars::from([-d, -phi, lift.lower, arm.lower, yaw.lower, pitch.lower]),
         upper: Vars::from([d, phi, lift.upper, arm.upper, yaw.upper, pitch.upper]),
@@ -122,6 +128,16 @@ fn limits(model: &StretchModel, base_fixed: bool) -> Limits {
 }
 
 impl Problem<'_> {
+    /// Bounds of the base's (drive, turn) from `nav`: none when it is fixed, a short step between
+    /// waypoints (a pull never swings the base round), wide to reach the first waypoint.
+    fn base_step(&self) -> (f64, f64) {
+        match (self.settings.base_fixed, self.chained) {
+            (true, _) => (0.0, 0.0),
+            (false, true) => (self.settings.max_base_step.0, self.settings.max_base_step.1),
+            (false, false) => (1.5, 1.2),
+        }
+    }
+
     /// Base pose and configuration of a variable vector for a target.
     pub fn pose(&self, v: &Vars, roll: f64) -> (BasePose, Configuration) {
         let (s, c) = self.nav.yaw.sin_cos();
@@ -149,7 +165,7 @@ impl Problem<'_> {
             ..Default::default()
         };
         let lift = target.position.z - self.model.grasp_center(&zero).translation.z;
-        let lim = limits(self.model, self.settings.base_fixed);
+        let lim = limits(self.model, self.base_step());
         Vars::from([0.0, 0.0, lift, 0.25, 0.0, 0.0])
             .sup(&lim.lower)
             .inf(&lim.upper)
@@ -214,7 +230,7 @@ impl Problem<'_> {
 
     /// Solves one waypoint from `start`, staying near `previous` (smoothness).
     pub fn solve(&self, target: &EeTarget, start: &Vars, previous: &Vars) -> Solution {
-        let lim = limits(self.model, self.settings.base_fixed);
+        let lim = limits(self.model, self.base_step());
         let smooth = Vars::from(self.settings.smoothness);
         let mut v = start.sup(&lim.lower).inf(&lim.upper);
         let mut iterations = 0;

@@ -47,6 +47,23 @@ pub fn random_calibration_error(rng: &mut impl Rng, level: f64) -> Calibration {
     }
 }
 
+/// Heights (m above the floor) of handles the Stretch can grasp with a level gripper: the grasp
+/// centre's height over the lift's travel, 3 cm inside either end. Episodes aim only at these,
+/// as the paper's objects were all within reach; higher wall cabinets are scenery.
+pub fn handle_height_range(model: &StretchModel) -> (f64, f64) {
+    let lift = model.joint(ajar_robot::DriverJoint::Lift).limits;
+    let at = |lift: f64| {
+        model
+            .grasp_center(&Configuration {
+                lift,
+                ..Default::default()
+            })
+            .translation
+            .z
+    };
+    (at(lift.lower) + 0.03, at(lift.upper) - 0.03)
+}
+
 /// The arm posture the robot drives and looks around in: lift low, arm in, gripper to the side.
 pub fn travel_posture() -> Configuration {
     Configuration {
@@ -288,9 +305,11 @@ pub fn sample_view(scene: &Scene, seed: u64) -> Result<(View, Calibration)> {
     let true_model = believed.with_calibration(&calibration)?;
     let joints = crate::world::initial_joints(scene);
     let truths = front_truths(scene, &joints);
+    let (reach_low, reach_high) = handle_height_range(&believed);
     let mut candidates: Vec<usize> = truths
         .iter()
         .filter(|t| t.handle_orientation.is_some())
+        .filter(|t| (reach_low..=reach_high).contains(&t.handle_room.z))
         .map(|t| t.index)
         .collect();
     candidates.shuffle(&mut rng);
