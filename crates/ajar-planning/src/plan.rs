@@ -379,9 +379,8 @@ fn solve_from(
                 settings: settings.seqik,
             };
             let mut previous: Vars = problem.initial_guess(&targets[0]);
-            for (k, target) in targets.iter().enumerate() {
-                let solution = problem.solve(target, &previous, &previous);
-                let result = waypoint_result(
+            let judged = |solution: &crate::seqik::Solution, target: &EeTarget| {
+                waypoint_result(
                     target,
                     &solution.base,
                     &solution.q,
@@ -389,7 +388,23 @@ fn solve_from(
                     solution.yaw_residual,
                     &solution.clearance,
                     solution.at_limit,
-                );
+                )
+            };
+            for (k, target) in targets.iter().enumerate() {
+                let mut solution = problem.solve(target, &previous, &previous);
+                let mut result = judged(&solution, target);
+                if !result.reached {
+                    // A local minimum (collision rows, a pitched wrist): start once more from
+                    // the fresh guess (base where it is, lift at the target, wrist level).
+                    let mut fresh = problem.initial_guess(target);
+                    fresh[0] = previous[0];
+                    fresh[1] = previous[1];
+                    let retry = problem.solve(target, &fresh, &previous);
+                    let retried = judged(&retry, target);
+                    if retried.reached || retried.position_residual_m < result.position_residual_m {
+                        (solution, result) = (retry, retried);
+                    }
+                }
                 let reached = result.reached;
                 out.push(result);
                 // A failed waypoint does not drag the next from a bad start. The next base moves

@@ -50,6 +50,9 @@ pub struct SeqIkSettings {
     pub base_fixed: bool,
     /// Largest base (drive m, turn rad) between two waypoints.
     pub max_base_step: (f64, f64),
+    /// Gripper angle the fingers are checked at: closed on a handle bar (-0.1 rad puts the
+    /// fingertips ~3 cm apart; 0 rad would be ~7 cm).
+    pub gripper_rad: f64,
 }
 
 impl Default for SeqIkSettings {
@@ -64,6 +67,7 @@ impl Default for SeqIkSettings {
             collision_weight: 3.0,
             base_fixed: false,
             max_base_step: (0.15, 0.35),
+            gripper_rad: -0.1,
         }
     }
 }
@@ -152,6 +156,7 @@ impl Problem<'_> {
             wrist_yaw: v[4],
             wrist_pitch: v[5],
             wrist_roll: roll,
+            gripper: self.settings.gripper_rad,
             ..Default::default()
         };
         (base, q)
