@@ -55,6 +55,12 @@ pub struct SkillSettings {
     pub holding_load_pct: f64,
     /// Timeout of a joint motion (s).
     pub motion_timeout_s: f64,
+    /// Looks (and replans) at most this often before the pre-grasp.
+    pub max_looks: usize,
+    /// Drive to the first waypoint and look again when it lies farther than this (m) ...
+    pub look_again_beyond_m: f64,
+    /// ... or turned more than this (rad).
+    pub look_again_beyond_rad: f64,
     /// How far the hand moves per increment of the pull (m).
     pub pull_increment_m: f64,
     /// Planning (solver, arm-only ablation); navigation is fixed by the skill where it replans.
@@ -73,6 +79,9 @@ impl Default for SkillSettings {
             holding_load_pct: 10.0,
             motion_timeout_s: 20.0,
             pull_increment_m: 0.01,
+            max_looks: 3,
+            look_again_beyond_m: 0.05,
+            look_again_beyond_rad: 0.1,
             planning: PlanSettings::default(),
         }
     }
@@ -104,6 +113,8 @@ pub struct Attempt {
     pub contact_extension_m: Option<f64>,
     /// ... and this much base turn (rad).
     pub contact_turn_rad: Option<f64>,
+    /// Looks before the pre-grasp (1 = once after navigating).
+    pub looks: usize,
     /// How far the target had moved when seen again after navigating (m).
     pub look_again_shift_m: Option<f64>,
 }
@@ -262,6 +273,7 @@ pub fn open_front<R: Robot>(
         contact_extension_m: None,
         contact_turn_rad: None,
         look_again_shift_m: None,
+        looks: 0,
     };
     if let Err(e) = run_stages(robot, model, detect, scene, settings, &mut attempt) {
         attempt.stage = Some(Stage::Robot);
@@ -320,34 +332,38 @@ fn run_stages<R: Robot>(
     if let Err(e) = navigate(robot, &nav, &settings.navigation) {
         return attempt.fail(Stage::Navigation, e.to_string());
     }
-    // 4. Look again where the handle should be, and replan from here.
-    let expected = nav.world_from_base().inverse() * articulation.handle_position;
-    head_at(robot, model, &expected)?;
-    let (seen, frame, _) = match perceive(robot, model, detect, Some(&expected)) {
-        Ok(x) => x,
-        Err(e) => return attempt.fail(Stage::Perception, format!("after navigating: {e}")),
-    };
-    attempt.frames.push(("after navigation".into(), frame));
-    attempt.look_again_shift_m = Some((seen.handle_position - expected).norm());
-    let here = PlanSettings {
-        fixed_navigation: Some(BasePose::default()),
-        ..settings.planning
-    };
-    let mut plan_here = match plan(model, &seen, &scene(robot)?, &here) {
-        Ok(p) => p,
-        Err(e) => return attempt.fail(Stage::Planning, format!("after navigating: {e}")),
-    };
-    if !plan_here.success() {
-        // Where we ended up does not work (carpet, a moved target): let the search pick a pose.
-        plan_here = match plan(model, &seen, &scene(robot)?, &settings.planning) {
+    // 4. Look again where the handle should be and replan from where the robot stands. When
+    //    that plan still drives the base far to its first waypoint (odometry drifts most over
+    //    long drives), drive there and look once more.
+    let mut expected = nav.world_from_base().inverse() * articulation.handle_position;
+    let mut looks = 0;
+    let (seen, plan_here) = loop {
+        looks += 1;
+        head_at(robot, model, &expected)?;
+        let (seen, frame, _) = match perceive(robot, model, detect, Some(&expected)) {
+            Ok(x) => x,
+            Err(e) => return attempt.fail(Stage::Perception, format!("after navigating: {e}")),
+        };
+        if looks == 1 {
+            attempt.frames.push(("after navigation".into(), frame));
+            attempt.look_again_shift_m = Some((seen.handle_position - expected).norm());
+        }
+        let here = PlanSettings {
+            fixed_navigation: Some(BasePose::default()),
+            ..settings.planning
+        };
+        let mut plan_here = match plan(model, &seen, &scene(robot)?, &here) {
             Ok(p) => p,
             Err(e) => return attempt.fail(Stage::Planning, format!("after navigating: {e}")),
         };
         if !plan_here.success() {
-            attempt.plan = Some(plan_here.clone());
-            return attempt.fail(
-                Stage::Planning,
-                format!(
+            // Where we ended up does not work (carpet, a moved target): search for a pose.
+            plan_here = match plan(model, &seen, &scene(robot)?, &settings.planning) {
+                Ok(p) => p,
+                Err(e) => return attempt.fail(Stage::Planning, format!("after navigating: {e}")),
+            };
+            if !plan_here.success() {
+                let why = format!(
                     "after navigating only the first {} waypoints reachable (first failure: {})",
                     plan_here.executable_count,
                     plan_here
@@ -355,10 +371,23 @@ fn run_stages<R: Robot>(
                         .iter()
                         .find_map(|w| w.reason.clone())
                         .unwrap_or_default()
-                ),
-            );
+                );
+                attempt.plan = Some(plan_here);
+                return attempt.fail(Stage::Planning, why);
+            }
         }
-    }
+        let first = plan_here.waypoints[0].q.base();
+        let far = first.x.hypot(first.y) > settings.look_again_beyond_m
+            || first.yaw.abs() > settings.look_again_beyond_rad;
+        if !far || looks >= settings.max_looks {
+            break (seen, plan_here);
+        }
+        if let Err(e) = navigate(robot, &first, &settings.navigation) {
+            return attempt.fail(Stage::Navigation, format!("to the pre-grasp pose: {e}"));
+        }
+        expected = first.world_from_base().inverse() * seen.handle_position;
+    };
+    attempt.looks = looks;
     let waypoints = plan_here.waypoints.clone();
     attempt.plan = Some(plan_here);
     // 5. Pre-grasp: base to the first waypoint's pose, wrist set, arm a little short.
