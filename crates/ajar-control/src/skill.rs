@@ -132,7 +132,7 @@ fn perceive<R: Robot>(
     robot: &mut R,
     model: &StretchModel,
     detect: &mut dyn FnMut(&mut R) -> Result<Vec<Detection>>,
-    expected: Option<&Point3<f64>>,
+    expected: Option<&Articulation>,
 ) -> Result<(Articulation, RgbdFrame, Option<String>)> {
     let frame = robot.camera_frame()?;
     let state = robot.joint_state()?;
@@ -158,7 +158,7 @@ fn perceive<R: Robot>(
             .articulation
             .transformed(&base_from_camera, "base_link");
         let score = match expected {
-            Some(e) => (a.handle_position - e).norm(),
+            Some(e) => resemblance(e, &a),
             None => (d.handle_px[0] - k.cx).hypot(d.handle_px[1] - k.cy) / k.fx,
         };
         if best.as_ref().is_none_or(|(s, _, _)| score < *s) {
@@ -170,6 +170,20 @@ fn perceive<R: Robot>(
         why: format!("none of {} detections could be lifted", detections.len()),
     })?;
     Ok((a, frame, id))
+}
+
+/// How unlike a new sighting is to the expected target (m): handle distance, plus the distance
+/// between hinge axes for doors, plus 0.3 m for another articulation type. Beside a double
+/// door's twin (its handle a hand's width away, its hinge at the far side) odometry drift alone
+/// could make the twin's handle the nearer one.
+fn resemblance(expected: &Articulation, seen: &Articulation) -> f64 {
+    let handle = (seen.handle_position - expected.handle_position).norm();
+    let hinge = match (&expected.hinge_axis, &seen.hinge_axis) {
+        (Some(a), Some(b)) => (b.point - a.point).xy().norm(),
+        _ => 0.0,
+    };
+    let kind = if seen.kind == expected.kind { 0.0 } else { 0.3 };
+    handle + hinge + kind
 }
 
 fn head_at<R: Robot>(robot: &mut R, model: &StretchModel, target_base: &Point3<f64>) -> Result<()> {
@@ -335,18 +349,19 @@ fn run_stages<R: Robot>(
     // 4. Look again where the handle should be and replan from where the robot stands. When
     //    that plan still drives the base far to its first waypoint (odometry drifts most over
     //    long drives), drive there and look once more.
-    let mut expected = nav.world_from_base().inverse() * articulation.handle_position;
+    let mut expected = articulation.transformed(&nav.world_from_base().inverse(), "base_link");
     let mut looks = 0;
     let (seen, plan_here) = loop {
         looks += 1;
-        head_at(robot, model, &expected)?;
+        head_at(robot, model, &expected.handle_position)?;
         let (seen, frame, _) = match perceive(robot, model, detect, Some(&expected)) {
             Ok(x) => x,
             Err(e) => return attempt.fail(Stage::Perception, format!("after navigating: {e}")),
         };
         if looks == 1 {
             attempt.frames.push(("after navigation".into(), frame));
-            attempt.look_again_shift_m = Some((seen.handle_position - expected).norm());
+            attempt.look_again_shift_m =
+                Some((seen.handle_position - expected.handle_position).norm());
         }
         let here = PlanSettings {
             fixed_navigation: Some(BasePose::default()),
@@ -385,7 +400,7 @@ fn run_stages<R: Robot>(
         if let Err(e) = navigate(robot, &first, &settings.navigation) {
             return attempt.fail(Stage::Navigation, format!("to the pre-grasp pose: {e}"));
         }
-        expected = first.world_from_base().inverse() * seen.handle_position;
+        expected = seen.transformed(&first.world_from_base().inverse(), "base_link");
     };
     attempt.looks = looks;
     let waypoints = plan_here.waypoints.clone();

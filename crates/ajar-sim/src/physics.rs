@@ -430,6 +430,7 @@ impl Physics {
             let t = ((g - a_room).dot(&ab) / ab.norm_squared().max(1e-12)).clamp(0.0, 1.0);
             let on_axis = a_room + ab * t;
             let local = room_from_grasp.inverse_transform_point(&on_axis);
+            if std::env::var("AJAR_DEBUG").is_ok() && local.coords.norm() < 0.2 { eprintln!("DEBUGBAR front {i} local {:.3} {:.3} {:.3}", local.x, local.y, local.z); }
             // Between the pads: across the fingers within half the open span, along the approach
             // within the pads, and the grip not lying along the closing direction.
             let bar_dir = room_from_grasp.inverse_transform_vector(&ab.normalize());
