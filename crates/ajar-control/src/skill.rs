@@ -47,6 +47,10 @@ pub struct SkillSettings {
     pub contact_correction: bool,
     /// How far short of the planned grasp the arm stops before touching (m).
     pub approach_gap_m: f64,
+    /// How far the hand eases back off the front after touching it, before closing (m).
+    pub back_off_m: f64,
+    /// Closes tried before the grasp fails.
+    pub grasp_tries: usize,
     /// Gripper angle when open / closed (rad).
     pub gripper_open: f64,
     /// Gripper angle commanded to close.
@@ -74,6 +78,8 @@ impl Default for SkillSettings {
             correction: CorrectionSettings::default(),
             contact_correction: true,
             approach_gap_m: 0.03,
+            back_off_m: 0.01,
+            grasp_tries: 3,
             gripper_open: 0.3,
             gripper_closed: -0.25,
             holding_load_pct: 10.0,
@@ -115,6 +121,8 @@ pub struct Attempt {
     pub contact_turn_rad: Option<f64>,
     /// Looks before the pre-grasp (1 = once after navigating).
     pub looks: usize,
+    /// Closes of the gripper it took to hold the handle.
+    pub grasp_tries: usize,
     /// How far the target had moved when seen again after navigating (m).
     pub look_again_shift_m: Option<f64>,
 }
@@ -288,6 +296,7 @@ pub fn open_front<R: Robot>(
         contact_turn_rad: None,
         look_again_shift_m: None,
         looks: 0,
+        grasp_tries: 0,
     };
     if let Err(e) = run_stages(robot, model, detect, scene, settings, &mut attempt) {
         attempt.stage = Some(Stage::Robot);
@@ -462,13 +471,49 @@ fn run_stages<R: Robot>(
             TouchMotion::Turn { sense } => robot.rotate_base(sense * gap_turn, timeout)?,
         };
     }
-    // 7. Grasp.
-    robot.move_joints(
-        &[JointGoal::to(DriverJoint::Gripper, settings.gripper_closed)],
-        timeout,
-    )?;
-    if !holding(robot, settings)? {
-        return attempt.fail(Stage::Grasp, "the gripper closed on nothing");
+    // 7. Grasp: ease off the panel (fingers pressed on it stall as they close), close, and if
+    //    the fingers met nothing, open, ease off a little more and try again (bounded).
+    let mut held = false;
+    for try_ in 1..=settings.grasp_tries {
+        if settings.contact_correction || try_ > 1 {
+            let back = settings.back_off_m;
+            match motion {
+                TouchMotion::Extend => {
+                    let here = robot
+                        .joint_state()?
+                        .position_of(DriverJoint::Arm.name())
+                        .unwrap_or(short);
+                    robot.move_joints(
+                        &[JointGoal::to(DriverJoint::Arm, (here - back).max(0.0))],
+                        timeout,
+                    )?
+                }
+                TouchMotion::Turn { sense } => robot.rotate_base(-sense * back / lever, timeout)?,
+            };
+        }
+        robot.move_joints(
+            &[JointGoal::to(DriverJoint::Gripper, settings.gripper_closed)],
+            timeout,
+        )?;
+        if holding(robot, settings)? {
+            held = true;
+            attempt.grasp_tries = try_;
+            break;
+        }
+        robot.move_joints(
+            &[JointGoal::to(DriverJoint::Gripper, settings.gripper_open)],
+            timeout,
+        )?;
+    }
+    if !held {
+        attempt.grasp_tries = settings.grasp_tries;
+        return attempt.fail(
+            Stage::Grasp,
+            format!(
+                "the gripper closed on nothing ({} tries)",
+                settings.grasp_tries
+            ),
+        );
     }
     attempt.waypoints_executed = 1;
     // 8. Replan from where the hand actually holds the handle (touch moved it by centimetres):

@@ -95,7 +95,8 @@ struct FrontBody {
     lower: f64,
     upper: f64,
     /// Collision parts in the panel frame.
-    parts: Vec<(Shape, Isometry3<f64>)>,
+    /// Panel-frame shapes, each flagged when it is the handle.
+    parts: Vec<(Shape, Isometry3<f64>, bool)>,
     unit: usize,
     /// `room_from_panel` when closed (q = 0).
     closed_panel: Isometry3<f64>,
@@ -132,7 +133,8 @@ pub struct Grasp {
 
 /// Geometry near the arm in one step: shape, pose, bounding centre and radius, and the front it
 /// belongs to (`None` for fixed geometry).
-type Candidate = (Shape, Isometry3<f64>, Point3<f64>, f64, Option<usize>);
+/// A shape near the arm: pose, bounding centre and radius, owning front, whether it is a handle.
+type Candidate = (Shape, Isometry3<f64>, Point3<f64>, f64, Option<usize>, bool);
 
 /// What the robot's joints felt in the last step.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -150,6 +152,9 @@ pub struct JointLoads {
     pub base_yaw_nm: f64,
     /// External force along the base's heading (N).
     pub base_forward_n: f64,
+    /// Largest contact force on a finger from anything but a handle (N): a closing finger
+    /// stalls on a panel it presses, and wraps a handle.
+    pub finger_n: f64,
 }
 
 /// The physical world: scene fronts and the robot's body.
@@ -164,6 +169,8 @@ pub struct Physics {
     spheres: Vec<CollisionSphere>,
     /// Whether each sphere's link lies beyond the wrist-yaw joint (loads that servo).
     beyond_wrist_yaw: Vec<bool>,
+    /// Whether each sphere covers a finger.
+    on_finger: Vec<bool>,
     /// The wrist-yaw joint: its child link and axis in that link.
     wrist_yaw: Option<(usize, Vector3<f64>)>,
     previous_sphere_world: Vec<Point3<f64>>,
@@ -256,7 +263,7 @@ impl Physics {
                 upper: front.joint.upper,
                 parts: front_parts(unit, front, index)
                     .into_iter()
-                    .map(|(s, p, _, _)| (s, p))
+                    .map(|(s, p, _, part)| (s, p, matches!(part, Part::Handle(_))))
                     .collect(),
                 unit: u,
                 closed_panel: room_from_panel(unit, front, 0.0),
@@ -296,7 +303,13 @@ impl Physics {
             .iter()
             .map(|s| wrist_joint.is_some_and(|j| tree.path_to(s.link).contains(&j)))
             .collect();
+        let links = model.tree().links();
+        let on_finger = spheres
+            .iter()
+            .map(|s| links[s.link].name.contains("finger"))
+            .collect();
         let mut physics = Physics {
+            on_finger,
             beyond_wrist_yaw,
             wrist_yaw,
             params,
@@ -430,7 +443,6 @@ impl Physics {
             let t = ((g - a_room).dot(&ab) / ab.norm_squared().max(1e-12)).clamp(0.0, 1.0);
             let on_axis = a_room + ab * t;
             let local = room_from_grasp.inverse_transform_point(&on_axis);
-            if std::env::var("AJAR_DEBUG").is_ok() && local.coords.norm() < 0.2 { eprintln!("DEBUGBAR front {i} local {:.3} {:.3} {:.3}", local.x, local.y, local.z); }
             // Between the pads: across the fingers within half the open span, along the approach
             // within the pads, and the grip not lying along the closing direction.
             let bar_dir = room_from_grasp.inverse_transform_vector(&ab.normalize());
@@ -523,6 +535,8 @@ impl Physics {
         let base_point = Point3::new(self.base.x, self.base.y, 0.0);
         let heading = Vector3::new(self.base.yaw.cos(), self.base.yaw.sin(), 0.0);
         let mut wrist_torque = 0.0;
+        let mut finger_force: f64 = 0.0;
+        let room_from_grasp = room_from_base * self.model.grasp_center(&self.joints);
         let mut base_torque = 0.0;
         let mut generalised = vec![0.0; self.fronts.len()];
         let mut robot_force = Vector3::zeros();
@@ -547,22 +561,22 @@ impl Physics {
         let mut candidates: Vec<Candidate> = Vec::new();
         for (shape, pose, centre, radius) in &self.statics {
             if near_box(centre, *radius) {
-                candidates.push((*shape, *pose, *centre, *radius, None));
+                candidates.push((*shape, *pose, *centre, *radius, None, false));
             }
         }
         for (i, body) in self.fronts.iter().enumerate() {
-            for (shape, panel_from_shape) in &body.parts {
+            for (shape, panel_from_shape, handle) in &body.parts {
                 let pose = front_poses[i] * panel_from_shape;
                 let centre = Point3::from(pose.translation.vector);
                 let radius = shape.bounding_radius();
                 if near_box(&centre, radius) {
-                    candidates.push((*shape, pose, centre, radius, Some(i)));
+                    candidates.push((*shape, pose, centre, radius, Some(i), *handle));
                 }
             }
         }
         for (s, (sphere, p)) in self.spheres.iter().zip(&spheres).enumerate() {
             let v_sphere = (p - self.previous_sphere_world.get(s).copied().unwrap_or(*p)) / dt;
-            for (shape, pose, centre, radius, owner) in &candidates {
+            for (shape, pose, centre, radius, owner, handle) in &candidates {
                 let reach = radius + sphere.radius;
                 if (centre - p).norm_squared() > reach * reach {
                     continue;
@@ -578,6 +592,14 @@ impl Physics {
                 let f = (k * depth - c * v_rel.dot(&normal)).max(0.0);
                 robot_force += normal * f;
                 base_torque += (p - base_point).cross(&(normal * f)).z;
+                if self.on_finger[s] && !handle {
+                    // Only the part of the force against the finger's closing motion (toward
+                    // the middle, across the gripper) loads the servo; along a panel it slides.
+                    let across = room_from_grasp.rotation * Vector3::y();
+                    let side = (p.coords - room_from_grasp.translation.vector).dot(&across);
+                    let closing = -across * side.signum();
+                    finger_force = finger_force.max((-normal.dot(&closing)).max(0.0) * f);
+                }
                 if self.beyond_wrist_yaw[s] {
                     wrist_torque += (p - wrist_point).cross(&(normal * f)).dot(&wrist_axis);
                 }
@@ -660,6 +682,7 @@ impl Physics {
             wrist_yaw_nm: wrist_torque,
             base_yaw_nm: base_torque,
             base_forward_n: robot_force.dot(&heading),
+            finger_n: finger_force,
         };
         let stall = |velocity: f64, load: f64, full: f64| {
             if velocity * load < 0.0 {

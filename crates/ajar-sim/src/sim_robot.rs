@@ -29,6 +29,9 @@ pub const CONTACT_DWELL_S: f64 = 0.05;
 /// Gripper servo load reported while squeezing a handle (percent).
 pub const GRIPPER_HOLDING_LOAD_PCT: f64 = 35.0;
 
+/// Contact force on a finger at which the closing gripper servo stalls (N).
+pub const GRIPPER_STALL_N: f64 = 40.0;
+
 /// Width of a finger's pad (m): a closing finger catches grips within half the aperture less this.
 pub const FINGER_WIDTH_M: f64 = 0.015;
 
@@ -315,30 +318,6 @@ impl Robot for SimRobot {
     }
 
     fn move_joints(&mut self, goals: &[JointGoal], timeout: Duration) -> Result<MoveOutcome> {
-        if std::env::var("AJAR_DEBUG").is_ok() {
-            let g = self.physics.grasp.map(|g| {
-                (
-                    g.front,
-                    (g.capacity_n * 10.0).round() / 10.0,
-                    (g.slipped_m * 1000.0).round(),
-                    (g.in_gripper * 1000.0).map(|v| v.round()),
-                )
-            });
-            eprintln!(
-                "DEBUG move {:?} grasp {:?} fronts {:?} loads {:?}",
-                goals
-                    .iter()
-                    .map(|g| (g.joint.name(), (g.position * 1000.0).round() / 1000.0))
-                    .collect::<Vec<_>>(),
-                g,
-                self.physics
-                    .state
-                    .iter()
-                    .map(|s| (s.q * 100.0).round() / 100.0)
-                    .collect::<Vec<_>>(),
-                self.physics.loads
-            );
-        }
         for goal in goals {
             self.check_goal(goal)?;
         }
@@ -380,6 +359,10 @@ impl Robot for SimRobot {
                         self.physics.grasp = Some(grasp);
                         active.retain(|g| g.joint != DriverJoint::Gripper);
                     }
+                }
+                // A finger pressing on a panel (or anything but the grip) stalls the servo.
+                if self.physics.grasp.is_none() && self.physics.loads.finger_n > GRIPPER_STALL_N {
+                    active.retain(|g| g.joint != DriverJoint::Gripper);
                 }
             }
             for (k, goal) in active.iter().enumerate() {
