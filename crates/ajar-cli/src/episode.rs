@@ -77,6 +77,10 @@ pub struct EpisodeRecord {
     pub contact_extension_m: Option<f64>,
     /// ... and this much base turn (degrees).
     pub contact_turn_deg: Option<f64>,
+    /// Looks (perceive and replan) before the pre-grasp.
+    pub looks: usize,
+    /// Gripper closes it took to hold the handle (0 when it never got that far).
+    pub grasp_tries: usize,
     /// How far the target had moved in the robot's view after navigating (m).
     pub look_again_shift_m: Option<f64>,
     /// Commands the simulated robot refused as outside its limits.
@@ -118,6 +122,17 @@ fn gt_detections(robot: &mut SimRobot) -> ajar_core::Result<Vec<Detection>> {
 /// Runs one episode on the scene generated from `seed` (calibration error, sensor noise, the
 /// room's floor and its fronts' recoil all come from the seed).
 pub fn run_episode(seed: u64, perception: Perception, settings: &SkillSettings) -> Result<Episode> {
+    run_episode_with(seed, perception, settings, |_| {})
+}
+
+/// [`run_episode`] with a change to the simulated world before the attempt (a slippery
+/// gripper, a stiffer spring): for tests and studies of one factor.
+pub fn run_episode_with(
+    seed: u64,
+    perception: Perception,
+    settings: &SkillSettings,
+    change: impl FnOnce(&mut SimRobot),
+) -> Result<Episode> {
     let start = Instant::now();
     let scene = generate(seed, &GenerateParams::default());
     let floor = scene.room.floor;
@@ -139,6 +154,7 @@ pub fn run_episode(seed: u64, perception: Perception, settings: &SkillSettings) 
         view.placement.joints,
         seed,
     );
+    change(&mut robot);
     let mut detect = match perception {
         Perception::Gt2d => gt_detections,
     };
@@ -195,6 +211,8 @@ pub fn run_episode(seed: u64, perception: Perception, settings: &SkillSettings) 
         touch_motion: attempt.touch_motion,
         contact_extension_m: attempt.contact_extension_m,
         contact_turn_deg: attempt.contact_turn_rad.map(f64::to_degrees),
+        looks: attempt.looks,
+        grasp_tries: attempt.grasp_tries,
         look_again_shift_m: attempt.look_again_shift_m,
         limit_violations: robot.violations.clone(),
         motion_time_s: robot.motion_time_s,
@@ -205,4 +223,54 @@ pub fn run_episode(seed: u64, perception: Perception, settings: &SkillSettings) 
         robot,
         record,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn gt2d(seed: u64) -> EpisodeRecord {
+        run_episode(seed, Perception::Gt2d, &SkillSettings::default())
+            .unwrap()
+            .record
+    }
+
+    #[test]
+    fn whole_attempts_stay_inside_the_robots_limits() {
+        // Drawers and doors, tile, wood and carpet: every command of every stage is checked by
+        // the simulated robot against joint ranges, speeds and effort thresholds.
+        for seed in [3, 12, 31, 40, 57] {
+            let r = gt2d(seed);
+            assert!(
+                r.limit_violations.is_empty(),
+                "seed {seed}: {:?}",
+                r.limit_violations
+            );
+            assert_ne!(r.stage, Some(Stage::Robot), "seed {seed}: {:?}", r.reason);
+        }
+    }
+
+    #[test]
+    fn a_slipping_grasp_is_a_failure_at_the_grasp_or_the_pull() {
+        // Seed 5 opens its drawer (pulled along the fingers, held by friction alone) with the
+        // normal gripper ...
+        let normal = gt2d(5);
+        assert!(
+            normal.success && normal.kind == ArticulationKind::Drawer,
+            "{normal:?}"
+        );
+        // ... and with pads that barely grip, the handle slides out: never a success.
+        let slippery = run_episode_with(5, Perception::Gt2d, &SkillSettings::default(), |r| {
+            r.physics.params.pad_friction = 0.02
+        })
+        .unwrap()
+        .record;
+        assert!(!slippery.success, "{slippery:?}");
+        assert!(
+            matches!(slippery.stage, Some(Stage::Grasp | Stage::Pull)),
+            "{slippery:?}"
+        );
+        assert!(slippery.waypoints_executed < 7, "{slippery:?}");
+        assert!(slippery.opening < normal.opening / 2.0, "{slippery:?}");
+    }
 }

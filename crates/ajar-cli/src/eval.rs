@@ -31,6 +31,8 @@ pub struct Condition {
     pub arm_only: bool,
     /// SeqIK solver.
     pub solver: Solver,
+    /// Look again after navigating (and replan from what is seen).
+    pub look_again: bool,
 }
 
 impl Condition {
@@ -41,6 +43,9 @@ impl Condition {
         };
         settings.planning.solver = self.solver;
         settings.planning.seqik.base_fixed = self.arm_only;
+        if !self.look_again {
+            settings.max_looks = 0;
+        }
         settings
     }
 }
@@ -96,6 +101,11 @@ pub struct Summary {
     pub failures_by_stage: BTreeMap<String, usize>,
     /// Commands refused as outside the robot's limits, over all episodes.
     pub limit_violations: usize,
+    /// Episodes where the skill chose another front than the one the robot was placed facing
+    /// (a double door's twin nearer the image centre).
+    pub chose_another_front: usize,
+    /// Episodes that needed more than one close of the gripper.
+    pub regrasped: usize,
     /// Mean waypoints executed.
     pub mean_waypoints_executed: f64,
     /// Wall time of the whole evaluation (s).
@@ -113,6 +123,8 @@ pub struct ConditionJson {
     pub arm_only: bool,
     /// `ajar` or `baseline`.
     pub solver: Solver,
+    /// Looked again after navigating.
+    pub look_again: bool,
 }
 
 fn name_of<T: Serialize>(value: &T) -> String {
@@ -153,6 +165,7 @@ pub fn summarise(
             contact_correction: condition.contact_correction,
             arm_only: condition.arm_only,
             solver: condition.solver,
+            look_again: condition.look_again,
         },
         seed,
         episodes: all.episodes,
@@ -162,6 +175,11 @@ pub fn summarise(
         by_floor: group(&|r| name_of(&r.floor)),
         failures_by_stage,
         limit_violations: records.iter().map(|r| r.limit_violations.len()).sum(),
+        chose_another_front: records
+            .iter()
+            .filter(|r| r.target != r.aimed_target)
+            .count(),
+        regrasped: records.iter().filter(|r| r.grasp_tries > 1).count(),
         mean_waypoints_executed: if records.is_empty() {
             0.0
         } else {

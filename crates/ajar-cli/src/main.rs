@@ -58,6 +58,9 @@ enum Command {
         /// Keep the base still after navigating: plan the pull with lift, arm and wrist only.
         #[arg(long)]
         arm_only: bool,
+        /// Trust odometry after navigating instead of looking again (the authors' way).
+        #[arg(long)]
+        no_look_again: bool,
         /// `ajar` (ours) or `baseline` (the authors' SeqIK recipe).
         #[arg(long, default_value = "ajar")]
         solver: String,
@@ -252,6 +255,7 @@ fn main() -> ExitCode {
             perception,
             no_contact_correction,
             arm_only,
+            no_look_again,
             solver,
             out,
         } => episode::Perception::parse(&perception).and_then(|perception| {
@@ -260,6 +264,7 @@ fn main() -> ExitCode {
                 contact_correction: !no_contact_correction,
                 arm_only,
                 solver: parse_solver(&solver)?,
+                look_again: !no_look_again,
             };
             eval::eval(episodes, seed, &condition, &out)
         }),

@@ -59,7 +59,8 @@ pub struct SkillSettings {
     pub holding_load_pct: f64,
     /// Timeout of a joint motion (s).
     pub motion_timeout_s: f64,
-    /// Looks (and replans) at most this often before the pre-grasp.
+    /// Looks (and replans) at most this often before the pre-grasp; 0 trusts odometry and the
+    /// first sighting, as the authors did.
     pub max_looks: usize,
     /// Drive to the first waypoint and look again when it lies farther than this (m) ...
     pub look_again_beyond_m: f64,
@@ -119,7 +120,7 @@ pub struct Attempt {
     pub contact_extension_m: Option<f64>,
     /// ... and this much base turn (rad).
     pub contact_turn_rad: Option<f64>,
-    /// Looks before the pre-grasp (1 = once after navigating).
+    /// Looks before the pre-grasp (1 = once after navigating, 0 = none).
     pub looks: usize,
     /// Closes of the gripper it took to hold the handle.
     pub grasp_tries: usize,
@@ -363,15 +364,24 @@ fn run_stages<R: Robot>(
     let (seen, plan_here) = loop {
         looks += 1;
         head_at(robot, model, &expected.handle_position)?;
-        let (seen, frame, _) = match perceive(robot, model, detect, Some(&expected)) {
-            Ok(x) => x,
-            Err(e) => return attempt.fail(Stage::Perception, format!("after navigating: {e}")),
+        let seen = if settings.max_looks == 0 {
+            // The authors' way: trust odometry and the first sighting.
+            attempt
+                .frames
+                .push(("after navigation".into(), robot.camera_frame()?));
+            expected.clone()
+        } else {
+            let (seen, frame, _) = match perceive(robot, model, detect, Some(&expected)) {
+                Ok(x) => x,
+                Err(e) => return attempt.fail(Stage::Perception, format!("after navigating: {e}")),
+            };
+            if looks == 1 {
+                attempt.frames.push(("after navigation".into(), frame));
+                attempt.look_again_shift_m =
+                    Some((seen.handle_position - expected.handle_position).norm());
+            }
+            seen
         };
-        if looks == 1 {
-            attempt.frames.push(("after navigation".into(), frame));
-            attempt.look_again_shift_m =
-                Some((seen.handle_position - expected.handle_position).norm());
-        }
         let here = PlanSettings {
             fixed_navigation: Some(BasePose::default()),
             ..settings.planning
@@ -404,6 +414,7 @@ fn run_stages<R: Robot>(
         let far = first.x.hypot(first.y) > settings.look_again_beyond_m
             || first.yaw.abs() > settings.look_again_beyond_rad;
         if !far || looks >= settings.max_looks {
+            attempt.looks = looks.min(settings.max_looks);
             break (seen, plan_here);
         }
         if let Err(e) = navigate(robot, &first, &settings.navigation) {
@@ -411,7 +422,6 @@ fn run_stages<R: Robot>(
         }
         expected = seen.transformed(&first.world_from_base().inverse(), "base_link");
     };
-    attempt.looks = looks;
     let waypoints = plan_here.waypoints.clone();
     attempt.plan = Some(plan_here);
     // 5. Pre-grasp: base to the first waypoint's pose, wrist set, arm a little short.

@@ -3,7 +3,7 @@
 use ajar_control::{
     correct_by_touch, navigate, CorrectionSettings, NavigationSettings, TouchMotion,
 };
-use ajar_core::{ArticulationKind, BasePose};
+use ajar_core::BasePose;
 use ajar_robot::{Configuration, DriverJoint, Robot, StretchModel};
 use ajar_sim::generate::{generate, GenerateParams};
 use ajar_sim::scene::FloorType;

@@ -581,6 +581,14 @@ impl Physics {
                 if (centre - p).norm_squared() > reach * reach {
                     continue;
                 }
+                // The fingers' hold on a grasped handle is the grasp spring's (friction-capped)
+                // alone; their spheres do not also hook the bar.
+                if *handle
+                    && self.on_finger[s]
+                    && self.grasp.is_some_and(|g| Some(g.front) == *owner)
+                {
+                    continue;
+                }
                 let Some((depth, normal, surface)) = sphere_contact(shape, pose, p, sphere.radius)
                 else {
                     continue;
