@@ -39,7 +39,19 @@ pub fn demo(seed: u64, out: &Path) -> Result<String> {
             frame.intrinsics.height as usize,
         );
         let name = format!("frame_{k}.png");
-        write_png_rgb8(&out.join(&name), h, w, &upright(&frame.rgb, w, h, 3))?;
+        if k == 0 {
+            // The first look, with what perception lifted from the detections.
+            let picture = crate::perceive::overlay(
+                &frame.rgb,
+                w,
+                h,
+                &frame.intrinsics,
+                &attempt.first_detections,
+            );
+            picture.write_png(&out.join(&name))?;
+        } else {
+            write_png_rgb8(&out.join(&name), h, w, &upright(&frame.rgb, w, h, 3))?;
+        }
         let _ = write!(
             figures,
             "<figure><img src=\"{name}\" width=\"240\"><figcaption>{label}</figcaption></figure>"

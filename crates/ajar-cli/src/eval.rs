@@ -224,7 +224,94 @@ fn table(summary: &Summary) -> String {
     text
 }
 
-/// Runs `episodes` episodes from `seed`, writes `summary.json` and `episodes.jsonl` to `out`.
+/// Horizontal bars of success rates, as inline SVG.
+fn bars(title: &str, rates: &BTreeMap<String, Rate>) -> String {
+    let row_h = 22.0;
+    let height = 30.0 + row_h * rates.len() as f64;
+    let mut svg = format!(
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"460\" height=\"{height}\">\
+         <text x=\"0\" y=\"16\" font-size=\"14\" font-weight=\"bold\">{title}</text>"
+    );
+    for (k, (name, r)) in rates.iter().enumerate() {
+        let y = 26.0 + row_h * k as f64;
+        let w = 260.0 * r.success_rate;
+        svg += &format!(
+            "<text x=\"0\" y=\"{}\" font-size=\"12\">{name}</text>\
+             <rect x=\"110\" y=\"{y}\" width=\"260\" height=\"16\" fill=\"#eee\"/>\
+             <rect x=\"110\" y=\"{y}\" width=\"{w:.1}\" height=\"16\" fill=\"#3a7\"/>\
+             <text x=\"378\" y=\"{}\" font-size=\"12\">{}/{} ({:.0}%)</text>",
+            y + 12.0,
+            y + 12.0,
+            r.successes,
+            r.episodes,
+            r.success_rate * 100.0
+        );
+    }
+    svg + "</svg>"
+}
+
+/// `report.html`: the condition, success by type and floor, failures by stage, every episode.
+fn report(summary: &Summary, records: &[EpisodeRecord]) -> String {
+    let c = &summary.condition;
+    let mut failures: BTreeMap<String, Rate> = BTreeMap::new();
+    for (stage, n) in &summary.failures_by_stage {
+        failures.insert(
+            stage.clone(),
+            Rate {
+                episodes: summary.episodes,
+                successes: *n,
+                success_rate: *n as f64 / summary.episodes.max(1) as f64,
+            },
+        );
+    }
+    let mut rows = String::new();
+    for r in records {
+        rows += &format!(
+            "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{:.2} {}</td><td>{}</td><td>{}</td></tr>",
+            r.seed,
+            r.target,
+            name_of(&r.kind),
+            name_of(&r.floor),
+            if r.success { "yes" } else { "no" },
+            r.waypoints_executed,
+            r.opening,
+            r.opening_unit,
+            r.stage.map_or(String::new(), |s| name_of(&s)),
+            r.reason.clone().unwrap_or_default().replace('<', "&lt;"),
+        );
+    }
+    format!(
+        "<!doctype html><html><head><meta charset=\"utf-8\"><title>ajar eval</title>\
+         <style>body{{font-family:sans-serif;margin:2em}} td,th{{padding:2px 8px;font-size:13px}} tr:nth-child(even){{background:#f4f4f4}}</style></head><body>\
+         <h1>ajar eval: {} of {} episodes opened ({:.0}%)</h1>\
+         <p>Seeds {}..{}; perception {}; touch correction {}; base {}; solver {}; look again {}. \
+         Mean {:.1} waypoints executed; {} commands outside the robot's limits; {} regrasps; \
+         {} episodes chose another front than the one faced.</p>\
+         {}{}{}\
+         <h2>Episodes</h2><table><tr><th>seed</th><th>front</th><th>type</th><th>floor</th><th>opened</th><th>waypoints</th><th>opening</th><th>stage</th><th>reason</th></tr>{rows}</table>\
+         <p><a href=\"summary.json\">summary.json</a>, <a href=\"episodes.jsonl\">episodes.jsonl</a></p></body></html>\n",
+        summary.successes,
+        summary.episodes,
+        summary.success_rate * 100.0,
+        summary.seed,
+        summary.seed + summary.episodes as u64 - 1,
+        name_of(&c.perception),
+        if c.contact_correction { "on" } else { "off" },
+        if c.arm_only { "fixed after navigating" } else { "free (whole body)" },
+        name_of(&c.solver),
+        if c.look_again { "on" } else { "off" },
+        summary.mean_waypoints_executed,
+        summary.limit_violations,
+        summary.regrasped,
+        summary.chose_another_front,
+        bars("Success by articulation type", &summary.by_kind),
+        bars("Success by floor", &summary.by_floor),
+        bars("Failures by stage (share of all episodes)", &failures),
+    )
+}
+
+/// Runs `episodes` episodes from `seed`, writes `summary.json`, `episodes.jsonl` and
+/// `report.html` to `out`.
 pub fn eval(episodes: usize, seed: u64, condition: &Condition, out: &Path) -> Result<String> {
     anyhow::ensure!(episodes > 0, "--episodes: must be at least 1");
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
@@ -269,10 +356,12 @@ pub fn eval(episodes: usize, seed: u64, condition: &Condition, out: &Path) -> Re
         out.join("summary.json"),
         serde_json::to_string_pretty(&summary)? + "\n",
     )?;
+    std::fs::write(out.join("report.html"), report(&summary, &records))?;
     Ok(format!(
-        "{}wrote {} and {}\n",
+        "{}wrote {}, {} and {}\n",
         table(&summary),
         out.join("summary.json").display(),
-        out.join("episodes.jsonl").display()
+        out.join("episodes.jsonl").display(),
+        out.join("report.html").display()
     ))
 }

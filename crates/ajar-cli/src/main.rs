@@ -40,8 +40,8 @@ enum Command {
         #[arg(long, default_value = "out/demo")]
         out: PathBuf,
     },
-    /// Run seeded episodes in the simulator under one condition; write summary.json and
-    /// episodes.jsonl.
+    /// Run seeded episodes in the simulator under one condition; write summary.json,
+    /// episodes.jsonl and report.html.
     Eval {
         /// Number of episodes (episode k uses the scene of seed S + k).
         #[arg(long, default_value_t = 100)]

@@ -167,7 +167,14 @@ pub fn perceive(
 }
 
 /// Upright picture: quadrilateral, normal arrow, hinge axis and handle for each articulation.
-fn overlay(rgb: &[u8], w: usize, h: usize, k: &CameraIntrinsics, lifted: &[Lifted]) -> RgbImage {
+/// The colour image (upright) with each lifted front's corners, normal, handle and hinge axis.
+pub fn overlay(
+    rgb: &[u8],
+    w: usize,
+    h: usize,
+    k: &CameraIntrinsics,
+    lifted: &[Lifted],
+) -> RgbImage {
     let mut img = RgbImage::from_raw(h, w, upright(rgb, w, h, 3)).expect("sizes match");
     let project = |p: &Point3<f64>| {
         let px = k

@@ -73,6 +73,8 @@ fn eval_writes_a_summary_and_one_line_per_episode() {
         .map(|l| serde_json::from_str(l).unwrap())
         .collect();
     assert_eq!(episodes.len(), 3);
+    let html = std::fs::read_to_string(out.join("report.html")).unwrap();
+    assert!(html.contains("of 3 episodes opened") && html.contains("<svg"));
     for (k, e) in episodes.iter().enumerate() {
         assert_eq!(e["seed"], 11 + k as u64);
         for key in [

@@ -1,15 +1,21 @@
 //! The opening skill, written against the [`ajar_robot::Robot`] trait so that the same code drives
 //! the simulated Stretch and a real one.
 //!
-//! So far: [`navigate`] (rotate, translate, rotate, as the authors do) and [`correct_by_touch`]
-//! (the last centimetre by guarded moves: drawers and right-hinged doors extend the arm in 1 cm
-//! steps until contact; left-hinged doors retract, turn the base a degree and extend again).
-//! Every motion is bounded in distance, angle, steps and time, and ends with a reason.
+//! The pieces: [`navigate`] (rotate, translate, rotate, as the authors do) and
+//! [`correct_by_touch`] (the last centimetre by guarded moves, extending the arm or turning the
+//! base, whichever follows the gripper's approach). Every motion is bounded in distance, angle,
+//! steps and time, and ends with a reason.
 //!
-//! [`open_front`] chains them into one attempt: perceive, plan, navigate, look again and replan,
-//! pre-grasp, correct by touch, grasp, pull, with a stage and a reason for any failure.
+//! [`open_front`] chains them into one attempt: perceive, plan, navigate, look again and replan
+//! (driving closer and looking once more while the plan still asks for a long drive), pre-grasp,
+//! touch, ease off and close (regrasping when the fingers met nothing), replan from the held
+//! handle, pull with base and joints moving together, with a stage and a reason for any failure.
+//!
+//! Not here: detection (the caller passes a detector), maps, or judging success (only the world
+//! knows how far the front opened; the simulator's episode does that).
 
 pub mod contact;
+mod look;
 pub mod navigate;
 pub mod skill;
 

@@ -4,15 +4,16 @@
 
 use std::time::Duration;
 
-use nalgebra::{Point3, Vector3};
+use nalgebra::Point3;
 use serde::Serialize;
 
-use ajar_core::{Articulation, BasePose, Error, Primitive, Result, RgbdFrame};
-use ajar_perception::{keypoint_inside, lift_ours, Detection, LiftSettings};
+use ajar_core::{Articulation, BasePose, Primitive, Result, RgbdFrame};
+use ajar_perception::{Detection, Lifted};
 use ajar_planning::{plan, Plan, PlanSettings};
 use ajar_robot::{Configuration, DriverJoint, JointGoal, MoveOutcome, Robot, StretchModel};
 
 use crate::contact::{correct_by_touch, CorrectionSettings, TouchMotion};
+use crate::look::{head_at, perceive, Sighting};
 use crate::navigate::{navigate, NavigationSettings};
 
 /// Where an attempt failed.
@@ -106,6 +107,12 @@ pub struct Attempt {
     /// The id of the detection chosen as the target (the one nearest the image centre), when
     /// the detector names its detections.
     pub target_detection: Option<String>,
+    /// What the first look lifted (camera frame of the first frame), for overlays.
+    #[serde(skip)]
+    pub first_detections: Vec<Lifted>,
+    /// Which of those was taken as the target.
+    #[serde(skip)]
+    pub first_target: Option<usize>,
     /// The target as first perceived (start base frame).
     #[serde(skip)]
     pub articulation: Option<Articulation>,
@@ -134,77 +141,6 @@ impl Attempt {
         self.reason = Some(reason.into());
         Ok(())
     }
-}
-
-/// Lifts the detection nearest the image centre (where the head points) into base_link.
-fn perceive<R: Robot>(
-    robot: &mut R,
-    model: &StretchModel,
-    detect: &mut dyn FnMut(&mut R) -> Result<Vec<Detection>>,
-    expected: Option<&Articulation>,
-) -> Result<(Articulation, RgbdFrame, Option<String>)> {
-    let frame = robot.camera_frame()?;
-    let state = robot.joint_state()?;
-    let q = model.configuration_from_joint_state(&state, "joint state")?;
-    let base_from_camera = model.base_from_camera(q.head_pan, q.head_tilt);
-    let up = base_from_camera.inverse().rotation * Vector3::z();
-    let k = &frame.intrinsics;
-    let (w, h) = (k.width as usize, k.height as usize);
-    let detections: Vec<Detection> = detect(robot)?
-        .into_iter()
-        .filter(|d| keypoint_inside(d, w, h))
-        .collect();
-    let settings = LiftSettings {
-        up_camera: Some(up),
-        ..LiftSettings::default()
-    };
-    let mut best: Option<(f64, Articulation, Option<String>)> = None;
-    for d in &detections {
-        let Ok(lifted) = lift_ours(&[&frame.depth_mm], k, d, &settings) else {
-            continue;
-        };
-        let a = lifted
-            .articulation
-            .transformed(&base_from_camera, "base_link");
-        let score = match expected {
-            Some(e) => resemblance(e, &a),
-            None => (d.handle_px[0] - k.cx).hypot(d.handle_px[1] - k.cy) / k.fx,
-        };
-        if best.as_ref().is_none_or(|(s, _, _)| score < *s) {
-            best = Some((score, a, d.id.clone()));
-        }
-    }
-    let (_, a, id) = best.ok_or_else(|| Error::Infeasible {
-        what: "perceiving the target".into(),
-        why: format!("none of {} detections could be lifted", detections.len()),
-    })?;
-    Ok((a, frame, id))
-}
-
-/// How unlike a new sighting is to the expected target (m): handle distance, plus the distance
-/// between hinge axes for doors, plus 0.3 m for another articulation type. Beside a double
-/// door's twin (its handle a hand's width away, its hinge at the far side) odometry drift alone
-/// could make the twin's handle the nearer one.
-fn resemblance(expected: &Articulation, seen: &Articulation) -> f64 {
-    let handle = (seen.handle_position - expected.handle_position).norm();
-    let hinge = match (&expected.hinge_axis, &seen.hinge_axis) {
-        (Some(a), Some(b)) => (b.point - a.point).xy().norm(),
-        _ => 0.0,
-    };
-    let kind = if seen.kind == expected.kind { 0.0 } else { 0.3 };
-    handle + hinge + kind
-}
-
-fn head_at<R: Robot>(robot: &mut R, model: &StretchModel, target_base: &Point3<f64>) -> Result<()> {
-    let (pan, tilt) = model.head_angles_to_look_at(target_base);
-    robot.move_joints(
-        &[
-            JointGoal::to(DriverJoint::HeadPan, pan),
-            JointGoal::to(DriverJoint::HeadTilt, tilt),
-        ],
-        Duration::from_secs(10),
-    )?;
-    Ok(())
 }
 
 /// The base motion between two whole-body poses (both in one frame), as a navigation target in
@@ -289,6 +225,8 @@ pub fn open_front<R: Robot>(
         stage: None,
         reason: None,
         target_detection: None,
+        first_detections: Vec::new(),
+        first_target: None,
         articulation: None,
         plan: None,
         frames: Vec::new(),
@@ -318,12 +256,20 @@ fn run_stages<R: Robot>(
 ) -> Result<()> {
     let timeout = Duration::from_secs_f64(settings.motion_timeout_s);
     // 1. Perceive from where the robot stands.
-    let (articulation, frame, id) = match perceive(robot, model, detect, None) {
+    let Sighting {
+        target: articulation,
+        frame,
+        id,
+        lifted,
+        chosen,
+    } = match perceive(robot, model, detect, None) {
         Ok(x) => x,
         Err(e) => return attempt.fail(Stage::Perception, e.to_string()),
     };
     attempt.frames.push(("before navigation".into(), frame));
     attempt.target_detection = id;
+    attempt.first_detections = lifted;
+    attempt.first_target = Some(chosen);
     attempt.articulation = Some(articulation.clone());
     // 2. Plan, to know where to stand.
     let first = match plan(model, &articulation, &scene(robot)?, &settings.planning) {
@@ -371,8 +317,8 @@ fn run_stages<R: Robot>(
                 .push(("after navigation".into(), robot.camera_frame()?));
             expected.clone()
         } else {
-            let (seen, frame, _) = match perceive(robot, model, detect, Some(&expected)) {
-                Ok(x) => x,
+            let (seen, frame) = match perceive(robot, model, detect, Some(&expected)) {
+                Ok(x) => (x.target, x.frame),
                 Err(e) => return attempt.fail(Stage::Perception, format!("after navigating: {e}")),
             };
             if looks == 1 {
@@ -557,8 +503,8 @@ fn run_stages<R: Robot>(
         }
         _ => waypoints,
     };
-    // 9. Pull through the remaining waypoints. Between two waypoints the base (drive straight,
-    //    turn) and the joints move together in small increments, so the hand stays near the
+    // 9. Pull through the remaining waypoints. Between two waypoints the base (turn, drive
+    //    straight) and the joints move together in small increments, so the hand stays near the
     //    planned path instead of swinging out while one joint moves after the other.
     let state = robot.joint_state()?;
     let mut q_from = model.configuration_from_joint_state(&state, "joint state")?;
@@ -573,8 +519,11 @@ fn run_stages<R: Robot>(
         let mut q_to = w.q.configuration();
         q_to.arm = q_to.arm.clamp(0.0, arm_upper);
         q_to.gripper = q_from.gripper;
-        // A sideways step (the authors' solver pins x, y) needs the full rotate-drive-rotate.
-        let straight = step.y.abs() <= 0.01;
+        // The planner's base steps turn, then drive along the new heading; a step that is not
+        // one (the authors' solver pins x, y) needs the full rotate-drive-rotate.
+        let (sin, cos) = step.yaw.sin_cos();
+        let drive_m = step.x * cos + step.y * sin;
+        let straight = (step.y * cos - step.x * sin).abs() <= 0.01;
         if !straight {
             if let Err(e) = navigate(robot, &step, &settings.navigation) {
                 return attempt.fail(Stage::Pull, format!("base motion to waypoint {k}: {e}"));
@@ -585,9 +534,10 @@ fn run_stages<R: Robot>(
         for i in 1..=n {
             if straight {
                 let drive = [
-                    (step.x.abs() > 1e-4).then(|| robot.translate_base(step.x / n as f64, timeout)),
                     (step.yaw.abs() > 1e-5)
                         .then(|| robot.rotate_base(step.yaw / n as f64, timeout)),
+                    (drive_m.abs() > 1e-4)
+                        .then(|| robot.translate_base(drive_m / n as f64, timeout)),
                 ];
                 for moved in drive.into_iter().flatten() {
                     match moved? {

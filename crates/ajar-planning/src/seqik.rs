@@ -1,10 +1,10 @@
 //! SeqIK, ours: whole-body inverse kinematics through the waypoints, one after another.
 //!
-//! Variables per waypoint, relative to a reference base pose (x0, y0, yaw0): base translation `d`
-//! along its heading, then base rotation `phi`, lift, arm, wrist yaw and wrist pitch. The
+//! Variables per waypoint, relative to a reference base pose (x0, y0, yaw0): base rotation `phi`,
+//! then base translation `d` along the new heading, lift, arm, wrist yaw and wrist pitch. The
 //! reference is the navigation pose for the first waypoint and the previous waypoint's base after
-//! that, so every base step is one a differential drive makes directly (drive straight, then
-//! turn) and executes between waypoints as planned; roll is
+//! that, so every base step is one a differential drive makes directly (turn, then drive
+//! straight) and executes between waypoints as planned; roll is
 //! held at the handle's value and pitch is pulled to level, tilting only when a handle lies
 //! below (or above) what a level gripper can reach. The task is what the Stretch can
 //! meet: grasp-centre position (3) and gripper yaw (1). Each waypoint is a Levenberg-Marquardt
@@ -66,7 +66,7 @@ impl Default for SeqIkSettings {
             collision_rounds: 3,
             collision_weight: 3.0,
             base_fixed: false,
-            max_base_step: (0.15, 0.35),
+            max_base_step: (0.3, 0.7),
             gripper_rad: -0.1,
         }
     }
@@ -144,12 +144,10 @@ impl Problem<'_> {
 
     /// Base pose and configuration of a variable vector for a target.
     pub fn pose(&self, v: &Vars, roll: f64) -> (BasePose, Configuration) {
-        let (s, c) = self.nav.yaw.sin_cos();
-        let base = BasePose::new(
-            self.nav.x + v[0] * c,
-            self.nav.y + v[0] * s,
-            self.nav.yaw + v[1],
-        );
+        // Turn first, then drive along the new heading.
+        let yaw = self.nav.yaw + v[1];
+        let (s, c) = yaw.sin_cos();
+        let base = BasePose::new(self.nav.x + v[0] * c, self.nav.y + v[0] * s, yaw);
         let q = Configuration {
             lift: v[2],
             arm: v[3],
@@ -191,9 +189,9 @@ impl Problem<'_> {
             target.position.z - p.z,
             w * yaw_error,
         );
-        let (s, c) = self.nav.yaw.sin_cos();
+        let (s, c) = (self.nav.yaw + v[1]).sin_cos();
         let mut jac = SMatrix::<f64, 4, 6>::zeros();
-        // d moves along the navigation heading, not the current one.
+        // d drives along the heading after the turn phi; turning also swings that drive.
         jac[(0, 0)] = c;
         jac[(1, 0)] = s;
         for (col, source) in [(1, 1), (2, 2), (3, 3), (4, 4), (5, 5)] {
@@ -202,6 +200,8 @@ impl Problem<'_> {
             }
             jac[(3, col)] = w * j[(5, source)];
         }
+        jac[(0, 1)] -= v[0] * s;
+        jac[(1, 1)] += v[0] * c;
         (e, jac)
     }
 

@@ -1,0 +1,110 @@
+//! Looking: lift every detection in the current frame and pick the target, then or again later.
+//!
+//! The first look takes the detection nearest the image centre (the head was aimed at the
+//! target); later looks take the detection most like what was seen before, moved into the current
+//! base frame, so a double door's twin a hand's width away is not taken for it.
+
+use std::time::Duration;
+
+use nalgebra::{Point3, Vector3};
+
+use ajar_core::{Articulation, Error, Result, RgbdFrame};
+use ajar_perception::{keypoint_inside, lift_ours, Detection, LiftSettings, Lifted};
+use ajar_robot::{DriverJoint, JointGoal, Robot, StretchModel};
+
+/// What one look found.
+pub(crate) struct Sighting {
+    /// The target, in base_link.
+    pub(crate) target: Articulation,
+    /// The frame it was seen in.
+    pub(crate) frame: RgbdFrame,
+    /// The target's detection id, when the detector names detections.
+    pub(crate) id: Option<String>,
+    /// Every detection that lifted (camera frame), the target among them at `chosen`.
+    pub(crate) lifted: Vec<Lifted>,
+    pub(crate) chosen: usize,
+}
+
+/// Lifts every detection and picks the target: the one nearest the image centre (where the head
+/// points), or the one most like `expected`.
+pub(crate) fn perceive<R: Robot>(
+    robot: &mut R,
+    model: &StretchModel,
+    detect: &mut dyn FnMut(&mut R) -> Result<Vec<Detection>>,
+    expected: Option<&Articulation>,
+) -> Result<Sighting> {
+    let frame = robot.camera_frame()?;
+    let state = robot.joint_state()?;
+    let q = model.configuration_from_joint_state(&state, "joint state")?;
+    let base_from_camera = model.base_from_camera(q.head_pan, q.head_tilt);
+    let up = base_from_camera.inverse().rotation * Vector3::z();
+    let k = &frame.intrinsics;
+    let (w, h) = (k.width as usize, k.height as usize);
+    let detections: Vec<Detection> = detect(robot)?
+        .into_iter()
+        .filter(|d| keypoint_inside(d, w, h))
+        .collect();
+    let settings = LiftSettings {
+        up_camera: Some(up),
+        ..LiftSettings::default()
+    };
+    let mut best: Option<(f64, Articulation, Option<String>, usize)> = None;
+    let mut all = Vec::new();
+    for d in &detections {
+        let Ok(lifted) = lift_ours(&[&frame.depth_mm], k, d, &settings) else {
+            continue;
+        };
+        let a = lifted
+            .articulation
+            .transformed(&base_from_camera, "base_link");
+        all.push(lifted);
+        let score = match expected {
+            Some(e) => resemblance(e, &a),
+            None => (d.handle_px[0] - k.cx).hypot(d.handle_px[1] - k.cy) / k.fx,
+        };
+        if best.as_ref().is_none_or(|(s, _, _, _)| score < *s) {
+            best = Some((score, a, d.id.clone(), all.len() - 1));
+        }
+    }
+    let (_, target, id, chosen) = best.ok_or_else(|| Error::Infeasible {
+        what: "perceiving the target".into(),
+        why: format!("none of {} detections could be lifted", detections.len()),
+    })?;
+    Ok(Sighting {
+        target,
+        frame,
+        id,
+        lifted: all,
+        chosen,
+    })
+}
+
+/// How unlike a new sighting is to the expected target (m): handle distance, plus the distance
+/// between hinge axes for doors, plus 0.3 m for another articulation type. Beside a double
+/// door's twin (its handle a hand's width away, its hinge at the far side) odometry drift alone
+/// could make the twin's handle the nearer one.
+fn resemblance(expected: &Articulation, seen: &Articulation) -> f64 {
+    let handle = (seen.handle_position - expected.handle_position).norm();
+    let hinge = match (&expected.hinge_axis, &seen.hinge_axis) {
+        (Some(a), Some(b)) => (b.point - a.point).xy().norm(),
+        _ => 0.0,
+    };
+    let kind = if seen.kind == expected.kind { 0.0 } else { 0.3 };
+    handle + hinge + kind
+}
+
+pub(crate) fn head_at<R: Robot>(
+    robot: &mut R,
+    model: &StretchModel,
+    target_base: &Point3<f64>,
+) -> Result<()> {
+    let (pan, tilt) = model.head_angles_to_look_at(target_base);
+    robot.move_joints(
+        &[
+            JointGoal::to(DriverJoint::HeadPan, pan),
+            JointGoal::to(DriverJoint::HeadTilt, tilt),
+        ],
+        Duration::from_secs(10),
+    )?;
+    Ok(())
+}
