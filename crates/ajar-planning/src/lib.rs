@@ -7,7 +7,7 @@
 //! waypoints were reached and why the others were not.
 //!
 //! Stages, each a plain function: [`trajectory::end_effector_targets`] (the authors' waypoints),
-//! [`navigation::table_target`] (the authors' base-pose table) and [`navigation::search`]
+//! [`navigation::table_target`] (a base-pose table, the authors' refitted for doors) and [`navigation::search`]
 //! (nearby poses when the table's fails), [`seqik::solve`] (ours: 4-D task, whole body, limits,
 //! smoothness, collision avoidance, bounded iterations) or [`baseline::solve`] (the authors'
 //! released recipe), all tied together by [`plan::plan`].

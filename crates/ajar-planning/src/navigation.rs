@@ -4,8 +4,15 @@
 //! (lateral > 0 = left of the handle when facing the front, out = along the outward normal):
 //! drawer (0.025, 0.725), left-hinged (0.65, 0.45), right-hinged (-0.125, 0.625). The robot stands
 //! with its arm (which extends along base -y) pointing at the front, i.e. base +y along the
-//! outward normal. When that pose collides or its plan falls short, [`search`] tries a grid of
-//! nearby poses and keeps the one whose plan reaches the most waypoints.
+//! outward normal. Our planner moves the base only as a differential drive can (turn, then drive),
+//! and keeps 8 cm of arm in reserve at the first waypoint for touch; from the authors' door
+//! stances it runs out of arm as a door swings toward it. Its table ([`table_offset`]) was
+//! refitted the authors' way, data-driven (`cargo run --release -p ajar-planning --example
+//! fit_table`): the offsets whose plans reach all ten waypoints most often on 240 seeded cases
+//! outside the benchmark set (seeds 100,000+): left-hinged 77 of 77 from (0.85, 0.95),
+//! right-hinged 74 of 74 from (0.375, 0.825), where the authors' poses reach 0 of 77 and 13 of 74. When the table's pose collides or its plan falls short,
+//! [`search`] tries a grid of nearby poses and keeps the one whose plan reaches the most waypoints
+//! in a row.
 
 use nalgebra::Point3;
 
@@ -13,8 +20,17 @@ use ajar_core::{Articulation, ArticulationKind, BasePose, Error, Result};
 
 use crate::trajectory::handle_frame;
 
-/// The authors' (lateral, out) offsets in the handle frame.
+/// Our (lateral, out) offsets in the handle frame: the authors' for drawers, refitted for doors.
 pub fn table_offset(kind: ArticulationKind) -> Result<(f64, f64)> {
+    match kind {
+        ArticulationKind::LeftHinged => Ok((0.85, 0.95)),
+        ArticulationKind::RightHinged => Ok((0.375, 0.825)),
+        other => authors_table_offset(other),
+    }
+}
+
+/// The authors' (lateral, out) offsets in the handle frame.
+pub fn authors_table_offset(kind: ArticulationKind) -> Result<(f64, f64)> {
     match kind {
         ArticulationKind::Drawer => Ok((0.025, 0.725)),
         ArticulationKind::LeftHinged => Ok((0.65, 0.45)),
@@ -44,6 +60,12 @@ pub fn base_pose_at(
 /// The table's base pose.
 pub fn table_target(articulation: &Articulation) -> Result<BasePose> {
     let (lateral, out) = table_offset(articulation.kind)?;
+    base_pose_at(articulation, lateral, out, 0.0)
+}
+
+/// The authors' navigation target, for their recipe.
+pub fn authors_table_target(articulation: &Articulation) -> Result<BasePose> {
+    let (lateral, out) = authors_table_offset(articulation.kind)?;
     base_pose_at(articulation, lateral, out, 0.0)
 }
 

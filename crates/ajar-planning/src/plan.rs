@@ -393,7 +393,7 @@ fn solve_from(
             for (k, target) in targets.iter().enumerate() {
                 let mut solution = problem.solve(target, &previous, &previous);
                 let mut result = judged(&solution, target);
-                if !result.reached {
+                if !result.reached && k == 0 {
                     // A local minimum (collision rows, a pitched wrist): start once more from
                     // the fresh guess (base where it is, lift at the target, wrist level).
                     let mut fresh = problem.initial_guess(target);
@@ -481,6 +481,9 @@ pub fn plan(
     let collision = CollisionModel::new(model, scene, articulation);
     let table = match settings.fixed_navigation {
         Some(pose) => pose,
+        None if settings.solver == Solver::Baseline => {
+            navigation::authors_table_target(articulation)?
+        }
         None => navigation::table_target(articulation)?,
     };
     let handle = articulation.handle_position;

@@ -50,6 +50,9 @@ pub struct SeqIkSettings {
     pub base_fixed: bool,
     /// Largest base (drive m, turn rad) between two waypoints.
     pub max_base_step: (f64, f64),
+    /// Arm extension kept in reserve at the first waypoint, for touch to find a front that is
+    /// further than perceived (m).
+    pub touch_reserve_m: f64,
     /// Gripper angle the fingers are checked at: closed on a handle bar (-0.1 rad puts the
     /// fingertips ~3 cm apart; 0 rad would be ~7 cm).
     pub gripper_rad: f64,
@@ -67,6 +70,7 @@ impl Default for SeqIkSettings {
             collision_weight: 3.0,
             base_fixed: false,
             max_base_step: (0.3, 0.7),
+            touch_reserve_m: 0.08,
             gripper_rad: -0.1,
         }
     }
@@ -116,7 +120,7 @@ struct Limits {
     upper: Vars,
 }
 
-fn limits(model: &StretchModel, base_step: (f64, f64)) -> Limits {
+fn limits(model: &StretchModel, base_step: (f64, f64), arm_reserve: f64) -> Limits {
     let l = |j: DriverJoint| model.joint(j).limits;
     let (lift, arm, yaw, pitch) = (
         l(DriverJoint::Lift),
@@ -127,13 +131,28 @@ fn limits(model: &StretchModel, base_step: (f64, f64)) -> Limits {
     let (d, phi) = base_step;
     Limits {
         lower: Vars::from([-d, -phi, lift.lower, arm.lower, yaw.lower, pitch.lower]),
-        upper: Vars::from([d, phi, lift.upper, arm.upper, yaw.upper, pitch.upper]),
+        upper: Vars::from([
+            d,
+            phi,
+            lift.upper,
+            (arm.upper - arm_reserve).max(arm.lower),
+            yaw.upper,
+            pitch.upper,
+        ]),
     }
 }
 
 impl Problem<'_> {
     /// Bounds of the base's (drive, turn) from `nav`: none when it is fixed, a short step between
     /// waypoints (a pull never swings the base round), wide to reach the first waypoint.
+    fn arm_reserve(&self) -> f64 {
+        if self.chained {
+            0.0
+        } else {
+            self.settings.touch_reserve_m
+        }
+    }
+
     fn base_step(&self) -> (f64, f64) {
         match (self.settings.base_fixed, self.chained) {
             (true, _) => (0.0, 0.0),
@@ -168,7 +187,7 @@ impl Problem<'_> {
             ..Default::default()
         };
         let lift = target.position.z - self.model.grasp_center(&zero).translation.z;
-        let lim = limits(self.model, self.base_step());
+        let lim = limits(self.model, self.base_step(), self.arm_reserve());
         Vars::from([0.0, 0.0, lift, 0.25, 0.0, 0.0])
             .sup(&lim.lower)
             .inf(&lim.upper)
@@ -235,7 +254,7 @@ impl Problem<'_> {
 
     /// Solves one waypoint from `start`, staying near `previous` (smoothness).
     pub fn solve(&self, target: &EeTarget, start: &Vars, previous: &Vars) -> Solution {
-        let lim = limits(self.model, self.base_step());
+        let lim = limits(self.model, self.base_step(), self.arm_reserve());
         let smooth = Vars::from(self.settings.smoothness);
         let mut v = start.sup(&lim.lower).inf(&lim.upper);
         let mut iterations = 0;
