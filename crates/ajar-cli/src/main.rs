@@ -33,8 +33,8 @@ enum Command {
     Robot(RobotCommand),
     /// Open a cabinet in the simulator and write a report (report.html, episode.json, images).
     Demo {
-        /// Scene seed.
-        #[arg(long, default_value_t = 12)]
+        /// Scene seed (27: a kitchen, carpet, a right-hinged door).
+        #[arg(long, default_value_t = 27)]
         seed: u64,
         /// Output folder.
         #[arg(long, default_value = "out/demo")]

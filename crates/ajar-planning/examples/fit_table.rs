@@ -34,7 +34,7 @@ fn main() -> ajar_core::Result<()> {
                 scored.push((all_ten, lateral, out));
             }
         }
-        scored.sort_by(|a, b| b.0.cmp(&a.0));
+        scored.sort_by_key(|s| std::cmp::Reverse(s.0));
         let authors = scored
             .iter()
             .find(|s| (s.1 - lateral0).abs() < 1e-9 && (s.2 - out0).abs() < 1e-9)
