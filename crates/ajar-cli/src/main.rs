@@ -7,6 +7,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod bench;
+mod dataset;
 mod demo;
 mod episode;
 mod eval;
@@ -68,6 +69,21 @@ enum Command {
         #[arg(long)]
         out: PathBuf,
     },
+    /// Detector training data: render simulated views as a COCO dataset, or check a dataset.
+    #[command(args_conflicts_with_subcommands = true)]
+    Dataset {
+        #[command(subcommand)]
+        check: Option<DatasetCommand>,
+        /// Views to render (view k from seed S + k).
+        #[arg(long, default_value_t = 100)]
+        n: usize,
+        /// First seed S (seeds from 1,000,000 are for evaluation only).
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// Output folder (rgb/, depth/, annotations.json).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// Simulated scenes: render a generated room, or show a saved or imported one.
     #[command(subcommand)]
     Scene(SceneCommand),
@@ -114,6 +130,16 @@ enum Command {
     /// Measure speed.
     #[command(subcommand)]
     Bench(BenchCommand),
+}
+
+#[derive(Subcommand)]
+enum DatasetCommand {
+    /// Check a dataset of ajar's COCO schema (annotations.json, images, depth), made here or
+    /// elsewhere; names the first fault.
+    Check {
+        /// The dataset folder.
+        dir: PathBuf,
+    },
 }
 
 #[derive(Subcommand)]
@@ -249,6 +275,19 @@ fn main() -> ExitCode {
             robot::export(urdf.as_deref(), out.as_deref())
         }
         Command::Demo { seed, out } => demo::demo(seed, &out),
+        Command::Dataset {
+            check: Some(DatasetCommand::Check { dir }),
+            ..
+        } => dataset::check(&dir),
+        Command::Dataset {
+            check: None,
+            n,
+            seed,
+            out,
+        } => match out {
+            Some(out) => dataset::generate(n, seed, &out),
+            None => Err(anyhow::anyhow!("ajar dataset: --out DIR is required")),
+        },
         Command::Eval {
             episodes,
             seed,

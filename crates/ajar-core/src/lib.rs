@@ -14,6 +14,7 @@
 
 pub mod articulation;
 pub mod camera;
+pub mod coco;
 pub mod error;
 pub mod geometry;
 pub mod joint_state;

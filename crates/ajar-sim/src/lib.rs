@@ -9,6 +9,7 @@
 //! shading is Lambert plus a highlight, and geometry is boxes, cylinders and spheres.
 
 pub mod camera;
+pub mod dataset;
 pub mod generate;
 pub mod import;
 pub mod labels;

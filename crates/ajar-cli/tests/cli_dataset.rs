@@ -1,0 +1,57 @@
+//! `ajar dataset` writes a COCO dataset that `ajar dataset check` accepts, and the check names
+//! the fault in a damaged one.
+
+mod common;
+
+use common::ajar;
+
+#[test]
+fn a_rendered_dataset_checks_and_damage_is_named() {
+    let dir = std::env::temp_dir().join(format!("ajar-cli-dataset-{}", std::process::id()));
+    let out = dir.to_str().unwrap();
+    let (ok, stdout, stderr) = ajar(&["dataset", "--n", "3", "--seed", "7", "--out", out]);
+    assert!(ok, "{stderr}");
+    assert!(stdout.starts_with("3 images"), "{stdout}");
+    let (ok, stdout, stderr) = ajar(&["dataset", "check", out]);
+    assert!(ok && stdout.contains("valid"), "{stdout}{stderr}");
+
+    let annotations = dir.join("annotations.json");
+    let text = std::fs::read_to_string(&annotations).unwrap();
+    let mut json: serde_json::Value = serde_json::from_str(&text).unwrap();
+
+    // A box outside its image.
+    json["annotations"][0]["bbox"][0] = serde_json::json!(5000.0);
+    std::fs::write(&annotations, json.to_string()).unwrap();
+    let (ok, _, stderr) = ajar(&["dataset", "check", out]);
+    assert!(
+        !ok && stderr.contains("annotations[0]") && stderr.contains("bbox"),
+        "{stderr}"
+    );
+
+    // A truncated file.
+    std::fs::write(&annotations, &text[..text.len() / 2]).unwrap();
+    let (ok, _, stderr) = ajar(&["dataset", "check", out]);
+    assert!(!ok && stderr.contains("annotations.json"), "{stderr}");
+
+    // An image of the wrong size, then a missing one.
+    std::fs::write(&annotations, &text).unwrap();
+    let first: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let name = first["images"][0]["file_name"]
+        .as_str()
+        .unwrap()
+        .to_string();
+    ajar_image::write_png_rgb8(&dir.join(&name), 10, 10, &[0u8; 300]).unwrap();
+    let (ok, _, stderr) = ajar(&["dataset", "check", out]);
+    assert!(
+        !ok && stderr.contains(&name) && stderr.contains("10x10"),
+        "{stderr}"
+    );
+    std::fs::remove_file(dir.join(&name)).unwrap();
+    let (ok, _, stderr) = ajar(&["dataset", "check", out]);
+    assert!(!ok && stderr.contains(&name), "{stderr}");
+
+    // Evaluation seeds are not for training.
+    let (ok, _, stderr) = ajar(&["dataset", "--n", "10", "--seed", "999995", "--out", out]);
+    assert!(!ok && stderr.contains("evaluation seeds"), "{stderr}");
+    let _ = std::fs::remove_dir_all(dir);
+}
