@@ -10,6 +10,7 @@
 //!
 //! Not here: simulation (perception consumes files or frames and never imports the simulator).
 
+pub mod boxes;
 pub mod dataset;
 pub mod detection;
 pub mod lift;
