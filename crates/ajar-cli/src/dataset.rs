@@ -3,7 +3,6 @@
 use std::path::Path;
 
 use anyhow::{Context, Result};
-use indicatif::{ProgressBar, ProgressStyle};
 
 use ajar_core::coco::DatasetSummary;
 
@@ -24,12 +23,7 @@ fn describe(summary: &DatasetSummary) -> String {
 /// Renders `n` views from `seed` into `out`.
 pub fn generate(n: usize, seed: u64, out: &Path) -> Result<String> {
     anyhow::ensure!(n > 0, "--n: must be at least 1");
-    let bar = ProgressBar::new(n as u64);
-    bar.set_style(
-        ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {pos}/{len} views (eta {eta})")
-            .context("progress bar template")?
-            .progress_chars("=> "),
-    );
+    let bar = crate::progress_bar(n, "views")?;
     let start = std::time::Instant::now();
     let dataset = ajar_sim::dataset::write_dataset(n, seed, out, &|| bar.inc(1))
         .with_context(|| format!("writing the dataset to {}", out.display()))?;

@@ -11,7 +11,6 @@ use std::io::Write as _;
 use std::path::Path;
 
 use anyhow::{Context, Result};
-use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use serde::Serialize;
 
@@ -317,14 +316,7 @@ pub fn eval(episodes: usize, seed: u64, condition: &Condition, out: &Path) -> Re
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
     let settings = condition.skill_settings();
     let start = std::time::Instant::now();
-    let bar = ProgressBar::new(episodes as u64);
-    bar.set_style(
-        ProgressStyle::with_template(
-            "{elapsed_precise} [{bar:40}] {pos}/{len} episodes, {msg} (eta {eta})",
-        )
-        .context("progress bar template")?
-        .progress_chars("=> "),
-    );
+    let bar = crate::progress_bar(episodes, "episodes")?;
     let successes = std::sync::atomic::AtomicUsize::new(0);
     let results: Vec<Result<EpisodeRecord>> = (0..episodes as u64)
         .into_par_iter()
@@ -335,7 +327,7 @@ pub fn eval(episodes: usize, seed: u64, condition: &Condition, out: &Path) -> Re
             }
             bar.inc(1);
             bar.set_message(format!(
-                "{} opened",
+                ", {} opened",
                 successes.load(std::sync::atomic::Ordering::Relaxed)
             ));
             record

@@ -253,6 +253,15 @@ fn parse_solver(name: &str) -> anyhow::Result<ajar_planning::Solver> {
     }
 }
 
+/// A progress bar over `n` items named `items` (`episodes`, `views`), with a message slot.
+fn progress_bar(n: usize, items: &str) -> anyhow::Result<indicatif::ProgressBar> {
+    let style = indicatif::ProgressStyle::with_template(&format!(
+        "{{elapsed_precise}} [{{bar:40}}] {{pos}}/{{len}} {items}{{msg}} (eta {{eta}})"
+    ))?
+    .progress_chars("=> ");
+    Ok(indicatif::ProgressBar::new(n as u64).with_style(style))
+}
+
 /// Writes a command's output; a closed pipe (`ajar ... | head`) is not an error.
 fn write_stdout(text: &str) -> anyhow::Result<()> {
     use std::io::Write;

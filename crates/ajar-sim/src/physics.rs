@@ -147,11 +147,6 @@ pub struct JointLoads {
     pub max_contact_n: f64,
     /// External torque about the wrist-yaw axis from contacts beyond it and the grasp (N m).
     pub wrist_yaw_nm: f64,
-    /// External torque about the base's vertical axis (N m): what the wheels strain against
-    /// when the base turns with the gripper pressed on something.
-    pub base_yaw_nm: f64,
-    /// External force along the base's heading (N).
-    pub base_forward_n: f64,
     /// Largest contact force on a finger from anything but a handle (N): a closing finger
     /// stalls on a panel it presses, and wraps a handle.
     pub finger_n: f64,
@@ -325,7 +320,7 @@ impl Physics {
             loads: JointLoads::default(),
             time_s: 0.0,
         };
-        physics.previous_sphere_world = physics.sphere_world();
+        physics.previous_sphere_world = physics.sphere_world(&physics.link_poses());
         physics
     }
 
@@ -339,14 +334,17 @@ impl Physics {
         self.fronts[front].unit
     }
 
-    /// A point on the wrist-yaw axis and its direction (room frame); vertical through the arm's
-    /// end for a model without the joint.
-    fn wrist_yaw_axis(&self) -> (Point3<f64>, Vector3<f64>) {
-        let poses = self
-            .model
+    /// Every link's pose in base_link at the current joints.
+    fn link_poses(&self) -> Vec<Isometry3<f64>> {
+        self.model
             .tree()
             .link_poses(&self.model.tree_positions(&self.joints))
-            .expect("positions fit the tree");
+            .expect("positions fit the tree")
+    }
+
+    /// A point on the wrist-yaw axis and its direction (room frame), from the link poses;
+    /// vertical through the grasp centre for a model without the joint.
+    fn wrist_yaw_axis(&self, poses: &[Isometry3<f64>]) -> (Point3<f64>, Vector3<f64>) {
         let room_from_base = self.base.world_from_base();
         match self.wrist_yaw {
             Some((link, axis)) => {
@@ -364,12 +362,8 @@ impl Physics {
         }
     }
 
-    fn sphere_world(&self) -> Vec<Point3<f64>> {
-        let poses = self
-            .model
-            .tree()
-            .link_poses(&self.model.tree_positions(&self.joints))
-            .expect("positions fit the tree");
+    /// Robot sphere centres in the room, from the link poses.
+    fn sphere_world(&self, poses: &[Isometry3<f64>]) -> Vec<Point3<f64>> {
         let room_from_base = self.base.world_from_base();
         self.spheres
             .iter()
@@ -526,18 +520,16 @@ impl Physics {
         let dt = self.params.dt;
         let k = self.params.contact_stiffness;
         let c = self.params.contact_damping;
-        let room_from_base = self.base.world_from_base();
         let (_, jacobian) = self.model.grasp_center_whole_body(&self.base, &self.joints);
         let lift_axis = Vector3::new(jacobian[(0, 2)], jacobian[(1, 2)], jacobian[(2, 2)]);
         let arm_axis = Vector3::new(jacobian[(0, 3)], jacobian[(1, 3)], jacobian[(2, 3)]);
-        let spheres = self.sphere_world();
-        let (wrist_point, wrist_axis) = self.wrist_yaw_axis();
-        let base_point = Point3::new(self.base.x, self.base.y, 0.0);
-        let heading = Vector3::new(self.base.yaw.cos(), self.base.yaw.sin(), 0.0);
+        let poses = self.link_poses();
+        let spheres = self.sphere_world(&poses);
+        let (wrist_point, wrist_axis) = self.wrist_yaw_axis(&poses);
+        let room_from_grasp = self.room_from_grasp();
+        let across = room_from_grasp.rotation * Vector3::y();
         let mut wrist_torque = 0.0;
         let mut finger_force: f64 = 0.0;
-        let room_from_grasp = room_from_base * self.model.grasp_center(&self.joints);
-        let mut base_torque = 0.0;
         let mut generalised = vec![0.0; self.fronts.len()];
         let mut robot_force = Vector3::zeros();
         let mut max_contact: f64 = 0.0;
@@ -599,11 +591,9 @@ impl Physics {
                 };
                 let f = (k * depth - c * v_rel.dot(&normal)).max(0.0);
                 robot_force += normal * f;
-                base_torque += (p - base_point).cross(&(normal * f)).z;
                 if self.on_finger[s] && !handle {
                     // Only the part of the force against the finger's closing motion (toward
                     // the middle, across the gripper) loads the servo; along a panel it slides.
-                    let across = room_from_grasp.rotation * Vector3::y();
                     let side = (p.coords - room_from_grasp.translation.vector).dot(&across);
                     let closing = -across * side.signum();
                     finger_force = finger_force.max((-normal.dot(&closing)).max(0.0) * f);
@@ -621,7 +611,6 @@ impl Physics {
         // the bar rigidly; along the approach (x) and along the pads (z) friction caps the force
         // and the bar slides past it.
         if let Some(mut grasp) = self.grasp {
-            let room_from_grasp = room_from_base * self.model.grasp_center(&self.joints);
             let held = front_poses[grasp.front] * Point3::from(grasp.in_panel);
             let finger = room_from_grasp * Point3::from(grasp.in_gripper);
             let stretch_local = room_from_grasp.inverse_transform_vector(&(finger - held));
@@ -638,7 +627,6 @@ impl Physics {
             let force = room_from_grasp.rotation * force_local;
             generalised[grasp.front] += self.generalised(grasp.front, &held, &force);
             robot_force -= force;
-            base_torque -= (finger - base_point).cross(&force).z;
             wrist_torque -= (finger - wrist_point).cross(&force).dot(&wrist_axis);
             // Out past the fingertips, or slid off the pads along them: the grasp is lost.
             let out = grasp.in_gripper;
@@ -688,8 +676,6 @@ impl Physics {
             arm_n: arm_load,
             max_contact_n: max_contact,
             wrist_yaw_nm: wrist_torque,
-            base_yaw_nm: base_torque,
-            base_forward_n: robot_force.dot(&heading),
             finger_n: finger_force,
         };
         let stall = |velocity: f64, load: f64, full: f64| {
