@@ -10,7 +10,7 @@ use ajar_control::SkillSettings;
 use ajar_image::{upright, write_png_rgb8};
 use ajar_robot::StretchModel;
 
-use crate::episode::{run_episode, Episode, EpisodeRecord, Perception};
+use crate::episode::{run_episode, Detections, Episode, EpisodeRecord, Perception};
 
 #[derive(Serialize)]
 struct DemoEpisode<'a> {
@@ -19,12 +19,26 @@ struct DemoEpisode<'a> {
     plan: Option<&'a ajar_planning::Plan>,
 }
 
-pub fn demo(seed: u64, out: &Path) -> Result<String> {
+pub fn demo(seed: u64, perception: Perception, model: Option<&Path>, out: &Path) -> Result<String> {
+    let loaded = match perception {
+        Perception::Model => Some(crate::detect::load_model(model)?),
+        Perception::Gt2d => None,
+    };
+    let (detections, perception_text) = match &loaded {
+        Some((detector, device, name)) => (
+            Detections::Model(detector, device),
+            format!("the learned detector ({name}) on the colour image, lifted by ajar's geometry"),
+        ),
+        None => (
+            Detections::Gt2d,
+            "ground-truth 2-D detections lifted by ajar's geometry".to_string(),
+        ),
+    };
     let Episode {
         attempt,
         robot,
         record,
-    } = run_episode(seed, Perception::Gt2d, &SkillSettings::default())?;
+    } = run_episode(seed, detections, &SkillSettings::default())?;
     let unit = robot
         .scene()
         .units
@@ -89,12 +103,13 @@ pub fn demo(seed: u64, out: &Path) -> Result<String> {
         "<!doctype html><html><head><meta charset=\"utf-8\"><title>ajar demo, seed {seed}</title>\
          <style>body{{font-family:sans-serif;margin:2em}} figure{{display:inline-block;margin:0.5em}}</style></head><body>\
          <h1>ajar demo: seed {seed}</h1><p><b>{}</b></p>\
-         <p>Unit {} ({:?} front), perception: ground-truth 2-D detections lifted by ajar's geometry; \
+         <p>Unit {} ({:?} front), perception: {}; \
          {} of 10 waypoints executed; opening {:.2} {}; contact found after {} cm; target seen {} cm from where it was expected after navigating.</p>\
          <h2>The head camera</h2>{figures}<h2>The plan</h2><img src=\"plan.png\" width=\"900\"><p><a href=\"episode.json\">episode.json</a></p></body></html>\n",
         html_escape(&outcome),
         html_escape(&unit.id),
         record.kind,
+        html_escape(&perception_text),
         record.waypoints_executed,
         record.opening,
         record.opening_unit,
@@ -103,7 +118,7 @@ pub fn demo(seed: u64, out: &Path) -> Result<String> {
     );
     std::fs::write(out.join("report.html"), html)?;
     Ok(format!(
-        "{outcome}; {} of 10 waypoints, {:.1} s; report {}\n",
+        "{outcome} with {perception_text}; {} of 10 waypoints, {:.1} s; report {}\n",
         record.waypoints_executed,
         record.wall_s,
         out.join("report.html").display()

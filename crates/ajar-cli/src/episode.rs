@@ -8,7 +8,7 @@ use anyhow::{Context, Result};
 use serde::Serialize;
 
 use ajar_control::{open_front, Attempt, SkillSettings, Stage};
-use ajar_core::ArticulationKind;
+use ajar_core::{ArticulationKind, RgbdFrame};
 use ajar_perception::Detection;
 use ajar_robot::StretchModel;
 use ajar_sim::generate::{generate, GenerateParams};
@@ -23,6 +23,8 @@ pub enum Perception {
     /// The simulator's labels of what the camera sees (masks, handle keypoints, orientations),
     /// lifted to 3-D by the real geometry.
     Gt2d,
+    /// The learned detector on the camera's colour image, lifted by the same geometry.
+    Model,
 }
 
 impl Perception {
@@ -30,10 +32,27 @@ impl Perception {
     pub fn parse(name: &str) -> Result<Self> {
         match name {
             "gt2d" => Ok(Self::Gt2d),
-            "model" => anyhow::bail!(
-                "--perception model: the learned detector is not built yet (issue 7); use gt2d"
-            ),
+            "model" => Ok(Self::Model),
             other => anyhow::bail!("--perception: unknown source {other:?}; use gt2d or model"),
+        }
+    }
+}
+
+/// The detections an episode runs on: the simulator's labels, or a loaded detector.
+#[derive(Clone, Copy)]
+pub enum Detections<'a> {
+    /// Ground-truth 2-D labels.
+    Gt2d,
+    /// The learned detector and the device it runs on.
+    Model(&'a ajar_detector::Detector, &'a ajar_detector::Device),
+}
+
+impl Detections<'_> {
+    /// The tag recorded with each episode.
+    pub fn kind(&self) -> Perception {
+        match self {
+            Self::Gt2d => Perception::Gt2d,
+            Self::Model(..) => Perception::Model,
         }
     }
 }
@@ -101,7 +120,7 @@ pub struct Episode {
     pub record: EpisodeRecord,
 }
 
-fn gt_detections(robot: &mut SimRobot) -> ajar_core::Result<Vec<Detection>> {
+fn gt_detections(robot: &mut SimRobot, _frame: &RgbdFrame) -> ajar_core::Result<Vec<Detection>> {
     let labels = robot.current_labels();
     labels
         .objects
@@ -121,7 +140,7 @@ fn gt_detections(robot: &mut SimRobot) -> ajar_core::Result<Vec<Detection>> {
 
 /// Runs one episode on the scene generated from `seed` (calibration error, sensor noise, the
 /// room's floor and its fronts' recoil all come from the seed).
-pub fn run_episode(seed: u64, perception: Perception, settings: &SkillSettings) -> Result<Episode> {
+pub fn run_episode(seed: u64, perception: Detections, settings: &SkillSettings) -> Result<Episode> {
     run_episode_with(seed, perception, settings, |_| {})
 }
 
@@ -129,7 +148,7 @@ pub fn run_episode(seed: u64, perception: Perception, settings: &SkillSettings) 
 /// gripper, a stiffer spring): for tests and studies of one factor.
 pub fn run_episode_with(
     seed: u64,
-    perception: Perception,
+    perception: Detections,
     settings: &SkillSettings,
     change: impl FnOnce(&mut SimRobot),
 ) -> Result<Episode> {
@@ -155,8 +174,18 @@ pub fn run_episode_with(
         seed,
     );
     change(&mut robot);
-    let mut detect = match perception {
-        Perception::Gt2d => gt_detections,
+    let mut detect = |robot: &mut SimRobot, frame: &RgbdFrame| match perception {
+        Detections::Gt2d => gt_detections(robot, frame),
+        Detections::Model(detector, device) => {
+            let k = &frame.intrinsics;
+            Ok(ajar_detector::detections::detect_raw_frame(
+                detector,
+                &frame.rgb,
+                k.width as usize,
+                k.height as usize,
+                device,
+            ))
+        }
     };
     let attempt = open_front(
         &mut robot,
@@ -207,7 +236,7 @@ pub fn run_episode_with(
         opening_unit: if door { "deg" } else { "m" },
         stage,
         reason,
-        perception,
+        perception: perception.kind(),
         touch_motion: attempt.touch_motion,
         contact_extension_m: attempt.contact_extension_m,
         contact_turn_deg: attempt.contact_turn_rad.map(f64::to_degrees),
@@ -230,7 +259,7 @@ mod tests {
     use super::*;
 
     fn gt2d(seed: u64) -> EpisodeRecord {
-        run_episode(seed, Perception::Gt2d, &SkillSettings::default())
+        run_episode(seed, Detections::Gt2d, &SkillSettings::default())
             .unwrap()
             .record
     }
@@ -260,7 +289,7 @@ mod tests {
             "{normal:?}"
         );
         // ... and with pads that barely grip, the handle slides out: never a success.
-        let slippery = run_episode_with(5, Perception::Gt2d, &SkillSettings::default(), |r| {
+        let slippery = run_episode_with(5, Detections::Gt2d, &SkillSettings::default(), |r| {
             r.physics.params.pad_friction = 0.02
         })
         .unwrap()

@@ -17,7 +17,7 @@ use serde::Serialize;
 use ajar_control::SkillSettings;
 use ajar_planning::Solver;
 
-use crate::episode::{run_episode, EpisodeRecord, Perception};
+use crate::episode::{run_episode, Detections, EpisodeRecord, Perception};
 
 /// One evaluation condition.
 #[derive(Debug, Clone, Copy)]
@@ -311,8 +311,22 @@ fn report(summary: &Summary, records: &[EpisodeRecord]) -> String {
 
 /// Runs `episodes` episodes from `seed`, writes `summary.json`, `episodes.jsonl` and
 /// `report.html` to `out`.
-pub fn eval(episodes: usize, seed: u64, condition: &Condition, out: &Path) -> Result<String> {
+pub fn eval(
+    episodes: usize,
+    seed: u64,
+    condition: &Condition,
+    model: Option<&Path>,
+    out: &Path,
+) -> Result<String> {
     anyhow::ensure!(episodes > 0, "--episodes: must be at least 1");
+    let loaded = match condition.perception {
+        Perception::Gt2d => None,
+        Perception::Model => Some(crate::detect::load_model(model)?),
+    };
+    let detections = match &loaded {
+        Some((detector, device, _)) => Detections::Model(detector, device),
+        None => Detections::Gt2d,
+    };
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
     let settings = condition.skill_settings();
     let start = std::time::Instant::now();
@@ -321,7 +335,7 @@ pub fn eval(episodes: usize, seed: u64, condition: &Condition, out: &Path) -> Re
     let results: Vec<Result<EpisodeRecord>> = (0..episodes as u64)
         .into_par_iter()
         .map(|k| {
-            let record = run_episode(seed + k, condition.perception, &settings).map(|e| e.record);
+            let record = run_episode(seed + k, detections, &settings).map(|e| e.record);
             if record.as_ref().is_ok_and(|r| r.success) {
                 successes.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
             }

@@ -9,12 +9,14 @@ use clap::{Parser, Subcommand};
 mod bench;
 mod dataset;
 mod demo;
+mod detect;
 mod episode;
 mod eval;
 mod perceive;
 mod plan;
 mod robot;
 mod scene;
+mod train;
 
 #[derive(Parser)]
 #[command(
@@ -37,6 +39,12 @@ enum Command {
         /// Scene seed (27: a kitchen, carpet, a right-hinged door).
         #[arg(long, default_value_t = 27)]
         seed: u64,
+        /// Detections: `model` (the shipped learned detector) or `gt2d` (the simulator's labels).
+        #[arg(long, default_value = "model")]
+        perception: String,
+        /// Detector weights; default: the shipped model.
+        #[arg(long)]
+        model: Option<PathBuf>,
         /// Output folder.
         #[arg(long, default_value = "out/demo")]
         out: PathBuf,
@@ -53,6 +61,9 @@ enum Command {
         /// Detections: `gt2d` (the simulator's 2-D labels) or `model` (the learned detector).
         #[arg(long, default_value = "gt2d")]
         perception: String,
+        /// Detector weights for `--perception model`; default: the shipped model.
+        #[arg(long)]
+        model: Option<PathBuf>,
         /// Go straight to the planned grasp instead of closing the last centimetres by touch.
         #[arg(long)]
         no_contact_correction: bool,
@@ -117,15 +128,65 @@ enum Command {
         /// Intrinsics JSON (width, height, fx, fy, cx, cy, distortion).
         #[arg(long)]
         intrinsics: PathBuf,
-        /// Detections: the simulator's labels.json or a detector's output in that shape.
+        /// Detections: the simulator's labels.json or a detector's output in that shape;
+        /// without it the learned detector runs.
         #[arg(long)]
         detections: Option<PathBuf>,
+        /// Detector weights when --detections is absent; default: the shipped model.
+        #[arg(long)]
+        model: Option<PathBuf>,
         /// Joint state JSON (names, positions): adds the base frame and the true "up".
         #[arg(long)]
         joint_state: Option<PathBuf>,
         /// Output folder for articulations.json and overlay.png (default: JSON to stdout).
         #[arg(long)]
         out: Option<PathBuf>,
+    },
+    /// Train the detector on a dataset (`ajar dataset`); checkpoints go to --out as it runs.
+    Train {
+        /// Dataset folder (annotations.json, rgb/); seeds from 1,000,000 are refused.
+        #[arg(long)]
+        data: PathBuf,
+        /// Weights file (safetensors) to write; the loss curves and log go beside it.
+        #[arg(long)]
+        out: PathBuf,
+        /// Network config (TOML or JSON); default: the shipped model's shape.
+        #[arg(long)]
+        config: Option<PathBuf>,
+        /// Training settings (TOML: steps, batch, learning_rate, warmup, ...).
+        #[arg(long)]
+        settings: Option<PathBuf>,
+        /// Continue from a checkpoint written by an earlier run.
+        #[arg(long)]
+        resume: Option<PathBuf>,
+        /// Total steps (overrides the settings).
+        #[arg(long)]
+        steps: Option<usize>,
+        /// Images per step (overrides the settings).
+        #[arg(long)]
+        batch: Option<usize>,
+        /// Seed (overrides the settings).
+        #[arg(long)]
+        seed: Option<u64>,
+    },
+    /// Evaluate the detector on an annotated dataset: mask/box AP50, type, keypoint and
+    /// orientation figures per class, overlays of the worst images.
+    DetectEval {
+        /// Dataset folder (annotations.json, rgb/).
+        #[arg(long)]
+        data: PathBuf,
+        /// Weights file; default: the shipped model.
+        #[arg(long)]
+        model: Option<PathBuf>,
+        /// Print one JSON object.
+        #[arg(long)]
+        json: bool,
+        /// Folder for metrics.json and the worst overlays.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Overlays of this many worst images.
+        #[arg(long, default_value_t = 12)]
+        worst: usize,
     },
     /// Measure speed.
     #[command(subcommand)]
@@ -209,6 +270,18 @@ enum BenchCommand {
         #[arg(long, default_value_t = 60)]
         frames: usize,
     },
+    /// Median time of the detector plus lifting on 640x480 simulated frames.
+    Perceive {
+        /// Print one JSON object.
+        #[arg(long)]
+        json: bool,
+        /// Frames to time.
+        #[arg(long, default_value_t = 30)]
+        frames: usize,
+        /// Weights file; default: the shipped model.
+        #[arg(long)]
+        model: Option<PathBuf>,
+    },
     /// Accuracy of lifting (ours and the authors') on simulated views, and its speed.
     Lift {
         /// Number of views.
@@ -283,7 +356,13 @@ fn main() -> ExitCode {
         Command::Robot(RobotCommand::Urdf { urdf, out }) => {
             robot::export(urdf.as_deref(), out.as_deref())
         }
-        Command::Demo { seed, out } => demo::demo(seed, &out),
+        Command::Demo {
+            seed,
+            perception,
+            model,
+            out,
+        } => episode::Perception::parse(&perception)
+            .and_then(|p| demo::demo(seed, p, model.as_deref(), &out)),
         Command::Dataset {
             check: Some(DatasetCommand::Check { dir }),
             ..
@@ -301,6 +380,7 @@ fn main() -> ExitCode {
             episodes,
             seed,
             perception,
+            model,
             no_contact_correction,
             arm_only,
             no_look_again,
@@ -314,17 +394,49 @@ fn main() -> ExitCode {
                 solver: parse_solver(&solver)?,
                 look_again: !no_look_again,
             };
-            eval::eval(episodes, seed, &condition, &out)
+            eval::eval(episodes, seed, &condition, model.as_deref(), &out)
+        }),
+        Command::Train {
+            data,
+            out,
+            config,
+            settings,
+            resume,
+            steps,
+            batch,
+            seed,
+        } => train::train(&train::TrainArgs {
+            data,
+            out,
+            config,
+            resume,
+            settings,
+            steps,
+            batch,
+            seed,
         }),
         Command::Scene(SceneCommand::Render { seed, out }) => scene::render(seed, &out),
         Command::Scene(SceneCommand::Show { scene, seed, out }) => scene::show(&scene, seed, &out),
         Command::Bench(BenchCommand::Sim { json, frames }) => bench::sim(json, frames),
+        Command::Bench(BenchCommand::Perceive {
+            json,
+            frames,
+            model,
+        }) => perceive::bench_perceive(frames, json, model.as_deref()),
+        Command::DetectEval {
+            data,
+            model,
+            json,
+            out,
+            worst,
+        } => detect::detect_eval(&data, model.as_deref(), json, out.as_deref(), worst),
         Command::Bench(BenchCommand::Lift { n, json }) => perceive::bench_lift(n, json),
         Command::Perceive {
             rgb,
             depth,
             intrinsics,
             detections,
+            model,
             joint_state,
             out,
         } => perceive::perceive(
@@ -332,6 +444,7 @@ fn main() -> ExitCode {
             &depth,
             &intrinsics,
             detections.as_deref(),
+            model.as_deref(),
             joint_state.as_deref(),
             out.as_deref(),
         ),

@@ -65,6 +65,7 @@ pub fn perceive(
     depth: &Path,
     intrinsics: &Path,
     detections: Option<&Path>,
+    detector: Option<&Path>,
     joint_state: Option<&Path>,
     out: Option<&Path>,
 ) -> Result<String> {
@@ -90,12 +91,20 @@ pub fn perceive(
             k.height
         );
     }
-    let Some(detections) = detections else {
-        bail!("--detections is required until the learned detector ships (it will run when the flag is absent)");
+    let (dets, source) = match detections {
+        Some(path) => {
+            let text = std::fs::read_to_string(path)
+                .with_context(|| format!("reading {}", path.display()))?;
+            let source = path.display().to_string();
+            (read_detections(&text, w, h, &source)?, source)
+        }
+        None => {
+            let (detector, device, name) = crate::detect::load_model(detector)?;
+            let dets =
+                ajar_detector::detections::detect_raw_frame(&detector, &colour, w, h, &device);
+            (dets, format!("detections of {name}"))
+        }
     };
-    let text = std::fs::read_to_string(detections)
-        .with_context(|| format!("reading {}", detections.display()))?;
-    let dets = read_detections(&text, w, h, &detections.display().to_string())?;
     let model = StretchModel::builtin();
     let base_from_camera = match joint_state {
         Some(path) => {
@@ -120,7 +129,7 @@ pub fn perceive(
             continue;
         }
         let l = lift_ours(&[&depth_mm], &k, d, &settings)
-            .map_err(|e| e.within(&format!("{}: objects[{i}]", detections.display())))?;
+            .map_err(|e| e.within(&format!("{source}: objects[{i}]")))?;
         lifted.push(l);
     }
     let articulations: Vec<ArticulationOut> = lifted
@@ -559,4 +568,59 @@ pub fn bench_lift(n: usize, json: bool) -> Result<String> {
         stat(&lift_ms).median
     );
     Ok(text)
+}
+
+/// `ajar bench perceive`: the detector plus lifting of every accepted detection, per 640x480
+/// frame, on held-out simulated views (seeds from 1,000,000).
+pub fn bench_perceive(frames: usize, json: bool, model: Option<&Path>) -> Result<String> {
+    anyhow::ensure!(frames > 0, "--frames must be at least 1");
+    let (detector, device, name) = crate::detect::load_model(model)?;
+    let mut detect_ms = Vec::new();
+    let mut total_ms = Vec::new();
+    let mut lifted_per_frame = Vec::new();
+    let mut seed = ajar_sim::dataset::EVALUATION_SEEDS_FROM + 500_000;
+    // One untimed frame first: the first pass allocates.
+    let mut warm = true;
+    while total_ms.len() < frames {
+        seed += 1;
+        let Ok(view) = ajar_sim::dataset::dataset_view(seed) else {
+            continue;
+        };
+        let k = &view.intrinsics;
+        let (w, h) = (k.width as usize, k.height as usize);
+        let start = std::time::Instant::now();
+        let dets = ajar_detector::detections::detect_raw_frame(&detector, &view.rgb, w, h, &device);
+        let detected = start.elapsed().as_secs_f64() * 1e3;
+        let lifted = dets
+            .iter()
+            .filter(|d| lift_ours(&[&view.depth_mm], k, d, &LiftSettings::default()).is_ok())
+            .count();
+        let total = start.elapsed().as_secs_f64() * 1e3;
+        if std::mem::take(&mut warm) {
+            continue;
+        }
+        detect_ms.push(detected);
+        total_ms.push(total);
+        lifted_per_frame.push(lifted as f64);
+    }
+    let median = |v: &[f64]| stat(v).median;
+    let value = serde_json::json!({
+        "model": name,
+        "frames": frames,
+        "width": 640,
+        "height": 480,
+        "perceive_ms_median": median(&total_ms),
+        "detect_ms_median": median(&detect_ms),
+        "lifted_per_frame_median": median(&lifted_per_frame),
+        "threads": rayon::current_num_threads(),
+    });
+    if json {
+        return Ok(serde_json::to_string_pretty(&value)? + "\n");
+    }
+    Ok(format!(
+        "{frames} held-out 640x480 frames with {name}: detector + lifting {:.0} ms median (detector {:.0} ms), {} fronts lifted per frame\n",
+        median(&total_ms),
+        median(&detect_ms),
+        median(&lifted_per_frame)
+    ))
 }

@@ -1,5 +1,5 @@
-//! `ajar demo` and `ajar eval`: the README's main command opens the default scene's target and
-//! writes a report; an evaluation writes its summary and one line per episode.
+//! `ajar demo` and `ajar eval`: the README's main command opens the default scene's target with
+//! the shipped detector and writes a report; an evaluation writes its summary and one line per episode.
 
 mod common;
 
@@ -27,7 +27,10 @@ fn the_demo_opens_the_default_door_and_writes_its_report() {
     for key in ["kind", "stage", "reason", "perception"] {
         assert!(episode.get(key).is_some(), "{key}");
     }
+    // The demo perceives with the shipped detector, and says so.
+    assert_eq!(episode["perception"], "model");
     let html = std::fs::read_to_string(out.join("report.html")).unwrap();
+    assert!(html.contains("learned detector"), "{html}");
     assert!(html.contains("frame_0.png") && html.contains("plan.png"));
     assert!(out.join("plan.png").is_file() && out.join("frame_0.png").is_file());
     let _ = std::fs::remove_dir_all(out);
@@ -99,8 +102,21 @@ fn eval_refuses_what_it_cannot_run() {
     let dir = out.to_str().unwrap();
     let (ok, _, stderr) = ajar(&["eval", "--episodes", "0", "--out", dir]);
     assert!(!ok && stderr.contains("--episodes"), "{stderr}");
-    let (ok, _, stderr) = ajar(&["eval", "--perception", "model", "--out", dir]);
-    assert!(!ok && stderr.contains("learned detector"), "{stderr}");
+    let (ok, _, stderr) = ajar(&[
+        "eval",
+        "--perception",
+        "model",
+        "--model",
+        "/nonexistent/w.safetensors",
+        "--out",
+        dir,
+    ]);
+    assert!(
+        !ok && stderr.contains("/nonexistent/w.safetensors"),
+        "{stderr}"
+    );
+    let (ok, _, stderr) = ajar(&["eval", "--perception", "magic", "--out", dir]);
+    assert!(!ok && stderr.contains("unknown source"), "{stderr}");
     let (ok, _, stderr) = ajar(&["eval", "--solver", "magic", "--out", dir]);
     assert!(!ok && stderr.contains("unknown solver"), "{stderr}");
     let _ = std::fs::remove_dir_all(out);

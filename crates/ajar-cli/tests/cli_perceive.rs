@@ -1,4 +1,5 @@
-//! `ajar perceive` on a simulated view, and `ajar bench lift`.
+//! `ajar perceive` on a simulated view (with the simulator's labels and with the shipped
+//! detector), and `ajar bench lift`.
 
 mod common;
 
@@ -102,6 +103,48 @@ fn perceive_lifts_the_simulators_labels_close_to_the_truth() {
         "only {close} of {checked} visible handles within 3 cm"
     );
     assert!(std::fs::metadata(out.join("overlay.png")).unwrap().len() > 1000);
+    // Without --detections the shipped detector runs: its handles land near the labelled ones.
+    let model_out = dir.join("model_out");
+    let (ok, stdout, stderr) = ajar(&[
+        "perceive",
+        "--rgb",
+        &f("rgb.png"),
+        "--depth",
+        &f("depth.png"),
+        "--intrinsics",
+        &f("intrinsics.json"),
+        "--joint-state",
+        &f("joint_state.json"),
+        "--out",
+        model_out.to_str().unwrap(),
+    ]);
+    assert!(ok, "{stderr}");
+    assert!(stdout.contains("lifted"), "{stdout}");
+    let by_model: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(model_out.join("articulations.json")).unwrap())
+            .unwrap();
+    let found = by_model["articulations"].as_array().unwrap();
+    let near_a_label = found
+        .iter()
+        .filter(|a| {
+            lifted.iter().any(|t| {
+                let d: f64 = (0..3)
+                    .map(|i| {
+                        (a["handle_camera"][i].as_f64().unwrap()
+                            - t["handle_camera"][i].as_f64().unwrap())
+                        .powi(2)
+                    })
+                    .sum::<f64>()
+                    .sqrt();
+                d < 0.05 && a["kind"] == t["kind"]
+            })
+        })
+        .count();
+    assert!(
+        near_a_label * 2 >= found.len() && near_a_label >= 1,
+        "{near_a_label} of {} model detections within 5 cm of a labelled front of their type",
+        found.len()
+    );
     // Images of different sizes are refused with both names.
     let (ok, _, stderr) = ajar(&[
         "perceive",

@@ -30,7 +30,7 @@ pub(crate) struct Sighting {
 pub(crate) fn perceive<R: Robot>(
     robot: &mut R,
     model: &StretchModel,
-    detect: &mut dyn FnMut(&mut R) -> Result<Vec<Detection>>,
+    detect: &mut dyn FnMut(&mut R, &RgbdFrame) -> Result<Vec<Detection>>,
     expected: Option<&Articulation>,
 ) -> Result<Sighting> {
     let frame = robot.camera_frame()?;
@@ -40,7 +40,7 @@ pub(crate) fn perceive<R: Robot>(
     let up = base_from_camera.inverse().rotation * Vector3::z();
     let k = &frame.intrinsics;
     let (w, h) = (k.width as usize, k.height as usize);
-    let detections: Vec<Detection> = detect(robot)?
+    let detections: Vec<Detection> = detect(robot, &frame)?
         .into_iter()
         .filter(|d| keypoint_inside(d, w, h))
         .collect();

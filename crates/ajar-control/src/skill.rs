@@ -210,13 +210,13 @@ fn scene_in<R: Robot>(
         .collect())
 }
 
-/// One attempt. `detect` returns the 2-D detections of what the camera sees now; `scene` the
+/// One attempt. `detect` returns the 2-D detections in a camera frame just taken (raw pixels); `scene` the
 /// planning scene in the robot's current base frame. A failing stage ends the attempt with its
 /// stage and reason; so does an error from the robot (stage `robot`), keeping what was done.
 pub fn open_front<R: Robot>(
     robot: &mut R,
     model: &StretchModel,
-    detect: &mut dyn FnMut(&mut R) -> Result<Vec<Detection>>,
+    detect: &mut dyn FnMut(&mut R, &RgbdFrame) -> Result<Vec<Detection>>,
     scene: &mut dyn FnMut(&mut R) -> Result<Vec<Primitive>>,
     settings: &SkillSettings,
 ) -> Attempt {
@@ -249,7 +249,7 @@ pub fn open_front<R: Robot>(
 fn run_stages<R: Robot>(
     robot: &mut R,
     model: &StretchModel,
-    detect: &mut dyn FnMut(&mut R) -> Result<Vec<Detection>>,
+    detect: &mut dyn FnMut(&mut R, &RgbdFrame) -> Result<Vec<Detection>>,
     scene: &mut dyn FnMut(&mut R) -> Result<Vec<Primitive>>,
     settings: &SkillSettings,
     attempt: &mut Attempt,

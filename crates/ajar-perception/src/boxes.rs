@@ -74,26 +74,67 @@ pub struct FeatureMap<'a> {
 impl FeatureMap<'_> {
     /// Bilinear read of channel `c` at continuous cell coordinates (cell centres at integers).
     fn bilinear(&self, c: usize, y: f32, x: f32) -> f32 {
-        let (h, w) = (self.height as f32, self.width as f32);
-        if y < -1.0 || y > h || x < -1.0 || x > w {
-            return 0.0;
-        }
-        let (y, x) = (y.max(0.0), x.max(0.0));
-        let (y0, x0) = (y.floor() as usize, x.floor() as usize);
-        let (y0, y1, ly) = if y0 >= self.height - 1 {
-            (self.height - 1, self.height - 1, 0.0)
-        } else {
-            (y0, y0 + 1, y - y0 as f32)
-        };
-        let (x0, x1, lx) = if x0 >= self.width - 1 {
-            (self.width - 1, self.width - 1, 0.0)
-        } else {
-            (x0, x0 + 1, x - x0 as f32)
-        };
-        let at = |yy: usize, xx: usize| self.data[(c * self.height + yy) * self.width + xx];
-        (1.0 - ly) * ((1.0 - lx) * at(y0, x0) + lx * at(y0, x1))
-            + ly * ((1.0 - lx) * at(y1, x0) + lx * at(y1, x1))
+        let plane = &self.data[c * self.height * self.width..(c + 1) * self.height * self.width];
+        bilinear_taps(self.height, self.width, y, x)
+            .map(|taps| taps.iter().map(|&(i, w)| w * plane[i]).sum())
+            .unwrap_or(0.0)
     }
+}
+
+/// The four cells (row-major index `y * width + x`) and weights a bilinear read at continuous
+/// cell coordinates `(y, x)` (cell centres at integers) combines; `None` when the point lies
+/// more than one cell outside a `height x width` map (it reads zero), or the map is empty. Near
+/// the border the point is clamped onto the edge cells, as torchvision does. The network's
+/// tensor RoIAlign gathers through these same taps.
+pub fn bilinear_taps(height: usize, width: usize, y: f32, x: f32) -> Option<[(usize, f32); 4]> {
+    let (h, w) = (height as f32, width as f32);
+    if height == 0 || width == 0 || !(y >= -1.0 && y <= h && x >= -1.0 && x <= w) {
+        return None;
+    }
+    let (y, x) = (y.max(0.0), x.max(0.0));
+    let (y0, x0) = (y.floor() as usize, x.floor() as usize);
+    let (y0, y1, ly) = if y0 >= height - 1 {
+        (height - 1, height - 1, 0.0)
+    } else {
+        (y0, y0 + 1, y - y0 as f32)
+    };
+    let (x0, x1, lx) = if x0 >= width - 1 {
+        (width - 1, width - 1, 0.0)
+    } else {
+        (x0, x0 + 1, x - x0 as f32)
+    };
+    Some([
+        (y0 * width + x0, (1.0 - ly) * (1.0 - lx)),
+        (y0 * width + x1, (1.0 - ly) * lx),
+        (y1 * width + x0, ly * (1.0 - lx)),
+        (y1 * width + x1, ly * lx),
+    ])
+}
+
+/// The sample points of RoIAlign, in continuous cell coordinates `(y, x)` of a map with
+/// `scale` cells per input pixel: `out x out` bins in row-major order, each with
+/// `samples x samples` points in row-major order.
+pub fn roi_sample_points(roi: &Box2, scale: f32, out: usize, samples: usize) -> Vec<(f32, f32)> {
+    // Input pixels to cell coordinates with cell centres at integers.
+    let to_cell = |v: f32| v * scale - 0.5;
+    let (x0, y0) = (to_cell(roi[0]), to_cell(roi[1]));
+    let (bin_w, bin_h) = (
+        (to_cell(roi[2]) - x0) / out as f32,
+        (to_cell(roi[3]) - y0) / out as f32,
+    );
+    let mut points = Vec::with_capacity(out * out * samples * samples);
+    for by in 0..out {
+        for bx in 0..out {
+            for sy in 0..samples {
+                let y = y0 + bin_h * (by as f32 + (sy as f32 + 0.5) / samples as f32);
+                for sx in 0..samples {
+                    let x = x0 + bin_w * (bx as f32 + (sx as f32 + 0.5) / samples as f32);
+                    points.push((y, x));
+                }
+            }
+        }
+    }
+    points
 }
 
 /// RoIAlign of `roi` (input pixels) into `channels x out x out` values, `samples x samples`
@@ -109,28 +150,13 @@ pub fn roi_align(map: &FeatureMap, roi: &Box2, out: usize, samples: usize) -> Op
     {
         return None;
     }
-    // Input pixels to cell coordinates with cell centres at integers.
-    let to_cell = |v: f32| v * map.scale - 0.5;
-    let (x0, y0) = (to_cell(roi[0]), to_cell(roi[1]));
-    let (bin_w, bin_h) = (
-        (to_cell(roi[2]) - x0) / out as f32,
-        (to_cell(roi[3]) - y0) / out as f32,
-    );
+    let points = roi_sample_points(roi, map.scale, out, samples);
+    let per_bin = samples * samples;
     let mut result = vec![0.0; map.channels * out * out];
-    let n = (samples * samples) as f32;
     for c in 0..map.channels {
-        for by in 0..out {
-            for bx in 0..out {
-                let mut sum = 0.0;
-                for sy in 0..samples {
-                    let y = y0 + bin_h * (by as f32 + (sy as f32 + 0.5) / samples as f32);
-                    for sx in 0..samples {
-                        let x = x0 + bin_w * (bx as f32 + (sx as f32 + 0.5) / samples as f32);
-                        sum += map.bilinear(c, y, x);
-                    }
-                }
-                result[(c * out + by) * out + bx] = sum / n;
-            }
+        for (bin, chunk) in points.chunks(per_bin).enumerate() {
+            let sum: f32 = chunk.iter().map(|&(y, x)| map.bilinear(c, y, x)).sum();
+            result[c * out * out + bin] = sum / per_bin as f32;
         }
     }
     Some(result)

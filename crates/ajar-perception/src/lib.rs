@@ -14,6 +14,7 @@ pub mod boxes;
 pub mod dataset;
 pub mod detection;
 pub mod lift;
+pub mod metrics;
 pub mod plane;
 pub mod quad;
 

@@ -1,0 +1,148 @@
+//! The detector's commands: `ajar train` writes weights, a log and loss curves and resumes from
+//! its checkpoint; `ajar detect-eval` reports the JSON keys on a held-out dataset with the
+//! shipped model; `ajar perceive` without `--detections` runs the model; training refuses
+//! evaluation seeds.
+
+mod common;
+
+use common::ajar;
+
+fn temp(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("ajar-cli-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+#[test]
+fn train_writes_weights_log_and_curves_and_resumes() {
+    let dir = temp("train");
+    let data = dir.join("data");
+    let (ok, _, stderr) = ajar(&[
+        "dataset",
+        "--n",
+        "2",
+        "--seed",
+        "70",
+        "--out",
+        data.to_str().unwrap(),
+    ]);
+    assert!(ok, "{stderr}");
+    let config = dir.join("tiny.toml");
+    std::fs::write(
+        &config,
+        "input_long_side = 160\nwidths = [8, 8, 16, 16, 16]\nfpn_channels = 16\nnorm_groups = 4\n\
+         box_head_width = 32\nmask_head_channels = 8\nmask_head_convs = 1\n",
+    )
+    .unwrap();
+    let weights = dir.join("m.safetensors");
+    let args = |steps: &'static str, resume: bool| {
+        let mut a = vec![
+            "train".to_string(),
+            "--data".into(),
+            data.display().to_string(),
+            "--out".into(),
+            weights.display().to_string(),
+            "--config".into(),
+            config.display().to_string(),
+            "--steps".into(),
+            steps.into(),
+            "--batch".into(),
+            "1".into(),
+        ];
+        if resume {
+            a.extend(["--resume".to_string(), weights.display().to_string()]);
+        }
+        a
+    };
+    let run = |a: Vec<String>| {
+        let refs: Vec<&str> = a.iter().map(String::as_str).collect();
+        ajar(&refs)
+    };
+    let (ok, stdout, stderr) = run(args("2", false));
+    assert!(ok, "{stderr}");
+    assert!(stdout.starts_with("2 steps"), "{stdout}");
+    assert!(dir.join("m.loss.png").is_file());
+    let (ok, stdout, stderr) = run(args("3", true));
+    assert!(ok, "{stderr}");
+    assert!(stdout.starts_with("3 steps"), "{stdout}");
+    let log: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.join("m.train.json")).unwrap()).unwrap();
+    assert_eq!(log["steps"].as_array().unwrap().len(), 3);
+    // The trained tiny model evaluates through the same command as the shipped one.
+    let (ok, stdout, stderr) = ajar(&[
+        "detect-eval",
+        "--data",
+        data.to_str().unwrap(),
+        "--model",
+        weights.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(ok, "{stderr}");
+    let metrics: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    for key in [
+        "mask_ap50",
+        "box_ap50",
+        "type_accuracy",
+        "keypoint_median_px",
+        "orientation_accuracy",
+    ] {
+        assert!(metrics.get(key).is_some(), "{key}: {stdout}");
+    }
+    // Evaluation seeds are never trained on.
+    let held = dir.join("held");
+    let (ok, _, stderr) = ajar(&[
+        "dataset",
+        "--n",
+        "1",
+        "--seed",
+        "1000000",
+        "--out",
+        held.to_str().unwrap(),
+    ]);
+    assert!(ok, "{stderr}");
+    let (ok, _, stderr) = ajar(&[
+        "train",
+        "--data",
+        held.to_str().unwrap(),
+        "--out",
+        dir.join("x.safetensors").to_str().unwrap(),
+        "--steps",
+        "1",
+    ]);
+    assert!(!ok && stderr.contains("for evaluation"), "{stderr}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn the_shipped_model_finds_fronts_in_held_out_views() {
+    let dir = temp("detect-eval");
+    let data = dir.join("held");
+    let (ok, _, stderr) = ajar(&[
+        "dataset",
+        "--n",
+        "8",
+        "--seed",
+        "1200000",
+        "--out",
+        data.to_str().unwrap(),
+    ]);
+    assert!(ok, "{stderr}");
+    let out = dir.join("eval");
+    let (ok, stdout, stderr) = ajar(&[
+        "detect-eval",
+        "--data",
+        data.to_str().unwrap(),
+        "--json",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(ok, "{stderr}");
+    let m: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    // Eight views are too few for the shipped figures (see models/README.md), but a working
+    // model finds most fronts and types them.
+    assert!(m["mask_ap50"].as_f64().unwrap() > 0.5, "{stdout}");
+    assert!(m["type_accuracy"].as_f64().unwrap() > 0.8, "{stdout}");
+    assert!(out.join("metrics.json").is_file());
+    let _ = std::fs::remove_dir_all(&dir);
+}

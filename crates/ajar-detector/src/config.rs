@@ -1,0 +1,180 @@
+//! The detector's shape: backbone depth and width, input scale, FPN levels, anchors and the
+//! sizes of the RoI heads. A config travels inside every weights file, so a model always loads
+//! with the shape it was trained with.
+
+use serde::{Deserialize, Serialize};
+
+use ajar_core::{Error, Result};
+
+/// Everything that fixes the network's shape and its pre- and post-processing.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct DetectorConfig {
+    /// The image is scaled so that its longer side is this many pixels (the network input is
+    /// then padded to a multiple of 32). 320 = half of a 640x480 frame.
+    pub input_long_side: usize,
+    /// Channels of the stem (stride 2) and of the four ResNet stages (strides 4, 8, 16, 32).
+    pub widths: [usize; 5],
+    /// Basic blocks in each of the four stages.
+    pub blocks: [usize; 4],
+    /// Channels of every FPN level (P3, P4, P5 and the pooled P6).
+    pub fpn_channels: usize,
+    /// Groups of every group normalisation.
+    pub norm_groups: usize,
+    /// Anchor side (input pixels) at P3, P4, P5, P6; each level has one size.
+    pub anchor_sizes: [f32; 4],
+    /// Anchor aspect ratios (height / width), the same at every level.
+    pub anchor_ratios: Vec<f32>,
+    /// Width of the two fully connected layers of the box head (shared with the orientation
+    /// head).
+    pub box_head_width: usize,
+    /// Channels of the convolutions in the mask and keypoint heads.
+    pub mask_head_channels: usize,
+    /// Convolutions in each of the mask and keypoint heads before the upsampling.
+    pub mask_head_convs: usize,
+    /// Proposals kept after NMS at inference.
+    pub test_proposals: usize,
+    /// Proposals kept after NMS while training.
+    pub train_proposals: usize,
+    /// RoIs sampled per image for the box head while training.
+    pub rois_per_image: usize,
+    /// Foreground RoIs per image that train the mask, keypoint and orientation heads.
+    pub mask_rois_per_image: usize,
+    /// A detection is kept above this class score (the authors use 0.2).
+    pub score_threshold: f32,
+    /// Class-wise NMS of final detections.
+    pub detection_nms: f32,
+    /// At most this many detections per image.
+    pub max_detections: usize,
+}
+
+impl Default for DetectorConfig {
+    fn default() -> Self {
+        Self {
+            input_long_side: 320,
+            widths: [16, 32, 64, 96, 128],
+            blocks: [1, 1, 1, 1],
+            fpn_channels: 64,
+            norm_groups: 8,
+            anchor_sizes: [32.0, 64.0, 128.0, 256.0],
+            anchor_ratios: vec![0.33, 0.6, 1.0, 1.7, 3.0],
+            box_head_width: 256,
+            mask_head_channels: 48,
+            mask_head_convs: 2,
+            test_proposals: 100,
+            train_proposals: 300,
+            rois_per_image: 64,
+            mask_rois_per_image: 8,
+            score_threshold: 0.2,
+            detection_nms: 0.5,
+            max_detections: 20,
+        }
+    }
+}
+
+/// RoIAlign output of the box and orientation heads.
+pub const BOX_POOL: usize = 7;
+/// RoIAlign output of the mask and keypoint heads; they predict at twice this.
+pub const MASK_POOL: usize = 14;
+/// Side of the predicted masks and keypoint heatmaps.
+pub const MASK_SIDE: usize = 2 * MASK_POOL;
+/// Foreground classes: drawer, left-hinged, right-hinged (see `ajar_core::coco::CATEGORIES`);
+/// the box head has one more, background, at index 0.
+pub const CLASSES: usize = 3;
+/// Handle orientations the orientation head tells apart: none, knob, vertical, horizontal (the
+/// authors' order).
+pub const ORIENTATIONS: usize = 4;
+
+impl DetectorConfig {
+    /// Reads a config from TOML or JSON text (by the file's extension); `source` names it in
+    /// errors. Missing fields take their defaults.
+    pub fn parse(text: &str, source: &str) -> Result<Self> {
+        let config: Self = if source.ends_with(".json") {
+            serde_json::from_str(text).map_err(|e| Error::invalid(source, e.to_string()))?
+        } else {
+            toml::from_str(text).map_err(|e| Error::invalid(source, e.to_string()))?
+        };
+        config.validate(source)?;
+        Ok(config)
+    }
+
+    /// Checks that the numbers make a network; `source` names the config in errors.
+    pub fn validate(&self, source: &str) -> Result<()> {
+        let fault = |what: String| Err(Error::invalid(source, what));
+        if !(64..=2048).contains(&self.input_long_side) {
+            return fault(format!(
+                "input_long_side {} is outside 64..=2048",
+                self.input_long_side
+            ));
+        }
+        if self.widths.contains(&0) || self.fpn_channels == 0 || self.box_head_width == 0 {
+            return fault("widths, fpn_channels and box_head_width must be positive".into());
+        }
+        if self.mask_head_channels == 0 || self.mask_head_convs == 0 {
+            return fault("mask_head_channels and mask_head_convs must be positive".into());
+        }
+        if self.blocks.contains(&0) {
+            return fault("every stage needs at least one block".into());
+        }
+        let groups = self.norm_groups;
+        let divides = |c: usize| groups > 0 && c.is_multiple_of(groups);
+        if !self.widths.iter().all(|&w| divides(w))
+            || !divides(self.fpn_channels)
+            || !divides(self.mask_head_channels)
+        {
+            return fault(format!(
+                "norm_groups {groups} must divide every width, fpn_channels and mask_head_channels"
+            ));
+        }
+        if self.anchor_ratios.is_empty()
+            || self
+                .anchor_ratios
+                .iter()
+                .chain(self.anchor_sizes.iter())
+                .any(|&v| !(v.is_finite() && v > 0.0))
+        {
+            return fault("anchor sizes and ratios must be positive and finite".into());
+        }
+        if self.test_proposals == 0
+            || self.train_proposals == 0
+            || self.rois_per_image == 0
+            || self.mask_rois_per_image == 0
+            || self.max_detections == 0
+        {
+            return fault("proposal, RoI and detection counts must be positive".into());
+        }
+        if !(0.0..1.0).contains(&self.score_threshold) || !(0.0..=1.0).contains(&self.detection_nms)
+        {
+            return fault("score_threshold must be in [0, 1) and detection_nms in [0, 1]".into());
+        }
+        Ok(())
+    }
+
+    /// Anchors per location.
+    pub fn anchors_per_cell(&self) -> usize {
+        self.anchor_ratios.len()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn default_is_valid_and_round_trips_through_toml() {
+        let config = DetectorConfig::default();
+        config.validate("default").unwrap();
+        let text = toml::to_string(&config).unwrap();
+        assert_eq!(DetectorConfig::parse(&text, "c.toml").unwrap(), config);
+    }
+
+    #[test]
+    fn bad_configs_name_the_fault() {
+        let err = DetectorConfig::parse("norm_groups = 7", "c.toml").unwrap_err();
+        assert!(err.to_string().contains("norm_groups 7"), "{err}");
+        let err = DetectorConfig::parse("widht = 3", "c.toml").unwrap_err();
+        assert!(err.to_string().contains("c.toml"), "{err}");
+        let err = DetectorConfig::parse(r#"{"input_long_side": 10}"#, "c.json").unwrap_err();
+        assert!(err.to_string().contains("input_long_side 10"), "{err}");
+    }
+}

@@ -1,0 +1,48 @@
+//! The learned detector of ajar: a Mask R-CNN with the paper's two extra heads, in burn.
+//!
+//! Given an upright RGB image of any size it returns, per cabinet or drawer front, the
+//! articulation type (drawer, left-hinged, right-hinged), a box, an instance mask, the handle
+//! keypoint and the handle orientation ([`model::Detector::detect`]); [`detections`] turns those
+//! into the [`ajar_perception::Detection`]s that lifting consumes. It also trains
+//! ([`train::train`]) on the COCO datasets `ajar dataset` writes, and reads and writes its
+//! weights as safetensors with the config inside ([`weights`]).
+//!
+//! The network code holds no backend type: tensors carry their device, and the CPU backend
+//! (burn's pure-Rust `flex`, multi-threaded) is the default; another burn backend is a Cargo
+//! feature of `burn` away. Not here: lifting to 3-D (`ajar-perception`), simulation, the CLI.
+
+pub mod config;
+pub mod detections;
+pub mod input;
+pub mod model;
+pub mod network;
+pub mod roi;
+pub mod targets;
+pub mod train;
+pub mod weights;
+
+pub use config::DetectorConfig;
+pub use model::{Detector, RawDetection};
+
+/// The shipped model's weights (`models/ajar-detector.safetensors`, see its model card in
+/// `models/README.md`), built into the binary so that it is found without configuration.
+pub const SHIPPED_WEIGHTS: &[u8] = include_bytes!("../../../models/ajar-detector.safetensors");
+
+/// The shipped model on a CPU device without autodiff (for inference).
+pub fn shipped() -> ajar_core::Result<(Detector, burn::tensor::Device)> {
+    let device = burn::tensor::Device::flex();
+    let detector = weights::load_bytes(
+        SHIPPED_WEIGHTS.to_vec(),
+        "built-in models/ajar-detector.safetensors",
+        &device,
+    )?;
+    Ok((detector, device))
+}
+
+/// A model from a weights file on a CPU device without autodiff.
+pub fn from_file(path: &std::path::Path) -> ajar_core::Result<(Detector, burn::tensor::Device)> {
+    let device = burn::tensor::Device::flex();
+    let detector = weights::load(path, &device)?;
+    Ok((detector, device))
+}
+pub use burn::tensor::Device;

@@ -1,0 +1,367 @@
+//! Training on a COCO dataset of this project's schema: images read from disk as needed,
+//! augmented (horizontal flip that swaps left- and right-hinged, scale 0.8-1.25 with a random
+//! crop or pad, colour gain, bias and saturation), batched on one canvas, AdamW with warm-up
+//! and cosine decay, gradient-norm clipping, checkpoints that resume.
+//!
+//! A checkpoint is an ordinary weights file (see [`crate::weights`]) whose metadata also holds
+//! the step and the loss history, so `--resume` needs nothing else. AdamW's moment estimates
+//! are not saved: a resumed run re-estimates them in its first steps.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use burn::grad_clipping::GradientClippingConfig;
+use burn::optim::{AdamWConfig, GradientsParams};
+use burn::tensor::Device;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+
+use ajar_core::coco::{CocoAnnotation, CocoDataset};
+use ajar_core::mask::decode_rle;
+use ajar_core::{Error, HandleOrientation, Result};
+use ajar_image::read_png_rgb8;
+
+use crate::config::DetectorConfig;
+use crate::input::{render_input, ColourJitter};
+use crate::model::{Detector, LossParts, TrainInstance, TrainSample};
+use crate::weights;
+
+/// Images with seeds from here on are for evaluation only.
+pub const EVALUATION_SEEDS_FROM: u64 = 1_000_000;
+
+/// How to train.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct TrainSettings {
+    /// Optimiser steps in all (a resumed run continues to this count).
+    pub steps: usize,
+    /// Images per step.
+    pub batch: usize,
+    /// Peak learning rate.
+    pub learning_rate: f64,
+    /// Linear warm-up steps.
+    pub warmup: usize,
+    /// AdamW weight decay.
+    pub weight_decay: f32,
+    /// Gradient-norm clip.
+    pub clip_norm: f32,
+    /// Seed of initialisation, sampling and augmentation.
+    pub seed: u64,
+    /// Write a checkpoint every this many steps.
+    pub checkpoint_every: usize,
+    /// Augment (off for the tiny-batch tests).
+    pub augment: bool,
+}
+
+impl Default for TrainSettings {
+    fn default() -> Self {
+        Self {
+            steps: 6000,
+            batch: 2,
+            learning_rate: 1e-3,
+            warmup: 200,
+            weight_decay: 1e-4,
+            clip_norm: 10.0,
+            seed: 0,
+            checkpoint_every: 250,
+            augment: true,
+        }
+    }
+}
+
+/// One logged step.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct StepLog {
+    /// 1-based step.
+    pub step: usize,
+    /// Learning rate used.
+    pub learning_rate: f64,
+    /// The loss parts.
+    pub loss: LossParts,
+    /// Seconds of this step.
+    pub seconds: f64,
+}
+
+/// What a finished (or interrupted) run leaves.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TrainLog {
+    /// Settings.
+    pub settings: TrainSettings,
+    /// Every step so far (also across resumes).
+    pub steps: Vec<StepLog>,
+}
+
+/// One annotated image of the dataset, read from disk when a batch needs it.
+#[derive(Debug, Clone)]
+struct Entry {
+    rgb: PathBuf,
+    width: usize,
+    height: usize,
+    annotations: Vec<CocoAnnotation>,
+}
+
+/// The training images of a dataset folder; refuses evaluation seeds and empty sets.
+fn entries(dir: &Path, dataset: &CocoDataset) -> Result<Vec<Entry>> {
+    let source = dir.join("annotations.json").display().to_string();
+    let mut out = Vec::new();
+    for image in &dataset.images {
+        if image.seed >= EVALUATION_SEEDS_FROM {
+            return Err(Error::invalid(
+                &source,
+                format!(
+                    "image {} has seed {}: seeds from {EVALUATION_SEEDS_FROM} are for evaluation, never training",
+                    image.id, image.seed
+                ),
+            ));
+        }
+        out.push(Entry {
+            rgb: dir.join(&image.file_name),
+            width: image.width,
+            height: image.height,
+            annotations: dataset
+                .annotations
+                .iter()
+                .filter(|a| a.image_id == image.id)
+                .cloned()
+                .collect(),
+        });
+    }
+    if out.is_empty() {
+        return Err(Error::invalid(source, "has no images to train on"));
+    }
+    Ok(out)
+}
+
+fn orientation_label(o: HandleOrientation) -> usize {
+    match o {
+        HandleOrientation::Knob => 1,
+        HandleOrientation::Vertical => 2,
+        HandleOrientation::Horizontal => 3,
+    }
+}
+
+/// Reads one image and its instances and lays them on the canvas, augmented or not.
+fn sample(
+    entry: &Entry,
+    detector: &Detector,
+    augment: bool,
+    rng: &mut impl Rng,
+) -> Result<TrainSample> {
+    let (w, h, rgb) = read_png_rgb8(&entry.rgb)?;
+    if (w, h) != (entry.width, entry.height) {
+        return Err(Error::invalid(
+            entry.rgb.display().to_string(),
+            format!(
+                "is {w}x{h}, the annotations say {}x{}",
+                entry.width, entry.height
+            ),
+        ));
+    }
+    let (base, canvas) = detector.view_for(w, h);
+    let mut view = base;
+    let mut colour = ColourJitter::default();
+    if augment {
+        view.flip = rng.random_bool(0.5);
+        view.scale = base.scale * rng.random_range(0.8..1.25);
+        let content = [w as f32 * view.scale, h as f32 * view.scale];
+        let room = [canvas.0 as f32 - content[0], canvas.1 as f32 - content[1]];
+        for (offset, r) in view.offset.iter_mut().zip(room) {
+            *offset = if r.abs() < 1.0 {
+                0.0
+            } else {
+                rng.random_range(r.min(0.0)..r.max(0.0))
+            };
+        }
+        colour = ColourJitter {
+            gain: rng.random_range(0.7..1.3),
+            bias: rng.random_range(-0.08..0.08),
+            saturation: rng.random_range(0.6..1.4),
+        };
+    }
+    let input = render_input(&rgb, (w, h), &view, canvas, colour);
+    let (cw, ch) = (canvas.0 as f32, canvas.1 as f32);
+    let mut instances = Vec::new();
+    for a in &entry.annotations {
+        let at = format!("{}: annotation {}", entry.rgb.display(), a.id);
+        let [x, y, bw, bh] = a.bbox.map(|v| v as f32);
+        let full = view.box_to_input([x, y, x + bw, y + bh]);
+        let clipped = [
+            full[0].clamp(0.0, cw),
+            full[1].clamp(0.0, ch),
+            full[2].clamp(0.0, cw),
+            full[3].clamp(0.0, ch),
+        ];
+        let area = |b: &[f32; 4]| (b[2] - b[0]).max(0.0) * (b[3] - b[1]).max(0.0);
+        // Fronts cut down to slivers by the crop teach nothing reliable.
+        if clipped[2] - clipped[0] < 6.0
+            || clipped[3] - clipped[1] < 6.0
+            || area(&clipped) < 0.3 * area(&full)
+        {
+            continue;
+        }
+        let mut class = (a.category_id as usize)
+            .checked_sub(1)
+            .filter(|&c| c < crate::config::CLASSES)
+            .ok_or_else(|| Error::invalid(&at, format!("category {} unknown", a.category_id)))?;
+        if view.flip && class > 0 {
+            class = 3 - class; // left-hinged (1) <-> right-hinged (2)
+        }
+        let keypoint = (a.keypoints[2] > 0.0)
+            // Keypoints are pixel indices (centres at integers); the view maps continuous
+            // coordinates (pixel i covers [i, i + 1)).
+            .then(|| view.to_input([a.keypoints[0] as f32 + 0.5, a.keypoints[1] as f32 + 0.5]))
+            .filter(|k| k[0] >= 0.0 && k[1] >= 0.0 && k[0] < cw && k[1] < ch);
+        instances.push(TrainInstance {
+            bbox: clipped,
+            class,
+            keypoint,
+            orientation: orientation_label(a.handle_orientation),
+            mask: Arc::new(decode_rle(&a.segmentation, &at)?),
+            mask_size: (w, h),
+            view,
+        });
+    }
+    Ok(TrainSample {
+        input,
+        canvas,
+        instances,
+    })
+}
+
+/// The first `n` images of the dataset in `dir` as training samples (un-augmented when
+/// `augment` is false; `seed` drives the augmentation otherwise).
+pub fn dataset_samples(
+    dir: &Path,
+    detector: &Detector,
+    n: usize,
+    augment: bool,
+    seed: u64,
+) -> Result<Vec<TrainSample>> {
+    let dataset = ajar_perception::dataset::read_dataset(dir)?;
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    entries(dir, &dataset)?
+        .iter()
+        .take(n)
+        .map(|e| sample(e, detector, augment, &mut rng))
+        .collect()
+}
+
+/// Learning rate at 1-based `step`: linear warm-up, then cosine decay to a tenth.
+pub fn learning_rate(settings: &TrainSettings, step: usize) -> f64 {
+    let peak = settings.learning_rate;
+    if step <= settings.warmup {
+        return peak * step as f64 / settings.warmup.max(1) as f64;
+    }
+    let span = settings.steps.saturating_sub(settings.warmup).max(1) as f64;
+    let t = ((step - settings.warmup) as f64 / span).min(1.0);
+    peak * (0.1 + 0.9 * 0.5 * (1.0 + (std::f64::consts::PI * t).cos()))
+}
+
+/// Trains a detector on the dataset in `data`, writing checkpoints (and the final model) to
+/// `out`. `resume` continues from a checkpoint (its config and history win over `config`);
+/// `on_step` sees every step (for progress bars and logs).
+pub fn train(
+    data: &Path,
+    out: &Path,
+    config: DetectorConfig,
+    settings: &TrainSettings,
+    resume: Option<&Path>,
+    mut on_step: impl FnMut(&StepLog),
+) -> Result<TrainLog> {
+    let dataset = ajar_perception::dataset::read_dataset(data)?;
+    ajar_core::coco::validate(
+        &dataset,
+        &data.join("annotations.json").display().to_string(),
+    )?;
+    let entries = entries(data, &dataset)?;
+    let device = Device::flex().autodiff();
+    let (mut detector, mut log) = match resume {
+        Some(path) => {
+            let detector = weights::load(path, &device)?;
+            let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+            let header = weights::read_header(&bytes, &path.display().to_string())?;
+            let log: TrainLog = header
+                .metadata
+                .get("ajar_train_log")
+                .map(|t| serde_json::from_str(t))
+                .transpose()
+                .map_err(|e| Error::invalid(path.display().to_string(), e.to_string()))?
+                .ok_or_else(|| {
+                    Error::invalid(
+                        path.display().to_string(),
+                        "has no ajar_train_log: not a checkpoint, cannot resume",
+                    )
+                })?;
+            (
+                detector,
+                TrainLog {
+                    settings: settings.clone(),
+                    steps: log.steps,
+                },
+            )
+        }
+        None => {
+            config.validate("detector config")?;
+            device.seed(settings.seed);
+            (
+                Detector::new(config, &device),
+                TrainLog {
+                    settings: settings.clone(),
+                    steps: Vec::new(),
+                },
+            )
+        }
+    };
+    let mut optimizer = AdamWConfig::new()
+        .with_weight_decay(settings.weight_decay)
+        .with_grad_clipping(Some(GradientClippingConfig::Norm(settings.clip_norm)))
+        .init();
+    let start = log.steps.len();
+    for step in start + 1..=settings.steps {
+        let began = std::time::Instant::now();
+        // Each step draws from its own seed, so a resumed run sees what an unbroken one would.
+        let mut rng =
+            ChaCha8Rng::seed_from_u64(settings.seed ^ (step as u64).wrapping_mul(0x9E37_79B9));
+        let mut batch = Vec::with_capacity(settings.batch);
+        for _ in 0..settings.batch {
+            let entry = &entries[rng.random_range(0..entries.len())];
+            batch.push(sample(entry, &detector, settings.augment, &mut rng)?);
+        }
+        let (loss, parts) = detector.losses(&batch, &device, &mut rng);
+        if !parts.total().is_finite() {
+            return Err(Error::invalid(
+                out.display().to_string(),
+                format!("training diverged at step {step}: loss {parts:?}"),
+            ));
+        }
+        let grads = GradientsParams::from_grads(loss.backward(), &detector.network);
+        let lr = learning_rate(settings, step);
+        detector.network = optimizer.step(lr, detector.network, grads);
+        let entry = StepLog {
+            step,
+            learning_rate: lr,
+            loss: parts,
+            seconds: began.elapsed().as_secs_f64(),
+        };
+        log.steps.push(entry);
+        on_step(&entry);
+        if step % settings.checkpoint_every.max(1) == 0 || step == settings.steps {
+            save_checkpoint(&detector, out, &log)?;
+        }
+    }
+    if start >= settings.steps {
+        save_checkpoint(&detector, out, &log)?;
+    }
+    Ok(log)
+}
+
+fn save_checkpoint(detector: &Detector, out: &Path, log: &TrainLog) -> Result<()> {
+    let mut metadata = BTreeMap::new();
+    let text = serde_json::to_string(log)
+        .map_err(|e| Error::invalid(out.display().to_string(), e.to_string()))?;
+    metadata.insert("ajar_train_log".to_string(), text);
+    metadata.insert("ajar_step".to_string(), log.steps.len().to_string());
+    weights::save(detector, out, &metadata)
+}

@@ -1,0 +1,168 @@
+//! Weights files: safetensors with the detector's config in the header's metadata
+//! (`ajar_format` = `ajar-detector-1`, `ajar_config` = the config as JSON), so a file alone
+//! rebuilds the network it was saved from. Loading checks the header before trusting it and
+//! names the file and the fault: not safetensors, truncated, another format, a config that
+//! does not make a network, tensors missing, extra or of the wrong shape.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use burn::store::{ModuleSnapshot, SafetensorsStore};
+use burn::tensor::Device;
+
+use ajar_core::{Error, Result};
+
+use crate::config::DetectorConfig;
+use crate::model::Detector;
+use crate::network::Network;
+
+/// The format tag in every file.
+pub const FORMAT: &str = "ajar-detector-1";
+
+/// Writes `detector` to `path` (through a temporary file, so a crash leaves the old file),
+/// with `metadata` added to the header.
+pub fn save(detector: &Detector, path: &Path, metadata: &BTreeMap<String, String>) -> Result<()> {
+    let config = serde_json::to_string(&detector.config)
+        .map_err(|e| Error::invalid(path.display().to_string(), e.to_string()))?;
+    let mut store = SafetensorsStore::from_bytes(None)
+        .metadata("ajar_format", FORMAT)
+        .metadata("ajar_config", config);
+    for (k, v) in metadata {
+        store = store.metadata(k.clone(), v.clone());
+    }
+    let fault = |e: String| Error::invalid(path.display().to_string(), e);
+    detector
+        .network
+        .save_into(&mut store)
+        .map_err(|e| fault(format!("cannot serialise the weights: {e}")))?;
+    let bytes = store
+        .get_bytes()
+        .map_err(|e| fault(format!("cannot serialise the weights: {e}")))?;
+    let tmp = path.with_extension("safetensors.partial");
+    std::fs::write(&tmp, bytes).map_err(|e| Error::io(&tmp, e))?;
+    std::fs::rename(&tmp, path).map_err(|e| Error::io(path, e))
+}
+
+/// The header of a safetensors file: tensors by name (dtype, shape, data offsets) and metadata.
+#[derive(Debug, Clone)]
+pub struct Header {
+    /// Metadata strings.
+    pub metadata: BTreeMap<String, String>,
+    /// Tensor name → shape.
+    pub shapes: BTreeMap<String, Vec<usize>>,
+}
+
+/// Reads and checks a safetensors header from `bytes`; `source` names the file in errors.
+pub fn read_header(bytes: &[u8], source: &str) -> Result<Header> {
+    let fault = |what: String| Error::invalid(source, what);
+    if bytes.len() < 8 {
+        return Err(fault(format!(
+            "truncated: {} bytes, shorter than the 8-byte header length",
+            bytes.len()
+        )));
+    }
+    let mut len = [0u8; 8];
+    len.copy_from_slice(&bytes[..8]);
+    let len = u64::from_le_bytes(len) as usize;
+    if len > bytes.len() - 8 {
+        return Err(fault(format!(
+            "not a safetensors file or truncated: the header claims {len} bytes, the file has {}",
+            bytes.len() - 8
+        )));
+    }
+    let header: serde_json::Value = serde_json::from_slice(&bytes[8..8 + len])
+        .map_err(|e| fault(format!("not a safetensors file: header is not JSON ({e})")))?;
+    let object = header
+        .as_object()
+        .ok_or_else(|| fault("not a safetensors file: header is not a JSON object".into()))?;
+    let data_len = bytes.len() - 8 - len;
+    let mut metadata = BTreeMap::new();
+    let mut shapes = BTreeMap::new();
+    for (name, entry) in object {
+        if name == "__metadata__" {
+            if let Some(m) = entry.as_object() {
+                for (k, v) in m {
+                    metadata.insert(k.clone(), v.as_str().unwrap_or_default().to_string());
+                }
+            }
+            continue;
+        }
+        let shape: Vec<usize> = entry["shape"]
+            .as_array()
+            .map(|s| {
+                s.iter()
+                    .filter_map(|d| d.as_u64())
+                    .map(|d| d as usize)
+                    .collect()
+            })
+            .ok_or_else(|| fault(format!("tensor {name} has no shape")))?;
+        let end = entry["data_offsets"][1]
+            .as_u64()
+            .ok_or_else(|| fault(format!("tensor {name} has no data offsets")))?
+            as usize;
+        if end > data_len {
+            return Err(fault(format!(
+                "truncated: tensor {name} ends at byte {end} of the data, which has {data_len}"
+            )));
+        }
+        shapes.insert(name.clone(), shape);
+    }
+    Ok(Header { metadata, shapes })
+}
+
+/// Loads a detector from `path` onto `device`.
+pub fn load(path: &Path, device: &Device) -> Result<Detector> {
+    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+    load_bytes(bytes, &path.display().to_string(), device)
+}
+
+/// Loads a detector from the bytes of a weights file; `source` names it in errors.
+pub fn load_bytes(bytes: Vec<u8>, source: &str, device: &Device) -> Result<Detector> {
+    let fault = |what: String| Error::invalid(source, what);
+    let header = read_header(&bytes, source)?;
+    match header.metadata.get("ajar_format") {
+        Some(f) if f == FORMAT => {}
+        Some(f) => return Err(fault(format!("is format {f}, this build reads {FORMAT}"))),
+        None => {
+            return Err(fault(format!(
+                "has no ajar_format in its metadata: not an ajar detector ({FORMAT})"
+            )))
+        }
+    }
+    let config_text = header
+        .metadata
+        .get("ajar_config")
+        .ok_or_else(|| fault("has no ajar_config in its metadata".into()))?;
+    let config = DetectorConfig::parse(config_text, &format!("{source}: ajar_config.json"))?;
+    let mut network = Network::new(&config, device);
+    // Compare shapes ourselves first: the message can then name the tensor.
+    let expected: BTreeMap<String, Vec<usize>> = network
+        .collect(None, None, false)
+        .into_iter()
+        .map(|s| (s.name.clone(), s.shape.to_vec()))
+        .collect();
+    for (name, shape) in &expected {
+        match header.shapes.get(name) {
+            None => return Err(fault(format!("is missing tensor {name}"))),
+            Some(s) if s != shape => {
+                return Err(fault(format!(
+                    "tensor {name} is {s:?}, the config's network wants {shape:?}"
+                )))
+            }
+            Some(_) => {}
+        }
+    }
+    if let Some(extra) = header.shapes.keys().find(|k| !expected.contains_key(*k)) {
+        return Err(fault(format!(
+            "has tensor {extra}, which the config's network does not have"
+        )));
+    }
+    let mut store = SafetensorsStore::from_bytes(Some(bytes));
+    let result = network
+        .load_from(&mut store)
+        .map_err(|e| fault(format!("cannot read the weights: {e}")))?;
+    if !result.errors.is_empty() || !result.missing.is_empty() {
+        return Err(fault(format!("cannot apply the weights: {result}")));
+    }
+    Ok(Detector { config, network })
+}
