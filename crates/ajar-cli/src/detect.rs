@@ -191,6 +191,13 @@ pub fn detect_eval(
     let ms = times.get(times.len() / 2).copied().unwrap_or(f64::NAN);
     if let Some(dir) = out {
         std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+        // Overlays of an earlier run would mix with these.
+        for entry in std::fs::read_dir(dir)?.flatten() {
+            let name = entry.file_name().to_string_lossy().into_owned();
+            if name.starts_with("worst_") && name.ends_with(".png") {
+                std::fs::remove_file(entry.path())?;
+            }
+        }
         let mut order: Vec<usize> = (0..results.len()).collect();
         order.sort_by_key(|&i| std::cmp::Reverse(metrics.errors[i].total()));
         for (rank, &i) in order.iter().take(worst).enumerate() {

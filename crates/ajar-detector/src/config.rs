@@ -42,10 +42,16 @@ pub struct DetectorConfig {
     pub mask_rois_per_image: usize,
     /// A detection is kept above this class score (the authors use 0.2).
     pub score_threshold: f32,
+    /// The robot acts only on detections at least this sure (metrics see everything above
+    /// `score_threshold`): a false front near the image centre would otherwise become the target.
+    pub accept_score: f32,
     /// Class-wise NMS of final detections.
     pub detection_nms: f32,
     /// At most this many detections per image.
     pub max_detections: usize,
+    /// NMS across classes after the class-wise one: a front has one articulation type, so of
+    /// two boxes of different types overlapping this much only the better stays.
+    pub agnostic_nms: f32,
 }
 
 impl Default for DetectorConfig {
@@ -66,8 +72,10 @@ impl Default for DetectorConfig {
             rois_per_image: 64,
             mask_rois_per_image: 8,
             score_threshold: 0.2,
+            accept_score: 0.5,
             detection_nms: 0.5,
             max_detections: 20,
+            agnostic_nms: 0.7,
         }
     }
 }
@@ -143,9 +151,15 @@ impl DetectorConfig {
         {
             return fault("proposal, RoI and detection counts must be positive".into());
         }
-        if !(0.0..1.0).contains(&self.score_threshold) || !(0.0..=1.0).contains(&self.detection_nms)
+        if !(0.0..1.0).contains(&self.score_threshold)
+            || !(0.0..=1.0).contains(&self.detection_nms)
+            || !(0.0..=1.0).contains(&self.agnostic_nms)
+            || !(0.0..=1.0).contains(&self.accept_score)
         {
-            return fault("score_threshold must be in [0, 1) and detection_nms in [0, 1]".into());
+            return fault(
+                "score_threshold must be in [0, 1); accept_score, detection_nms and agnostic_nms in [0, 1]"
+                    .into(),
+            );
         }
         Ok(())
     }

@@ -1,7 +1,7 @@
-//! From the network's raw detections to the [`Detection`]s lifting consumes, with the
-//! authors' acceptance rule: best score first, a detection is skipped when its handle keypoint
-//! falls outside the image or inside the mask of one already accepted, or when the
-//! orientation head says it has no handle.
+//! From the network's raw detections to the [`Detection`]s lifting consumes, by the authors'
+//! acceptance rule with a score floor of our own: best score first, a detection is skipped
+//! when it scores under `accept_score`, when its handle keypoint falls outside the image or
+//! inside the mask of one already accepted, or when the orientation head says it has no handle.
 
 use ajar_core::{ArticulationKind, HandleOrientation};
 use ajar_perception::Detection;
@@ -30,9 +30,10 @@ pub fn orientation_of(probabilities: &[f32; 4]) -> Option<HandleOrientation> {
     }
 }
 
-/// Accepted detections of a `width x height` image, best first.
-pub fn accept(raw: &[RawDetection], width: usize, height: usize) -> Vec<Detection> {
-    let mut order: Vec<&RawDetection> = raw.iter().collect();
+/// Accepted detections of a `width x height` image, best first: those scoring at least
+/// `min_score`, by the rule above.
+pub fn accept(raw: &[RawDetection], width: usize, height: usize, min_score: f32) -> Vec<Detection> {
+    let mut order: Vec<&RawDetection> = raw.iter().filter(|r| r.score >= min_score).collect();
     order.sort_by(|a, b| b.score.total_cmp(&a.score));
     let mut out: Vec<Detection> = Vec::new();
     for r in order {
@@ -73,7 +74,7 @@ pub fn detect_raw_frame(
     let upright = ajar_image::upright(rgb_raw, width, height, 3);
     // Upright is `height` wide and `width` tall.
     let raw = detector.detect(&upright, height, width, device);
-    accept(&raw, height, width)
+    accept(&raw, height, width, detector.config.accept_score)
         .into_iter()
         .map(|d| {
             let mut mask = vec![false; width * height];
@@ -91,4 +92,57 @@ pub fn detect_raw_frame(
             }
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn raw(
+        score: f32,
+        x0: usize,
+        x1: usize,
+        keypoint: [f32; 2],
+        orientation: usize,
+    ) -> RawDetection {
+        let (w, h) = (10, 4);
+        let mut mask = vec![false; w * h];
+        for y in 0..h {
+            for x in x0..x1 {
+                mask[y * w + x] = true;
+            }
+        }
+        let mut probabilities = [0.0; 4];
+        probabilities[orientation] = 1.0;
+        RawDetection {
+            bbox: [x0 as f32, 0.0, x1 as f32, h as f32],
+            class: 1,
+            score,
+            mask,
+            keypoint,
+            orientation: probabilities,
+        }
+    }
+
+    #[test]
+    fn acceptance_follows_the_authors_rule_and_the_score_floor() {
+        let detections = [
+            raw(0.9, 0, 5, [2.0, 1.0], 2),
+            // Its handle lies inside the first one's mask.
+            raw(0.8, 3, 8, [4.0, 2.0], 2),
+            // Handle outside the image.
+            raw(0.7, 6, 10, [12.0, 1.0], 3),
+            // No handle.
+            raw(0.7, 6, 10, [8.0, 1.0], 0),
+            // Too unsure.
+            raw(0.3, 5, 6, [5.0, 1.0], 3),
+            raw(0.6, 6, 10, [8.0, 3.0], 3),
+        ];
+        let accepted = accept(&detections, 10, 4, 0.5);
+        assert_eq!(accepted.len(), 2);
+        assert_eq!(accepted[0].handle_orientation, HandleOrientation::Vertical);
+        assert_eq!(accepted[1].handle_px, [8.0, 3.0]);
+        assert_eq!(accepted[1].kind, ArticulationKind::LeftHinged);
+        assert_eq!(accept(&detections, 10, 4, 0.2).len(), 3);
+    }
 }

@@ -284,6 +284,12 @@ impl Detector {
             }
         }
         kept.sort_by(|a, b| b.2.total_cmp(&a.2));
+        let boxes: Vec<Box2> = kept.iter().map(|k| k.0).collect();
+        let scores: Vec<f32> = kept.iter().map(|k| k.2).collect();
+        let mut kept: Vec<_> = nms(&boxes, &scores, self.config.agnostic_nms)
+            .into_iter()
+            .map(|i| kept[i])
+            .collect();
         kept.truncate(self.config.max_detections);
         if kept.is_empty() {
             return Vec::new();
