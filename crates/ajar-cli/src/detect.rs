@@ -80,6 +80,19 @@ pub fn describe(m: &DetectionMetrics, model: &str, data: &Path, ms: f64) -> Stri
     for (name, f) in &m.per_class {
         s += &line(name, f);
     }
+    for (what, confusion) in [
+        ("type", &m.type_confusion),
+        ("orientation", &m.orientation_confusion),
+    ] {
+        let rows: Vec<String> = confusion
+            .iter()
+            .map(|(truth, detected)| {
+                let cells: Vec<String> = detected.iter().map(|(d, n)| format!("{d} {n}")).collect();
+                format!("{truth} -> {}", cells.join(", "))
+            })
+            .collect();
+        s += &format!("{what} (truth -> detected): {}\n", rows.join("; "));
+    }
     s
 }
 

@@ -149,7 +149,7 @@ pub fn plot_losses(log: &TrainLog) -> RgbImage {
             5,
             y as i64 - 4,
             &format!("1e{decade}"),
-            [90, 90, 90],
+            [255, 255, 255],
             1,
         );
     }
@@ -158,7 +158,7 @@ pub fn plot_losses(log: &TrainLog) -> RgbImage {
         left as i64,
         8,
         &format!("training loss over {n} steps (mean of 50)"),
-        [0, 0, 0],
+        [255, 255, 255],
         1,
     );
     for (k, (name, colour, get)) in parts.iter().enumerate() {
@@ -189,7 +189,7 @@ pub fn plot_losses(log: &TrainLog) -> RgbImage {
             *colour,
             2,
         );
-        draw_text(&mut img, x + 24, y, name, [0, 0, 0], 1);
+        draw_text(&mut img, x + 24, y, name, [255, 255, 255], 1);
     }
     img
 }

@@ -49,6 +49,9 @@ pub struct DetectorConfig {
     pub detection_nms: f32,
     /// At most this many detections per image.
     pub max_detections: usize,
+    /// Detect the mirrored image too and average each detection with its mirror twin
+    /// (keypoint, box, scores): about twice the time, steadier keypoints.
+    pub flip_test: bool,
     /// NMS across classes after the class-wise one: a front has one articulation type, so of
     /// two boxes of different types overlapping this much only the better stays.
     pub agnostic_nms: f32,
@@ -72,10 +75,11 @@ impl Default for DetectorConfig {
             rois_per_image: 64,
             mask_rois_per_image: 8,
             score_threshold: 0.2,
-            accept_score: 0.5,
+            accept_score: 0.7,
             detection_nms: 0.5,
             max_detections: 20,
             agnostic_nms: 0.7,
+            flip_test: true,
         }
     }
 }

@@ -13,6 +13,7 @@
 
 pub mod config;
 pub mod detections;
+pub mod flip_test;
 pub mod input;
 pub mod model;
 pub mod network;

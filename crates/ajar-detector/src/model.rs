@@ -218,8 +218,10 @@ impl Detector {
         (view, canvas)
     }
 
-    /// Detects fronts in an upright RGB8 image of `width x height`. The network must live on a
-    /// device without autodiff (see [`crate::weights::load`]).
+    /// Detects fronts in an upright RGB8 image of `width x height`; with `flip_test` the
+    /// mirrored image is detected too and each detection averaged with its mirror twin (see
+    /// [`crate::flip_test`]). The network must live on a device without autodiff (see
+    /// [`crate::weights::load`]).
     pub fn detect(
         &self,
         rgb: &[u8],
@@ -227,7 +229,26 @@ impl Detector {
         height: usize,
         device: &Device,
     ) -> Vec<RawDetection> {
-        let (view, (cw, ch)) = self.view_for(width, height);
+        let plain = self.detect_view(rgb, width, height, device, false);
+        if !self.config.flip_test {
+            return plain;
+        }
+        let mirrored = self.detect_view(rgb, width, height, device, true);
+        crate::flip_test::merge(plain, mirrored)
+    }
+
+    /// One pass of the network over the image, mirrored or not; results in the image's pixels
+    /// (a mirrored pass's classes still as the network saw them).
+    fn detect_view(
+        &self,
+        rgb: &[u8],
+        width: usize,
+        height: usize,
+        device: &Device,
+        flip: bool,
+    ) -> Vec<RawDetection> {
+        let (mut view, (cw, ch)) = self.view_for(width, height);
+        view.flip = flip;
         let input = render_input(
             rgb,
             (width, height),

@@ -106,8 +106,22 @@ pub struct DetectionMetrics {
     pub overall: Figures,
     /// By class name (`drawer`, `left_hinged`, `right_hinged`).
     pub per_class: BTreeMap<String, Figures>,
+    /// Matched pairs by true type, then detected type.
+    pub type_confusion: BTreeMap<String, BTreeMap<String, usize>>,
+    /// Matched pairs by true handle orientation, then detected.
+    pub orientation_confusion: BTreeMap<String, BTreeMap<String, usize>>,
     /// Per image, in image order.
     pub errors: Vec<ImageErrors>,
+}
+
+fn orientation_name(o: Option<HandleOrientation>) -> String {
+    match o {
+        Some(o) => serde_json::to_value(o)
+            .ok()
+            .and_then(|v| v.as_str().map(str::to_string))
+            .unwrap_or_else(|| format!("{o:?}")),
+        None => "none".to_string(),
+    }
 }
 
 /// Mask IoU, counting only inside the two boxes' union (masks outside their box are empty).
@@ -249,6 +263,8 @@ pub fn evaluate(images: &[ImageResult]) -> DetectionMetrics {
     let mut truths = [0usize; 3];
     let mut detections = [0usize; 3];
     let mut errors = Vec::with_capacity(images.len());
+    let mut type_confusion: BTreeMap<String, BTreeMap<String, usize>> = BTreeMap::new();
+    let mut orientation_confusion: BTreeMap<String, BTreeMap<String, usize>> = BTreeMap::new();
     let class_of = |k: ArticulationKind| KINDS.iter().position(|&c| c == k);
     for (index, image) in images.iter().enumerate() {
         let mut order: Vec<&Instance> = image.predicted.iter().collect();
@@ -293,6 +309,16 @@ pub fn evaluate(images: &[ImageResult]) -> DetectionMetrics {
             let dy = (p.keypoint[1] - truth.keypoint[1]) as f64;
             let error = (dx * dx + dy * dy).sqrt();
             let right_orientation = p.orientation == truth.orientation;
+            *type_confusion
+                .entry(ajar_core::coco::category_name(truth.kind).to_string())
+                .or_default()
+                .entry(ajar_core::coco::category_name(p.kind).to_string())
+                .or_default() += 1;
+            *orientation_confusion
+                .entry(orientation_name(truth.orientation))
+                .or_default()
+                .entry(orientation_name(p.orientation))
+                .or_default() += 1;
             e.wrong_type += usize::from(!right_type);
             e.keypoint_off += usize::from(error > 10.0);
             e.wrong_orientation += usize::from(!right_orientation);
@@ -343,6 +369,8 @@ pub fn evaluate(images: &[ImageResult]) -> DetectionMetrics {
         images: images.len(),
         overall: figures(&[0, 1, 2]),
         per_class,
+        type_confusion,
+        orientation_confusion,
         errors,
     }
 }
@@ -417,6 +445,8 @@ mod tests {
         assert_eq!(m.errors[0].false_positives, 1);
         assert_eq!(m.errors[0].wrong_type, 1);
         assert_eq!(m.errors[0].missed, 0);
+        assert_eq!(m.type_confusion["left_hinged"]["right_hinged"], 1);
+        assert_eq!(m.orientation_confusion["horizontal"]["horizontal"], 2);
         // Drawer AP 1 (the false positive ranks below the hit); left-hinged AP 0 (no
         // left-hinged detection); right-hinged has no truth and is left out of the mean.
         assert!((m.per_class["drawer"].mask_ap50 - 1.0).abs() < 1e-12);
