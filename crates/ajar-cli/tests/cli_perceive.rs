@@ -5,6 +5,17 @@ mod common;
 
 use common::ajar;
 
+/// Distance between two entries' `handle_camera` points (m).
+fn handle_distance(a: &serde_json::Value, b: &serde_json::Value) -> f64 {
+    (0..3)
+        .map(|i| {
+            (a["handle_camera"][i].as_f64().unwrap() - b["handle_camera"][i].as_f64().unwrap())
+                .powi(2)
+        })
+        .sum::<f64>()
+        .sqrt()
+}
+
 #[test]
 fn perceive_lifts_the_simulators_labels_close_to_the_truth() {
     let dir = std::env::temp_dir().join(format!("ajar-perceive-{}", std::process::id()));
@@ -85,13 +96,7 @@ fn perceive_lifts_the_simulators_labels_close_to_the_truth() {
         ] {
             assert!(a.get(key).is_some(), "{key}");
         }
-        let d: f64 = (0..3)
-            .map(|i| {
-                (a["handle_camera"][i].as_f64().unwrap() - t["handle_camera"][i].as_f64().unwrap())
-                    .powi(2)
-            })
-            .sum::<f64>()
-            .sqrt();
+        let d = handle_distance(a, t);
         // Fronts cut by the image border or with a hidden handle are lifted but not scored.
         if t["handle_visible"].as_bool().unwrap() && t["visible_fraction"].as_f64().unwrap() > 0.6 {
             checked += 1;
@@ -127,17 +132,9 @@ fn perceive_lifts_the_simulators_labels_close_to_the_truth() {
     let near_a_label = found
         .iter()
         .filter(|a| {
-            lifted.iter().any(|t| {
-                let d: f64 = (0..3)
-                    .map(|i| {
-                        (a["handle_camera"][i].as_f64().unwrap()
-                            - t["handle_camera"][i].as_f64().unwrap())
-                        .powi(2)
-                    })
-                    .sum::<f64>()
-                    .sqrt();
-                d < 0.05 && a["kind"] == t["kind"]
-            })
+            lifted
+                .iter()
+                .any(|t| handle_distance(a, t) < 0.05 && a["kind"] == t["kind"])
         })
         .count();
     assert!(

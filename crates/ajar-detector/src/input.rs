@@ -40,27 +40,23 @@ impl ViewTransform {
 
     /// An image box `[x0, y0, x1, y1]` on the input canvas (corners re-sorted after a flip).
     pub fn box_to_input(&self, b: [f32; 4]) -> [f32; 4] {
-        let a = self.to_input([b[0], b[1]]);
-        let c = self.to_input([b[2], b[3]]);
-        [
-            a[0].min(c[0]),
-            a[1].min(c[1]),
-            a[0].max(c[0]),
-            a[1].max(c[1]),
-        ]
+        sorted_box(self.to_input([b[0], b[1]]), self.to_input([b[2], b[3]]))
     }
 
     /// An input box back in image pixels.
     pub fn box_to_image(&self, b: [f32; 4]) -> [f32; 4] {
-        let a = self.to_image([b[0], b[1]]);
-        let c = self.to_image([b[2], b[3]]);
-        [
-            a[0].min(c[0]),
-            a[1].min(c[1]),
-            a[0].max(c[0]),
-            a[1].max(c[1]),
-        ]
+        sorted_box(self.to_image([b[0], b[1]]), self.to_image([b[2], b[3]]))
     }
+}
+
+/// The box with corners `a` and `c`, in whichever order.
+fn sorted_box(a: [f32; 2], c: [f32; 2]) -> [f32; 4] {
+    [
+        a[0].min(c[0]),
+        a[1].min(c[1]),
+        a[0].max(c[0]),
+        a[1].max(c[1]),
+    ]
 }
 
 /// Per-channel mean and spread the network's input is normalised by (of [0, 1] values).
