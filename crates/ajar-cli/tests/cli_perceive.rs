@@ -42,23 +42,32 @@ fn perceive_lifts_the_simulators_labels_close_to_the_truth() {
         "position": [joints["lift"], joints["arm"], joints["wrist_yaw"], joints["wrist_pitch"], joints["wrist_roll"], joints["gripper"], joints["head_pan"], joints["head_tilt"]],
     });
     std::fs::write(view.join("joint_state.json"), state.to_string()).unwrap();
-    let (ok, stdout, stderr) = ajar(&[
-        "perceive",
-        "--rgb",
-        &f("rgb.png"),
-        "--depth",
-        &f("depth.png"),
-        "--intrinsics",
-        &f("intrinsics.json"),
-        "--detections",
-        &f("labels.json"),
-        "--joint-state",
-        &f("joint_state.json"),
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert!(ok, "{stderr}");
-    assert!(stdout.contains("lifted"), "{stdout}");
+    // Perceives the view into `out`, from the labels or (without them) with the shipped model.
+    let perceive = |detections: Option<&str>, out: &std::path::Path| {
+        let (rgb, depth, k, js) = (
+            f("rgb.png"),
+            f("depth.png"),
+            f("intrinsics.json"),
+            f("joint_state.json"),
+        );
+        let mut args = vec![
+            "perceive",
+            "--rgb",
+            &rgb,
+            "--depth",
+            &depth,
+            "--intrinsics",
+            &k,
+        ];
+        args.extend(["--joint-state", &js, "--out", out.to_str().unwrap()]);
+        if let Some(d) = detections {
+            args.extend(["--detections", d]);
+        }
+        let (ok, stdout, stderr) = ajar(&args);
+        assert!(ok, "{stderr}");
+        assert!(stdout.contains("lifted"), "{stdout}");
+    };
+    perceive(Some(&f("labels.json")), &out);
     let result: serde_json::Value =
         serde_json::from_slice(&std::fs::read(out.join("articulations.json")).unwrap()).unwrap();
     let labels: serde_json::Value =
@@ -110,21 +119,7 @@ fn perceive_lifts_the_simulators_labels_close_to_the_truth() {
     assert!(std::fs::metadata(out.join("overlay.png")).unwrap().len() > 1000);
     // Without --detections the shipped detector runs: its handles land near the labelled ones.
     let model_out = dir.join("model_out");
-    let (ok, stdout, stderr) = ajar(&[
-        "perceive",
-        "--rgb",
-        &f("rgb.png"),
-        "--depth",
-        &f("depth.png"),
-        "--intrinsics",
-        &f("intrinsics.json"),
-        "--joint-state",
-        &f("joint_state.json"),
-        "--out",
-        model_out.to_str().unwrap(),
-    ]);
-    assert!(ok, "{stderr}");
-    assert!(stdout.contains("lifted"), "{stdout}");
+    perceive(None, &model_out);
     let by_model: serde_json::Value =
         serde_json::from_slice(&std::fs::read(model_out.join("articulations.json")).unwrap())
             .unwrap();

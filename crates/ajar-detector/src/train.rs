@@ -279,23 +279,24 @@ pub fn train(
     let device = Device::flex().autodiff();
     let (mut detector, mut log) = match resume {
         Some(path) => {
-            let detector = weights::load(path, &device)?;
+            // One read: the header's log, then the weights from the same bytes.
+            let source = path.display().to_string();
             let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
-            let header = weights::read_header(&bytes, &path.display().to_string())?;
+            let header = weights::read_header(&bytes, &source)?;
             let log: TrainLog = header
                 .metadata
                 .get("ajar_train_log")
                 .map(|t| serde_json::from_str(t))
                 .transpose()
-                .map_err(|e| Error::invalid(path.display().to_string(), e.to_string()))?
+                .map_err(|e| Error::invalid(&source, e.to_string()))?
                 .ok_or_else(|| {
                     Error::invalid(
-                        path.display().to_string(),
+                        &source,
                         "has no ajar_train_log: not a checkpoint, cannot resume",
                     )
                 })?;
             (
-                detector,
+                weights::load_bytes(bytes, &source, &device)?,
                 TrainLog {
                     settings: settings.clone(),
                     steps: log.steps,

@@ -124,7 +124,22 @@ fn orientation_name(o: Option<HandleOrientation>) -> String {
     }
 }
 
-/// Mask IoU, counting only inside the two boxes' union (masks outside their box are empty).
+/// Pixels of a `width`-wide image inside `window` (clipped to the image) for which `set` holds.
+fn count_in(width: usize, height: usize, window: &Box2, set: impl Fn(usize) -> bool) -> usize {
+    let (x0, y0) = (
+        window[0].floor().max(0.0) as usize,
+        window[1].floor().max(0.0) as usize,
+    );
+    let x1 = (window[2].ceil().max(0.0) as usize).min(width);
+    let y1 = (window[3].ceil().max(0.0) as usize).min(height);
+    (y0..y1)
+        .map(|y| (x0..x1).filter(|&x| set(y * width + x)).count())
+        .sum()
+}
+
+/// Mask IoU. Masks are taken to be empty outside their own box (true of COCO boxes, which
+/// enclose their masks, and of predictions, which are pasted inside theirs), so only the boxes
+/// are scanned, not the whole image.
 pub fn mask_iou(a: &Instance, b: &Instance, width: usize) -> f32 {
     let inter_box = [
         a.bbox[0].max(b.bbox[0]),
@@ -132,26 +147,11 @@ pub fn mask_iou(a: &Instance, b: &Instance, width: usize) -> f32 {
         a.bbox[2].min(b.bbox[2]),
         a.bbox[3].min(b.bbox[3]),
     ];
-    let count = |m: &Instance| m.mask.iter().filter(|&&v| v).count();
-    let (area_a, area_b) = (count(a), count(b));
-    let mut inter = 0usize;
-    if inter_box[2] > inter_box[0] && inter_box[3] > inter_box[1] {
-        let height = a.mask.len() / width.max(1);
-        let (x0, y0) = (
-            inter_box[0].floor().max(0.0) as usize,
-            inter_box[1].floor().max(0.0) as usize,
-        );
-        let x1 = (inter_box[2].ceil() as usize).min(width);
-        let y1 = (inter_box[3].ceil() as usize).min(height);
-        for y in y0..y1 {
-            for x in x0..x1 {
-                let i = y * width + x;
-                if a.mask[i] && b.mask[i] {
-                    inter += 1;
-                }
-            }
-        }
-    }
+    let height = a.mask.len().min(b.mask.len()) / width.max(1);
+    let area_a = count_in(width, height, &a.bbox, |i| a.mask[i]);
+    let area_b = count_in(width, height, &b.bbox, |i| b.mask[i]);
+    // An empty or inverted intersection box scans nothing.
+    let inter = count_in(width, height, &inter_box, |i| a.mask[i] && b.mask[i]);
     let union = area_a + area_b - inter;
     if union == 0 {
         0.0
