@@ -6,11 +6,12 @@ use std::path::Path;
 use anyhow::{Context, Result};
 use serde::Serialize;
 
-use ajar_control::SkillSettings;
+use ajar_eval::{
+    run_episode, Condition, Detections, Episode, EpisodeRecord, EpisodeRun, Injection, Perception,
+    Suite,
+};
 use ajar_image::{upright, write_png_rgb8};
 use ajar_robot::StretchModel;
-
-use crate::episode::{run_episode, Detections, Episode, EpisodeRecord, Perception};
 
 #[derive(Serialize)]
 struct DemoEpisode<'a> {
@@ -34,11 +35,24 @@ pub fn demo(seed: u64, perception: Perception, model: Option<&Path>, out: &Path)
             "ground-truth 2-D detections lifted by ajar's geometry".to_string(),
         ),
     };
+    // One episode of `large` from this seed, under the default condition.
+    let suite = Suite::build("large", Some(1), Some(seed))?;
+    let condition = Condition {
+        perception,
+        model: model.map(|m| m.display().to_string()),
+        ..Condition::default()
+    };
+    let run = EpisodeRun {
+        spec: &suite.specs[0],
+        index: 0,
+        injection: Injection::default(),
+        swept: false,
+    };
     let Episode {
         attempt,
         robot,
         record,
-    } = run_episode(seed, detections, &SkillSettings::default())?;
+    } = run_episode(&run, &condition, detections)?;
     let unit = robot
         .scene()
         .units

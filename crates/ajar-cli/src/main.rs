@@ -10,7 +10,6 @@ mod bench;
 mod dataset;
 mod demo;
 mod detect;
-mod episode;
 mod eval;
 mod perceive;
 mod plan;
@@ -49,35 +48,67 @@ enum Command {
         #[arg(long, default_value = "out/demo")]
         out: PathBuf,
     },
-    /// Run seeded episodes in the simulator under one condition; write summary.json,
-    /// episodes.jsonl and report.html.
+    /// The study: run a suite of episodes in the simulator under one condition; write
+    /// summary.json, episodes.jsonl, report.html and each episode's frames.
+    #[command(args_conflicts_with_subcommands = true)]
     Eval {
-        /// Number of episodes (episode k uses the scene of seed S + k).
-        #[arg(long, default_value_t = 100)]
-        episodes: usize,
-        /// First seed S.
-        #[arg(long, default_value_t = 0)]
-        seed: u64,
-        /// Detections: `gt2d` (the simulator's 2-D labels) or `model` (the learned detector).
-        #[arg(long, default_value = "gt2d")]
+        #[command(subcommand)]
+        merge: Option<EvalCommand>,
+        /// `paper31` (31 objects in 13 rooms, the paper's study), `large` (N generated rooms)
+        /// or `dir:PATH` (every scene file or URDF object in a folder).
+        #[arg(long, default_value = "paper31")]
+        suite: String,
+        /// Episodes of `large` (default 300; episode k uses the room of seed S + k).
+        #[arg(long)]
+        episodes: Option<usize>,
+        /// First seed S of `large` (default 1000000, rooms the detector never saw) or of the
+        /// rooms `dir:` places URDF objects in.
+        #[arg(long)]
+        seed: Option<u64>,
+        /// Floor: `tile`, `carpet` or `mixed` (as each room was generated).
+        #[arg(long, default_value = "mixed")]
+        floor: String,
+        /// Calibration error level (1 = a typical uncalibrated Stretch, 0 = perfect).
+        #[arg(long, default_value_t = 1.0)]
+        calibration_error: f64,
+        /// Depth noise level (1 = a realistic D435i, 0 = perfect depth).
+        #[arg(long, default_value_t = 1.0)]
+        depth_noise: f64,
+        /// Remove every front's recoil spring.
+        #[arg(long)]
+        no_recoil: bool,
+        /// Detections: `model` (the learned detector) or `gt2d` (the simulator's 2-D labels).
+        #[arg(long, default_value = "model")]
         perception: String,
         /// Detector weights for `--perception model`; default: the shipped model.
         #[arg(long)]
         model: Option<PathBuf>,
+        /// `ajar` (ours) or `baseline` (the authors' SeqIK recipe).
+        #[arg(long, alias = "solver", default_value = "ajar")]
+        planner: String,
         /// Go straight to the planned grasp instead of closing the last centimetres by touch.
         #[arg(long)]
         no_contact_correction: bool,
         /// Keep the base still after navigating: plan the pull with lift, arm and wrist only.
-        #[arg(long)]
-        arm_only: bool,
+        #[arg(long, alias = "arm-only")]
+        no_whole_body: bool,
         /// Trust odometry after navigating instead of looking again (the authors' way).
         #[arg(long)]
         no_look_again: bool,
-        /// `ajar` (ours) or `baseline` (the authors' SeqIK recipe).
-        #[arg(long, default_value = "ajar")]
-        solver: String,
-        /// Output folder.
+        /// Radius error injected into doors (m); a list (0,0.05,0.1) runs every episode at each.
+        #[arg(long, default_value = "0")]
+        radius_error: String,
+        /// Handle position error injected (m, seeded direction); a list sweeps it.
+        #[arg(long, default_value = "0")]
+        handle_error: String,
+        /// Run only shard i of n (episode k belongs to shard k % n); join with `ajar eval merge`.
         #[arg(long)]
+        shard: Option<String>,
+        /// Camera frames kept: `all` (frames, strip and page per episode), `strip`, `none`.
+        #[arg(long, default_value = "all")]
+        frames: String,
+        /// Output folder.
+        #[arg(long, default_value = "out/eval")]
         out: PathBuf,
     },
     /// Detector training data: render simulated views as a COCO dataset, or check a dataset.
@@ -191,6 +222,19 @@ enum Command {
     /// Measure speed.
     #[command(subcommand)]
     Bench(BenchCommand),
+}
+
+#[derive(Subcommand)]
+enum EvalCommand {
+    /// Join the folders of a sharded run into the files the whole run writes.
+    Merge {
+        /// Shard output folders.
+        #[arg(required = true)]
+        dirs: Vec<PathBuf>,
+        /// Output folder.
+        #[arg(long)]
+        out: PathBuf,
+    },
 }
 
 #[derive(Subcommand)]
@@ -361,7 +405,7 @@ fn main() -> ExitCode {
             perception,
             model,
             out,
-        } => episode::Perception::parse(&perception)
+        } => ajar_eval::Perception::parse(&perception)
             .and_then(|p| demo::demo(seed, p, model.as_deref(), &out)),
         Command::Dataset {
             check: Some(DatasetCommand::Check { dir }),
@@ -377,24 +421,48 @@ fn main() -> ExitCode {
             None => Err(anyhow::anyhow!("ajar dataset: --out DIR is required")),
         },
         Command::Eval {
+            merge: Some(EvalCommand::Merge { dirs, out }),
+            ..
+        } => eval::merge(&dirs, &out),
+        Command::Eval {
+            merge: None,
+            suite,
             episodes,
             seed,
+            floor,
+            calibration_error,
+            depth_noise,
+            no_recoil,
             perception,
             model,
+            planner,
             no_contact_correction,
-            arm_only,
+            no_whole_body,
             no_look_again,
-            solver,
+            radius_error,
+            handle_error,
+            shard,
+            frames,
             out,
-        } => episode::Perception::parse(&perception).and_then(|perception| {
-            let condition = eval::Condition {
-                perception,
-                contact_correction: !no_contact_correction,
-                arm_only,
-                solver: parse_solver(&solver)?,
-                look_again: !no_look_again,
-            };
-            eval::eval(episodes, seed, &condition, model.as_deref(), &out)
+        } => eval::eval(&eval::EvalArgs {
+            suite,
+            episodes,
+            seed,
+            floor,
+            calibration_error,
+            depth_noise,
+            no_recoil,
+            perception,
+            model,
+            planner,
+            no_contact_correction,
+            no_whole_body,
+            no_look_again,
+            radius_error,
+            handle_error,
+            shard,
+            frames,
+            out,
         }),
         Command::Train {
             data,

@@ -26,7 +26,7 @@ use ajar_core::{ArticulationKind, Error, Result};
 use ajar_robot::{Configuration, DriverJoint, JointGoal, MoveOutcome, Robot, StretchModel};
 
 /// How the gripper closes the last gap to the front.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum TouchMotion {
     /// Extend the arm.

@@ -9,16 +9,22 @@
 //! [`open_front`] chains them into one attempt: perceive, plan, navigate, look again and replan
 //! (driving closer and looking once more while the plan still asks for a long drive), pre-grasp,
 //! touch, ease off and close (regrasping when the fingers met nothing), replan from the held
-//! handle, pull with base and joints moving together, with a stage and a reason for any failure.
+//! handle, pull with base and joints moving together, with a stage and a reason for any failure,
+//! and the time of each [`Step`] on the wall clock and the robot's. [`InjectedError`] perturbs
+//! what perception reports, for studies of how much error the rest tolerates.
 //!
 //! Not here: detection (the caller passes a detector), maps, or judging success (only the world
 //! knows how far the front opened; the simulator's episode does that).
 
 pub mod contact;
+pub mod inject;
 mod look;
 pub mod navigate;
 pub mod skill;
+pub mod timing;
 
 pub use contact::{correct_by_touch, CorrectionReport, CorrectionSettings, TouchMotion};
+pub use inject::InjectedError;
 pub use navigate::{navigate, NavigationReport, NavigationSettings};
 pub use skill::{open_front, Attempt, SkillSettings, Stage};
+pub use timing::{Step, StepTime};

@@ -2,7 +2,9 @@
 //!
 //! The first look takes the detection nearest the image centre (the head was aimed at the
 //! target); later looks take the detection most like what was seen before, moved into the current
-//! base frame, so a double door's twin a hand's width away is not taken for it.
+//! base frame, so a double door's twin a hand's width away is not taken for it. An injected
+//! error (for studies) is added to every sighting before the choice, so each look sees the same
+//! wrong front.
 
 use std::time::Duration;
 
@@ -11,6 +13,8 @@ use nalgebra::{Point3, Vector3};
 use ajar_core::{Articulation, Error, Result, RgbdFrame};
 use ajar_perception::{keypoint_inside, lift_ours, Detection, LiftSettings, Lifted};
 use ajar_robot::{DriverJoint, JointGoal, Robot, StretchModel};
+
+use crate::inject::InjectedError;
 
 /// What one look found.
 pub(crate) struct Sighting {
@@ -32,6 +36,7 @@ pub(crate) fn perceive<R: Robot>(
     model: &StretchModel,
     detect: &mut dyn FnMut(&mut R, &RgbdFrame) -> Result<Vec<Detection>>,
     expected: Option<&Articulation>,
+    injected: &InjectedError,
 ) -> Result<Sighting> {
     let frame = robot.camera_frame()?;
     let state = robot.joint_state()?;
@@ -54,9 +59,12 @@ pub(crate) fn perceive<R: Robot>(
         let Ok(lifted) = lift_ours(&[&frame.depth_mm], k, d, &settings) else {
             continue;
         };
-        let a = lifted
-            .articulation
-            .transformed(&base_from_camera, "base_link");
+        let a = injected.apply(
+            &lifted
+                .articulation
+                .transformed(&base_from_camera, "base_link"),
+            &Vector3::z_axis(),
+        );
         all.push(lifted);
         let score = match expected {
             Some(e) => resemblance(e, &a),

@@ -5,7 +5,7 @@
 use std::time::Duration;
 
 use nalgebra::Point3;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use ajar_core::{Articulation, BasePose, Primitive, Result, RgbdFrame};
 use ajar_perception::{Detection, Lifted};
@@ -13,11 +13,13 @@ use ajar_planning::{plan, Plan, PlanSettings};
 use ajar_robot::{Configuration, DriverJoint, JointGoal, MoveOutcome, Robot, StretchModel};
 
 use crate::contact::{correct_by_touch, CorrectionSettings, TouchMotion};
+use crate::inject::InjectedError;
 use crate::look::{head_at, perceive, Sighting};
 use crate::navigate::{navigate, NavigationSettings};
+use crate::timing::{Step, StepTime, Stopwatch};
 
 /// Where an attempt failed.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Stage {
     /// No usable detection or lifting failed.
@@ -71,6 +73,8 @@ pub struct SkillSettings {
     pub pull_increment_m: f64,
     /// Planning (solver, arm-only ablation); navigation is fixed by the skill where it replans.
     pub planning: PlanSettings,
+    /// Added to every sighting of the target (zero but in studies of error tolerance).
+    pub injected: InjectedError,
 }
 
 impl Default for SkillSettings {
@@ -91,6 +95,7 @@ impl Default for SkillSettings {
             look_again_beyond_m: 0.05,
             look_again_beyond_rad: 0.1,
             planning: PlanSettings::default(),
+            injected: InjectedError::default(),
         }
     }
 }
@@ -133,6 +138,8 @@ pub struct Attempt {
     pub grasp_tries: usize,
     /// How far the target had moved when seen again after navigating (m).
     pub look_again_shift_m: Option<f64>,
+    /// Time spent in each step reached, in order.
+    pub timings: Vec<StepTime>,
 }
 
 impl Attempt {
@@ -236,8 +243,20 @@ pub fn open_front<R: Robot>(
         look_again_shift_m: None,
         looks: 0,
         grasp_tries: 0,
+        timings: Vec::new(),
     };
-    if let Err(e) = run_stages(robot, model, detect, scene, settings, &mut attempt) {
+    let mut watch = Stopwatch::start(robot, Step::Perceive);
+    let result = run_stages(
+        robot,
+        model,
+        detect,
+        scene,
+        settings,
+        &mut attempt,
+        &mut watch,
+    );
+    watch.finish(robot, &mut attempt.timings);
+    if let Err(e) = result {
         attempt.stage = Some(Stage::Robot);
         attempt.reason = Some(e.to_string());
         // Leave the robot still; a second error here has nothing left to report to.
@@ -253,6 +272,7 @@ fn run_stages<R: Robot>(
     scene: &mut dyn FnMut(&mut R) -> Result<Vec<Primitive>>,
     settings: &SkillSettings,
     attempt: &mut Attempt,
+    watch: &mut Stopwatch,
 ) -> Result<()> {
     let timeout = Duration::from_secs_f64(settings.motion_timeout_s);
     // 1. Perceive from where the robot stands.
@@ -262,7 +282,7 @@ fn run_stages<R: Robot>(
         id,
         lifted,
         chosen,
-    } = match perceive(robot, model, detect, None) {
+    } = match perceive(robot, model, detect, None, &settings.injected) {
         Ok(x) => x,
         Err(e) => return attempt.fail(Stage::Perception, e.to_string()),
     };
@@ -272,6 +292,7 @@ fn run_stages<R: Robot>(
     attempt.first_target = Some(chosen);
     attempt.articulation = Some(articulation.clone());
     // 2. Plan, to know where to stand.
+    watch.next(robot, Step::Plan, &mut attempt.timings);
     let first = match plan(model, &articulation, &scene(robot)?, &settings.planning) {
         Ok(p) if p.success() => p,
         Ok(p) => {
@@ -291,6 +312,7 @@ fn run_stages<R: Robot>(
         Err(e) => return attempt.fail(Stage::Planning, e.to_string()),
     };
     // 3. Drive there, arm in.
+    watch.next(robot, Step::Navigate, &mut attempt.timings);
     robot.move_joints(
         &[
             JointGoal::to(DriverJoint::Arm, 0.0),
@@ -305,6 +327,7 @@ fn run_stages<R: Robot>(
     // 4. Look again where the handle should be and replan from where the robot stands. When
     //    that plan still drives the base far to its first waypoint (odometry drifts most over
     //    long drives), drive there and look once more.
+    watch.next(robot, Step::LookAgain, &mut attempt.timings);
     let mut expected = articulation.transformed(&nav.world_from_base().inverse(), "base_link");
     let mut looks = 0;
     let (seen, plan_here) = loop {
@@ -317,10 +340,13 @@ fn run_stages<R: Robot>(
                 .push(("after navigation".into(), robot.camera_frame()?));
             expected.clone()
         } else {
-            let (seen, frame) = match perceive(robot, model, detect, Some(&expected)) {
-                Ok(x) => (x.target, x.frame),
-                Err(e) => return attempt.fail(Stage::Perception, format!("after navigating: {e}")),
-            };
+            let (seen, frame) =
+                match perceive(robot, model, detect, Some(&expected), &settings.injected) {
+                    Ok(x) => (x.target, x.frame),
+                    Err(e) => {
+                        return attempt.fail(Stage::Perception, format!("after navigating: {e}"))
+                    }
+                };
             if looks == 1 {
                 attempt.frames.push(("after navigation".into(), frame));
                 attempt.look_again_shift_m =
@@ -371,6 +397,7 @@ fn run_stages<R: Robot>(
     let waypoints = plan_here.waypoints.clone();
     attempt.plan = Some(plan_here);
     // 5. Pre-grasp: base to the first waypoint's pose, wrist set, arm a little short.
+    watch.next(robot, Step::PreGrasp, &mut attempt.timings);
     let mut current = BasePose::default();
     let w0 = &waypoints[0];
     if let Err(e) = navigate(
@@ -411,6 +438,7 @@ fn run_stages<R: Robot>(
         .frames
         .push(("pre-grasp".into(), robot.camera_frame()?));
     // 6. The last centimetres by touch (or straight to the plan for the ablation).
+    watch.next(robot, Step::Touch, &mut attempt.timings);
     if settings.contact_correction {
         match correct_by_touch(robot, motion, arm_upper, &settings.correction) {
             Ok(report) => {
@@ -429,6 +457,7 @@ fn run_stages<R: Robot>(
     }
     // 7. Grasp: ease off the panel (fingers pressed on it stall as they close), close, and if
     //    the fingers met nothing, open, ease off a little more and try again (bounded).
+    watch.next(robot, Step::Grasp, &mut attempt.timings);
     let mut held = false;
     for try_ in 1..=settings.grasp_tries {
         if settings.contact_correction || try_ > 1 {
@@ -474,6 +503,7 @@ fn run_stages<R: Robot>(
     attempt.waypoints_executed = 1;
     // 8. Replan from where the hand actually holds the handle (touch moved it by centimetres):
     //    the handle is where the grasp centre is now, and the hinge moves with it.
+    watch.next(robot, Step::Pull, &mut attempt.timings);
     let state = robot.joint_state()?;
     let q_now = model.configuration_from_joint_state(&state, "joint state")?;
     let held =

@@ -93,4 +93,11 @@ pub trait Robot {
 
     /// Stops every motion now.
     fn stop(&mut self) -> Result<()>;
+
+    /// Seconds on the robot's own clock, for timing stages: simulated time in the simulator
+    /// (which runs faster or slower than the wall), `None` where the backend has no clock of its
+    /// own (then the wall clock is the robot's).
+    fn clock_s(&mut self) -> Option<f64> {
+        None
+    }
 }

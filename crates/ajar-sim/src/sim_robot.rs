@@ -435,6 +435,10 @@ impl Robot for SimRobot {
         self.last_velocity = Configuration::default();
         Ok(())
     }
+
+    fn clock_s(&mut self) -> Option<f64> {
+        Some(self.physics.time_s)
+    }
 }
 
 /// A base pose and lift height that put the grasp centre `gap` metres out along `normal` (a

@@ -292,15 +292,52 @@ pub fn depth_picture(view: &View) -> RgbImage {
     RgbImage::from_raw(h, w, upright(&grey, w, h, 3)).expect("rotation keeps the size")
 }
 
+/// What [`sample_view_with`] may fix; `None` and the defaults let the seed decide as
+/// [`sample_view`] does (the same seed then gives the same view, whatever is fixed).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ViewOptions {
+    /// The front to stand in front of (an index in [`Scene::fronts`] order).
+    pub target: Option<usize>,
+    /// Where to stand: distance (m), yaw offset (rad, positive = turned left), lateral shift
+    /// along the front (m); see [`place_facing`].
+    pub placement: Option<(f64, f64, f64)>,
+    /// Calibration error level (1 = a typical uncalibrated Stretch, 0 = perfect).
+    pub calibration_level: f64,
+    /// The sensor of this first view.
+    pub noise: SensorNoise,
+}
+
+impl Default for ViewOptions {
+    fn default() -> Self {
+        Self {
+            target: None,
+            placement: None,
+            calibration_level: 1.0,
+            noise: SensorNoise::REALISTIC,
+        }
+    }
+}
+
 /// A view as `ajar scene render` makes it: the robot ~1.5 m in front of a randomly chosen front
 /// with a handle, facing it straight, slightly left or slightly right, the head aimed at the handle,
 /// with a seeded calibration error, camera jitter and a realistic sensor.
 pub fn sample_view(scene: &Scene, seed: u64) -> Result<(View, Calibration)> {
+    sample_view_with(scene, seed, &ViewOptions::default())
+}
+
+/// [`sample_view`] with the target, the placement, the calibration error level or the sensor
+/// fixed. The seed's random draws are made whatever is fixed, so two calls that fix different
+/// things still share everything else (the camera, the direction of the calibration error).
+pub fn sample_view_with(
+    scene: &Scene,
+    seed: u64,
+    options: &ViewOptions,
+) -> Result<(View, Calibration)> {
     use rand::seq::SliceRandom;
     use rand::SeedableRng;
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed ^ 0x7669_6577);
     let intrinsics = crate::camera::d435_intrinsics(&mut rng);
-    let calibration = random_calibration_error(&mut rng, 1.0);
+    let calibration = random_calibration_error(&mut rng, options.calibration_level);
     let believed = StretchModel::builtin();
     let true_model = believed.with_calibration(&calibration)?;
     let joints = crate::world::initial_joints(scene);
@@ -313,6 +350,22 @@ pub fn sample_view(scene: &Scene, seed: u64) -> Result<(View, Calibration)> {
         .map(|t| t.index)
         .collect();
     candidates.shuffle(&mut rng);
+    if let Some(target) = options.target {
+        let truth = truths.get(target).ok_or_else(|| Error::Infeasible {
+            what: format!("placing the robot in scene {:?}", scene.name),
+            why: format!(
+                "there is no front {target} (the scene has {})",
+                truths.len()
+            ),
+        })?;
+        if truth.handle_orientation.is_none() {
+            return Err(Error::Infeasible {
+                what: format!("placing the robot in front of {}", truth.id),
+                why: "the front has no handle".into(),
+            });
+        }
+        candidates = vec![target];
+    }
     let mut last_error = None;
     for &target in &candidates {
         let distance = 1.5 + rng.random_range(-0.1..0.1);
@@ -322,6 +375,8 @@ pub fn sample_view(scene: &Scene, seed: u64) -> Result<(View, Calibration)> {
             _ => -rng.random_range(0.1..0.35),
         };
         let lateral = rng.random_range(-0.1..0.1);
+        let (distance, yaw_offset, lateral) =
+            options.placement.unwrap_or((distance, yaw_offset, lateral));
         match place_facing(
             scene, &truths, target, distance, yaw_offset, lateral, &believed,
         ) {
@@ -336,7 +391,7 @@ pub fn sample_view(scene: &Scene, seed: u64) -> Result<(View, Calibration)> {
                     &placement,
                     &true_model,
                     &intrinsics,
-                    &SensorNoise::REALISTIC,
+                    &options.noise,
                     &settings,
                     seed,
                     Some(target),

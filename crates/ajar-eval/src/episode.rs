@@ -1,0 +1,567 @@
+//! One simulated episode: a scene under a condition, the robot placed facing a front, one
+//! attempt of the skill, the outcome judged from the simulator's joint, and what perception got
+//! wrong judged from the simulator's truth.
+
+use std::time::Instant;
+
+use anyhow::{Context, Result};
+use nalgebra::Vector3;
+use rand::{Rng, SeedableRng};
+use serde::{Deserialize, Serialize};
+
+use ajar_control::{open_front, Attempt, InjectedError, Stage, StepTime, TouchMotion};
+use ajar_core::{Articulation, ArticulationKind, RgbdFrame};
+use ajar_perception::Detection;
+use ajar_robot::StretchModel;
+use ajar_sim::camera::SensorNoise;
+use ajar_sim::scene::FloorType;
+use ajar_sim::sim_robot::SimRobot;
+use ajar_sim::view::{sample_view_with, ViewOptions};
+use ajar_sim::world::{front_truths, initial_joints, FrontTruth};
+
+use crate::condition::{Condition, Injection, Perception};
+use crate::suite::EpisodeSpec;
+
+/// The detections an episode runs on: the simulator's labels, or a loaded detector.
+#[derive(Clone, Copy)]
+pub enum Detections<'a> {
+    /// Ground-truth 2-D labels.
+    Gt2d,
+    /// The learned detector and the device it runs on.
+    Model(&'a ajar_detector::Detector, &'a ajar_detector::Device),
+}
+
+impl Detections<'_> {
+    /// The tag recorded with each episode.
+    pub fn kind(&self) -> Perception {
+        match self {
+            Self::Gt2d => Perception::Gt2d,
+            Self::Model(..) => Perception::Model,
+        }
+    }
+}
+
+/// A door opened past this counts as open (the paper's criterion).
+pub const DOOR_OPEN_RAD: f64 = 60.0 * std::f64::consts::PI / 180.0;
+/// Waypoints that must be executed for a success (of 10).
+pub const WAYPOINTS_FOR_SUCCESS: usize = 7;
+/// A handle first believed farther than this from the truth (m) is a perception error (seen
+/// from 1.5 m through a typical calibration error, a correct detection is 2-8 cm off; looking
+/// again after navigating and touch take that out) ...
+pub const HANDLE_ERROR_LIMIT_M: f64 = 0.1;
+/// ... and so is a door radius off by more than this (m).
+pub const RADIUS_ERROR_LIMIT_M: f64 = 0.1;
+
+/// How what the skill believed of its target compares with the simulator's truth (both in the
+/// frame where the robot started).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BeliefCheck {
+    /// The articulation type was right.
+    pub kind_correct: bool,
+    /// The handle orientation was right.
+    pub orientation_correct: bool,
+    /// Distance from the believed handle to the true one (m).
+    pub handle_error_m: f64,
+    /// Believed minus true radius (m), for doors believed and true.
+    pub radius_error_m: Option<f64>,
+    /// Angle between the believed and the true outward normal (degrees).
+    pub normal_error_deg: f64,
+}
+
+impl BeliefCheck {
+    /// Whether perception was wrong enough to explain a failure.
+    pub fn wrong(&self) -> bool {
+        !self.kind_correct
+            || !self.orientation_correct
+            || self.handle_error_m > HANDLE_ERROR_LIMIT_M
+            || self
+                .radius_error_m
+                .is_some_and(|e| e.abs() > RADIUS_ERROR_LIMIT_M)
+    }
+}
+
+/// Why an episode failed, by root cause: perception when what the skill believed was wrong
+/// (whatever stage then failed), else the stage that failed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Cause {
+    /// No usable detection, or a wrong type, orientation, handle or radius.
+    Perception,
+    /// No plan reaching 7 of 10 waypoints.
+    Planning,
+    /// The base could not get there (carpet).
+    Navigation,
+    /// Touch found nothing.
+    Contact,
+    /// The gripper closed on nothing.
+    Grasp,
+    /// The handle slipped out, or the front stopped following.
+    Pull,
+    /// A command refused as outside the robot's limits.
+    Robot,
+}
+
+/// What one episode did: a line of `episodes.jsonl`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EpisodeRecord {
+    /// Position in the run (spec-major over the injected errors); shards keep it.
+    pub index: usize,
+    /// The suite's episode id (with the injected errors, when swept).
+    pub id: String,
+    /// The spec's id.
+    pub object: String,
+    /// Episode seed.
+    pub seed: u64,
+    /// Kind of place.
+    pub environment: String,
+    /// Where the scene came from.
+    pub source: String,
+    /// The front the skill chose to open, and is judged on.
+    pub target: String,
+    /// The front the robot was placed facing (its head aimed at that handle).
+    pub aimed_target: String,
+    /// Its articulation type.
+    pub kind: ArticulationKind,
+    /// The floor the base drove on.
+    pub floor: FloorType,
+    /// Injected radius error (m).
+    pub radius_error_m: f64,
+    /// Injected handle position error (m).
+    pub handle_error_m: f64,
+    /// At least 7 waypoints executed, and a door opened past 60 degrees.
+    pub success: bool,
+    /// Waypoints executed (of 10).
+    pub waypoints_executed: usize,
+    /// The front's final opening from the simulator's joint (m for drawers, degrees for doors).
+    pub opening: f64,
+    /// `m` or `deg`.
+    pub opening_unit: String,
+    /// Where it failed: the skill's stage, or `pull` when every waypoint ran but the door did not
+    /// open far enough.
+    pub stage: Option<Stage>,
+    /// Why it failed, by root cause.
+    pub cause: Option<Cause>,
+    /// Why, in words.
+    pub reason: Option<String>,
+    /// Where the detections came from.
+    pub perception: Perception,
+    /// What the skill first believed of its target, against the truth (`None` when nothing
+    /// was perceived).
+    pub belief: Option<BeliefCheck>,
+    /// How touch closed the last gap: by extending the arm or turning the base.
+    pub touch_motion: Option<TouchMotion>,
+    /// Touch found the front after this much extension (m) ...
+    pub contact_extension_m: Option<f64>,
+    /// ... and this much base turn (degrees).
+    pub contact_turn_deg: Option<f64>,
+    /// Looks (perceive and replan) before the pre-grasp.
+    pub looks: usize,
+    /// Gripper closes it took to hold the handle (0 when it never got that far).
+    pub grasp_tries: usize,
+    /// How far the target had moved in the robot's view after navigating (m).
+    pub look_again_shift_m: Option<f64>,
+    /// Commands the simulated robot refused as outside its limits.
+    pub limit_violations: Vec<String>,
+    /// Simulated motion time (s).
+    pub motion_time_s: f64,
+    /// Time per step (wall and simulated).
+    pub timings: Vec<StepTime>,
+    /// Wall time of the episode (s); the only field that differs between two runs.
+    pub wall_s: f64,
+}
+
+/// A finished episode.
+pub struct Episode {
+    /// The attempt with its frames and plan.
+    pub attempt: Attempt,
+    /// The robot and world as the attempt left them.
+    pub robot: SimRobot,
+    /// The outcome.
+    pub record: EpisodeRecord,
+}
+
+fn gt_detections(robot: &mut SimRobot, _frame: &RgbdFrame) -> ajar_core::Result<Vec<Detection>> {
+    let labels = robot.current_labels();
+    labels
+        .objects
+        .iter()
+        .map(|o| {
+            Ok(Detection {
+                kind: o.kind,
+                mask: ajar_core::mask::decode_rle(&o.mask_rle, &o.id)?,
+                handle_px: o.handle_px,
+                handle_orientation: o.handle_orientation,
+                score: 1.0,
+                id: Some(o.id.clone()),
+            })
+        })
+        .collect()
+}
+
+/// The direction of an injected handle error, in the handle frame: uniform on the sphere, from
+/// the episode's seed (the same for every magnitude of a sweep).
+pub fn handle_error_direction(seed: u64) -> Vector3<f64> {
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed ^ 0x6861_6e64_6c65);
+    let z: f64 = rng.random_range(-1.0..1.0);
+    let phi: f64 = rng.random_range(0.0..std::f64::consts::TAU);
+    let r = (1.0 - z * z).sqrt();
+    Vector3::new(r * phi.cos(), r * phi.sin(), z)
+}
+
+/// `believed` (start base frame) against the truth (room frame), the robot having started at
+/// `start` in the room.
+fn check_belief(
+    believed: &Articulation,
+    truth: &FrontTruth,
+    start: &ajar_core::BasePose,
+) -> BeliefCheck {
+    let base_from_room = start.world_from_base().inverse();
+    let handle = base_from_room * truth.handle_room;
+    let normal = base_from_room.rotation * truth.normal_room;
+    let orientation_correct = match (truth.handle_orientation, believed.handle_orientation) {
+        (Some(t), b) => t == b,
+        (None, _) => true,
+    };
+    let radius_error_m = match (believed.radius, truth.radius) {
+        (Some(b), Some(t)) if believed.kind == truth.kind => Some(b - t),
+        _ => None,
+    };
+    BeliefCheck {
+        kind_correct: believed.kind == truth.kind,
+        orientation_correct,
+        handle_error_m: (believed.handle_position - handle).norm(),
+        radius_error_m,
+        normal_error_deg: believed
+            .surface_normal
+            .dot(&normal)
+            .clamp(-1.0, 1.0)
+            .acos()
+            .to_degrees(),
+    }
+}
+
+/// What one run of an episode is: its spec, its place in the run and the errors injected.
+#[derive(Debug, Clone, Copy)]
+pub struct EpisodeRun<'a> {
+    /// The spec.
+    pub spec: &'a EpisodeSpec,
+    /// Position in the run.
+    pub index: usize,
+    /// The injected errors.
+    pub injection: Injection,
+    /// Whether the run sweeps errors (then ids carry them).
+    pub swept: bool,
+}
+
+/// Runs one episode under `condition`.
+pub fn run_episode(
+    run: &EpisodeRun,
+    condition: &Condition,
+    perception: Detections,
+) -> Result<Episode> {
+    run_episode_with(run, condition, perception, |_| {})
+}
+
+/// [`run_episode`] with a change to the simulated world before the attempt (a slippery
+/// gripper, a stiffer spring): for tests and studies of one factor.
+pub fn run_episode_with(
+    run: &EpisodeRun,
+    condition: &Condition,
+    perception: Detections,
+    change: impl FnOnce(&mut SimRobot),
+) -> Result<Episode> {
+    let start = Instant::now();
+    let spec = run.spec;
+    let seed = spec.seed;
+    let mut scene = spec.scene.clone();
+    condition.apply_to_scene(&mut scene);
+    let floor = scene.room.floor;
+    let target = match &spec.target {
+        Some(id) => Some(
+            scene
+                .fronts()
+                .position(|(_, f)| &f.id == id)
+                .with_context(|| format!("{}: the scene has no front {id}", spec.id))?,
+        ),
+        None => None,
+    };
+    let noise = SensorNoise {
+        depth_noise: SensorNoise::REALISTIC.depth_noise * condition.depth_noise,
+        holes: SensorNoise::REALISTIC.holes * condition.depth_noise,
+        ..SensorNoise::REALISTIC
+    };
+    let options = ViewOptions {
+        target,
+        placement: spec.placement,
+        calibration_level: condition.calibration_error,
+        noise,
+    };
+    let (view, calibration) = sample_view_with(&scene, seed, &options)
+        .with_context(|| format!("{}: placing the robot (seed {seed})", spec.id))?;
+    let aimed = view
+        .labels
+        .target
+        .clone()
+        .with_context(|| format!("{}: the scene has no target", spec.id))?;
+    let believed = StretchModel::builtin();
+    let true_model = believed.with_calibration(&calibration)?;
+    let truths = front_truths(&scene, &initial_joints(&scene));
+    let mut robot = SimRobot::new(
+        scene,
+        true_model,
+        believed.clone(),
+        view.intrinsics.clone(),
+        view.placement.base,
+        view.placement.joints,
+        seed,
+    );
+    robot.noise = noise;
+    change(&mut robot);
+    let mut detect = |robot: &mut SimRobot, frame: &RgbdFrame| match perception {
+        Detections::Gt2d => gt_detections(robot, frame),
+        Detections::Model(detector, device) => {
+            let k = &frame.intrinsics;
+            Ok(ajar_detector::detections::detect_raw_frame(
+                detector,
+                &frame.rgb,
+                k.width as usize,
+                k.height as usize,
+                device,
+            ))
+        }
+    };
+    let injected = InjectedError {
+        radius_m: run.injection.radius_error_m,
+        handle_offset_m: handle_error_direction(seed) * run.injection.handle_error_m,
+    };
+    let settings = condition.skill_settings(injected);
+    let attempt = open_front(
+        &mut robot,
+        &believed,
+        &mut detect,
+        &mut |r: &mut SimRobot| Ok(r.planning_scene_in_base(3.0)),
+        &settings,
+    );
+    // Judged on the front the skill chose to open (the detection nearest the image centre):
+    // beside a double door's twin, calibration error can put the other handle there.
+    let chosen = attempt.target_detection.clone().unwrap_or(aimed.clone());
+    let target = robot
+        .scene()
+        .fronts()
+        .position(|(_, f)| f.id == chosen)
+        .with_context(|| format!("{}: front {chosen} missing", spec.id))?;
+    let kind = ajar_sim::world::articulation_kind(
+        robot
+            .scene()
+            .fronts()
+            .nth(target)
+            .context("target front missing")?
+            .1,
+    );
+    let opening = robot.physics.state[target].q;
+    let door = kind != ArticulationKind::Drawer;
+    let executed = attempt.waypoints_executed >= WAYPOINTS_FOR_SUCCESS;
+    let success = executed && (!door || opening > DOOR_OPEN_RAD);
+    let (stage, reason) = match (attempt.stage, &attempt.reason) {
+        (Some(stage), reason) => (Some(stage), reason.clone()),
+        (None, _) if success => (None, None),
+        (None, _) => (
+            Some(Stage::Pull),
+            Some(format!(
+                "every waypoint ran but the door opened only {:.0} degrees",
+                opening.to_degrees()
+            )),
+        ),
+    };
+    let belief = attempt
+        .articulation
+        .as_ref()
+        .map(|a| check_belief(a, &truths[target], &view.placement.base));
+    let cause = stage.map(|stage| match stage {
+        _ if belief.as_ref().is_some_and(BeliefCheck::wrong) => Cause::Perception,
+        Stage::Perception => Cause::Perception,
+        Stage::Planning => Cause::Planning,
+        Stage::Navigation => Cause::Navigation,
+        Stage::Contact => Cause::Contact,
+        Stage::Grasp => Cause::Grasp,
+        Stage::Pull => Cause::Pull,
+        Stage::Robot => Cause::Robot,
+    });
+    let id = if run.swept {
+        format!(
+            "{}-r{:.0}cm-h{:.0}cm",
+            spec.id,
+            run.injection.radius_error_m * 100.0,
+            run.injection.handle_error_m * 100.0
+        )
+    } else {
+        spec.id.clone()
+    };
+    let record = EpisodeRecord {
+        index: run.index,
+        id,
+        object: spec.id.clone(),
+        seed,
+        environment: spec.environment.clone(),
+        source: spec.source.clone(),
+        target: chosen,
+        aimed_target: aimed,
+        kind,
+        floor,
+        radius_error_m: run.injection.radius_error_m,
+        handle_error_m: run.injection.handle_error_m,
+        success,
+        waypoints_executed: attempt.waypoints_executed,
+        opening: if door { opening.to_degrees() } else { opening },
+        opening_unit: if door { "deg" } else { "m" }.into(),
+        stage,
+        cause,
+        reason,
+        perception: perception.kind(),
+        belief,
+        touch_motion: attempt.touch_motion,
+        contact_extension_m: attempt.contact_extension_m,
+        contact_turn_deg: attempt.contact_turn_rad.map(f64::to_degrees),
+        looks: attempt.looks,
+        grasp_tries: attempt.grasp_tries,
+        look_again_shift_m: attempt.look_again_shift_m,
+        limit_violations: robot.violations.clone(),
+        motion_time_s: robot.motion_time_s,
+        timings: attempt.timings.clone(),
+        wall_s: start.elapsed().as_secs_f64(),
+    };
+    Ok(Episode {
+        attempt,
+        robot,
+        record,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::suite::Suite;
+
+    fn gt2d_condition() -> Condition {
+        Condition {
+            perception: Perception::Gt2d,
+            model: None,
+            ..Condition::default()
+        }
+    }
+
+    fn gt2d(seed: u64) -> EpisodeRecord {
+        let suite = Suite::build("large", Some(1), Some(seed)).unwrap();
+        let run = EpisodeRun {
+            spec: &suite.specs[0],
+            index: 0,
+            injection: Injection::default(),
+            swept: false,
+        };
+        run_episode(&run, &gt2d_condition(), Detections::Gt2d)
+            .unwrap()
+            .record
+    }
+
+    #[test]
+    fn whole_attempts_stay_inside_the_robots_limits() {
+        // Drawers and doors, tile, wood and carpet: every command of every stage is checked by
+        // the simulated robot against joint ranges, speeds and effort thresholds.
+        for seed in [3, 12, 31, 40, 57] {
+            let r = gt2d(seed);
+            assert!(
+                r.limit_violations.is_empty(),
+                "seed {seed}: {:?}",
+                r.limit_violations
+            );
+            assert_ne!(r.stage, Some(Stage::Robot), "seed {seed}: {:?}", r.reason);
+            // Every step reached is timed, in order, on both clocks; a pull takes a while.
+            assert_eq!(r.timings[0].step, ajar_control::Step::Perceive);
+            assert!(
+                r.timings.windows(2).all(|w| w[0].step < w[1].step),
+                "{:?}",
+                r.timings
+            );
+            assert!(r
+                .timings
+                .iter()
+                .all(|t| t.robot_s.is_some_and(|s| s >= 0.0)));
+            if r.waypoints_executed >= WAYPOINTS_FOR_SUCCESS {
+                let pull = r.timings.last().unwrap();
+                assert_eq!(pull.step, ajar_control::Step::Pull);
+                assert!(pull.robot_s.unwrap() > 1.0, "seed {seed}: {pull:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn a_slipping_grasp_is_a_failure_at_the_grasp_or_the_pull() {
+        // Seed 5 opens its drawer (pulled along the fingers, held by friction alone) with the
+        // normal gripper ...
+        let normal = gt2d(5);
+        assert!(
+            normal.success && normal.kind == ArticulationKind::Drawer,
+            "{normal:?}"
+        );
+        let belief = normal.belief.clone().unwrap();
+        assert!(!belief.wrong(), "{belief:?}");
+        // ... and with pads that barely grip, the handle slides out: never a success.
+        let suite = Suite::build("large", Some(1), Some(5)).unwrap();
+        let run = EpisodeRun {
+            spec: &suite.specs[0],
+            index: 0,
+            injection: Injection::default(),
+            swept: false,
+        };
+        let slippery = run_episode_with(&run, &gt2d_condition(), Detections::Gt2d, |r| {
+            r.physics.params.pad_friction = 0.02
+        })
+        .unwrap()
+        .record;
+        assert!(!slippery.success, "{slippery:?}");
+        assert!(
+            matches!(slippery.stage, Some(Stage::Grasp | Stage::Pull)),
+            "{slippery:?}"
+        );
+        assert_eq!(slippery.cause.map(|c| c != Cause::Perception), Some(true));
+        assert!(slippery.waypoints_executed < 7, "{slippery:?}");
+        assert!(slippery.opening < normal.opening / 2.0, "{slippery:?}");
+    }
+
+    #[test]
+    fn an_injected_handle_error_shows_in_the_belief_check() {
+        let suite = Suite::build("large", Some(1), Some(5)).unwrap();
+        let run = EpisodeRun {
+            spec: &suite.specs[0],
+            index: 0,
+            injection: Injection {
+                radius_error_m: 0.0,
+                handle_error_m: 0.2,
+            },
+            swept: true,
+        };
+        let r = run_episode(&run, &gt2d_condition(), Detections::Gt2d)
+            .unwrap()
+            .record;
+        let belief = r.belief.clone().unwrap();
+        // Perception's own error is a few centimetres; 20 cm were added.
+        assert!((0.15..0.25).contains(&belief.handle_error_m), "{belief:?}");
+        assert!(belief.wrong());
+        assert_eq!(r.id, "seed-5-r0cm-h20cm");
+        if !r.success {
+            assert_eq!(r.cause, Some(Cause::Perception), "{r:?}");
+        }
+    }
+
+    #[test]
+    fn handle_error_directions_are_unit_and_seeded() {
+        for seed in 0..50 {
+            let d = handle_error_direction(seed);
+            assert!((d.norm() - 1.0).abs() < 1e-12);
+            assert_eq!(d, handle_error_direction(seed));
+        }
+        assert_ne!(handle_error_direction(1), handle_error_direction(2));
+    }
+}

@@ -1,0 +1,286 @@
+//! Running a study: every episode of a suite under a condition (once per injected-error
+//! combination), in parallel, optionally one shard of it, into a folder of `summary.json`,
+//! `episodes.jsonl`, `report.html` and `episodes/<id>/`; and merging shards back into the files
+//! the whole run would have written.
+//!
+//! Each episode is a pure function of its spec, its injected errors and the condition (all
+//! randomness comes from the episode's seed), so the records do not depend on the thread count,
+//! the shard split or the order episodes finish in; only wall times do.
+
+use std::io::Write as _;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use anyhow::{bail, Context, Result};
+use rayon::prelude::*;
+
+use ajar_robot::Robot as _;
+
+use crate::condition::Condition;
+use crate::episode::{run_episode, Detections, EpisodeRecord, EpisodeRun};
+use crate::frames::{write_episode_frames, FrameKeeping};
+use crate::report::report;
+use crate::suite::Suite;
+use crate::summary::{summarise, Summary};
+
+/// One slice of a run: episode `k` belongs to shard `k % count`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Shard {
+    /// This shard, from 0.
+    pub index: usize,
+    /// Shards in all.
+    pub count: usize,
+}
+
+impl Shard {
+    /// Parses `--shard i/n` (0 <= i < n).
+    pub fn parse(text: &str) -> Result<Shard> {
+        let (i, n) = text
+            .split_once('/')
+            .with_context(|| format!("--shard: {text:?} is not i/n (e.g. 0/4)"))?;
+        let index: usize = i
+            .trim()
+            .parse()
+            .with_context(|| format!("--shard: {i:?} in {text:?} is not a shard number"))?;
+        let count: usize = n
+            .trim()
+            .parse()
+            .with_context(|| format!("--shard: {n:?} in {text:?} is not a shard count"))?;
+        if count == 0 || index >= count {
+            bail!("--shard: {text:?} needs 0 <= i < n");
+        }
+        Ok(Shard { index, count })
+    }
+}
+
+/// How a run runs.
+#[derive(Debug, Clone, Copy)]
+pub struct RunOptions {
+    /// Only this slice.
+    pub shard: Option<Shard>,
+    /// What of the camera to keep.
+    pub frames: FrameKeeping,
+}
+
+/// Every run of an episode under `condition`, in index order.
+fn episode_runs<'a>(suite: &'a Suite, condition: &Condition) -> Vec<EpisodeRun<'a>> {
+    let injections = condition.injections();
+    let swept = injections.len() > 1;
+    suite
+        .specs
+        .iter()
+        .flat_map(|spec| injections.iter().map(move |&injection| (spec, injection)))
+        .enumerate()
+        .map(|(index, (spec, injection))| EpisodeRun {
+            spec,
+            index,
+            injection,
+            swept,
+        })
+        .collect()
+}
+
+fn write_outputs(
+    out: &Path,
+    summary: &Summary,
+    records: &[EpisodeRecord],
+    frames: FrameKeeping,
+) -> Result<()> {
+    let path = out.join("episodes.jsonl");
+    let mut file = std::io::BufWriter::new(
+        std::fs::File::create(&path).with_context(|| format!("creating {}", path.display()))?,
+    );
+    for r in records {
+        writeln!(file, "{}", serde_json::to_string(r)?)?;
+    }
+    file.flush()?;
+    std::fs::write(
+        out.join("summary.json"),
+        serde_json::to_string_pretty(summary)? + "\n",
+    )?;
+    std::fs::write(
+        out.join("report.html"),
+        report(
+            summary,
+            records,
+            frames != FrameKeeping::None,
+            frames == FrameKeeping::All,
+        ),
+    )?;
+    Ok(())
+}
+
+/// Runs `suite` under `condition` into `out`; `progress` hears of each finished episode.
+pub fn run(
+    suite: &Suite,
+    condition: &Condition,
+    detections: Detections,
+    options: &RunOptions,
+    out: &Path,
+    progress: &(dyn Fn(&EpisodeRecord) + Sync),
+) -> Result<Summary> {
+    condition.validate()?;
+    let start = Instant::now();
+    let runs: Vec<EpisodeRun> = episode_runs(suite, condition)
+        .into_iter()
+        .filter(|r| options.shard.is_none_or(|s| r.index % s.count == s.index))
+        .collect();
+    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    let results: Vec<Result<EpisodeRecord>> = runs
+        .par_iter()
+        .map(|run| {
+            let mut episode = run_episode(run, condition, detections)
+                .with_context(|| format!("episode {}", run.spec.id))?;
+            if options.frames != FrameKeeping::None {
+                let ended = episode
+                    .attempt
+                    .frames
+                    .last()
+                    .is_some_and(|(label, _)| label == "after the pull");
+                if !ended {
+                    let frame = episode.robot.camera_frame()?;
+                    episode.attempt.frames.push(("end".into(), frame));
+                }
+                write_episode_frames(
+                    &out.join("episodes").join(&episode.record.id),
+                    &episode.record,
+                    &episode.attempt.frames,
+                    options.frames,
+                )?;
+            }
+            progress(&episode.record);
+            Ok(episode.record)
+        })
+        .collect();
+    let records = results.into_iter().collect::<Result<Vec<_>>>()?;
+    let summary = summarise(
+        &suite.info(),
+        condition,
+        options.shard.map(|s| format!("{}/{}", s.index, s.count)),
+        &records,
+        start.elapsed().as_secs_f64(),
+    );
+    write_outputs(out, &summary, &records, options.frames)?;
+    Ok(summary)
+}
+
+fn read_run(dir: &Path) -> Result<(Summary, Vec<EpisodeRecord>)> {
+    let path = dir.join("summary.json");
+    let text =
+        std::fs::read_to_string(&path).with_context(|| format!("reading {}", path.display()))?;
+    let summary: Summary = serde_json::from_str(&text)
+        .with_context(|| format!("{}: not an ajar eval summary", path.display()))?;
+    let path = dir.join("episodes.jsonl");
+    let text =
+        std::fs::read_to_string(&path).with_context(|| format!("reading {}", path.display()))?;
+    let records = text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| !l.trim().is_empty())
+        .map(|(k, l)| {
+            serde_json::from_str(l).with_context(|| {
+                format!("{} line {}: not an episode record", path.display(), k + 1)
+            })
+        })
+        .collect::<Result<Vec<EpisodeRecord>>>()?;
+    Ok((summary, records))
+}
+
+fn copy_dir(from: &Path, to: &Path) -> Result<()> {
+    std::fs::create_dir_all(to).with_context(|| format!("creating {}", to.display()))?;
+    for entry in std::fs::read_dir(from).with_context(|| format!("reading {}", from.display()))? {
+        let entry = entry?;
+        let target = to.join(entry.file_name());
+        if entry.file_type()?.is_dir() {
+            copy_dir(&entry.path(), &target)?;
+        } else {
+            std::fs::copy(entry.path(), &target)
+                .with_context(|| format!("copying {}", entry.path().display()))?;
+        }
+    }
+    Ok(())
+}
+
+/// Joins the outputs of a run's shards (in `dirs`) into `out`: the same `summary.json`,
+/// `episodes.jsonl` and `report.html` the unsharded run writes (wall times aside), and the
+/// episodes' frames copied over.
+pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Summary> {
+    let Some(first_dir) = dirs.first() else {
+        bail!("ajar eval merge: name the shard folders to merge");
+    };
+    let (first, _) = read_run(first_dir)?;
+    let mut records: Vec<EpisodeRecord> = Vec::new();
+    let mut wall_s = 0.0;
+    let mut strips = false;
+    let mut pages = false;
+    for dir in dirs {
+        let (summary, mut shard_records) = read_run(dir)?;
+        if summary.suite != first.suite || summary.condition != first.condition {
+            bail!(
+                "{} ran another suite or condition than {}: they are not shards of one run",
+                dir.display(),
+                first_dir.display()
+            );
+        }
+        wall_s += summary.wall_s;
+        let episodes = dir.join("episodes");
+        for r in &shard_records {
+            if let Some(other) = records.iter().find(|o| o.index == r.index) {
+                bail!(
+                    "episode {} (index {}) is in {} and in another shard ({})",
+                    r.id,
+                    r.index,
+                    dir.display(),
+                    other.id
+                );
+            }
+            let frames = episodes.join(&r.id);
+            if frames.is_dir() {
+                strips |= frames.join("strip.png").is_file();
+                pages |= frames.join("index.html").is_file();
+                let target = out.join("episodes").join(&r.id);
+                if frames != target {
+                    copy_dir(&frames, &target)?;
+                }
+            }
+        }
+        records.append(&mut shard_records);
+    }
+    let expected = first.suite.objects
+        * first.condition.radius_error_m.len()
+        * first.condition.handle_error_m.len();
+    if records.len() != expected {
+        let missing: Vec<usize> = (0..expected)
+            .filter(|k| !records.iter().any(|r| r.index == *k))
+            .take(5)
+            .collect();
+        bail!(
+            "the shards hold {} of the run's {expected} episodes (missing indices {missing:?}...): is a shard missing?",
+            records.len()
+        );
+    }
+    records.sort_by_key(|r| r.index);
+    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    let summary = summarise(&first.suite, &first.condition, None, &records, wall_s);
+    let frames = match (strips, pages) {
+        (_, true) => FrameKeeping::All,
+        (true, false) => FrameKeeping::Strip,
+        _ => FrameKeeping::None,
+    };
+    write_outputs(out, &summary, &records, frames)?;
+    Ok(summary)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shards_parse_and_bad_ones_say_why() {
+        assert_eq!(Shard::parse("1/4").unwrap(), Shard { index: 1, count: 4 });
+        for bad in ["4/4", "1", "a/2", "0/0"] {
+            let e = Shard::parse(bad).unwrap_err();
+            assert!(format!("{e:#}").contains("--shard"), "{bad}: {e:#}");
+        }
+    }
+}

@@ -1,0 +1,421 @@
+//! Suites: the lists of episodes a study runs.
+//!
+//! - `paper31`: 31 objects in 13 rooms of the paper's kinds (offices, classrooms, apartments,
+//!   office kitchenettes, lounges), 11 drawers, 11 left- and 9 right-hinged doors, the robot
+//!   1.5 m in front of each, facing it straight, slightly left or slightly right. Rooms come
+//!   from seeds reserved for it ([`PAPER31_SEED`], inside the evaluation range the detector's
+//!   training refuses); nothing was tuned on them.
+//! - `large`: `N` generated rooms from a first seed (default: the first evaluation seed), the
+//!   target and the robot's placement drawn from each seed (as `ajar scene render` does).
+//! - `dir:PATH`: every scene file (`.json`, `.toml`) in a folder as it is, and every URDF object
+//!   (`.urdf`) placed against a wall of a generated room.
+//!
+//! A suite is built once, before any episode runs, so a bad file fails the run at the start
+//! with its name.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{bail, Context, Result};
+use rand::seq::SliceRandom;
+use rand::SeedableRng;
+use serde::{Deserialize, Serialize};
+
+use ajar_core::ArticulationKind;
+use ajar_robot::StretchModel;
+use ajar_sim::generate::{generate, GenerateParams};
+use ajar_sim::scene::{Environment, Scene, UnitPose};
+use ajar_sim::view::{handle_height_range, place_facing};
+use ajar_sim::world::{front_truths, initial_joints, FrontTruth};
+
+/// First seed of the paper31 rooms (and, from `PAPER31_SEED + 50_000`, of its episodes).
+pub const PAPER31_SEED: u64 = 2_000_000;
+/// Default first seed of `large`: the first room the detector was never trained on.
+pub const LARGE_SEED: u64 = ajar_sim::dataset::EVALUATION_SEEDS_FROM;
+/// How far the robot stands from each paper31 object (m), as in the paper.
+pub const PAPER31_DISTANCE_M: f64 = 1.5;
+/// The yaw offsets of the paper31 placements, cycled: straight, slightly left, slightly right.
+pub const PAPER31_YAW_OFFSETS: [f64; 3] = [0.0, 0.2, -0.2];
+
+use ArticulationKind::{Drawer as D, LeftHinged as L, RightHinged as R};
+
+/// The paper31 rooms: the paper's kind of place, the generator that builds it, the objects.
+const PAPER31_ROOMS: [(&str, Environment, &[ArticulationKind]); 13] = [
+    // The generator's offices hold filing cabinets and desks: drawers only.
+    ("office", Environment::Office, &[D, D, D]),
+    ("office", Environment::Office, &[D, D]),
+    ("office", Environment::Office, &[D, D]),
+    ("classroom", Environment::Classroom, &[L, R, D]),
+    ("classroom", Environment::Classroom, &[L, R]),
+    ("apartment", Environment::Kitchen, &[D, L, R]),
+    ("apartment", Environment::Bedroom, &[D, L]),
+    ("apartment", Environment::Kitchen, &[L, R]),
+    ("kitchenette", Environment::Kitchen, &[L, R, D]),
+    ("kitchenette", Environment::Kitchen, &[L, R]),
+    ("kitchenette", Environment::Kitchen, &[R, L]),
+    ("lounge", Environment::Lounge, &[L, R, L]),
+    ("lounge", Environment::Lounge, &[R, L]),
+];
+
+/// Room seeds tried per paper31 room before giving up.
+const ROOM_TRIES: u64 = 200;
+
+/// One episode to run: a scene, what to open in it, and the seed of everything random.
+#[derive(Debug, Clone)]
+pub struct EpisodeSpec {
+    /// Unique within the suite, safe as a folder name.
+    pub id: String,
+    /// Seed of the episode's calibration error, camera, sensor noise and (when not fixed) target
+    /// and placement.
+    pub seed: u64,
+    /// The kind of place, as reported (the paper's words for paper31).
+    pub environment: String,
+    /// Where the scene came from.
+    pub source: String,
+    /// The world.
+    pub scene: Scene,
+    /// The front to face; `None` lets the seed choose among the reachable fronts with handles.
+    pub target: Option<String>,
+    /// Distance (m), yaw offset (rad), lateral shift (m); `None` lets the seed choose.
+    pub placement: Option<(f64, f64, f64)>,
+}
+
+/// A named list of episodes.
+#[derive(Debug, Clone)]
+pub struct Suite {
+    /// As given on the command line (`paper31`, `large`, `dir:PATH`).
+    pub name: String,
+    /// First seed.
+    pub seed: u64,
+    /// The episodes.
+    pub specs: Vec<EpisodeSpec>,
+}
+
+/// What `summary.json` records of the suite.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SuiteInfo {
+    /// Its name.
+    pub name: String,
+    /// First seed.
+    pub seed: u64,
+    /// Objects (episodes per injected-error combination).
+    pub objects: usize,
+    /// Distinct scenes.
+    pub scenes: usize,
+}
+
+impl Suite {
+    /// Builds the suite `name` (`paper31`, `large`, `dir:PATH`); `episodes` and `seed` are for
+    /// `large` (and `seed` for the rooms `dir:` places URDF objects in).
+    pub fn build(name: &str, episodes: Option<usize>, seed: Option<u64>) -> Result<Suite> {
+        if let Some(path) = name.strip_prefix("dir:") {
+            let seed = seed.unwrap_or(LARGE_SEED);
+            return Ok(Suite {
+                name: name.to_string(),
+                seed,
+                specs: dir_suite(Path::new(path), seed)?,
+            });
+        }
+        match name {
+            "paper31" => {
+                if episodes.is_some() || seed.is_some() {
+                    bail!("--suite paper31 is a fixed list: --episodes and --seed do not apply");
+                }
+                Ok(Suite {
+                    name: name.into(),
+                    seed: PAPER31_SEED,
+                    specs: paper31()?,
+                })
+            }
+            "large" => {
+                let n = episodes.unwrap_or(300);
+                if n == 0 {
+                    bail!("--episodes: must be at least 1");
+                }
+                let seed = seed.unwrap_or(LARGE_SEED);
+                Ok(Suite {
+                    name: name.into(),
+                    seed,
+                    specs: (0..n as u64).map(|k| large_spec(seed + k)).collect(),
+                })
+            }
+            other => bail!(
+                "--suite: unknown suite {other:?}; use paper31, large (with --episodes N) or dir:PATH"
+            ),
+        }
+    }
+
+    /// What `summary.json` records of it.
+    pub fn info(&self) -> SuiteInfo {
+        let mut scenes: Vec<&str> = self.specs.iter().map(|s| s.source.as_str()).collect();
+        scenes.sort_unstable();
+        scenes.dedup();
+        SuiteInfo {
+            name: self.name.clone(),
+            seed: self.seed,
+            objects: self.specs.len(),
+            scenes: scenes.len(),
+        }
+    }
+}
+
+fn environment_name(environment: Environment) -> String {
+    match serde_json::to_value(environment) {
+        Ok(serde_json::Value::String(s)) => s,
+        _ => format!("{environment:?}").to_lowercase(),
+    }
+}
+
+/// An episode of `large`: everything from the seed, as `ajar eval` always did.
+fn large_spec(seed: u64) -> EpisodeSpec {
+    let scene = generate(seed, &GenerateParams::default());
+    EpisodeSpec {
+        id: format!("seed-{seed}"),
+        seed,
+        environment: environment_name(scene.environment),
+        source: format!("generated room {seed}"),
+        scene,
+        target: None,
+        placement: None,
+    }
+}
+
+/// Fronts the robot can be sent to: a handle within the lift's reach.
+fn reachable(truths: &[FrontTruth]) -> impl Iterator<Item = &FrontTruth> {
+    let (low, high) = handle_height_range(&StretchModel::builtin());
+    truths
+        .iter()
+        .filter(|t| t.handle_orientation.is_some())
+        .filter(move |t| (low..=high).contains(&t.handle_room.z))
+}
+
+/// The paper31 suite: for each room, the first seed whose room holds the objects asked for,
+/// each with room to stand 1.5 m in front of it at its yaw offset.
+pub fn paper31() -> Result<Vec<EpisodeSpec>> {
+    let believed = StretchModel::builtin();
+    let mut specs = Vec::new();
+    for (k, (label, environment, kinds)) in PAPER31_ROOMS.iter().enumerate() {
+        let first_object = specs.len();
+        let found = (0..ROOM_TRIES).find_map(|attempt| {
+            let room_seed = PAPER31_SEED + 1000 * k as u64 + attempt;
+            let scene = generate(
+                room_seed,
+                &GenerateParams {
+                    environment: Some(*environment),
+                    ..GenerateParams::default()
+                },
+            );
+            let truths = front_truths(&scene, &initial_joints(&scene));
+            let mut order: Vec<&FrontTruth> = reachable(&truths).collect();
+            order.shuffle(&mut rand_chacha::ChaCha8Rng::seed_from_u64(room_seed));
+            let mut chosen: Vec<(usize, f64)> = Vec::new();
+            for (j, kind) in kinds.iter().enumerate() {
+                let yaw = PAPER31_YAW_OFFSETS[(first_object + j) % PAPER31_YAW_OFFSETS.len()];
+                let pick = order.iter().find(|t| {
+                    t.kind == *kind
+                        && !chosen.iter().any(|(i, _)| *i == t.index)
+                        && place_facing(
+                            &scene,
+                            &truths,
+                            t.index,
+                            PAPER31_DISTANCE_M,
+                            yaw,
+                            0.0,
+                            &believed,
+                        )
+                        .is_ok()
+                })?;
+                chosen.push((pick.index, yaw));
+            }
+            Some((room_seed, scene, truths, chosen))
+        });
+        let (room_seed, scene, truths, chosen) = found.with_context(|| {
+            format!(
+                "building paper31: no {environment:?} room among seeds {}.. holds {kinds:?}",
+                PAPER31_SEED + 1000 * k as u64
+            )
+        })?;
+        for (index, yaw) in chosen {
+            let n = specs.len();
+            specs.push(EpisodeSpec {
+                id: format!("paper31-{:02}", n + 1),
+                seed: PAPER31_SEED + 50_000 + n as u64,
+                environment: label.to_string(),
+                source: format!("generated room {room_seed}"),
+                scene: scene.clone(),
+                target: Some(truths[index].id.clone()),
+                placement: Some((PAPER31_DISTANCE_M, yaw, 0.0)),
+            });
+        }
+    }
+    Ok(specs)
+}
+
+/// A URDF object against the wall y = 0 of the room generated from `seed` (its furniture and
+/// clutter removed; its size, floor, walls and lights kept).
+pub fn urdf_in_generated_room(path: &Path, seed: u64) -> Result<Scene> {
+    let id = path
+        .file_stem()
+        .and_then(|s| s.to_str())
+        .unwrap_or("object")
+        .to_string();
+    let mut scene = generate(seed, &GenerateParams::default());
+    let mut unit = ajar_sim::import::import_urdf_unit(
+        path,
+        &id,
+        UnitPose {
+            x: scene.room.size[0] / 2.0,
+            y: 0.0,
+            yaw: std::f64::consts::FRAC_PI_2,
+        },
+    )
+    .with_context(|| format!("importing {}", path.display()))?;
+    unit.pose.y = unit.depth;
+    if unit.width > scene.room.size[0] - 0.2 {
+        bail!(
+            "{}: the object is {:.2} m wide, wider than the generated room ({:.2} m)",
+            path.display(),
+            unit.width,
+            scene.room.size[0]
+        );
+    }
+    scene.units = vec![unit];
+    scene.clutter.clear();
+    scene.environment = Environment::Custom;
+    scene.name = format!("{id} in generated room {seed}");
+    scene
+        .validate()
+        .with_context(|| format!("{} placed in generated room {seed}", path.display()))?;
+    Ok(scene)
+}
+
+/// Every scene and URDF object in `dir`, sorted by file name.
+fn dir_suite(dir: &Path, seed: u64) -> Result<Vec<EpisodeSpec>> {
+    let entries = std::fs::read_dir(dir)
+        .with_context(|| format!("--suite dir:{}: cannot read the folder", dir.display()))?;
+    let mut files: Vec<PathBuf> = entries
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| {
+            p.is_file()
+                && matches!(
+                    p.extension().and_then(|e| e.to_str()),
+                    Some("json" | "toml" | "urdf")
+                )
+        })
+        .collect();
+    files.sort();
+    if files.is_empty() {
+        bail!(
+            "--suite dir:{}: no scenes (.json, .toml) or URDF objects (.urdf) in the folder",
+            dir.display()
+        );
+    }
+    let mut specs = Vec::new();
+    for (k, path) in files.iter().enumerate() {
+        let episode_seed = seed + k as u64;
+        let urdf = path.extension().and_then(|e| e.to_str()) == Some("urdf");
+        let scene = if urdf {
+            urdf_in_generated_room(path, episode_seed)?
+        } else {
+            Scene::load(path).with_context(|| format!("--suite dir: scene {}", path.display()))?
+        };
+        let truths = front_truths(&scene, &initial_joints(&scene));
+        if reachable(&truths).next().is_none() {
+            bail!(
+                "--suite dir: {}: no front has a handle the robot can reach (handles between {:.2} and {:.2} m)",
+                path.display(),
+                handle_height_range(&StretchModel::builtin()).0,
+                handle_height_range(&StretchModel::builtin()).1
+            );
+        }
+        let stem = path
+            .file_stem()
+            .and_then(|s| s.to_str())
+            .unwrap_or("scene")
+            .chars()
+            .map(|c| {
+                if c.is_ascii_alphanumeric() || c == '-' {
+                    c
+                } else {
+                    '_'
+                }
+            })
+            .collect::<String>();
+        specs.push(EpisodeSpec {
+            id: format!("{:03}-{stem}", k + 1),
+            seed: episode_seed,
+            environment: if urdf {
+                "imported".into()
+            } else {
+                environment_name(scene.environment)
+            },
+            source: path.display().to_string(),
+            scene,
+            target: None,
+            placement: None,
+        });
+    }
+    Ok(specs)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn paper31_has_the_papers_shape() {
+        let specs = paper31().unwrap();
+        assert_eq!(specs.len(), 31);
+        let rooms: std::collections::BTreeSet<&str> =
+            specs.iter().map(|s| s.source.as_str()).collect();
+        assert_eq!(rooms.len(), 13);
+        let kinds: Vec<ArticulationKind> = specs
+            .iter()
+            .map(|s| {
+                let id = s.target.as_deref().unwrap();
+                let (_, front) = s.scene.fronts().find(|(_, f)| f.id == id).unwrap();
+                ajar_sim::world::articulation_kind(front)
+            })
+            .collect();
+        let count = |k| kinds.iter().filter(|&&x| x == k).count();
+        assert_eq!((count(D), count(L), count(R)), (11, 11, 9));
+        let places: std::collections::BTreeSet<&str> =
+            specs.iter().map(|s| s.environment.as_str()).collect();
+        assert_eq!(places.len(), 5, "{places:?}");
+        // Every seed is outside what the detector may train on, and unique.
+        let mut seeds: Vec<u64> = specs.iter().map(|s| s.seed).collect();
+        seeds.dedup();
+        assert_eq!(seeds.len(), 31);
+        assert!(seeds
+            .iter()
+            .all(|&s| s >= ajar_sim::dataset::EVALUATION_SEEDS_FROM));
+        // Fixed: built twice, the same.
+        let again = paper31().unwrap();
+        assert!(specs
+            .iter()
+            .zip(&again)
+            .all(|(a, b)| a.target == b.target && a.scene == b.scene));
+    }
+
+    #[test]
+    fn unknown_suites_and_bad_folders_are_named() {
+        let e = Suite::build("paper32", None, None).unwrap_err();
+        assert!(format!("{e:#}").contains("paper32"), "{e:#}");
+        let e = Suite::build("dir:/no/such/folder", None, None).unwrap_err();
+        assert!(format!("{e:#}").contains("/no/such/folder"), "{e:#}");
+        assert!(Suite::build("paper31", Some(5), None).is_err());
+        assert!(Suite::build("large", Some(0), None).is_err());
+    }
+
+    #[test]
+    fn large_draws_everything_from_consecutive_seeds() {
+        let suite = Suite::build("large", Some(3), Some(40)).unwrap();
+        let seeds: Vec<u64> = suite.specs.iter().map(|s| s.seed).collect();
+        assert_eq!(seeds, vec![40, 41, 42]);
+        assert_eq!(
+            suite.specs[1].scene,
+            generate(41, &GenerateParams::default())
+        );
+        assert_eq!(suite.info().scenes, 3);
+    }
+}
