@@ -6,7 +6,7 @@ mod common;
 
 use std::path::{Path, PathBuf};
 
-use common::ajar;
+use common::{ajar, ajar_with_env};
 
 fn temp(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("ajar-eval-{name}-{}", std::process::id()));
@@ -128,9 +128,9 @@ fn a_three_episode_run_writes_valid_json_html_and_frames() {
 }
 
 #[test]
-fn merging_the_shards_of_a_two_way_split_equals_the_whole_run() {
+fn merging_the_shards_of_a_two_way_split_equals_the_whole_run_whatever_the_threads() {
     let root = temp("shards");
-    let run = |extra: &[&str], out: &Path| {
+    let run = |extra: &[&str], threads: &str, out: &Path| {
         let mut args = vec![
             "eval",
             "--suite",
@@ -149,14 +149,15 @@ fn merging_the_shards_of_a_two_way_split_equals_the_whole_run() {
             out.to_str().unwrap(),
         ];
         args.extend_from_slice(extra);
-        let (ok, _, stderr) = ajar(&args);
+        let (ok, _, stderr) = ajar_with_env(&args, &[("RAYON_NUM_THREADS", threads)]);
         assert!(ok, "{stderr}");
     };
+    // The whole run on one thread, the shards on two: the same episodes all the same.
     let whole = root.join("whole");
-    run(&[], &whole);
+    run(&[], "1", &whole);
     let shards = [root.join("0"), root.join("1")];
-    run(&["--shard", "0/2"], &shards[0]);
-    run(&["--shard", "1/2"], &shards[1]);
+    run(&["--shard", "0/2"], "2", &shards[0]);
+    run(&["--shard", "1/2"], "2", &shards[1]);
     assert_eq!(lines(&shards[0].join("episodes.jsonl")).len(), 2);
     assert_eq!(json(&shards[1].join("summary.json"))["shard"], "1/2");
     let merged = root.join("merged");

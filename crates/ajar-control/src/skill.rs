@@ -121,6 +121,10 @@ pub struct Attempt {
     /// The target as first perceived (start base frame).
     #[serde(skip)]
     pub articulation: Option<Articulation>,
+    /// The target as last seen before the pre-grasp, which the pull was planned from (base
+    /// frame where the robot then stood).
+    #[serde(skip)]
+    pub planned_from: Option<Articulation>,
     /// The plan executed (frame where the robot stood after navigating).
     pub plan: Option<Plan>,
     /// Camera frames: before navigation, after navigation, pre-grasp, mid-pull, after the pull.
@@ -235,6 +239,7 @@ pub fn open_front<R: Robot>(
         first_detections: Vec::new(),
         first_target: None,
         articulation: None,
+        planned_from: None,
         plan: None,
         frames: Vec::new(),
         touch_motion: None,
@@ -396,6 +401,7 @@ fn run_stages<R: Robot>(
     };
     let waypoints = plan_here.waypoints.clone();
     attempt.plan = Some(plan_here);
+    attempt.planned_from = Some(seen.clone());
     // 5. Pre-grasp: base to the first waypoint's pose, wrist set, arm a little short.
     watch.next(robot, Step::PreGrasp, &mut attempt.timings);
     let mut current = BasePose::default();

@@ -52,8 +52,10 @@ pub const HANDLE_ERROR_LIMIT_M: f64 = 0.1;
 /// ... and so is a door radius off by more than this (m).
 pub const RADIUS_ERROR_LIMIT_M: f64 = 0.1;
 
-/// How what the skill believed of its target compares with the simulator's truth (both in the
-/// frame where the robot started).
+/// How what the skill believed of its target compares with the simulator's truth: the handle's
+/// position as first seen (in the frame where the robot started, where the truth is known), the
+/// type, handle orientation and radius as last seen before the pull was planned (a second look
+/// may have put right what the first got wrong).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct BeliefCheck {
@@ -213,10 +215,12 @@ pub fn handle_error_direction(seed: u64) -> Vector3<f64> {
 /// `believed` (start base frame) against the truth (room frame), the robot having started at
 /// `start` in the room.
 fn check_belief(
-    believed: &Articulation,
+    first: &Articulation,
+    last: &Articulation,
     truth: &FrontTruth,
     start: &ajar_core::BasePose,
 ) -> BeliefCheck {
+    let believed = last;
     let base_from_room = start.world_from_base().inverse();
     let handle = base_from_room * truth.handle_room;
     let normal = base_from_room.rotation * truth.normal_room;
@@ -231,9 +235,9 @@ fn check_belief(
     BeliefCheck {
         kind_correct: believed.kind == truth.kind,
         orientation_correct,
-        handle_error_m: (believed.handle_position - handle).norm(),
+        handle_error_m: (first.handle_position - handle).norm(),
         radius_error_m,
-        normal_error_deg: believed
+        normal_error_deg: first
             .surface_normal
             .dot(&normal)
             .clamp(-1.0, 1.0)
@@ -375,10 +379,10 @@ pub fn run_episode_with(
             )),
         ),
     };
-    let belief = attempt
-        .articulation
-        .as_ref()
-        .map(|a| check_belief(a, &truths[target], &view.placement.base));
+    let belief = attempt.articulation.as_ref().map(|first| {
+        let last = attempt.planned_from.as_ref().unwrap_or(first);
+        check_belief(first, last, &truths[target], &view.placement.base)
+    });
     let cause = stage.map(|stage| match stage {
         _ if belief.as_ref().is_some_and(BeliefCheck::wrong) => Cause::Perception,
         Stage::Perception => Cause::Perception,

@@ -34,8 +34,12 @@ impl FrameKeeping {
     }
 }
 
-/// The labelled frames of the strip, in order.
-pub const STRIP: [&str; 3] = ["before navigation", "pre-grasp", "end"];
+/// The labelled frames of the strip, in order, and what the strip calls them.
+pub const STRIP: [(&str, &str); 3] = [
+    ("before navigation", "start"),
+    ("pre-grasp", "pre-grasp"),
+    ("end", "end"),
+];
 /// Width of one strip panel (px, upright).
 const PANEL_W: usize = 120;
 
@@ -87,7 +91,7 @@ pub fn write_episode_frames(
     let find = |label: &str| frames.iter().find(|(l, _)| l == label).map(|(_, f)| f);
     let panels: Vec<Option<&RgbdFrame>> = STRIP
         .iter()
-        .map(|label| match *label {
+        .map(|(label, _)| match *label {
             "end" => frames.last().map(|(_, f)| f),
             other => find(other),
         })
@@ -96,7 +100,7 @@ pub fn write_episode_frames(
     let factor = first.map_or(4, |f| (f.intrinsics.height as usize / PANEL_W).max(1));
     let panel_h = first.map_or(160, |f| f.intrinsics.width as usize / factor);
     let mut strip = RgbImage::new(PANEL_W * STRIP.len(), panel_h);
-    for (k, (label, panel)) in STRIP.iter().zip(&panels).enumerate() {
+    for (k, ((_, label), panel)) in STRIP.iter().zip(&panels).enumerate() {
         let x0 = k * PANEL_W;
         match panel {
             Some(frame) => {

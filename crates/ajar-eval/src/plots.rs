@@ -8,10 +8,19 @@ use crate::summary::{Rate, Share, StepSummary, SweepPoint};
 const GREEN: &str = "#3a7";
 const GREY: &str = "#eee";
 
-/// Palette for categories (failure causes).
-const PALETTE: [&str; 8] = [
-    "#d55", "#e93", "#db3", "#6a5", "#39c", "#76b", "#999", "#c7a",
-];
+/// A fixed colour per failure cause or stage, so both breakdowns read alike.
+fn colour_of(name: &str) -> &'static str {
+    match name {
+        "perception" => "#d55",
+        "planning" => "#6a5",
+        "navigation" => "#db3",
+        "contact" => "#76b",
+        "grasp" => "#39c",
+        "pull" => "#e93",
+        "robot" => "#555",
+        _ => "#999",
+    }
+}
 
 fn head(width: f64, height: f64, title: &str) -> String {
     format!(
@@ -62,12 +71,12 @@ pub fn share_bar(title: &str, shares: &[(String, Share)]) -> String {
     let (x0, w) = (0.0, 520.0);
     let mut svg = head(560.0, 64.0 + 18.0 * shares.len() as f64, title);
     let mut x = x0;
-    for (k, (_, s)) in shares.iter().enumerate() {
+    for (name, s) in shares {
         let bw = w * s.share_of_failures;
         let _ = write!(
             svg,
             "<rect x=\"{x:.1}\" y=\"26\" width=\"{bw:.1}\" height=\"20\" fill=\"{}\"/>",
-            PALETTE[k % PALETTE.len()]
+            colour_of(name)
         );
         x += bw;
     }
@@ -80,7 +89,7 @@ pub fn share_bar(title: &str, shares: &[(String, Share)]) -> String {
             svg,
             "<rect x=\"0\" y=\"{y}\" width=\"12\" height=\"12\" fill=\"{}\"/>\
              <text x=\"18\" y=\"{}\" font-size=\"12\">{}: {} ({:.0}% of failures)</text>",
-            PALETTE[k % PALETTE.len()],
+            colour_of(name),
             y + 10.0,
             crate::report::escape(name),
             s.count,
@@ -94,8 +103,8 @@ pub fn share_bar(title: &str, shares: &[(String, Share)]) -> String {
 /// error (cm).
 pub fn sweep_plot(title: &str, points: &[SweepPoint]) -> String {
     let (x0, y0, w, h) = (50.0, 30.0, 420.0, 200.0);
-    let mut svg = head(560.0, h + 80.0, title);
     if points.len() < 2 {
+        let mut svg = head(560.0, 56.0, title);
         let _ = write!(
             svg,
             "<text x=\"0\" y=\"44\" font-size=\"12\">One value ({:.1} cm) in this run; pass a list \
@@ -104,6 +113,7 @@ pub fn sweep_plot(title: &str, points: &[SweepPoint]) -> String {
         );
         return svg;
     }
+    let mut svg = head(560.0, h + 80.0, title);
     let xmin = points.first().map_or(0.0, |p| p.error_m);
     let xmax = points.last().map_or(1.0, |p| p.error_m).max(xmin + 1e-6);
     let px = |e: f64| x0 + w * (e - xmin) / (xmax - xmin);
@@ -160,7 +170,7 @@ pub fn sweep_plot(title: &str, points: &[SweepPoint]) -> String {
 /// Mean robot (simulated) seconds per step as bars, wall seconds beside them.
 pub fn step_bars(title: &str, steps: &[StepSummary]) -> String {
     let row = 22.0;
-    let (x0, w) = (90.0, 300.0);
+    let (x0, w) = (90.0, 220.0);
     let longest = steps.iter().map(|s| s.mean_robot_s).fold(1e-9, f64::max);
     let mut svg = head(560.0, 34.0 + row * steps.len() as f64, title);
     for (k, s) in steps.iter().enumerate() {

@@ -4,8 +4,15 @@ use std::process::Command;
 
 /// Runs `ajar` with `args`: (success, stdout, stderr).
 pub fn ajar(args: &[&str]) -> (bool, String, String) {
+    ajar_with_env(args, &[])
+}
+
+/// Runs `ajar` with `args` and environment variables `env`: (success, stdout, stderr).
+#[allow(dead_code)] // Each test binary compiles this module; not all of them set variables.
+pub fn ajar_with_env(args: &[&str], env: &[(&str, &str)]) -> (bool, String, String) {
     let out = Command::new(env!("CARGO_BIN_EXE_ajar"))
         .args(args)
+        .envs(env.iter().copied())
         .output()
         .expect("ajar runs");
     (
