@@ -14,6 +14,7 @@ mod eval;
 mod perceive;
 mod plan;
 mod robot;
+mod ros;
 mod scene;
 mod train;
 
@@ -218,6 +219,56 @@ enum Command {
         /// Overlays of this many worst images.
         #[arg(long, default_value_t = 12)]
         worst: usize,
+    },
+    /// Run the demo's pipeline on a robot: over ROS 2, a Stretch behind stretch_driver (or
+    /// `ajar sim-driver`); report.html, attempt.json and frames go to --out.
+    Run {
+        /// `ros2`.
+        #[arg(long, default_value = "ros2")]
+        backend: String,
+        /// What to open: `auto` (the front nearest the image centre), `drawer`, `left`, `right`.
+        #[arg(long, default_value = "auto")]
+        target: String,
+        /// Perceive and plan, print what it would do, move nothing.
+        #[arg(long)]
+        dry_run: bool,
+        /// Detector weights; default: the shipped model.
+        #[arg(long)]
+        model: Option<PathBuf>,
+        /// ROS domain (default: $ROS_DOMAIN_ID, else 0).
+        #[arg(long)]
+        domain: Option<u16>,
+        /// Output folder.
+        #[arg(long, default_value = "out/run")]
+        out: PathBuf,
+    },
+    /// Serve the simulated Stretch (the demo's episode of --seed) as stretch_driver on ROS 2:
+    /// joint states, odometry, camera, FollowJointTrajectory, the mode/stop/home/stow services.
+    SimDriver {
+        /// Episode seed (as `ajar demo --seed`).
+        #[arg(long, default_value_t = 27)]
+        seed: u64,
+        /// ROS domain (default: $ROS_DOMAIN_ID, else 0).
+        #[arg(long)]
+        domain: Option<u16>,
+        /// Exit after this many seconds without a goal or a service call.
+        #[arg(long)]
+        idle_exit: Option<f64>,
+        /// Exit after this many seconds in all.
+        #[arg(long)]
+        max_seconds: Option<f64>,
+        /// Write the final report (driver counts, the world's fronts) to this JSON file too.
+        #[arg(long)]
+        report: Option<PathBuf>,
+    },
+    /// Print joint states heard on ROS 2 (checked as `ajar run` checks them), as JSON lines.
+    JointStates {
+        /// ROS domain (default: $ROS_DOMAIN_ID, else 0).
+        #[arg(long)]
+        domain: Option<u16>,
+        /// How many.
+        #[arg(long, default_value_t = 1)]
+        count: usize,
     },
     /// Measure speed.
     #[command(subcommand)]
@@ -463,6 +514,35 @@ fn main() -> ExitCode {
             shard,
             frames,
             out,
+        }),
+        Command::Run {
+            backend,
+            target,
+            dry_run,
+            model,
+            domain,
+            out,
+        } => ros::run(&ros::RunArgs {
+            backend,
+            target,
+            dry_run,
+            model,
+            domain,
+            out,
+        }),
+        Command::JointStates { domain, count } => ros::joint_states(domain, count),
+        Command::SimDriver {
+            seed,
+            domain,
+            idle_exit,
+            max_seconds,
+            report,
+        } => ros::sim_driver(&ros::SimDriverArgs {
+            seed,
+            domain,
+            idle_exit_s: idle_exit,
+            max_seconds,
+            report,
         }),
         Command::Train {
             data,

@@ -18,7 +18,7 @@
 
 pub mod contact;
 pub mod inject;
-mod look;
+pub mod look;
 pub mod navigate;
 pub mod skill;
 pub mod timing;

@@ -17,21 +17,22 @@ use ajar_robot::{DriverJoint, JointGoal, Robot, StretchModel};
 use crate::inject::InjectedError;
 
 /// What one look found.
-pub(crate) struct Sighting {
+pub struct Sighting {
     /// The target, in base_link.
-    pub(crate) target: Articulation,
+    pub target: Articulation,
     /// The frame it was seen in.
-    pub(crate) frame: RgbdFrame,
+    pub frame: RgbdFrame,
     /// The target's detection id, when the detector names detections.
-    pub(crate) id: Option<String>,
+    pub id: Option<String>,
     /// Every detection that lifted (camera frame), the target among them at `chosen`.
-    pub(crate) lifted: Vec<Lifted>,
-    pub(crate) chosen: usize,
+    pub lifted: Vec<Lifted>,
+    /// Which of `lifted` is the target.
+    pub chosen: usize,
 }
 
 /// Lifts every detection and picks the target: the one nearest the image centre (where the head
 /// points), or the one most like `expected`.
-pub(crate) fn perceive<R: Robot>(
+pub fn perceive<R: Robot>(
     robot: &mut R,
     model: &StretchModel,
     detect: &mut dyn FnMut(&mut R, &RgbdFrame) -> Result<Vec<Detection>>,
@@ -101,7 +102,8 @@ fn resemblance(expected: &Articulation, seen: &Articulation) -> f64 {
     handle + hinge + kind
 }
 
-pub(crate) fn head_at<R: Robot>(
+/// Turns the head to look at a point of the base frame.
+pub fn head_at<R: Robot>(
     robot: &mut R,
     model: &StretchModel,
     target_base: &Point3<f64>,

@@ -268,20 +268,28 @@ pub fn run_episode(
     run_episode_with(run, condition, perception, |_| {})
 }
 
-/// [`run_episode`] with a change to the simulated world before the attempt (a slippery
-/// gripper, a stiffer spring): for tests and studies of one factor.
-pub fn run_episode_with(
-    run: &EpisodeRun,
-    condition: &Condition,
-    perception: Detections,
-    change: impl FnOnce(&mut SimRobot),
-) -> Result<Episode> {
-    let start = Instant::now();
+/// An episode's world before the attempt: the simulated robot placed facing its front.
+pub struct World {
+    /// The simulated Stretch in its room.
+    pub robot: SimRobot,
+    /// The model the robot believes it is (the nominal one; the true one carries the
+    /// calibration error).
+    pub believed: StretchModel,
+    /// The front the robot faces.
+    pub aimed: String,
+    /// Every front's truth at the start.
+    pub truths: Vec<FrontTruth>,
+    /// Where the robot started in the room.
+    pub start: ajar_core::BasePose,
+}
+
+/// Builds the world of `run` under `condition`: the scene with the condition applied, the
+/// robot placed (and its calibration error and sensor drawn) from the episode's seed.
+pub fn prepare(run: &EpisodeRun, condition: &Condition) -> Result<World> {
     let spec = run.spec;
     let seed = spec.seed;
     let mut scene = spec.scene.clone();
     condition.apply_to_scene(&mut scene);
-    let floor = scene.room.floor;
     let target = match &spec.target {
         Some(id) => Some(
             scene
@@ -322,6 +330,34 @@ pub fn run_episode_with(
         seed,
     );
     robot.noise = noise;
+    Ok(World {
+        robot,
+        believed,
+        aimed,
+        truths,
+        start: view.placement.base,
+    })
+}
+
+/// [`run_episode`] with a change to the simulated world before the attempt (a slippery
+/// gripper, a stiffer spring): for tests and studies of one factor.
+pub fn run_episode_with(
+    run: &EpisodeRun,
+    condition: &Condition,
+    perception: Detections,
+    change: impl FnOnce(&mut SimRobot),
+) -> Result<Episode> {
+    let start = Instant::now();
+    let spec = run.spec;
+    let seed = spec.seed;
+    let World {
+        mut robot,
+        believed,
+        aimed,
+        truths,
+        start: start_pose,
+    } = prepare(run, condition)?;
+    let floor = robot.scene().room.floor;
     change(&mut robot);
     let mut detect = |robot: &mut SimRobot, frame: &RgbdFrame| match perception {
         Detections::Gt2d => gt_detections(robot, frame),
@@ -381,7 +417,7 @@ pub fn run_episode_with(
     };
     let belief = attempt.articulation.as_ref().map(|first| {
         let last = attempt.planned_from.as_ref().unwrap_or(first);
-        check_belief(first, last, &truths[target], &view.placement.base)
+        check_belief(first, last, &truths[target], &start_pose)
     });
     let cause = stage.map(|stage| match stage {
         _ if belief.as_ref().is_some_and(BeliefCheck::wrong) => Cause::Perception,

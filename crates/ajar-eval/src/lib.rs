@@ -24,7 +24,9 @@ pub mod suite;
 pub mod summary;
 
 pub use condition::{Condition, FloorChoice, Injection, Perception};
-pub use episode::{run_episode, run_episode_with, Detections, Episode, EpisodeRecord, EpisodeRun};
+pub use episode::{
+    prepare, run_episode, run_episode_with, Detections, Episode, EpisodeRecord, EpisodeRun, World,
+};
 pub use frames::FrameKeeping;
 pub use study::{merge, run, RunOptions, Shard};
 pub use suite::{EpisodeSpec, Suite};

@@ -1,0 +1,631 @@
+//! [`RosRobot`]: ajar's [`Robot`] on a Stretch running `stretch_driver`, over DDS.
+//!
+//! Every call is synchronous and bounded: it drains the subscriptions it needs, sends at most one
+//! goal or request, and polls for the answer until a deadline. A motion that outlives its
+//! timeout, a joint state or camera frame older than [`RosSettings::stale_after`], a Ctrl-C
+//! (see [`RosRobot::interrupt_flag`]) or any error calls `/stop_the_robot` and returns an error
+//! with the reason, so the skill ends its attempt there.
+
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use ros2_client::action::ActionClient;
+use ros2_client::{Client, Context, MessageTypeName, Node, ServiceMapping, Subscription};
+
+use ajar_core::{BasePose, Error, JointState, Result, RgbdFrame};
+use ajar_robot::{JointGoal, MoveOutcome, Robot, StretchModel};
+
+use crate::interface::*;
+use crate::msgs::*;
+
+/// The trajectory action's client.
+type TrajectoryClient = ActionClient<
+    FollowJointTrajectoryGoal,
+    FollowJointTrajectoryResult,
+    FollowJointTrajectoryFeedback,
+>;
+
+/// Bounds of the connection.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RosSettings {
+    /// ROS domain (`ROS_DOMAIN_ID`).
+    pub domain_id: u16,
+    /// Sensor data older than this (wall clock, since it arrived) is an error that stops the
+    /// robot.
+    pub stale_after: Duration,
+    /// How long to wait for the driver's first messages.
+    pub connect_timeout: Duration,
+    /// How long to wait for a goal to be accepted or a service to answer.
+    pub answer_timeout: Duration,
+    /// Motions allowed; off for a dry run (every motion call is then an error, and nothing is
+    /// sent).
+    pub motion: bool,
+}
+
+impl Default for RosSettings {
+    fn default() -> Self {
+        Self {
+            domain_id: std::env::var("ROS_DOMAIN_ID")
+                .ok()
+                .and_then(|d| d.parse().ok())
+                .unwrap_or(0),
+            stale_after: Duration::from_millis(500),
+            connect_timeout: Duration::from_secs(20),
+            answer_timeout: Duration::from_secs(5),
+            motion: true,
+        }
+    }
+}
+
+/// The last message of a topic and when it arrived.
+struct Latest<T> {
+    message: Option<(T, Instant)>,
+}
+
+impl<T: serde::de::DeserializeOwned + 'static> Latest<T> {
+    fn new() -> Self {
+        Self { message: None }
+    }
+
+    /// Takes everything waiting; keeps the newest.
+    fn drain(&mut self, subscription: &Subscription<T>, topic: &str) -> Result<()> {
+        loop {
+            match subscription.take() {
+                Ok(Some((m, _))) => self.message = Some((m, Instant::now())),
+                Ok(None) => return Ok(()),
+                Err(e) => return Err(Error::invalid(topic, format!("cannot read: {e}"))),
+            }
+        }
+    }
+}
+
+/// A Stretch RE2 driven through `stretch_driver`.
+pub struct RosRobot {
+    settings: RosSettings,
+    // Kept alive: dropping the node or the context ends the participant.
+    _context: Context,
+    _node: Node,
+    joint_states: Subscription<JointStateMsg>,
+    odometry: Subscription<OdometryMsg>,
+    color: Subscription<ImageMsg>,
+    depth: Subscription<ImageMsg>,
+    color_info: Subscription<CameraInfoMsg>,
+    description: Subscription<StringMsg>,
+    trajectory: TrajectoryClient,
+    stop_service: Client<TriggerRequest, TriggerResponse>,
+    position_mode: Client<TriggerRequest, TriggerResponse>,
+    home_service: Client<TriggerRequest, TriggerResponse>,
+    stow_service: Client<TriggerRequest, TriggerResponse>,
+    latest_joints: Latest<JointStateMsg>,
+    latest_odometry: Latest<OdometryMsg>,
+    latest_color: Latest<ImageMsg>,
+    latest_depth: Latest<ImageMsg>,
+    latest_info: Latest<CameraInfoMsg>,
+    latest_description: Latest<StringMsg>,
+    in_position_mode: bool,
+    /// When the last motion ended (wall): frames must be newer.
+    last_motion_end: Option<Instant>,
+    interrupted: Arc<AtomicBool>,
+    /// Goals are checked against this model's joint limits before they are sent.
+    model: StretchModel,
+    /// Goals sent, for the record.
+    pub goals_sent: usize,
+}
+
+/// The longest base translation one command may ask for (m).
+pub const MAX_TRANSLATION_M: f64 = 2.0;
+/// The largest base rotation one command may ask for (rad).
+pub const MAX_ROTATION_RAD: f64 = std::f64::consts::PI;
+
+impl RosRobot {
+    /// Joins the ROS graph as node `/ajar` and subscribes to the driver. Fails when the
+    /// driver's joint states do not arrive within the connect timeout.
+    pub fn connect(settings: RosSettings) -> Result<RosRobot> {
+        let (context, mut node) = join(settings.domain_id, "ajar")?;
+        let topic = |node: &mut Node, full: &str, package: &str, ty: &str, qos| {
+            node.create_topic(&name(full)?, MessageTypeName::new(package, ty), qos)
+                .map_err(|e| ros_error(&format!("the topic {full}"), e))
+        };
+        let joint_topic = topic(
+            &mut node,
+            JOINT_STATES,
+            "sensor_msgs",
+            "JointState",
+            &JOINT_STATE_QOS,
+        )?;
+        let odom_topic = topic(
+            &mut node,
+            ODOMETRY,
+            "nav_msgs",
+            "Odometry",
+            &JOINT_STATE_QOS,
+        )?;
+        let color_topic = topic(&mut node, COLOR_IMAGE, "sensor_msgs", "Image", &CAMERA_QOS)?;
+        let depth_topic = topic(&mut node, DEPTH_IMAGE, "sensor_msgs", "Image", &CAMERA_QOS)?;
+        let info_topic = topic(
+            &mut node,
+            COLOR_INFO,
+            "sensor_msgs",
+            "CameraInfo",
+            &CAMERA_QOS,
+        )?;
+        let description_topic = topic(
+            &mut node,
+            ROBOT_DESCRIPTION,
+            "std_msgs",
+            "String",
+            &LATCHED_QOS,
+        )?;
+        macro_rules! subscribe {
+            ($topic:expr, $full:expr) => {
+                node.create_subscription(&$topic, None)
+                    .map_err(|e| ros_error(&format!("subscribing to {}", $full), e))?
+            };
+        }
+        let joint_states = subscribe!(joint_topic, JOINT_STATES);
+        let odometry = subscribe!(odom_topic, ODOMETRY);
+        let color = subscribe!(color_topic, COLOR_IMAGE);
+        let depth = subscribe!(depth_topic, DEPTH_IMAGE);
+        let color_info = subscribe!(info_topic, COLOR_INFO);
+        let description = subscribe!(description_topic, ROBOT_DESCRIPTION);
+        let trajectory = node
+            .create_action_client(
+                ServiceMapping::Enhanced,
+                &name(TRAJECTORY_ACTION)?,
+                &trajectory_action_type(),
+                ACTION_CLIENT_QOS,
+            )
+            .map_err(|e| ros_error(&format!("the action client {TRAJECTORY_ACTION}"), e))?;
+        let trigger = trigger_client;
+        let stop_service = trigger(&mut node, STOP)?;
+        let position_mode = trigger(&mut node, POSITION_MODE)?;
+        let home_service = trigger(&mut node, HOME)?;
+        let stow_service = trigger(&mut node, STOW)?;
+        let mut robot = RosRobot {
+            settings,
+            _context: context,
+            _node: node,
+            joint_states,
+            odometry,
+            color,
+            depth,
+            color_info,
+            description,
+            trajectory,
+            stop_service,
+            position_mode,
+            home_service,
+            stow_service,
+            latest_joints: Latest::new(),
+            latest_odometry: Latest::new(),
+            latest_color: Latest::new(),
+            latest_depth: Latest::new(),
+            latest_info: Latest::new(),
+            latest_description: Latest::new(),
+            in_position_mode: false,
+            last_motion_end: None,
+            interrupted: Arc::new(AtomicBool::new(false)),
+            model: StretchModel::builtin(),
+            goals_sent: 0,
+        };
+        let deadline = Instant::now() + settings.connect_timeout;
+        while robot.latest_joints.message.is_none() {
+            robot.pump()?;
+            if Instant::now() > deadline {
+                return Err(Error::Infeasible {
+                    what: "connecting to stretch_driver".into(),
+                    why: format!(
+                        "no joint states on {JOINT_STATES} within {:.0} s (is the driver running, on ROS_DOMAIN_ID {}?)",
+                        settings.connect_timeout.as_secs_f64(),
+                        settings.domain_id
+                    ),
+                });
+            }
+            std::thread::sleep(Duration::from_millis(5));
+        }
+        Ok(robot)
+    }
+
+    /// Checks goals against `model`'s joint limits from now on (the robot's own URDF, once
+    /// read; the built-in model until then).
+    pub fn set_model(&mut self, model: StretchModel) {
+        self.model = model;
+    }
+
+    /// Homes the robot (`/home_the_robot`; the joints move).
+    pub fn home(&mut self) -> Result<()> {
+        self.service_motion(HOME)
+    }
+
+    /// Stows the arm (`/stow_the_robot`; the joints move).
+    pub fn stow(&mut self) -> Result<()> {
+        self.service_motion(STOW)
+    }
+
+    fn service_motion(&mut self, service: &str) -> Result<()> {
+        self.check_interrupt()?;
+        if !self.settings.motion {
+            return Err(Error::Infeasible {
+                what: format!("calling {service}"),
+                why: "a dry run moves nothing".into(),
+            });
+        }
+        let client = if service == HOME {
+            &self.home_service
+        } else {
+            &self.stow_service
+        };
+        // Homing takes the real robot tens of seconds.
+        let answer = Self::call_trigger(client, service, Duration::from_secs(120));
+        self.last_motion_end = Some(Instant::now());
+        match answer {
+            Ok(()) => Ok(()),
+            Err(e) => self.fail(e),
+        }
+    }
+
+    /// Refuses a command outside the joint limits or the base's per-command bounds.
+    fn check_limits(&self, command: &Command) -> Result<()> {
+        let refuse = |why: String| {
+            Err(Error::Infeasible {
+                what: command.describe(),
+                why,
+            })
+        };
+        match command {
+            Command::Joints(goals) => {
+                for g in goals {
+                    let limits = self.model.joint(g.joint).limits;
+                    if !g.position.is_finite() || !limits.contains(g.position) {
+                        return refuse(format!(
+                            "{} = {} is outside its limits [{}, {}]: not sent",
+                            g.joint.name(),
+                            g.position,
+                            limits.lower,
+                            limits.upper
+                        ));
+                    }
+                }
+                Ok(())
+            }
+            Command::Translate(d) if !d.is_finite() || d.abs() > MAX_TRANSLATION_M => refuse(
+                format!("a base translation of {d} m is beyond {MAX_TRANSLATION_M} m: not sent"),
+            ),
+            Command::Rotate(a) if !a.is_finite() || a.abs() > MAX_ROTATION_RAD => refuse(format!(
+                "a base rotation of {a} rad is beyond {MAX_ROTATION_RAD:.2} rad: not sent"
+            )),
+            _ => Ok(()),
+        }
+    }
+
+    /// Set it (from a Ctrl-C handler) to stop the robot and end what runs.
+    pub fn interrupt_flag(&self) -> Arc<AtomicBool> {
+        self.interrupted.clone()
+    }
+
+    fn pump(&mut self) -> Result<()> {
+        self.latest_joints.drain(&self.joint_states, JOINT_STATES)?;
+        self.latest_odometry.drain(&self.odometry, ODOMETRY)?;
+        self.latest_color.drain(&self.color, COLOR_IMAGE)?;
+        self.latest_depth.drain(&self.depth, DEPTH_IMAGE)?;
+        self.latest_info.drain(&self.color_info, COLOR_INFO)?;
+        self.latest_description
+            .drain(&self.description, ROBOT_DESCRIPTION)
+    }
+
+    /// The robot's URDF as `/robot_description` published it (its calibrated model), if it
+    /// arrived within `wait`.
+    pub fn robot_description(&mut self, wait: Duration) -> Result<Option<String>> {
+        let deadline = Instant::now() + wait;
+        loop {
+            self.pump()?;
+            if let Some((m, _)) = &self.latest_description.message {
+                return Ok(Some(m.data.clone()));
+            }
+            if Instant::now() > deadline {
+                return Ok(None);
+            }
+            std::thread::sleep(Duration::from_millis(10));
+        }
+    }
+
+    /// Stops the robot, then returns `error`.
+    fn fail<T>(&mut self, error: Error) -> Result<T> {
+        let _ = self.call_stop();
+        Err(error)
+    }
+
+    fn check_interrupt(&mut self) -> Result<()> {
+        if self.interrupted.load(Ordering::SeqCst) {
+            return self.fail(Error::Infeasible {
+                what: "the attempt".into(),
+                why: "interrupted (Ctrl-C): the robot was stopped".into(),
+            });
+        }
+        Ok(())
+    }
+
+    fn fresh(&mut self, topic: &str, arrived: Option<Instant>) -> Result<()> {
+        let limit = self.settings.stale_after;
+        match arrived {
+            None => self.fail(Error::invalid(topic, "no message has arrived")),
+            Some(t) if t.elapsed() > limit => self.fail(Error::invalid(
+                topic,
+                format!(
+                    "the last message is {:.2} s old (limit {:.2} s): the robot was stopped",
+                    t.elapsed().as_secs_f64(),
+                    limit.as_secs_f64()
+                ),
+            )),
+            Some(_) => Ok(()),
+        }
+    }
+
+    fn call_trigger(
+        client: &Client<TriggerRequest, TriggerResponse>,
+        service: &str,
+        timeout: Duration,
+    ) -> Result<()> {
+        let send = || {
+            client
+                .send_request(TriggerRequest::default())
+                .map_err(|e| ros_error(&format!("calling {service}"), format!("{e:?}")))
+        };
+        let mut ids = vec![send()?];
+        let mut sent = Instant::now();
+        let deadline = Instant::now() + timeout;
+        loop {
+            // A request sent before the service was discovered is lost: these triggers are
+            // idempotent, so ask again every second until one is answered.
+            if sent.elapsed() > Duration::from_secs(1) {
+                ids.push(send()?);
+                sent = Instant::now();
+            }
+            match client.receive_response() {
+                Ok(Some((rid, r))) if ids.contains(&rid) => {
+                    return if r.success {
+                        Ok(())
+                    } else {
+                        Err(Error::Infeasible {
+                            what: format!("calling {service}"),
+                            why: format!("the driver refused: {}", r.message),
+                        })
+                    };
+                }
+                Ok(_) => {}
+                Err(e) => return Err(ros_error(&format!("calling {service}"), e)),
+            }
+            if Instant::now() > deadline {
+                return Err(Error::Infeasible {
+                    what: format!("calling {service}"),
+                    why: format!("no answer within {:.1} s", timeout.as_secs_f64()),
+                });
+            }
+            std::thread::sleep(Duration::from_millis(1));
+        }
+    }
+
+    fn call_stop(&mut self) -> Result<()> {
+        Self::call_trigger(&self.stop_service, STOP, self.settings.answer_timeout)
+    }
+
+    /// Sends one goal and waits for its outcome, at most `timeout` plus the answer timeout.
+    fn run_command(&mut self, command: Command, timeout: Duration) -> Result<MoveOutcome> {
+        self.check_interrupt()?;
+        if !self.settings.motion {
+            return Err(Error::Infeasible {
+                what: command.describe(),
+                why: "a dry run moves nothing".into(),
+            });
+        }
+        self.check_limits(&command)?;
+        if matches!(command, Command::Translate(_) | Command::Rotate(_)) && !self.in_position_mode {
+            if let Err(e) = Self::call_trigger(
+                &self.position_mode,
+                POSITION_MODE,
+                self.settings.answer_timeout,
+            ) {
+                return self.fail(e);
+            }
+            self.in_position_mode = true;
+        }
+        let (request, goal_id) = match self.trajectory.send_goal(goal_msg(&command, timeout)) {
+            Ok(x) => x,
+            Err(e) => {
+                return self.fail(ros_error(
+                    &format!("sending {TRAJECTORY_ACTION}"),
+                    format!("{e:?}"),
+                ))
+            }
+        };
+        self.goals_sent += 1;
+        let answer = Instant::now() + self.settings.answer_timeout;
+        loop {
+            match self.trajectory.receive_goal_response(request) {
+                Ok(Some(r)) if r.accepted => break,
+                Ok(Some(_)) => {
+                    return self.fail(Error::Infeasible {
+                        what: command.describe(),
+                        why: "the driver rejected the goal".into(),
+                    })
+                }
+                Ok(None) => {}
+                Err(e) => return self.fail(ros_error(&command.describe(), e)),
+            }
+            if Instant::now() > answer {
+                return self.fail(Error::Infeasible {
+                    what: command.describe(),
+                    why: format!(
+                        "the driver did not accept the goal within {:.1} s",
+                        self.settings.answer_timeout.as_secs_f64()
+                    ),
+                });
+            }
+            self.check_interrupt()?;
+            std::thread::sleep(Duration::from_micros(200));
+        }
+        let result_request = match self.trajectory.request_result(goal_id) {
+            Ok(r) => r,
+            Err(e) => return self.fail(ros_error(&command.describe(), format!("{e:?}"))),
+        };
+        let deadline = Instant::now() + timeout + self.settings.answer_timeout;
+        let result = loop {
+            match self.trajectory.receive_result(result_request) {
+                Ok(Some((_, result))) => break result,
+                Ok(None) => {}
+                Err(e) => return self.fail(ros_error(&command.describe(), e)),
+            }
+            self.pump()?;
+            let arrived = self.latest_joints.message.as_ref().map(|(_, t)| *t);
+            self.fresh(JOINT_STATES, arrived)?;
+            if Instant::now() > deadline {
+                let _ = self.call_stop();
+                return Ok(MoveOutcome::Timeout);
+            }
+            self.check_interrupt()?;
+            std::thread::sleep(Duration::from_micros(200));
+        };
+        let end = Instant::now();
+        self.last_motion_end = Some(end);
+        // The state after the motion: wait for a joint state published after the result.
+        let deadline = end + self.settings.stale_after;
+        loop {
+            self.pump()?;
+            if self
+                .latest_joints
+                .message
+                .as_ref()
+                .is_some_and(|(_, t)| *t > end)
+            {
+                break;
+            }
+            if Instant::now() > deadline {
+                return self.fail(Error::invalid(
+                    JOINT_STATES,
+                    "no joint state after the motion ended: the robot was stopped",
+                ));
+            }
+            std::thread::sleep(Duration::from_micros(200));
+        }
+        let efforts = self.latest_joints.message.as_ref().map(|(m, _)| m.clone());
+        match outcome_from_result(&result, &command, |joint| {
+            efforts
+                .as_ref()
+                .and_then(|m| {
+                    m.name
+                        .iter()
+                        .position(|n| n == joint)
+                        .and_then(|k| m.effort.get(k).copied())
+                })
+                .unwrap_or(0.0)
+        }) {
+            Ok(o) => Ok(o),
+            Err(e) => self.fail(e),
+        }
+    }
+}
+
+impl Robot for RosRobot {
+    fn joint_state(&mut self) -> Result<JointState> {
+        self.check_interrupt()?;
+        self.pump()?;
+        let arrived = self.latest_joints.message.as_ref().map(|(_, t)| *t);
+        self.fresh(JOINT_STATES, arrived)?;
+        let msg = self
+            .latest_joints
+            .message
+            .as_ref()
+            .map(|(m, _)| m.clone())
+            .ok_or_else(|| Error::invalid(JOINT_STATES, "no message has arrived"))?;
+        match joint_state_from_msg(&msg) {
+            Ok(s) => Ok(s),
+            Err(e) => self.fail(e),
+        }
+    }
+
+    fn camera_frame(&mut self) -> Result<RgbdFrame> {
+        self.check_interrupt()?;
+        // A frame taken after the last motion ended, colour and depth of one moment.
+        let deadline = Instant::now() + self.settings.answer_timeout;
+        loop {
+            self.pump()?;
+            let after = self.last_motion_end;
+            let newer = |t: &Instant| after.is_none_or(|a| *t > a);
+            if let (Some((c, tc)), Some((d, td))) =
+                (&self.latest_color.message, &self.latest_depth.message)
+            {
+                let same_moment = (time_s(&c.header.stamp) - time_s(&d.header.stamp)).abs() <= 0.1;
+                if newer(tc) && newer(td) && same_moment {
+                    let Some((info, _)) = &self.latest_info.message else {
+                        return self.fail(Error::invalid(
+                            COLOR_INFO,
+                            "images arrive but no camera_info: ajar needs the intrinsics",
+                        ));
+                    };
+                    let frame = frame_from_msgs(c, d, info);
+                    return match frame {
+                        Ok(f) => Ok(f),
+                        Err(e) => self.fail(e),
+                    };
+                }
+            }
+            if Instant::now() > deadline {
+                let missing = match (&self.latest_color.message, &self.latest_depth.message) {
+                    (None, _) => COLOR_IMAGE,
+                    (_, None) => DEPTH_IMAGE,
+                    _ => "fresh colour and depth of one moment",
+                };
+                return self.fail(Error::invalid(
+                    missing,
+                    format!(
+                        "nothing new within {:.1} s of the last motion",
+                        self.settings.answer_timeout.as_secs_f64()
+                    ),
+                ));
+            }
+            std::thread::sleep(Duration::from_millis(1));
+        }
+    }
+
+    fn move_joints(&mut self, goals: &[JointGoal], timeout: Duration) -> Result<MoveOutcome> {
+        self.run_command(Command::Joints(goals.to_vec()), timeout)
+    }
+
+    fn translate_base(&mut self, distance_m: f64, timeout: Duration) -> Result<MoveOutcome> {
+        self.run_command(Command::Translate(distance_m), timeout)
+    }
+
+    fn rotate_base(&mut self, angle_rad: f64, timeout: Duration) -> Result<MoveOutcome> {
+        self.run_command(Command::Rotate(angle_rad), timeout)
+    }
+
+    fn base_odometry(&mut self) -> Result<BasePose> {
+        self.check_interrupt()?;
+        self.pump()?;
+        let arrived = self.latest_odometry.message.as_ref().map(|(_, t)| *t);
+        self.fresh(ODOMETRY, arrived)?;
+        let msg = self
+            .latest_odometry
+            .message
+            .as_ref()
+            .map(|(m, _)| m.clone())
+            .ok_or_else(|| Error::invalid(ODOMETRY, "no message has arrived"))?;
+        match base_pose_from_msg(&msg) {
+            Ok(p) => Ok(p),
+            Err(e) => self.fail(e),
+        }
+    }
+
+    fn stop(&mut self) -> Result<()> {
+        self.call_stop()
+    }
+
+    fn clock_s(&mut self) -> Option<f64> {
+        let _ = self.pump();
+        self.latest_joints
+            .message
+            .as_ref()
+            .map(|(m, _)| time_s(&m.header.stamp))
+    }
+}
