@@ -83,25 +83,14 @@ impl BeliefCheck {
     }
 }
 
-/// Why an episode failed, by root cause: perception when what the skill believed was wrong
-/// (whatever stage then failed), else the stage that failed.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Cause {
-    /// No usable detection, or a wrong type, orientation, handle or radius.
-    Perception,
-    /// No plan reaching 7 of 10 waypoints.
-    Planning,
-    /// The base could not get there (carpet).
-    Navigation,
-    /// Touch found nothing.
-    Contact,
-    /// The gripper closed on nothing.
-    Grasp,
-    /// The handle slipped out, or the front stopped following.
-    Pull,
-    /// A command refused as outside the robot's limits.
-    Robot,
+/// The root cause of a failure: the stage at fault, [`Stage::Perception`] whenever what the
+/// skill believed of its target was wrong ([`BeliefCheck::wrong`]), whatever stage then failed.
+pub fn root_cause(stage: Stage, belief: Option<&BeliefCheck>) -> Stage {
+    if belief.is_some_and(BeliefCheck::wrong) {
+        Stage::Perception
+    } else {
+        stage
+    }
 }
 
 /// What one episode did: a line of `episodes.jsonl`.
@@ -143,8 +132,8 @@ pub struct EpisodeRecord {
     /// Where it failed: the skill's stage, or `pull` when every waypoint ran but the door did not
     /// open far enough.
     pub stage: Option<Stage>,
-    /// Why it failed, by root cause.
-    pub cause: Option<Cause>,
+    /// Why it failed, by root cause (see [`root_cause`]).
+    pub cause: Option<Stage>,
     /// Why, in words.
     pub reason: Option<String>,
     /// Where the detections came from.
@@ -419,16 +408,7 @@ pub fn run_episode_with(
         let last = attempt.planned_from.as_ref().unwrap_or(first);
         check_belief(first, last, &truths[target], &start_pose)
     });
-    let cause = stage.map(|stage| match stage {
-        _ if belief.as_ref().is_some_and(BeliefCheck::wrong) => Cause::Perception,
-        Stage::Perception => Cause::Perception,
-        Stage::Planning => Cause::Planning,
-        Stage::Navigation => Cause::Navigation,
-        Stage::Contact => Cause::Contact,
-        Stage::Grasp => Cause::Grasp,
-        Stage::Pull => Cause::Pull,
-        Stage::Robot => Cause::Robot,
-    });
+    let cause = stage.map(|stage| root_cause(stage, belief.as_ref()));
     let id = if run.swept {
         format!(
             "{}-r{:.0}cm-h{:.0}cm",
@@ -565,7 +545,7 @@ mod tests {
             matches!(slippery.stage, Some(Stage::Grasp | Stage::Pull)),
             "{slippery:?}"
         );
-        assert_eq!(slippery.cause.map(|c| c != Cause::Perception), Some(true));
+        assert_eq!(slippery.cause.map(|c| c != Stage::Perception), Some(true));
         assert!(slippery.waypoints_executed < 7, "{slippery:?}");
         assert!(slippery.opening < normal.opening / 2.0, "{slippery:?}");
     }
@@ -591,7 +571,7 @@ mod tests {
         assert!(belief.wrong());
         assert_eq!(r.id, "seed-5-r0cm-h20cm");
         if !r.success {
-            assert_eq!(r.cause, Some(Cause::Perception), "{r:?}");
+            assert_eq!(r.cause, Some(Stage::Perception), "{r:?}");
         }
     }
 

@@ -10,7 +10,7 @@
 //!
 //! Each episode is judged from the simulator: success from the front's joint (7 of 10
 //! waypoints, doors past 60 degrees), and the root cause of a failure from what the skill
-//! believed of its target against the truth ([`episode::Cause`]).
+//! believed of its target against the truth ([`episode::root_cause`]).
 //!
 //! Not here: the skill itself (`ajar-control`), the simulator (`ajar-sim`), the command line.
 

@@ -11,7 +11,7 @@ use ajar_control::Step;
 use ajar_core::ArticulationKind;
 
 use crate::condition::Condition;
-use crate::episode::{Cause, EpisodeRecord};
+use crate::episode::EpisodeRecord;
 use crate::suite::SuiteInfo;
 
 /// The z value of a two-sided 95% interval.
@@ -278,7 +278,7 @@ pub fn summarise(
     let all = Rate::of(records);
     let failed: Vec<&EpisodeRecord> = records.iter().filter(|r| !r.success).collect();
     let mut by_stage: BTreeMap<ajar_control::Stage, usize> = BTreeMap::new();
-    let mut by_cause: BTreeMap<Cause, usize> = BTreeMap::new();
+    let mut by_cause: BTreeMap<ajar_control::Stage, usize> = BTreeMap::new();
     for r in &failed {
         if let Some(stage) = r.stage {
             *by_stage.entry(stage).or_default() += 1;
