@@ -450,7 +450,7 @@ pub enum Command {
 }
 
 impl Command {
-    /// Whether it moves the robot (every command does; kept for the driver's counts).
+    /// One line saying what it asks of the robot, for logs and errors.
     pub fn describe(&self) -> String {
         match self {
             Command::Joints(goals) => goals
