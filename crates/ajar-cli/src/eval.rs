@@ -10,24 +10,63 @@ use ajar_eval::{
 };
 
 /// The command line's description of a run.
+#[derive(clap::Args)]
 pub struct EvalArgs {
+    /// `paper31` (31 objects in 13 rooms, the paper's study), `large` (N generated rooms)
+    /// or `dir:PATH` (every scene file or URDF object in a folder).
+    #[arg(long, default_value = "paper31")]
     pub suite: String,
+    /// Episodes of `large` (default 300; episode k uses the room of seed S + k).
+    #[arg(long)]
     pub episodes: Option<usize>,
+    /// First seed S of `large` (default 1000000, rooms the detector never saw) or of the
+    /// rooms `dir:` places URDF objects in.
+    #[arg(long)]
     pub seed: Option<u64>,
+    /// Floor: `tile`, `carpet` or `mixed` (as each room was generated).
+    #[arg(long, default_value = "mixed")]
     pub floor: String,
+    /// Calibration error level (1 = a typical uncalibrated Stretch, 0 = perfect).
+    #[arg(long, default_value_t = 1.0)]
     pub calibration_error: f64,
+    /// Depth noise level (1 = a realistic D435i, 0 = perfect depth).
+    #[arg(long, default_value_t = 1.0)]
     pub depth_noise: f64,
+    /// Remove every front's recoil spring.
+    #[arg(long)]
     pub no_recoil: bool,
+    /// Detections: `model` (the learned detector) or `gt2d` (the simulator's 2-D labels).
+    #[arg(long, default_value = "model")]
     pub perception: String,
+    /// Detector weights for `--perception model`; default: the shipped model.
+    #[arg(long)]
     pub model: Option<PathBuf>,
+    /// `ajar` (ours) or `baseline` (the authors' SeqIK recipe).
+    #[arg(long, alias = "solver", default_value = "ajar")]
     pub planner: String,
+    /// Go straight to the planned grasp instead of closing the last centimetres by touch.
+    #[arg(long)]
     pub no_contact_correction: bool,
+    /// Keep the base still after navigating: plan the pull with lift, arm and wrist only.
+    #[arg(long, alias = "arm-only")]
     pub no_whole_body: bool,
+    /// Trust odometry after navigating instead of looking again (the authors' way).
+    #[arg(long)]
     pub no_look_again: bool,
+    /// Radius error injected into doors (m); a list (0,0.05,0.1) runs every episode at each.
+    #[arg(long, default_value = "0")]
     pub radius_error: String,
+    /// Handle position error injected (m, seeded direction); a list sweeps it.
+    #[arg(long, default_value = "0")]
     pub handle_error: String,
+    /// Run only shard i of n (episode k belongs to shard k % n); join with `ajar eval merge`.
+    #[arg(long)]
     pub shard: Option<String>,
+    /// Camera frames kept: `all` (frames, strip and page per episode), `strip`, `none`.
+    #[arg(long, default_value = "all")]
     pub frames: String,
+    /// Output folder.
+    #[arg(long, default_value = "out/eval")]
     pub out: PathBuf,
 }
 
@@ -71,7 +110,7 @@ pub fn eval(args: &EvalArgs) -> Result<String> {
     };
     let total = suite.specs.len() * condition.injections().len();
     let mine = match options.shard {
-        Some(s) => (0..total).filter(|k| k % s.count == s.index).count(),
+        Some(s) => (0..total).filter(|&k| s.holds(k)).count(),
         None => total,
     };
     let bar = crate::progress_bar(mine, "episodes")?;

@@ -55,62 +55,8 @@ enum Command {
     Eval {
         #[command(subcommand)]
         merge: Option<EvalCommand>,
-        /// `paper31` (31 objects in 13 rooms, the paper's study), `large` (N generated rooms)
-        /// or `dir:PATH` (every scene file or URDF object in a folder).
-        #[arg(long, default_value = "paper31")]
-        suite: String,
-        /// Episodes of `large` (default 300; episode k uses the room of seed S + k).
-        #[arg(long)]
-        episodes: Option<usize>,
-        /// First seed S of `large` (default 1000000, rooms the detector never saw) or of the
-        /// rooms `dir:` places URDF objects in.
-        #[arg(long)]
-        seed: Option<u64>,
-        /// Floor: `tile`, `carpet` or `mixed` (as each room was generated).
-        #[arg(long, default_value = "mixed")]
-        floor: String,
-        /// Calibration error level (1 = a typical uncalibrated Stretch, 0 = perfect).
-        #[arg(long, default_value_t = 1.0)]
-        calibration_error: f64,
-        /// Depth noise level (1 = a realistic D435i, 0 = perfect depth).
-        #[arg(long, default_value_t = 1.0)]
-        depth_noise: f64,
-        /// Remove every front's recoil spring.
-        #[arg(long)]
-        no_recoil: bool,
-        /// Detections: `model` (the learned detector) or `gt2d` (the simulator's 2-D labels).
-        #[arg(long, default_value = "model")]
-        perception: String,
-        /// Detector weights for `--perception model`; default: the shipped model.
-        #[arg(long)]
-        model: Option<PathBuf>,
-        /// `ajar` (ours) or `baseline` (the authors' SeqIK recipe).
-        #[arg(long, alias = "solver", default_value = "ajar")]
-        planner: String,
-        /// Go straight to the planned grasp instead of closing the last centimetres by touch.
-        #[arg(long)]
-        no_contact_correction: bool,
-        /// Keep the base still after navigating: plan the pull with lift, arm and wrist only.
-        #[arg(long, alias = "arm-only")]
-        no_whole_body: bool,
-        /// Trust odometry after navigating instead of looking again (the authors' way).
-        #[arg(long)]
-        no_look_again: bool,
-        /// Radius error injected into doors (m); a list (0,0.05,0.1) runs every episode at each.
-        #[arg(long, default_value = "0")]
-        radius_error: String,
-        /// Handle position error injected (m, seeded direction); a list sweeps it.
-        #[arg(long, default_value = "0")]
-        handle_error: String,
-        /// Run only shard i of n (episode k belongs to shard k % n); join with `ajar eval merge`.
-        #[arg(long)]
-        shard: Option<String>,
-        /// Camera frames kept: `all` (frames, strip and page per episode), `strip`, `none`.
-        #[arg(long, default_value = "all")]
-        frames: String,
-        /// Output folder.
-        #[arg(long, default_value = "out/eval")]
-        out: PathBuf,
+        #[command(flatten)]
+        args: eval::EvalArgs,
     },
     /// Detector training data: render simulated views as a COCO dataset, or check a dataset.
     #[command(args_conflicts_with_subcommands = true)]
@@ -222,45 +168,10 @@ enum Command {
     },
     /// Run the demo's pipeline on a robot: over ROS 2, a Stretch behind stretch_driver (or
     /// `ajar sim-driver`); report.html, attempt.json and frames go to --out.
-    Run {
-        /// `ros2`.
-        #[arg(long, default_value = "ros2")]
-        backend: String,
-        /// What to open: `auto` (the front nearest the image centre), `drawer`, `left`, `right`.
-        #[arg(long, default_value = "auto")]
-        target: String,
-        /// Perceive and plan, print what it would do, move nothing.
-        #[arg(long)]
-        dry_run: bool,
-        /// Detector weights; default: the shipped model.
-        #[arg(long)]
-        model: Option<PathBuf>,
-        /// ROS domain (default: $ROS_DOMAIN_ID, else 0).
-        #[arg(long)]
-        domain: Option<u16>,
-        /// Output folder.
-        #[arg(long, default_value = "out/run")]
-        out: PathBuf,
-    },
+    Run(ros::RunArgs),
     /// Serve the simulated Stretch (the demo's episode of --seed) as stretch_driver on ROS 2:
     /// joint states, odometry, camera, FollowJointTrajectory, the mode/stop/home/stow services.
-    SimDriver {
-        /// Episode seed (as `ajar demo --seed`).
-        #[arg(long, default_value_t = 27)]
-        seed: u64,
-        /// ROS domain (default: $ROS_DOMAIN_ID, else 0).
-        #[arg(long)]
-        domain: Option<u16>,
-        /// Exit after this many seconds without a goal or a service call.
-        #[arg(long)]
-        idle_exit: Option<f64>,
-        /// Exit after this many seconds in all.
-        #[arg(long)]
-        max_seconds: Option<f64>,
-        /// Write the final report (driver counts, the world's fronts) to this JSON file too.
-        #[arg(long)]
-        report: Option<PathBuf>,
-    },
+    SimDriver(ros::SimDriverArgs),
     /// Print joint states heard on ROS 2 (checked as `ajar run` checks them), as JSON lines.
     JointStates {
         /// ROS domain (default: $ROS_DOMAIN_ID, else 0).
@@ -475,75 +386,10 @@ fn main() -> ExitCode {
             merge: Some(EvalCommand::Merge { dirs, out }),
             ..
         } => eval::merge(&dirs, &out),
-        Command::Eval {
-            merge: None,
-            suite,
-            episodes,
-            seed,
-            floor,
-            calibration_error,
-            depth_noise,
-            no_recoil,
-            perception,
-            model,
-            planner,
-            no_contact_correction,
-            no_whole_body,
-            no_look_again,
-            radius_error,
-            handle_error,
-            shard,
-            frames,
-            out,
-        } => eval::eval(&eval::EvalArgs {
-            suite,
-            episodes,
-            seed,
-            floor,
-            calibration_error,
-            depth_noise,
-            no_recoil,
-            perception,
-            model,
-            planner,
-            no_contact_correction,
-            no_whole_body,
-            no_look_again,
-            radius_error,
-            handle_error,
-            shard,
-            frames,
-            out,
-        }),
-        Command::Run {
-            backend,
-            target,
-            dry_run,
-            model,
-            domain,
-            out,
-        } => ros::run(&ros::RunArgs {
-            backend,
-            target,
-            dry_run,
-            model,
-            domain,
-            out,
-        }),
+        Command::Eval { merge: None, args } => eval::eval(&args),
+        Command::Run(args) => ros::run(&args),
         Command::JointStates { domain, count } => ros::joint_states(domain, count),
-        Command::SimDriver {
-            seed,
-            domain,
-            idle_exit,
-            max_seconds,
-            report,
-        } => ros::sim_driver(&ros::SimDriverArgs {
-            seed,
-            domain,
-            idle_exit_s: idle_exit,
-            max_seconds,
-            report,
-        }),
+        Command::SimDriver(args) => ros::sim_driver(&args),
         Command::Train {
             data,
             out,

@@ -38,12 +38,25 @@ impl TargetChoice {
 }
 
 /// What `ajar run` was asked.
+#[derive(clap::Args)]
 pub struct RunArgs {
+    /// `ros2`.
+    #[arg(long, default_value = "ros2")]
     pub backend: String,
+    /// What to open: `auto` (the front nearest the image centre), `drawer`, `left`, `right`.
+    #[arg(long, default_value = "auto")]
     pub target: String,
+    /// Perceive and plan, print what it would do, move nothing.
+    #[arg(long)]
     pub dry_run: bool,
+    /// Detector weights; default: the shipped model.
+    #[arg(long)]
     pub model: Option<PathBuf>,
+    /// ROS domain (default: $ROS_DOMAIN_ID, else 0).
+    #[arg(long)]
     pub domain: Option<u16>,
+    /// Output folder.
+    #[arg(long, default_value = "out/run")]
     pub out: PathBuf,
 }
 
@@ -234,11 +247,22 @@ fn dry_run(
 }
 
 /// What `ajar sim-driver` was asked.
+#[derive(clap::Args)]
 pub struct SimDriverArgs {
+    /// Episode seed (as `ajar demo --seed`).
+    #[arg(long, default_value_t = 27)]
     pub seed: u64,
+    /// ROS domain (default: $ROS_DOMAIN_ID, else 0).
+    #[arg(long)]
     pub domain: Option<u16>,
-    pub idle_exit_s: Option<f64>,
+    /// Exit after this many seconds without a goal or a service call.
+    #[arg(long)]
+    pub idle_exit: Option<f64>,
+    /// Exit after this many seconds in all.
+    #[arg(long)]
     pub max_seconds: Option<f64>,
+    /// Write the final report (driver counts, the world's fronts) to this JSON file too.
+    #[arg(long)]
     pub report: Option<PathBuf>,
 }
 
@@ -281,7 +305,7 @@ pub fn sim_driver(args: &SimDriverArgs) -> Result<String> {
         domain_id: args
             .domain
             .unwrap_or_else(|| RosSettings::default().domain_id),
-        idle_exit: args.idle_exit_s.map(Duration::from_secs_f64),
+        idle_exit: args.idle_exit.map(Duration::from_secs_f64),
         max_duration: args.max_seconds.map(Duration::from_secs_f64),
         // What an uncalibrated robot publishes: the nominal model (the simulated one is off it
         // by the seed's calibration error).

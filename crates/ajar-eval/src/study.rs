@@ -51,6 +51,10 @@ impl Shard {
         }
         Ok(Shard { index, count })
     }
+    /// Whether episode `k` of a run belongs to this shard.
+    pub fn holds(&self, k: usize) -> bool {
+        k % self.count == self.index
+    }
 }
 
 /// How a run runs.
@@ -123,7 +127,7 @@ pub fn run(
     let start = Instant::now();
     let runs: Vec<EpisodeRun> = episode_runs(suite, condition)
         .into_iter()
-        .filter(|r| options.shard.is_none_or(|s| r.index % s.count == s.index))
+        .filter(|r| options.shard.is_none_or(|s| s.holds(r.index)))
         .collect();
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
     let results: Vec<Result<EpisodeRecord>> = runs
