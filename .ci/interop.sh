@@ -20,9 +20,10 @@ echo "$OUT" | head -1
 python3 - "$OUT" <<'PY'
 import json, sys
 state = json.loads(sys.argv[1].splitlines()[-1])
-assert state["name"] == ["joint_lift", "wrist_extension", "joint_wrist_yaw", "joint_head_pan"], state
-assert state["position"] == [0.6125, 0.25, 1.5, -0.75], state
-assert state["effort"] == [1.0, 2.0, 3.0, 4.0], state
+# ... with the arm's extension also under the name trajectory goals use (joint_arm).
+assert state["name"] == ["joint_lift", "wrist_extension", "joint_wrist_yaw", "joint_head_pan", "joint_arm"], state
+assert state["position"] == [0.6125, 0.25, 1.5, -0.75, 0.25], state
+assert state["effort"] == [1.0, 2.0, 3.0, 4.0, 2.0], state
 print("ajar read Cyclone DDS's joint states exactly")
 PY
 

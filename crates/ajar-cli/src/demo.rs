@@ -58,7 +58,7 @@ pub fn demo(seed: u64, perception: Perception, model: Option<&Path>, out: &Path)
         .scene()
         .units
         .iter()
-        .find(|u| u.fronts.iter().any(|f| f.id == record.target))
+        .find(|u| u.fronts.iter().any(|f| f.id == record.aimed_target))
         .context("target unit missing")?;
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
     let figures = write_frames(out, &attempt)?;
@@ -74,7 +74,7 @@ pub fn demo(seed: u64, perception: Perception, model: Option<&Path>, out: &Path)
     let outcome = if record.success {
         format!(
             "opened {} ({:?}) to {:.2} {}",
-            record.target, record.kind, record.opening, record.opening_unit
+            record.aimed_target, record.kind, record.opening, record.opening_unit
         )
     } else {
         format!(

@@ -100,9 +100,14 @@ pub fn run(args: &RunArgs) -> Result<String> {
     }
     let mut robot = RosRobot::connect(settings)?;
     let flag = robot.interrupt_flag();
-    // Ctrl-C stops the robot at the next check; a second one ends the process.
+    let domain_id = settings.domain_id;
+    // Ctrl-C stops the robot at the next check; a second one stops it from a node of its own
+    // (the first may be stuck in a wait) and ends the process.
     let _ = ctrlc::set_handler(move || {
         if flag.swap(true, Ordering::SeqCst) {
+            if let Err(e) = RosRobot::stop_from_new_node(domain_id, Duration::from_secs(3)) {
+                eprintln!("ajar: could not stop the robot: {e}");
+            }
             std::process::exit(130);
         }
     });

@@ -202,6 +202,30 @@ fn merging_the_shards_of_a_two_way_split_equals_the_whole_run_whatever_the_threa
         !ok && stderr.contains("2 of the run's 4 episodes"),
         "{stderr}"
     );
+    // A shard named twice holds its episodes twice.
+    let (ok, _, stderr) = ajar(&[
+        "eval",
+        "merge",
+        shards[0].to_str().unwrap(),
+        shards[0].to_str().unwrap(),
+        "--out",
+        root.join("twice").to_str().unwrap(),
+    ]);
+    assert!(!ok && stderr.contains("twice in the shards"), "{stderr}");
+    // Merging into a shard's own folder would copy its frames onto themselves.
+    let (ok, _, stderr) = ajar(&[
+        "eval",
+        "merge",
+        shards[0].to_str().unwrap(),
+        shards[1].to_str().unwrap(),
+        "--out",
+        &format!("{}/.", shards[1].display()),
+    ]);
+    assert!(!ok && stderr.contains("is one of the shard folders"), "{stderr}");
+    assert!(shards[1]
+        .join("episodes/seed-31-r10cm-h0cm/strip.png")
+        .metadata()
+        .is_ok_and(|m| m.len() > 0));
     let _ = std::fs::remove_dir_all(root);
 }
 

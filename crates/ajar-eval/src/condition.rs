@@ -165,6 +165,17 @@ impl Condition {
         if self.handle_error_m.iter().any(|&e| e < 0.0) {
             bail!("--handle-error: a distance, must not be negative");
         }
+        for (flag, list) in [
+            ("--radius-error", &self.radius_error_m),
+            ("--handle-error", &self.handle_error_m),
+        ] {
+            // Episode ids carry the value to 0.1 mm: two closer would share an id.
+            for (i, v) in list.iter().enumerate() {
+                if list[..i].iter().any(|w| (w - v).abs() < 1e-4) {
+                    bail!("{flag}: {v} is in the list twice (values must differ by 0.1 mm)");
+                }
+            }
+        }
         Ok(())
     }
 
@@ -277,6 +288,12 @@ mod tests {
         assert!(parse_lengths("--handle-error", "3").is_err());
         assert!(FloorChoice::parse("grass").is_err());
         assert!(parse_solver("rrt").is_err());
+        let twice = Condition {
+            radius_error_m: vec![0.0, 0.05, 0.05],
+            ..Condition::default()
+        };
+        let e = twice.validate().unwrap_err();
+        assert!(format!("{e:#}").contains("--radius-error"), "{e:#}");
     }
 
     #[test]

@@ -43,6 +43,9 @@ impl Detections<'_> {
 
 /// A door opened past this counts as open (the paper's criterion).
 pub const DOOR_OPEN_RAD: f64 = 60.0 * std::f64::consts::PI / 180.0;
+/// A drawer out this far counts as open (m): 70% of the 0.21 m the 7th waypoint asks, the rest
+/// being the grasp's give; a grasp that held to the 7th waypoint always gets there.
+pub const DRAWER_OPEN_M: f64 = 0.15;
 /// Waypoints that must be executed for a success (of 10).
 pub const WAYPOINTS_FOR_SUCCESS: usize = 7;
 /// A handle first believed farther than this from the truth (m) is a perception error (seen
@@ -109,11 +112,12 @@ pub struct EpisodeRecord {
     pub environment: String,
     /// Where the scene came from.
     pub source: String,
-    /// The front the skill chose to open, and is judged on.
+    /// The front the robot pulled: the one held at the end, else the one that moved most, else
+    /// the aimed one.
     pub target: String,
-    /// The front the robot was placed facing (its head aimed at that handle).
+    /// The front the robot was placed facing (its head aimed at that handle), and is judged on.
     pub aimed_target: String,
-    /// Its articulation type.
+    /// The aimed front's articulation type.
     pub kind: ArticulationKind,
     /// The floor the base drove on.
     pub floor: FloorType,
@@ -121,20 +125,23 @@ pub struct EpisodeRecord {
     pub radius_error_m: f64,
     /// Injected handle position error (m).
     pub handle_error_m: f64,
-    /// At least 7 waypoints executed, and a door opened past 60 degrees.
+    /// At least 7 waypoints executed, and the aimed front open: a door past 60 degrees, a
+    /// drawer out 0.15 m.
     pub success: bool,
     /// Waypoints executed (of 10).
     pub waypoints_executed: usize,
-    /// The front's final opening from the simulator's joint (m for drawers, degrees for doors).
+    /// The aimed front's final opening from the simulator's joint (m for drawers, degrees for
+    /// doors).
     pub opening: f64,
     /// `m` or `deg`.
     pub opening_unit: String,
-    /// Where it failed: the skill's stage, or `pull` when every waypoint ran but the door did not
-    /// open far enough.
+    /// Where it failed (`None` for a success): the skill's stage; `perception` when every
+    /// waypoint ran on another front than the aimed one; `pull` when every waypoint ran but the
+    /// front did not open far enough.
     pub stage: Option<Stage>,
     /// Why it failed, by root cause (see [`root_cause`]).
     pub cause: Option<Stage>,
-    /// Why, in words.
+    /// Why it failed, in words, or what ended a success after the 7th waypoint.
     pub reason: Option<String>,
     /// Where the detections came from.
     pub perception: Perception,
@@ -233,6 +240,30 @@ fn check_belief(
             .acos()
             .to_degrees(),
     }
+}
+
+/// Whether a front of `kind` at joint value `q` (m or rad) counts as opened.
+pub fn is_open(kind: ArticulationKind, q: f64) -> bool {
+    match kind {
+        ArticulationKind::Drawer => q >= DRAWER_OPEN_M,
+        _ => q > DOOR_OPEN_RAD,
+    }
+}
+
+/// The front moved farthest, in units of its opening bar, if any moved past a tenth of it.
+fn most_moved(kinds: &[ArticulationKind], openings: &[f64]) -> Option<usize> {
+    let bar = |kind: ArticulationKind| match kind {
+        ArticulationKind::Drawer => DRAWER_OPEN_M,
+        _ => DOOR_OPEN_RAD,
+    };
+    kinds
+        .iter()
+        .zip(openings)
+        .map(|(&kind, &q)| q / bar(kind))
+        .enumerate()
+        .filter(|&(_, moved)| moved > 0.1)
+        .max_by(|a, b| a.1.total_cmp(&b.1))
+        .map(|(i, _)| i)
 }
 
 /// What one run of an episode is: its spec, its place in the run and the errors injected.
@@ -373,48 +404,66 @@ pub fn run_episode_with(
         &mut |r: &mut SimRobot| Ok(r.planning_scene_in_base(3.0)),
         &settings,
     );
-    // Judged on the front the skill chose to open (the detection nearest the image centre):
-    // beside a double door's twin, calibration error can put the other handle there.
-    let chosen = attempt.target_detection.clone().unwrap_or(aimed.clone());
-    let target = robot
+    // Judged on the front the robot was placed facing, as a person pointing at it would judge.
+    // The front it pulled is the one the gripper holds at the end (else the one that moved
+    // most): a look that settles on a neighbour opens the wrong drawer, which is no success.
+    let fronts: Vec<ArticulationKind> = robot
         .scene()
         .fronts()
-        .position(|(_, f)| f.id == chosen)
-        .with_context(|| format!("{}: front {chosen} missing", spec.id))?;
-    let kind = ajar_sim::world::articulation_kind(
-        robot
-            .scene()
-            .fronts()
-            .nth(target)
-            .context("target front missing")?
-            .1,
-    );
-    let opening = robot.physics.state[target].q;
+        .map(|(_, f)| ajar_sim::world::articulation_kind(f))
+        .collect();
+    let openings: Vec<f64> = robot.physics.state.iter().map(|s| s.q).collect();
+    let aimed_index = truths
+        .iter()
+        .position(|t| t.id == aimed)
+        .with_context(|| format!("{}: front {aimed} missing", spec.id))?;
+    let pulled = robot
+        .physics
+        .grasp
+        .map(|g| g.front)
+        .or_else(|| most_moved(&fronts, &openings))
+        .unwrap_or(aimed_index);
+    let kind = fronts[aimed_index];
+    let opening = openings[aimed_index];
     let door = kind != ArticulationKind::Drawer;
     let executed = attempt.waypoints_executed >= WAYPOINTS_FOR_SUCCESS;
-    let success = executed && (!door || opening > DOOR_OPEN_RAD);
+    let success = executed && is_open(kind, opening);
     let (stage, reason) = match (attempt.stage, &attempt.reason) {
+        // Past 7 waypoints the skill may still stop early (a slip at the 9th): a success.
+        _ if success => (None, attempt.reason.clone()),
         (Some(stage), reason) => (Some(stage), reason.clone()),
-        (None, _) if success => (None, None),
+        (None, _) if pulled != aimed_index => (
+            Some(Stage::Perception),
+            Some(format!(
+                "every waypoint ran, on {} rather than the target {aimed}",
+                truths[pulled].id
+            )),
+        ),
         (None, _) => (
             Some(Stage::Pull),
-            Some(format!(
-                "every waypoint ran but the door opened only {:.0} degrees",
-                opening.to_degrees()
-            )),
+            Some(if door {
+                format!(
+                    "every waypoint ran but the door opened only {:.0} degrees",
+                    opening.to_degrees()
+                )
+            } else {
+                format!("every waypoint ran but the drawer came out only {opening:.2} m")
+            }),
         ),
     };
     let belief = attempt.articulation.as_ref().map(|first| {
         let last = attempt.planned_from.as_ref().unwrap_or(first);
-        check_belief(first, last, &truths[target], &start_pose)
+        check_belief(first, last, &truths[aimed_index], &start_pose)
     });
     let cause = stage.map(|stage| root_cause(stage, belief.as_ref()));
     let id = if run.swept {
+        // Centimetres to 0.1 mm (`validate` keeps swept values that far apart): 2.5, not 3.
+        let cm = |m: f64| (m * 1e4).round() / 100.0;
         format!(
-            "{}-r{:.0}cm-h{:.0}cm",
+            "{}-r{}cm-h{}cm",
             spec.id,
-            run.injection.radius_error_m * 100.0,
-            run.injection.handle_error_m * 100.0
+            cm(run.injection.radius_error_m),
+            cm(run.injection.handle_error_m)
         )
     } else {
         spec.id.clone()
@@ -426,7 +475,7 @@ pub fn run_episode_with(
         seed,
         environment: spec.environment.clone(),
         source: spec.source.clone(),
-        target: chosen,
+        target: truths[pulled].id.clone(),
         aimed_target: aimed,
         kind,
         floor,

@@ -19,11 +19,15 @@ pub fn escape(text: &str) -> String {
 pub fn outcome(r: &EpisodeRecord) -> String {
     let opening = format!("{:.2} {}", r.opening, r.opening_unit);
     if r.success {
-        format!("opened {} ({}) to {opening}", r.target, name_of(&r.kind))
+        format!(
+            "opened {} ({}) to {opening}",
+            r.aimed_target,
+            name_of(&r.kind)
+        )
     } else {
         format!(
             "{} ({}) failed at {} (cause: {}): {}; opening {opening}",
-            r.target,
+            r.aimed_target,
             name_of(&r.kind),
             r.stage.map_or("-".into(), |s| name_of(&s)),
             r.cause.map_or("-".into(), |c| name_of(&c)),
@@ -84,12 +88,16 @@ pub fn report(summary: &Summary, records: &[EpisodeRecord], strips: bool, pages:
             if r.success { "ok" } else { "bad" },
             escape(&r.id),
             escape(&r.environment),
-            escape(&r.target),
+            if r.target == r.aimed_target {
+                escape(&r.aimed_target)
+            } else {
+                format!("{} (pulled {})", escape(&r.aimed_target), escape(&r.target))
+            },
             name_of(&r.kind).replace('_', " "),
             name_of(&r.floor),
             r.waypoints_executed,
             r.opening,
-            r.opening_unit,
+            escape(&r.opening_unit),
             r.stage.map_or(String::new(), |s| name_of(&s)),
             r.cause.map_or(String::new(), |c| name_of(&c)),
             escape(&r.reason.clone().unwrap_or_default()),

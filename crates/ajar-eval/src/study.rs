@@ -7,6 +7,7 @@
 //! randomness comes from the episode's seed), so the records do not depend on the thread count,
 //! the shard split or the order episodes finish in; only wall times do.
 
+use std::collections::BTreeMap;
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -205,6 +206,16 @@ fn copy_dir(from: &Path, to: &Path) -> Result<()> {
     Ok(())
 }
 
+/// Whether `id` is one folder name (letters, digits, `-`, `_`, `.`; no leading dot), so that a
+/// shard's records cannot send their frames elsewhere.
+fn is_plain_name(id: &str) -> bool {
+    !id.is_empty()
+        && !id.starts_with('.')
+        && id
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || "-_.".contains(c))
+}
+
 /// Joins the outputs of a run's shards (in `dirs`) into `out`: the same `summary.json`,
 /// `episodes.jsonl` and `report.html` the unsharded run writes (wall times aside), and the
 /// episodes' frames copied over.
@@ -212,14 +223,24 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Summary> {
     let Some(first_dir) = dirs.first() else {
         bail!("ajar eval merge: name the shard folders to merge");
     };
-    let (first, _) = read_run(first_dir)?;
+    let out_resolved = std::fs::canonicalize(out).ok();
+    let mut first: Option<Summary> = None;
+    let mut seen: BTreeMap<usize, String> = BTreeMap::new();
     let mut records: Vec<EpisodeRecord> = Vec::new();
     let mut wall_s = 0.0;
     let mut strips = false;
     let mut pages = false;
     for dir in dirs {
+        // Frames copied onto themselves would be truncated (`--out` naming a shard).
+        if out_resolved.is_some() && std::fs::canonicalize(dir).ok() == out_resolved {
+            bail!(
+                "--out {} is one of the shard folders: merge into a new folder",
+                out.display()
+            );
+        }
         let (summary, mut shard_records) = read_run(dir)?;
-        if summary.suite != first.suite || summary.condition != first.condition {
+        let run = first.get_or_insert_with(|| summary.clone());
+        if summary.suite != run.suite || summary.condition != run.condition {
             bail!(
                 "{} ran another suite or condition than {}: they are not shards of one run",
                 dir.display(),
@@ -229,35 +250,42 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Summary> {
         wall_s += summary.wall_s;
         let episodes = dir.join("episodes");
         for r in &shard_records {
-            if let Some(other) = records.iter().find(|o| o.index == r.index) {
+            if let Some(other) = seen.insert(r.index, r.id.clone()) {
                 bail!(
-                    "episode {} (index {}) is in {} and in another shard ({})",
+                    "episode {} (index {}) is twice in the shards (in {}; also as {other})",
                     r.id,
                     r.index,
                     dir.display(),
-                    other.id
+                );
+            }
+            if !is_plain_name(&r.id) {
+                bail!(
+                    "{}: episode id {:?} is not a plain folder name: not written by ajar eval",
+                    dir.join("episodes.jsonl").display(),
+                    r.id
                 );
             }
             let frames = episodes.join(&r.id);
             if frames.is_dir() {
                 strips |= frames.join("strip.png").is_file();
                 pages |= frames.join("index.html").is_file();
-                let target = out.join("episodes").join(&r.id);
-                if frames != target {
-                    copy_dir(&frames, &target)?;
-                }
+                copy_dir(&frames, &out.join("episodes").join(&r.id))?;
             }
         }
         records.append(&mut shard_records);
     }
+    let first = first.context("no shard read")?;
     let expected = first.suite.objects
         * first.condition.radius_error_m.len()
         * first.condition.handle_error_m.len();
-    if records.len() != expected {
-        let missing: Vec<usize> = (0..expected)
-            .filter(|k| !records.iter().any(|r| r.index == *k))
-            .take(5)
-            .collect();
+    let missing: Vec<usize> = (0..expected)
+        .filter(|k| !seen.contains_key(k))
+        .take(5)
+        .collect();
+    if let Some(extra) = seen.keys().find(|&&k| k >= expected) {
+        bail!("the shards hold episode index {extra}, past the run's {expected} episodes");
+    }
+    if !missing.is_empty() {
         bail!(
             "the shards hold {} of the run's {expected} episodes (missing indices {missing:?}...): is a shard missing?",
             records.len()
@@ -285,6 +313,16 @@ mod tests {
         for bad in ["4/4", "1", "a/2", "0/0"] {
             let e = Shard::parse(bad).unwrap_err();
             assert!(format!("{e:#}").contains("--shard"), "{bad}: {e:#}");
+        }
+    }
+
+    #[test]
+    fn only_plain_folder_names_pass_as_episode_ids() {
+        for good in ["seed-5", "paper31-01-r2.5cm-h0cm", "my_scene"] {
+            assert!(is_plain_name(good), "{good}");
+        }
+        for bad in ["", "..", "../x", "/abs", "a/b", ".hidden", "a b"] {
+            assert!(!is_plain_name(bad), "{bad}");
         }
     }
 }

@@ -133,6 +133,9 @@ impl Suite {
                     bail!("--episodes: must be at least 1");
                 }
                 let seed = seed.unwrap_or(LARGE_SEED);
+                if seed.checked_add(n as u64).is_none() {
+                    bail!("--seed: {seed} + {n} episodes passes the largest seed");
+                }
                 Ok(Suite {
                     name: name.into(),
                     seed,
@@ -310,6 +313,12 @@ fn dir_suite(dir: &Path, seed: u64) -> Result<Vec<EpisodeSpec>> {
             dir.display()
         );
     }
+    if seed.checked_add(files.len() as u64).is_none() {
+        bail!(
+            "--seed: {seed} + {} files passes the largest seed",
+            files.len()
+        );
+    }
     let mut specs = Vec::new();
     for (k, path) in files.iter().enumerate() {
         let episode_seed = seed + k as u64;
@@ -382,12 +391,19 @@ mod tests {
         let places: std::collections::BTreeSet<&str> =
             specs.iter().map(|s| s.environment.as_str()).collect();
         assert_eq!(places.len(), 5, "{places:?}");
-        // Every seed is outside what the detector may train on, and unique.
+        // Every seed, of the episodes and of their rooms, is outside what the detector may
+        // train on; episode seeds are unique.
         let mut seeds: Vec<u64> = specs.iter().map(|s| s.seed).collect();
+        seeds.sort_unstable();
         seeds.dedup();
         assert_eq!(seeds.len(), 31);
+        let room_seeds: Vec<u64> = rooms
+            .iter()
+            .map(|r| r.strip_prefix("generated room ").unwrap().parse().unwrap())
+            .collect();
         assert!(seeds
             .iter()
+            .chain(&room_seeds)
             .all(|&s| s >= ajar_sim::dataset::EVALUATION_SEEDS_FROM));
         // Fixed: built twice, the same.
         let again = paper31().unwrap();
@@ -405,6 +421,8 @@ mod tests {
         assert!(format!("{e:#}").contains("/no/such/folder"), "{e:#}");
         assert!(Suite::build("paper31", Some(5), None).is_err());
         assert!(Suite::build("large", Some(0), None).is_err());
+        let e = Suite::build("large", Some(2), Some(u64::MAX)).unwrap_err();
+        assert!(format!("{e:#}").contains("--seed"), "{e:#}");
     }
 
     #[test]

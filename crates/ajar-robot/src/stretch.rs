@@ -117,7 +117,8 @@ impl DriverJoint {
         }
     }
 
-    fn motion_limits(self) -> MotionLimits {
+    /// Speed and contact limits (stretch_body's figures, DESIGN.md §2).
+    pub fn motion_limits(self) -> MotionLimits {
         match self {
             DriverJoint::Lift => limits::LIFT,
             DriverJoint::Arm => limits::ARM,

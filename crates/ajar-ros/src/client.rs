@@ -11,7 +11,8 @@ use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use ros2_client::action::ActionClient;
-use ros2_client::{Client, Context, MessageTypeName, Node, ServiceMapping, Subscription};
+use ros2_client::action_msgs::GoalStatusEnum;
+use ros2_client::{Client, Context, MessageTypeName, Node, Subscription};
 
 use ajar_core::{BasePose, Error, JointState, Result, RgbdFrame};
 use ajar_robot::{JointGoal, MoveOutcome, Robot, StretchModel};
@@ -106,9 +107,14 @@ pub struct RosRobot {
     in_position_mode: bool,
     /// When the last motion ended (wall): frames must be newer.
     last_motion_end: Option<Instant>,
+    /// The robot's stamp on the first joint state after that motion (s): frames must be taken
+    /// no earlier.
+    last_motion_end_stamp_s: Option<f64>,
     interrupted: Arc<AtomicBool>,
     /// Goals are checked against this model's joint limits before they are sent.
     model: StretchModel,
+    /// The built-in model, whose ranges bound any URDF's.
+    builtin: StretchModel,
     /// Goals sent, for the record.
     pub goals_sent: usize,
 }
@@ -171,7 +177,7 @@ impl RosRobot {
         let description = subscribe!(description_topic, ROBOT_DESCRIPTION);
         let trajectory = node
             .create_action_client(
-                ServiceMapping::Enhanced,
+                service_mapping(),
                 &name(TRAJECTORY_ACTION)?,
                 &trajectory_action_type(),
                 ACTION_CLIENT_QOS,
@@ -205,8 +211,10 @@ impl RosRobot {
             latest_description: Latest::new(),
             in_position_mode: false,
             last_motion_end: None,
+            last_motion_end_stamp_s: None,
             interrupted: Arc::new(AtomicBool::new(false)),
             model: StretchModel::builtin(),
+            builtin: StretchModel::builtin(),
             goals_sent: 0,
         };
         let deadline = Instant::now() + settings.connect_timeout;
@@ -225,6 +233,14 @@ impl RosRobot {
             std::thread::sleep(Duration::from_millis(5));
         }
         Ok(robot)
+    }
+
+    /// Calls `/stop_the_robot` from a node of its own, for when the robot's own connection is
+    /// busy or wedged (a second Ctrl-C): waits at most `timeout` for the answer.
+    pub fn stop_from_new_node(domain_id: u16, timeout: Duration) -> Result<()> {
+        let (_context, mut node) = join(domain_id, "ajar_stop")?;
+        let client = trigger_client(&mut node, STOP)?;
+        Self::call_trigger(&client, STOP, timeout, true, None)
     }
 
     /// Checks goals against `model`'s joint limits from now on (the robot's own URDF, once
@@ -257,7 +273,13 @@ impl RosRobot {
             &self.stow_service
         };
         // Homing takes the real robot tens of seconds.
-        let answer = Self::call_trigger(client, service, Duration::from_secs(120));
+        let answer = Self::call_trigger(
+            client,
+            service,
+            Duration::from_secs(120),
+            false,
+            Some(&self.interrupted),
+        );
         self.last_motion_end = Some(Instant::now());
         match answer {
             Ok(()) => Ok(()),
@@ -276,15 +298,50 @@ impl RosRobot {
         match command {
             Command::Joints(goals) => {
                 for g in goals {
-                    let limits = self.model.joint(g.joint).limits;
-                    if !g.position.is_finite() || !limits.contains(g.position) {
+                    // The robot's URDF, within the built-in model's ranges (a URDF without
+                    // limits must not lift them).
+                    let joint = self.model.joint(g.joint);
+                    let builtin = self.builtin.joint(g.joint).limits;
+                    let (lower, upper) = (
+                        joint.limits.lower.max(builtin.lower),
+                        joint.limits.upper.min(builtin.upper),
+                    );
+                    if !g.position.is_finite() || !(lower..=upper).contains(&g.position) {
                         return refuse(format!(
-                            "{} = {} is outside its limits [{}, {}]: not sent",
+                            "{} = {} is outside its limits [{lower}, {upper}]: not sent",
                             g.joint.name(),
                             g.position,
-                            limits.lower,
-                            limits.upper
                         ));
+                    }
+                    let motion = g.joint.motion_limits();
+                    if let Some(v) = g.velocity {
+                        if !v.is_finite() || v <= 0.0 || v > motion.max_velocity {
+                            return refuse(format!(
+                                "{} at {v} is outside its speeds (0, {}]: not sent",
+                                g.joint.name(),
+                                motion.max_velocity
+                            ));
+                        }
+                    }
+                    if let Some((lo, hi)) = g.contact_effort_pct {
+                        let Some(contact) = motion.contact_effort_pct else {
+                            return refuse(format!(
+                                "{} has no guarded mode: not sent",
+                                g.joint.name()
+                            ));
+                        };
+                        // stretch_driver takes one threshold a joint, for both directions.
+                        let symmetric = (lo + hi).abs() < 1e-9;
+                        if !(lo.is_finite() && hi.is_finite() && symmetric && hi > 0.0)
+                            || hi > contact.max.1
+                            || lo < contact.max.0
+                        {
+                            return refuse(format!(
+                                "{} contact thresholds ({lo}, {hi}) must be -t, t with 0 < t <= {}: not sent",
+                                g.joint.name(),
+                                contact.max.1.min(-contact.max.0)
+                            ));
+                        }
                     }
                 }
                 Ok(())
@@ -362,10 +419,16 @@ impl RosRobot {
         }
     }
 
+    /// Calls a `Trigger` service and waits at most `timeout` for its answer. `idempotent` ones
+    /// (stop, mode switches) are asked again every second, since a request sent before the
+    /// service was discovered is lost; home and stow, which move the robot, are asked once.
+    /// `interrupted` ends the wait (not for the stop, which is what an interrupt calls).
     fn call_trigger(
         client: &Client<TriggerRequest, TriggerResponse>,
         service: &str,
         timeout: Duration,
+        idempotent: bool,
+        interrupted: Option<&AtomicBool>,
     ) -> Result<()> {
         let send = || {
             client
@@ -376,9 +439,7 @@ impl RosRobot {
         let mut sent = Instant::now();
         let deadline = Instant::now() + timeout;
         loop {
-            // A request sent before the service was discovered is lost: these triggers are
-            // idempotent, so ask again every second until one is answered.
-            if sent.elapsed() > Duration::from_secs(1) {
+            if idempotent && sent.elapsed() > Duration::from_secs(1) {
                 ids.push(send()?);
                 sent = Instant::now();
             }
@@ -402,12 +463,24 @@ impl RosRobot {
                     why: format!("no answer within {:.1} s", timeout.as_secs_f64()),
                 });
             }
+            if interrupted.is_some_and(|i| i.load(Ordering::SeqCst)) {
+                return Err(Error::Infeasible {
+                    what: format!("calling {service}"),
+                    why: "interrupted (Ctrl-C) before the driver answered".into(),
+                });
+            }
             std::thread::sleep(Duration::from_millis(1));
         }
     }
 
     fn call_stop(&mut self) -> Result<()> {
-        Self::call_trigger(&self.stop_service, STOP, self.settings.answer_timeout)
+        Self::call_trigger(
+            &self.stop_service,
+            STOP,
+            self.settings.answer_timeout,
+            true,
+            None,
+        )
     }
 
     /// Sends one goal and waits for its outcome, at most `timeout` plus the answer timeout.
@@ -425,6 +498,8 @@ impl RosRobot {
                 &self.position_mode,
                 POSITION_MODE,
                 self.settings.answer_timeout,
+                true,
+                Some(&self.interrupted),
             ) {
                 return self.fail(e);
             }
@@ -470,17 +545,21 @@ impl RosRobot {
             Err(e) => return self.fail(ros_error(&command.describe(), format!("{e:?}"))),
         };
         let deadline = Instant::now() + timeout + self.settings.answer_timeout;
-        let result = loop {
+        let (status, result) = loop {
             match self.trajectory.receive_result(result_request) {
-                Ok(Some((_, result))) => break result,
+                Ok(Some(answer)) => break answer,
                 Ok(None) => {}
                 Err(e) => return self.fail(ros_error(&command.describe(), e)),
             }
-            self.pump()?;
+            if let Err(e) = self.pump() {
+                return self.fail(e);
+            }
             let arrived = self.latest_joints.message.as_ref().map(|(_, t)| *t);
             self.fresh(JOINT_STATES, arrived)?;
             if Instant::now() > deadline {
-                let _ = self.call_stop();
+                // The goal may still be running: stop it, and say so if the stop fails.
+                self.call_stop()?;
+                self.last_motion_end = Some(Instant::now());
                 return Ok(MoveOutcome::Timeout);
             }
             self.check_interrupt()?;
@@ -492,12 +571,13 @@ impl RosRobot {
         let deadline = end + self.settings.stale_after;
         loop {
             self.pump()?;
-            if self
+            if let Some((m, _)) = self
                 .latest_joints
                 .message
                 .as_ref()
-                .is_some_and(|(_, t)| *t > end)
+                .filter(|(_, t)| *t > end)
             {
+                self.last_motion_end_stamp_s = Some(time_s(&m.header.stamp));
                 break;
             }
             if Instant::now() > deadline {
@@ -508,16 +588,29 @@ impl RosRobot {
             }
             std::thread::sleep(Duration::from_micros(200));
         }
-        let efforts = self.latest_joints.message.as_ref().map(|(m, _)| m.clone());
+        // A goal pre-empted or stopped by someone else (a runstop, another node) ends aborted
+        // or cancelled with code 0: no motion of ajar's finished, whatever the code says. A
+        // contact also ends a goal aborted, with code 100.
+        let ended_by_contact = result.error_code == error_code::CONTACT;
+        if status != GoalStatusEnum::Succeeded && !ended_by_contact {
+            return self.fail(Error::Infeasible {
+                what: command.describe(),
+                why: format!(
+                    "the driver ended the goal {status:?} (error code {}: {})",
+                    result.error_code,
+                    result.error_string.trim()
+                ),
+            });
+        }
+        let state = self
+            .latest_joints
+            .message
+            .as_ref()
+            .and_then(|(m, _)| joint_state_from_msg(m).ok());
         match outcome_from_result(&result, &command, |joint| {
-            efforts
+            state
                 .as_ref()
-                .and_then(|m| {
-                    m.name
-                        .iter()
-                        .position(|n| n == joint)
-                        .and_then(|k| m.effort.get(k).copied())
-                })
+                .and_then(|s| s.effort_of(joint))
                 .unwrap_or(0.0)
         }) {
             Ok(o) => Ok(o),
@@ -550,13 +643,23 @@ impl Robot for RosRobot {
         let deadline = Instant::now() + self.settings.answer_timeout;
         loop {
             self.pump()?;
+            // Arrived after the motion ended, recently, and taken (by the robot's clock) no
+            // earlier than the first joint state after it: a frame taken during the motion
+            // that arrives late would place the handle where it no longer is.
             let after = self.last_motion_end;
-            let newer = |t: &Instant| after.is_none_or(|a| *t > a);
+            let taken_after = self.last_motion_end_stamp_s;
+            let limit = self.settings.stale_after;
+            let newer = |t: &Instant, stamp_s: f64| {
+                after.is_none_or(|a| *t > a)
+                    && t.elapsed() <= limit
+                    && taken_after.is_none_or(|s| stamp_s >= s)
+            };
             if let (Some((c, tc)), Some((d, td))) =
                 (&self.latest_color.message, &self.latest_depth.message)
             {
-                let same_moment = (time_s(&c.header.stamp) - time_s(&d.header.stamp)).abs() <= 0.1;
-                if newer(tc) && newer(td) && same_moment {
+                let (color_s, depth_s) = (time_s(&c.header.stamp), time_s(&d.header.stamp));
+                let same_moment = (color_s - depth_s).abs() <= 0.1;
+                if newer(tc, color_s) && newer(td, depth_s) && same_moment {
                     let Some((info, _)) = &self.latest_info.message else {
                         return self.fail(Error::invalid(
                             COLOR_INFO,

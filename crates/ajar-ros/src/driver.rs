@@ -15,7 +15,7 @@ use std::time::{Duration, Instant};
 
 use ros2_client::action::{ActionServer, GetResultResponse, SendGoalResponse};
 use ros2_client::action_msgs::{GoalInfo, GoalStatus, GoalStatusArray, GoalStatusEnum};
-use ros2_client::{MessageTypeName, Node, Publisher, Server, ServiceMapping};
+use ros2_client::{MessageTypeName, Node, Publisher, Server};
 use serde::Serialize;
 
 use ajar_core::{Error, Result};
@@ -115,7 +115,7 @@ fn endpoints(node: &mut Node) -> Result<Endpoints> {
     let description = publisher!(ROBOT_DESCRIPTION, "std_msgs", "String", &LATCHED_QOS);
     let trajectory = node
         .create_action_server(
-            ServiceMapping::Enhanced,
+            service_mapping(),
             &name(TRAJECTORY_ACTION)?,
             &trajectory_action_type(),
             ACTION_SERVER_QOS,
@@ -182,7 +182,7 @@ pub fn serve<R: Robot>(
     let publish_state = |robot: &mut R| -> Result<()> {
         let state = robot.joint_state()?;
         ends.joint_states
-            .publish(joint_state_msg(&state))
+            .publish(joint_state_msg(&driver_joint_state(&state)))
             .map_err(|e| ros_error(&format!("publishing {JOINT_STATES}"), format!("{e:?}")))?;
         let pose = robot.base_odometry()?;
         ends.odometry

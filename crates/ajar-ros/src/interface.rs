@@ -119,13 +119,27 @@ pub fn join(domain_id: u16, node_name: &str) -> Result<(Context, Node)> {
     Ok((context, node))
 }
 
+/// How services and actions are laid on DDS topics, which differs between ROS 2 middlewares:
+/// Cyclone DDS (`RMW_IMPLEMENTATION=rmw_cyclonedds_cpp`) has its own; Fast DDS, Humble's
+/// default and what Hello Robot ships, the enhanced one.
+pub fn service_mapping() -> ServiceMapping {
+    service_mapping_for(std::env::var("RMW_IMPLEMENTATION").ok().as_deref())
+}
+
+fn service_mapping_for(rmw: Option<&str>) -> ServiceMapping {
+    match rmw {
+        Some(r) if r.contains("cyclonedds") => ServiceMapping::Cyclone,
+        _ => ServiceMapping::Enhanced,
+    }
+}
+
 /// `std_srvs/Trigger` at `service`.
 pub fn trigger_server(
     node: &mut Node,
     service: &str,
 ) -> Result<Server<TriggerRequest, TriggerResponse>> {
     node.create_server(
-        ServiceMapping::Enhanced,
+        service_mapping(),
         &name(service)?,
         &ServiceTypeName::new("std_srvs", "Trigger"),
         SERVICE_QOS,
@@ -140,7 +154,7 @@ pub fn trigger_client(
     service: &str,
 ) -> Result<Client<TriggerRequest, TriggerResponse>> {
     node.create_client(
-        ServiceMapping::Enhanced,
+        service_mapping(),
         &name(service)?,
         &ServiceTypeName::new("std_srvs", "Trigger"),
         SERVICE_QOS,
@@ -213,13 +227,67 @@ pub fn joint_state_from_msg(msg: &JointStateMsg) -> Result<JointState> {
     finite(&format!("{input}.position"), &msg.position)?;
     finite(&format!("{input}.velocity"), &msg.velocity)?;
     finite(&format!("{input}.effort"), &msg.effort)?;
-    Ok(JointState {
+    let mut state = JointState {
         stamp_s: time_s(&msg.header.stamp),
         name: msg.name.clone(),
         position: msg.position.clone(),
         velocity: msg.velocity.clone(),
         effort: msg.effort.clone(),
-    })
+    };
+    // stretch_driver publishes the telescoping arm as `wrist_extension` (and its four links),
+    // never as the `joint_arm` its trajectory goals take: add it under that name.
+    if state.position_of(ARM_JOINT).is_none() {
+        if let Some(k) = state.name.iter().position(|n| n == ARM_EXTENSION) {
+            state.name.push(ARM_JOINT.into());
+            state.position.push(state.position[k]);
+            if let Some(&v) = state.velocity.get(k) {
+                state.velocity.push(v);
+            }
+            if let Some(&e) = state.effort.get(k) {
+                state.effort.push(e);
+            }
+        }
+    }
+    Ok(state)
+}
+
+/// The telescoping arm's name in trajectory goals.
+const ARM_JOINT: &str = "joint_arm";
+/// ... and in stretch_driver's joint states (the sum of `joint_arm_l0..l3`).
+const ARM_EXTENSION: &str = "wrist_extension";
+
+/// A joint state as stretch_driver publishes it: the arm as `wrist_extension` and its four
+/// links `joint_arm_l0..l3` (a quarter each), not as `joint_arm`.
+pub fn driver_joint_state(state: &JointState) -> JointState {
+    let mut out = JointState {
+        stamp_s: state.stamp_s,
+        ..JointState::default()
+    };
+    for (k, name) in state.name.iter().enumerate() {
+        let position = state.position[k];
+        let velocity = state.velocity.get(k).copied();
+        let effort = state.effort.get(k).copied();
+        let mut push = |name: &str, share: f64| {
+            out.name.push(name.to_string());
+            out.position.push(position * share);
+            out.velocity.extend(velocity.map(|v| v * share));
+            out.effort.extend(effort);
+        };
+        if name == ARM_JOINT {
+            push(ARM_EXTENSION, 1.0);
+            for link in [
+                "joint_arm_l0",
+                "joint_arm_l1",
+                "joint_arm_l2",
+                "joint_arm_l3",
+            ] {
+                push(link, 0.25);
+            }
+        } else {
+            push(name, 1.0);
+        }
+    }
+    out
 }
 
 /// ajar's joint state as a message.
@@ -487,15 +555,25 @@ fn empty_trajectory(
     }
 }
 
-/// A command as a one-point trajectory goal: positions; velocities when every joint has one;
-/// per joint the contact threshold (effort_pct, 0 = unguarded) when any joint is guarded; the
+/// A command as a one-point trajectory goal: positions; velocities when any joint has one;
+/// per joint the contact threshold (effort_pct) when any joint is guarded; the
 /// motion's timeout as the goal time tolerance (the point is due at once, so that is how long
 /// the driver may take).
 pub fn goal_msg(command: &Command, timeout: std::time::Duration) -> FollowJointTrajectoryGoal {
     let mut goal = match command {
         Command::Joints(goals) => {
-            let velocities = if goals.iter().all(|g| g.velocity.is_some()) {
-                goals.iter().filter_map(|g| g.velocity).collect()
+            // A point's velocities and efforts are all-or-none: the joints given none take
+            // their default speed, and, in a guarded goal, the largest threshold their motor
+            // takes in either direction (0 would read as contact at once; servos have no guarded
+            // mode and ignore it). A guarded joint's pair is symmetric (`RosRobot` checks).
+            let velocities = if goals.iter().any(|g| g.velocity.is_some()) {
+                goals
+                    .iter()
+                    .map(|g| {
+                        g.velocity
+                            .unwrap_or(g.joint.motion_limits().default_velocity)
+                    })
+                    .collect()
             } else {
                 vec![]
             };
@@ -503,8 +581,14 @@ pub fn goal_msg(command: &Command, timeout: std::time::Duration) -> FollowJointT
                 goals
                     .iter()
                     .map(|g| {
-                        g.contact_effort_pct
-                            .map_or(0.0, |(lo, hi)| lo.abs().max(hi))
+                        match (
+                            g.contact_effort_pct,
+                            g.joint.motion_limits().contact_effort_pct,
+                        ) {
+                            (Some((lo, hi)), _) => lo.abs().min(hi),
+                            (None, Some(contact)) => contact.max.1.max(-contact.max.0),
+                            (None, None) => 0.0,
+                        }
                     })
                     .collect()
             } else {
@@ -600,12 +684,20 @@ pub fn command_from_goal(goal: &FollowJointTrajectoryGoal) -> Result<Command> {
             let joint = DriverJoint::from_name(name).ok_or_else(|| {
                 Error::invalid(input, format!("unknown joint {name:?} in the trajectory"))
             })?;
+            // One threshold for both directions, clamped to what the motor takes (as
+            // stretch_body does); servos have no guarded mode and ignore it.
             let effort = point.effort.get(k).copied().unwrap_or(0.0);
+            let contact_effort_pct = match joint.motion_limits().contact_effort_pct {
+                Some(contact) if effort > 0.0 => {
+                    Some((-effort.min(-contact.max.0), effort.min(contact.max.1)))
+                }
+                _ => None,
+            };
             Ok(JointGoal {
                 joint,
                 position: point.positions[k],
                 velocity: point.velocities.get(k).copied(),
-                contact_effort_pct: (effort > 0.0).then_some((-effort, effort)),
+                contact_effort_pct,
             })
         })
         .collect::<Result<Vec<_>>>()?;
@@ -718,8 +810,9 @@ mod tests {
         let commands = [
             Command::Joints(vec![
                 JointGoal::to(DriverJoint::Lift, 0.6),
-                JointGoal::to(DriverJoint::Arm, 0.25).guarded(40.0),
+                JointGoal::to(DriverJoint::Arm, 0.25),
             ]),
+            Command::Joints(vec![JointGoal::to(DriverJoint::Arm, 0.25).guarded(40.0)]),
             Command::Joints(vec![JointGoal {
                 velocity: Some(0.05),
                 ..JointGoal::to(DriverJoint::WristYaw, 1.2)
@@ -744,6 +837,84 @@ mod tests {
         goal.trajectory.joint_names[0] = "joint_knee".into();
         let e = command_from_goal(&goal).unwrap_err().to_string();
         assert!(e.contains("joint_knee"), "{e}");
+    }
+
+    #[test]
+    fn a_point_gives_every_joint_a_speed_and_a_threshold_or_none() {
+        // Beside a guarded arm, the lift gets its motor's widest threshold, not 0 (which the
+        // driver would read as contact at once), and the wrist its default speed.
+        let goal = goal_msg(
+            &Command::Joints(vec![
+                JointGoal::to(DriverJoint::Lift, 0.6),
+                JointGoal {
+                    velocity: Some(0.1),
+                    ..JointGoal::to(DriverJoint::Arm, 0.25).guarded(40.0)
+                },
+                JointGoal::to(DriverJoint::WristYaw, 0.5),
+            ]),
+            std::time::Duration::from_secs(5),
+        );
+        let point = &goal.trajectory.points[0];
+        assert_eq!(point.effort, vec![69.0, 40.0, 0.0]);
+        assert_eq!(point.velocities, vec![0.11, 0.1, 1.0]);
+        // Read back as the driver would: thresholds clamped to the motor's, none for servos.
+        let Command::Joints(goals) = command_from_goal(&goal).unwrap() else {
+            panic!("not joints")
+        };
+        assert_eq!(goals[0].contact_effort_pct, Some((-10.0, 69.0)));
+        assert_eq!(goals[1].contact_effort_pct, Some((-40.0, 40.0)));
+        assert_eq!(goals[2].contact_effort_pct, None);
+    }
+
+    #[test]
+    fn the_arm_is_read_from_wrist_extension_and_published_as_the_driver_does() {
+        // stretch_driver's names: the arm as wrist_extension and its four links.
+        let ours = JointState {
+            stamp_s: 1.0,
+            name: vec!["joint_lift".into(), "joint_arm".into()],
+            position: vec![0.5, 0.2],
+            velocity: vec![0.0, 0.04],
+            effort: vec![30.0, 12.0],
+        };
+        let published = driver_joint_state(&ours);
+        assert_eq!(
+            published.name,
+            [
+                "joint_lift",
+                "wrist_extension",
+                "joint_arm_l0",
+                "joint_arm_l1",
+                "joint_arm_l2",
+                "joint_arm_l3"
+            ]
+        );
+        assert_eq!(published.position[1], 0.2);
+        assert_eq!(published.position[2], 0.05);
+        let read = joint_state_from_msg(&joint_state_msg(&published)).unwrap();
+        assert_eq!(read.position_of("joint_arm"), Some(0.2));
+        assert_eq!(read.effort_of("joint_arm"), Some(12.0));
+        assert_eq!(read.velocity.len(), read.name.len());
+        // A state without the arm stays without it (the skill names what it misses).
+        let mut no_arm = joint_state_msg(&ours);
+        no_arm.name.truncate(1);
+        no_arm.position.truncate(1);
+        no_arm.velocity.clear();
+        no_arm.effort.clear();
+        assert_eq!(joint_state_from_msg(&no_arm).unwrap().name, ["joint_lift"]);
+    }
+
+    #[test]
+    fn services_follow_the_middleware() {
+        assert!(matches!(
+            service_mapping_for(Some("rmw_cyclonedds_cpp")),
+            ServiceMapping::Cyclone
+        ));
+        for other in [None, Some("rmw_fastrtps_cpp")] {
+            assert!(matches!(
+                service_mapping_for(other),
+                ServiceMapping::Enhanced
+            ));
+        }
     }
 
     #[test]

@@ -103,6 +103,20 @@ fn the_simulated_stretch_moves_senses_and_feels_contact_over_dds() {
         .to_string();
     assert!(e.contains("outside its limits"), "{e}");
     assert!(robot.translate_base(5.0, Duration::from_secs(10)).is_err());
+    // So are speeds and contact thresholds the motors do not take.
+    let too_fast = JointGoal {
+        velocity: Some(5.0),
+        ..JointGoal::to(DriverJoint::Arm, 0.1)
+    };
+    let too_hard = JointGoal::to(DriverJoint::Arm, 0.1).guarded(120.0);
+    let no_guard = JointGoal::to(DriverJoint::WristYaw, 0.0).guarded(20.0);
+    for bad in [too_fast, too_hard, no_guard] {
+        let e = robot
+            .move_joints(&[bad], Duration::from_secs(10))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("not sent"), "{bad:?}: {e}");
+    }
     // Stowing is a service that moves the arm.
     robot.stow().unwrap();
     // A frame after the motion shows the world after it.
@@ -118,7 +132,8 @@ fn the_simulated_stretch_moves_senses_and_feels_contact_over_dds() {
         .service_calls
         .get(POSITION_MODE)
         .is_some_and(|&n| n >= 1));
-    assert!(report.service_calls.get(STOW).is_some_and(|&n| n >= 1));
+    // Stowing moves the robot: asked once, never queued twice.
+    assert_eq!(report.service_calls.get(STOW), Some(&1));
 }
 
 /// A stand-in stretch_driver that publishes `joint_state` and `camera` as given and counts

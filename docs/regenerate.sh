@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# Regenerates every report committed under docs/study and docs/eval (about 35 minutes on a
+# 2-core machine). Records are the same on any machine and thread count; wall times are not.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+cargo build --release -p ajar-cli
+ajar=target/release/ajar
+study() { local out=$1; shift; rm -rf "docs/study/$out"; "$ajar" eval --out "docs/study/$out" "$@"; }
+evaluate() { local out=$1; shift; rm -rf "docs/eval/$out"; "$ajar" eval --out "docs/eval/$out" --suite large --episodes 100 "$@"; }
+
+# The study (paper31 and 300 unseen rooms), learned detector unless named.
+study paper31
+study carpet --floor carpet --frames none
+study tile --floor tile --frames none
+study no_touch --no-contact-correction --frames none
+study baseline --planner baseline --frames none
+study gt2d --perception gt2d --frames none
+study radius --radius-error 0,0.025,0.05,0.075,0.1,0.125,0.15 --frames none
+study large_radius --suite large --episodes 100 --radius-error 0,0.05,0.1,0.15 --frames none
+study large300 --suite large --episodes 300 --frames none
+
+# Conditions on the 100 rooms of seeds 0-99 (the detector trained on other views of them),
+# and on 100 rooms it never saw.
+evaluate gt2d --seed 0 --perception gt2d --frames none
+evaluate model --seed 0 --frames none
+evaluate no_touch --seed 0 --perception gt2d --no-contact-correction --frames none
+evaluate arm_only --seed 0 --perception gt2d --no-whole-body --frames none
+evaluate baseline --seed 0 --perception gt2d --planner baseline --frames none
+evaluate no_look --seed 0 --perception gt2d --no-look-again --frames none
+evaluate gt2d_heldout --seed 1000000 --perception gt2d --frames none
+evaluate model_heldout --seed 1000000 --frames none
