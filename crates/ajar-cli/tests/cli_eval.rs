@@ -221,7 +221,10 @@ fn merging_the_shards_of_a_two_way_split_equals_the_whole_run_whatever_the_threa
         "--out",
         &format!("{}/.", shards[1].display()),
     ]);
-    assert!(!ok && stderr.contains("is one of the shard folders"), "{stderr}");
+    assert!(
+        !ok && stderr.contains("is one of the shard folders"),
+        "{stderr}"
+    );
     assert!(shards[1]
         .join("episodes/seed-31-r10cm-h0cm/strip.png")
         .metadata()
