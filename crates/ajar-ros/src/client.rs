@@ -649,10 +649,12 @@ impl Robot for RosRobot {
             let after = self.last_motion_end;
             let taken_after = self.last_motion_end_stamp_s;
             let limit = self.settings.stale_after;
+            // A camera stamping by another clock (hardware time) cannot be compared: seconds
+            // apart, only arrival counts.
             let newer = |t: &Instant, stamp_s: f64| {
                 after.is_none_or(|a| *t > a)
                     && t.elapsed() <= limit
-                    && taken_after.is_none_or(|s| stamp_s >= s)
+                    && taken_after.is_none_or(|s| stamp_s >= s || (stamp_s - s).abs() > 5.0)
             };
             if let (Some((c, tc)), Some((d, td))) =
                 (&self.latest_color.message, &self.latest_depth.message)
