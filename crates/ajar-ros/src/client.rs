@@ -639,8 +639,16 @@ impl Robot for RosRobot {
 
     fn camera_frame(&mut self) -> Result<RgbdFrame> {
         self.check_interrupt()?;
-        // A frame taken after the last motion ended, colour and depth of one moment.
-        let deadline = Instant::now() + self.settings.answer_timeout;
+        // A frame taken after the last motion ended, colour and depth of one moment. The first
+        // frames of a session may take as long as connecting did (large messages, and the
+        // camera's publishers found after the driver's).
+        let first = self.latest_color.message.is_none() || self.latest_depth.message.is_none();
+        let wait = if first {
+            self.settings.connect_timeout
+        } else {
+            self.settings.answer_timeout
+        };
+        let deadline = Instant::now() + wait;
         loop {
             self.pump()?;
             // Arrived after the motion ended, recently, and taken (by the robot's clock) no
@@ -685,7 +693,7 @@ impl Robot for RosRobot {
                     missing,
                     format!(
                         "nothing new within {:.1} s of the last motion",
-                        self.settings.answer_timeout.as_secs_f64()
+                        wait.as_secs_f64()
                     ),
                 ));
             }
