@@ -109,6 +109,9 @@ impl Suite {
     /// `large` (and `seed` for the rooms `dir:` places URDF objects in).
     pub fn build(name: &str, episodes: Option<usize>, seed: Option<u64>) -> Result<Suite> {
         if let Some(path) = name.strip_prefix("dir:") {
+            if episodes.is_some() {
+                bail!("--suite dir: runs every file of the folder once: --episodes does not apply");
+            }
             let seed = seed.unwrap_or(LARGE_SEED);
             return Ok(Suite {
                 name: name.to_string(),
@@ -421,6 +424,8 @@ mod tests {
         assert!(format!("{e:#}").contains("/no/such/folder"), "{e:#}");
         assert!(Suite::build("paper31", Some(5), None).is_err());
         assert!(Suite::build("large", Some(0), None).is_err());
+        let e = Suite::build("dir:.", Some(3), None).unwrap_err();
+        assert!(format!("{e:#}").contains("--episodes"), "{e:#}");
         let e = Suite::build("large", Some(2), Some(u64::MAX)).unwrap_err();
         assert!(format!("{e:#}").contains("--seed"), "{e:#}");
     }

@@ -139,7 +139,7 @@ pub struct Summary {
     pub by_environment: BTreeMap<String, Rate>,
     /// By floor.
     pub by_floor: BTreeMap<String, Rate>,
-    /// By injected radius error (m, as text).
+    /// By injected radius error (m), smallest first.
     pub by_radius_error: Vec<SweepPoint>,
     /// By injected handle position error.
     pub by_handle_error: Vec<SweepPoint>,
