@@ -403,6 +403,25 @@ impl RosRobot {
         Ok(())
     }
 
+    /// The newest message of `topic` (kept in `latest`), checked fresh and converted; a stale,
+    /// missing or malformed one stops the robot.
+    fn read_latest<T, U>(
+        &mut self,
+        topic: &str,
+        latest: fn(&Self) -> &Latest<T>,
+        convert: fn(&T) -> Result<U>,
+    ) -> Result<U> {
+        self.check_interrupt()?;
+        self.pump()?;
+        let arrived = latest(self).message.as_ref().map(|(_, t)| *t);
+        self.fresh(topic, arrived)?;
+        match latest(self).message.as_ref().map(|(m, _)| convert(m)) {
+            Some(Ok(value)) => Ok(value),
+            Some(Err(e)) => self.fail(e),
+            None => self.fail(Error::invalid(topic, "no message has arrived")),
+        }
+    }
+
     fn fresh(&mut self, topic: &str, arrived: Option<Instant>) -> Result<()> {
         let limit = self.settings.stale_after;
         match arrived {
@@ -621,20 +640,7 @@ impl RosRobot {
 
 impl Robot for RosRobot {
     fn joint_state(&mut self) -> Result<JointState> {
-        self.check_interrupt()?;
-        self.pump()?;
-        let arrived = self.latest_joints.message.as_ref().map(|(_, t)| *t);
-        self.fresh(JOINT_STATES, arrived)?;
-        let msg = self
-            .latest_joints
-            .message
-            .as_ref()
-            .map(|(m, _)| m.clone())
-            .ok_or_else(|| Error::invalid(JOINT_STATES, "no message has arrived"))?;
-        match joint_state_from_msg(&msg) {
-            Ok(s) => Ok(s),
-            Err(e) => self.fail(e),
-        }
+        self.read_latest(JOINT_STATES, |r| &r.latest_joints, joint_state_from_msg)
     }
 
     fn camera_frame(&mut self) -> Result<RgbdFrame> {
@@ -714,20 +720,7 @@ impl Robot for RosRobot {
     }
 
     fn base_odometry(&mut self) -> Result<BasePose> {
-        self.check_interrupt()?;
-        self.pump()?;
-        let arrived = self.latest_odometry.message.as_ref().map(|(_, t)| *t);
-        self.fresh(ODOMETRY, arrived)?;
-        let msg = self
-            .latest_odometry
-            .message
-            .as_ref()
-            .map(|(m, _)| m.clone())
-            .ok_or_else(|| Error::invalid(ODOMETRY, "no message has arrived"))?;
-        match base_pose_from_msg(&msg) {
-            Ok(p) => Ok(p),
-            Err(e) => self.fail(e),
-        }
+        self.read_latest(ODOMETRY, |r| &r.latest_odometry, base_pose_from_msg)
     }
 
     fn stop(&mut self) -> Result<()> {
