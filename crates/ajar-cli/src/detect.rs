@@ -1,6 +1,11 @@
 //! `ajar detect-eval`: the detector against an annotated dataset (mask and box AP50, type,
-//! keypoint and orientation figures, per class) with overlays of the worst images; and the
-//! model loading every command shares.
+//! keypoint and orientation figures, per class and class-agnostic; recall, precision, false
+//! detections per negative image and the skill's target at the score the robot acts on) with
+//! overlays of the worst images; and the model loading every command shares.
+//!
+//! Works on simulated datasets and on imported photographs (`ajar dataset import`: JPEG or PNG,
+//! boxes without masks, fronts of unknown type, hard negatives); how partial truth is scored is
+//! in `ajar_perception::metrics`.
 
 use std::path::Path;
 use std::time::Instant;
@@ -12,8 +17,10 @@ use ajar_core::mask::decode_rle;
 use ajar_core::HandleOrientation;
 use ajar_detector::detections::{kind_of, orientation_of};
 use ajar_detector::Detector;
-use ajar_image::{blend_mask, draw_disc, draw_line, draw_text, read_png_rgb8, RgbImage};
-use ajar_perception::metrics::{evaluate, DetectionMetrics, Figures, ImageResult, Instance};
+use ajar_image::{blend_mask, draw_disc, draw_line, draw_text, read_image_rgb8, RgbImage};
+use ajar_perception::metrics::{
+    evaluate, AcceptedFigures, BoxMask, DetectionMetrics, Figures, ImageResult, Instance,
+};
 
 /// The model named by `--model`, or the shipped one; with a name for reports.
 pub fn load_model(path: Option<&Path>) -> Result<(Detector, ajar_detector::Device, String)> {
@@ -33,19 +40,24 @@ pub fn load_model(path: Option<&Path>) -> Result<(Detector, ajar_detector::Devic
     }
 }
 
-fn truth_instance(a: &CocoAnnotation, at: &str) -> Result<Instance> {
+/// The truth an annotation gives: `None` for a hard negative (`not_a_front`), which is not truth.
+fn truth_instance(a: &CocoAnnotation, width: usize, at: &str) -> Result<Option<Instance>> {
+    if !a.is_front() {
+        return Ok(None);
+    }
     let [x, y, w, h] = a.bbox.map(|v| v as f32);
-    Ok(Instance {
-        kind: ajar_core::coco::CATEGORIES
-            .get((a.category_id as usize).wrapping_sub(1))
-            .copied()
-            .with_context(|| format!("{at}: category {} unknown", a.category_id))?,
+    let mask = match &a.segmentation {
+        Some(rle) => Some(BoxMask::from_full(&decode_rle(rle, at)?, width)),
+        None => None,
+    };
+    Ok(Some(Instance {
+        kind: a.kind(),
         bbox: [x, y, x + w, y + h],
-        mask: decode_rle(&a.segmentation, at)?,
-        keypoint: [a.keypoints[0] as f32, a.keypoints[1] as f32],
-        orientation: Some(a.handle_orientation),
+        mask,
+        keypoint: a.handle().map(|[u, v]| [u as f32, v as f32]),
+        orientation: a.handle_orientation,
         score: 1.0,
-    })
+    }))
 }
 
 fn line(name: &str, f: &Figures) -> String {
@@ -80,6 +92,13 @@ pub fn describe(m: &DetectionMetrics, model: &str, data: &Path, ms: f64) -> Stri
     for (name, f) in &m.per_class {
         s += &line(name, f);
     }
+    let g = &m.agnostic;
+    s += &format!(
+        "class-agnostic: {} fronts ({} of unknown type), {} detections, {} matched; maskAP50 \
+         {:.3}, boxAP50 {:.3}\n",
+        g.truths, g.unknown_type, g.detections, g.matched, g.mask_ap50, g.box_ap50
+    );
+    s += &accepted_table(&m.accepted);
     for (what, confusion) in [
         ("type", &m.type_confusion),
         ("orientation", &m.orientation_confusion),
@@ -96,6 +115,50 @@ pub fn describe(m: &DetectionMetrics, model: &str, data: &Path, ms: f64) -> Stri
     s
 }
 
+fn percent(v: Option<f64>) -> String {
+    v.map_or_else(|| "-".to_string(), |v| format!("{:.1}%", 100.0 * v))
+}
+
+/// The figures at the accepted score, as text.
+fn accepted_table(a: &AcceptedFigures) -> String {
+    let mut s = format!(
+        "at accept_score {:.2} (what the robot acts on): {} detections; recall@IoU0.5 {}, \
+         precision@IoU0.5 {}, false per negative image {} ({} images), target_ok {} ({} of {} \
+         images with fronts chose a target)\n{:<13} {:>6} {:>7} {:>8} {:>6} {:>9}\n",
+        a.accept_score,
+        a.detections,
+        percent(a.recall_iou50),
+        percent(a.precision_iou50),
+        a.false_per_negative_image
+            .map_or_else(|| "-".to_string(), |v| format!("{v:.2}")),
+        a.negative_images,
+        percent(a.target_ok),
+        a.targets_chosen,
+        a.target_images,
+        "accepted",
+        "truth",
+        "recall",
+        "typed",
+        "dets",
+        "precision"
+    );
+    for (name, c) in a
+        .per_class
+        .iter()
+        .filter(|(_, c)| c.truths + c.detections > 0)
+    {
+        s += &format!(
+            "{name:<13} {:>6} {:>7} {:>8} {:>6} {:>9}\n",
+            c.truths,
+            percent(c.recall_iou50),
+            percent(c.typed_recall_iou50),
+            c.detections,
+            percent(c.precision_iou50)
+        );
+    }
+    s
+}
+
 fn orientation_name(o: Option<HandleOrientation>) -> &'static str {
     match o {
         Some(HandleOrientation::Horizontal) => "horizontal",
@@ -107,35 +170,36 @@ fn orientation_name(o: Option<HandleOrientation>) -> &'static str {
 
 fn overlay(rgb: &[u8], w: usize, h: usize, r: &ImageResult, title: &str) -> RgbImage {
     let mut img = RgbImage::from_raw(w, h, rgb.to_vec()).unwrap_or_else(|| RgbImage::new(w, h));
-    let colour = |k: ajar_core::ArticulationKind| match k {
-        ajar_core::ArticulationKind::Drawer => [60, 180, 255],
-        ajar_core::ArticulationKind::LeftHinged => [80, 220, 80],
-        _ => [255, 140, 40],
+    let colour = |k: Option<ajar_core::ArticulationKind>| match k {
+        Some(ajar_core::ArticulationKind::Drawer) => [60, 180, 255],
+        Some(ajar_core::ArticulationKind::LeftHinged) => [80, 220, 80],
+        Some(_) => [255, 140, 40],
+        None => [200, 200, 200],
     };
     for p in &r.predicted {
-        blend_mask(&mut img, &p.mask, colour(p.kind), 0.35);
+        if let Some(mask) = &p.mask {
+            blend_mask(&mut img, &mask.to_full(w, h), colour(p.kind), 0.35);
+        }
     }
     for t in &r.truth {
         let b = t.bbox.map(f64::from);
         let corners = [(b[0], b[1]), (b[2], b[1]), (b[2], b[3]), (b[0], b[3])];
         ajar_image::draw_polygon(&mut img, &corners, [255, 255, 255], 1);
-        draw_disc(
-            &mut img,
-            (t.keypoint[0] as f64, t.keypoint[1] as f64),
-            4.0,
-            [255, 255, 255],
-        );
+        if let Some([u, v]) = t.keypoint {
+            draw_disc(&mut img, (u as f64, v as f64), 4.0, [255, 255, 255]);
+        }
     }
     for p in &r.predicted {
         let b = p.bbox.map(f64::from);
         let corners = [(b[0], b[1]), (b[2], b[1]), (b[2], b[3]), (b[0], b[3])];
         ajar_image::draw_polygon(&mut img, &corners, colour(p.kind), 2);
-        let (u, v) = (p.keypoint[0] as f64, p.keypoint[1] as f64);
-        draw_line(&mut img, (u - 6.0, v), (u + 6.0, v), [255, 0, 255], 2);
-        draw_line(&mut img, (u, v - 6.0), (u, v + 6.0), [255, 0, 255], 2);
+        if let Some([u, v]) = p.keypoint.map(|k| k.map(f64::from)) {
+            draw_line(&mut img, (u - 6.0, v), (u + 6.0, v), [255, 0, 255], 2);
+            draw_line(&mut img, (u, v - 6.0), (u, v + 6.0), [255, 0, 255], 2);
+        }
         let label = format!(
             "{} {:.2} {}",
-            ajar_core::coco::category_name(p.kind),
+            p.kind.map_or("front", ajar_core::coco::category_name),
             p.score,
             orientation_name(p.orientation)
         );
@@ -164,17 +228,31 @@ pub fn detect_eval(
     let dataset = ajar_perception::dataset::read_dataset(data)?;
     let source = data.join("annotations.json").display().to_string();
     ajar_core::coco::validate(&dataset, &source)?;
+    let mut annotations_of: std::collections::BTreeMap<u64, Vec<&CocoAnnotation>> =
+        std::collections::BTreeMap::new();
+    for a in &dataset.annotations {
+        annotations_of.entry(a.image_id).or_default().push(a);
+    }
     let bar = crate::progress_bar(dataset.images.len(), "images")?;
     let mut results = Vec::with_capacity(dataset.images.len());
     let mut times = Vec::with_capacity(dataset.images.len());
     for image in &dataset.images {
         let path = data.join(&image.file_name);
-        let (w, h, rgb) = read_png_rgb8(&path)?;
-        let truth = dataset
-            .annotations
-            .iter()
-            .filter(|a| a.image_id == image.id)
-            .map(|a| truth_instance(a, &format!("{source}: annotation {}", a.id)))
+        let (w, h, rgb) = read_image_rgb8(&path)?;
+        anyhow::ensure!(
+            (w, h) == (image.width, image.height),
+            "{}: is {w}x{h}, but image {} says {}x{}",
+            path.display(),
+            image.id,
+            image.width,
+            image.height
+        );
+        let truth = annotations_of
+            .get(&image.id)
+            .into_iter()
+            .flatten()
+            .map(|a| truth_instance(a, w, &format!("{source}: annotation {}", a.id)))
+            .filter_map(Result::transpose)
             .collect::<Result<Vec<_>>>()?;
         let began = Instant::now();
         let raw = detector.detect(&rgb, w, h, &device);
@@ -182,10 +260,10 @@ pub fn detect_eval(
         let predicted = raw
             .into_iter()
             .map(|r| Instance {
-                kind: kind_of(r.class),
+                kind: Some(kind_of(r.class)),
                 bbox: r.bbox,
-                mask: r.mask,
-                keypoint: r.keypoint,
+                mask: Some(BoxMask::from_full(&r.mask, w)),
+                keypoint: Some(r.keypoint),
                 orientation: orientation_of(&r.orientation),
                 score: r.score,
             })
@@ -199,7 +277,7 @@ pub fn detect_eval(
         bar.inc(1);
     }
     bar.finish_and_clear();
-    let metrics = evaluate(&results);
+    let metrics = evaluate(&results, detector.config.accept_score);
     times.sort_by(f64::total_cmp);
     let ms = times.get(times.len() / 2).copied().unwrap_or(f64::NAN);
     if let Some(dir) = out {
@@ -219,7 +297,7 @@ pub fn detect_eval(
                 break;
             }
             let image = &dataset.images[i];
-            let (w, h, rgb) = read_png_rgb8(&data.join(&image.file_name))?;
+            let (w, h, rgb) = read_image_rgb8(&data.join(&image.file_name))?;
             let title = format!(
                 "image {}: missed {} false {} type {} keypoint {} orientation {}",
                 image.id,
@@ -251,4 +329,72 @@ pub fn detect_eval(
         return Ok(serde_json::to_string_pretty(&value)? + "\n");
     }
     Ok(describe(&metrics, &name, data, ms))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use ajar_detector::detections::accept;
+    use ajar_detector::RawDetection;
+    use ajar_perception::metrics::accepted;
+
+    /// The metrics' copy of the robot's acceptance rule agrees with the detector's own, on
+    /// overlapping detections with handles inside, outside and on the border of the image.
+    #[test]
+    fn metrics_accept_what_the_robot_accepts() {
+        let (w, h) = (12, 6);
+        let mut raw = Vec::new();
+        let mut seed = 7u64;
+        let mut next = |n: u64| {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 33) % n
+        };
+        for _ in 0..40 {
+            let x0 = next(8) as usize;
+            let x1 = (x0 + 1 + next(5) as usize).min(w);
+            let mut mask = vec![false; w * h];
+            for y in 0..h {
+                for x in x0..x1 {
+                    mask[y * w + x] = true;
+                }
+            }
+            let mut orientation = [0.0; 4];
+            orientation[next(4) as usize] = 1.0;
+            raw.push(RawDetection {
+                bbox: [x0 as f32, 0.0, x1 as f32, h as f32],
+                class: next(3) as usize,
+                score: next(100) as f32 / 100.0,
+                mask,
+                keypoint: [next(28) as f32 / 2.0 - 0.5, next(14) as f32 / 2.0 - 0.5],
+                orientation,
+            });
+        }
+        for n in [1, 3, 8, 40] {
+            let raw = &raw[..n];
+            let instances: Vec<Instance> = raw
+                .iter()
+                .map(|r| Instance {
+                    kind: Some(kind_of(r.class)),
+                    bbox: r.bbox,
+                    mask: Some(BoxMask::from_full(&r.mask, w)),
+                    keypoint: Some(r.keypoint),
+                    orientation: orientation_of(&r.orientation),
+                    score: r.score,
+                })
+                .collect();
+            for score in [0.0, 0.3, 0.7] {
+                let robot: Vec<[f64; 2]> = accept(raw, w, h, score)
+                    .iter()
+                    .map(|d| d.handle_px)
+                    .collect();
+                let ours: Vec<[f64; 2]> = accepted(&instances, w, h, score)
+                    .iter()
+                    .filter_map(|i| i.keypoint.map(|k| k.map(f64::from)))
+                    .collect();
+                assert_eq!(robot, ours, "{n} detections at score {score}");
+            }
+        }
+    }
 }

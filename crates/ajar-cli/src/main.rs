@@ -58,7 +58,8 @@ enum Command {
         #[command(flatten)]
         args: eval::EvalArgs,
     },
-    /// Detector training data: render simulated views as a COCO dataset, or check a dataset.
+    /// Detector training data: render simulated views as a COCO dataset, import labelled
+    /// photographs from a COCO export, or check a dataset.
     #[command(args_conflicts_with_subcommands = true)]
     Dataset {
         #[command(subcommand)]
@@ -122,9 +123,11 @@ enum Command {
     },
     /// Train the detector on a dataset (`ajar dataset`); checkpoints go to --out as it runs.
     Train {
-        /// Dataset folder (annotations.json, rgb/); seeds from 1,000,000 are refused.
-        #[arg(long)]
-        data: PathBuf,
+        /// Dataset folder (annotations.json, rgb/), optionally `DIR:WEIGHT` (how often it is
+        /// drawn from relative to the others, default 1); repeat for a mix, e.g. simulated
+        /// views and imported real photos. Seeds from 1,000,000 are refused.
+        #[arg(long, required = true)]
+        data: Vec<String>,
         /// Weights file (safetensors) to write; the loss curves and log go beside it.
         #[arg(long)]
         out: PathBuf,
@@ -135,8 +138,16 @@ enum Command {
         #[arg(long)]
         settings: Option<PathBuf>,
         /// Continue from a checkpoint written by an earlier run.
-        #[arg(long)]
+        #[arg(long, conflicts_with = "init")]
         resume: Option<PathBuf>,
+        /// Fine-tune: start from this model's weights and config, with a fresh log.
+        #[arg(long)]
+        init: Option<PathBuf>,
+        /// The published MobileNetV2 ImageNet weights the trunk of a fresh MobileNetV2
+        /// detector starts from (e.g. ../shared/pretrained/mobilenetv2/mobilenetv2_1.0_224_imagenet.safetensors);
+        /// overrides the settings' backbone_weights.
+        #[arg(long)]
+        backbone_weights: Option<PathBuf>,
         /// Total steps (overrides the settings).
         #[arg(long)]
         steps: Option<usize>,
@@ -147,10 +158,12 @@ enum Command {
         #[arg(long)]
         seed: Option<u64>,
     },
-    /// Evaluate the detector on an annotated dataset: mask/box AP50, type, keypoint and
-    /// orientation figures per class, overlays of the worst images.
+    /// Evaluate the detector on an annotated dataset (simulated or imported): mask/box AP50,
+    /// type, keypoint and orientation figures per class and class-agnostic; recall, precision,
+    /// false detections per negative image and the skill's target at the accepted score;
+    /// overlays of the worst images.
     DetectEval {
-        /// Dataset folder (annotations.json, rgb/).
+        /// Dataset folder (annotations.json; images beside it or at absolute paths).
         #[arg(long)]
         data: PathBuf,
         /// Weights file; default: the shipped model.
@@ -206,6 +219,27 @@ enum DatasetCommand {
     Check {
         /// The dataset folder.
         dir: PathBuf,
+    },
+    /// Import labelled photographs from COCO instances JSON (as CVAT or Label Studio export
+    /// it: polygons, RLE or boxes only; one `handle` keypoint; attributes.handle_orientation)
+    /// into OUT/annotations.json in ajar's schema; images are referred to, not copied.
+    Import {
+        /// The COCO file.
+        #[arg(long)]
+        coco: PathBuf,
+        /// The folder the COCO file's `file_name`s are relative to.
+        #[arg(long)]
+        images: PathBuf,
+        /// Output folder (annotations.json).
+        #[arg(long)]
+        out: PathBuf,
+        /// Category names onto ours, FROM=TO,...; TO is drawer, left_hinged, right_hinged,
+        /// front (a front of unknown type), not_a_front (hard negative), handle (a handle box
+        /// giving its front the handle point and orientation) or ignore. drawer, left_hinged,
+        /// right_hinged map to themselves. DoorDetect: cabinet_door=front,handle=handle,
+        /// door=not_a_front,refrigerator_door=not_a_front
+        #[arg(long)]
+        map: Option<String>,
     },
 }
 
@@ -374,6 +408,16 @@ fn main() -> ExitCode {
             ..
         } => dataset::check(&dir),
         Command::Dataset {
+            check:
+                Some(DatasetCommand::Import {
+                    coco,
+                    images,
+                    out,
+                    map,
+                }),
+            ..
+        } => dataset::import(&coco, &images, &out, map.as_deref()),
+        Command::Dataset {
             check: None,
             n,
             seed,
@@ -396,6 +440,8 @@ fn main() -> ExitCode {
             config,
             settings,
             resume,
+            init,
+            backbone_weights,
             steps,
             batch,
             seed,
@@ -404,6 +450,8 @@ fn main() -> ExitCode {
             out,
             config,
             resume,
+            init,
+            backbone_weights,
             settings,
             steps,
             batch,

@@ -5,21 +5,25 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 
-use ajar_detector::train::{TrainLog, TrainSettings};
+use ajar_detector::train::{Start, TrainData, TrainLog, TrainSettings};
 use ajar_detector::DetectorConfig;
 use ajar_image::RgbImage;
 use ajar_image::{draw_line, draw_text};
 
 /// What `ajar train` was asked.
 pub struct TrainArgs {
-    /// Dataset folder.
-    pub data: PathBuf,
+    /// Dataset folders, each `DIR` or `DIR:WEIGHT`.
+    pub data: Vec<String>,
     /// Weights file to write (checkpoints too).
     pub out: PathBuf,
     /// Network config (TOML or JSON).
     pub config: Option<PathBuf>,
     /// Checkpoint to resume.
     pub resume: Option<PathBuf>,
+    /// Model to fine-tune from.
+    pub init: Option<PathBuf>,
+    /// Published MobileNetV2 weights for a fresh trunk.
+    pub backbone_weights: Option<PathBuf>,
     /// Settings file (TOML), overridden by the flags below.
     pub settings: Option<PathBuf>,
     /// Total steps.
@@ -36,8 +40,33 @@ pub fn beside(out: &Path, suffix: &str) -> PathBuf {
     out.with_file_name(format!("{stem}{suffix}"))
 }
 
+/// `DIR` or `DIR:WEIGHT` (a weight is a positive number after the last colon).
+fn parse_data(text: &str) -> Result<TrainData> {
+    if let Some((dir, weight)) = text.rsplit_once(':') {
+        if let Ok(weight) = weight.parse::<f64>() {
+            anyhow::ensure!(
+                weight.is_finite() && weight > 0.0,
+                "--data {text}: the weight {weight} must be positive and finite"
+            );
+            return Ok(TrainData {
+                dir: PathBuf::from(dir),
+                weight,
+            });
+        }
+    }
+    Ok(TrainData {
+        dir: PathBuf::from(text),
+        weight: 1.0,
+    })
+}
+
 /// Runs `ajar train`.
 pub fn train(args: &TrainArgs) -> Result<String> {
+    let data = args
+        .data
+        .iter()
+        .map(|d| parse_data(d))
+        .collect::<Result<Vec<_>>>()?;
     let config = match &args.config {
         Some(path) => {
             let text = std::fs::read_to_string(path)
@@ -64,16 +93,24 @@ pub fn train(args: &TrainArgs) -> Result<String> {
     if let Some(seed) = args.seed {
         settings.seed = seed;
     }
+    if let Some(path) = &args.backbone_weights {
+        settings.backbone_weights = Some(path.clone());
+    }
+    let start = match (&args.resume, &args.init) {
+        (Some(path), _) => Start::Resume(path),
+        (None, Some(path)) => Start::Init(path),
+        (None, None) => Start::Fresh,
+    };
     anyhow::ensure!(settings.steps > 0, "--steps: must be at least 1");
     let bar = crate::progress_bar(settings.steps, "steps")?;
     let started = std::time::Instant::now();
     let mut recent: Vec<f32> = Vec::new();
     let log = ajar_detector::train::train(
-        &args.data,
+        &data,
         &args.out,
         config,
         &settings,
-        args.resume.as_deref(),
+        start,
         |step| {
             bar.set_position(step.step as u64);
             recent.push(step.loss.total());
@@ -91,7 +128,7 @@ pub fn train(args: &TrainArgs) -> Result<String> {
             }
         },
     )
-    .with_context(|| format!("training on {}", args.data.display()))?;
+    .with_context(|| format!("training on {}", args.data.join(", ")))?;
     bar.finish_and_clear();
     let log_path = beside(&args.out, ".train.json");
     std::fs::write(&log_path, serde_json::to_string_pretty(&log)?)

@@ -7,6 +7,14 @@
 //! `categories`) let detectron2 or torchvision train on it; ajar adds per image the depth file and
 //! intrinsics, and per annotation the handle orientation and the 3-D ground truth.
 //!
+//! Version 2 (`ajar-coco-2`) also holds what real, partly labelled photographs give: an image
+//! may lack depth, intrinsics and a seed; an annotation may lack a mask (boxes only), a handle
+//! (`keypoints` visibility 0), a handle orientation and 3-D truth; and two categories beyond the
+//! articulation types mark a front of unknown type ([`FRONT_OF_UNKNOWN_TYPE`], e.g. DoorDetect's
+//! `cabinet_door`) and something that looks like a front but is not one ([`NOT_A_FRONT`]: room
+//! doors, refrigerator doors). Training uses of each annotation only what it has. Version 1
+//! files (every field present) read as they are.
+//!
 //! [`validate`] checks the structure (ids, references, boxes, masks, keypoints, attributes) and
 //! names the first fault it finds; reading the image files is the caller's (it needs PNG I/O).
 
@@ -18,7 +26,23 @@ use crate::mask::{decode_rle, CocoRle};
 use crate::{ArticulationKind, CameraIntrinsics, Error, HandleOrientation, Result};
 
 /// Schema version written in `info.version`.
-pub const DATASET_VERSION: &str = "ajar-coco-1";
+pub const DATASET_VERSION: &str = "ajar-coco-2";
+
+/// Versions this code reads (version 1 is version 2 with every optional field present).
+pub const READABLE_VERSIONS: [&str; 2] = ["ajar-coco-1", DATASET_VERSION];
+
+/// Category id of a front whose articulation type is not known (a box from a vocabulary that
+/// does not tell drawers from doors).
+pub const FRONT_OF_UNKNOWN_TYPE: u32 = 4;
+
+/// Category id of something that looks like a front but is not one (room doors, appliance
+/// doors): a hard negative.
+pub const NOT_A_FRONT: u32 = 5;
+
+/// Names of [`FRONT_OF_UNKNOWN_TYPE`] and [`NOT_A_FRONT`] in `categories`.
+pub const FRONT_OF_UNKNOWN_TYPE_NAME: &str = "front";
+/// See [`FRONT_OF_UNKNOWN_TYPE_NAME`].
+pub const NOT_A_FRONT_NAME: &str = "not_a_front";
 
 /// The categories, in id order (1-based, as COCO).
 pub const CATEGORIES: [ArticulationKind; 3] = [
@@ -66,12 +90,15 @@ pub struct CocoImage {
     pub width: usize,
     /// Upright height (px).
     pub height: usize,
-    /// Aligned 16-bit depth PNG (mm), relative to the dataset folder.
-    pub depth_file: String,
-    /// Intrinsics of the raw (unrotated) camera.
-    pub intrinsics: CameraIntrinsics,
-    /// The seed that made it.
-    pub seed: u64,
+    /// Aligned 16-bit depth PNG (mm), relative to the dataset folder; `None` for a colour photo.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub depth_file: Option<String>,
+    /// Intrinsics of the raw (unrotated) camera, where known.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub intrinsics: Option<CameraIntrinsics>,
+    /// The seed that made a simulated view; `None` for a real photograph.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub seed: Option<u64>,
 }
 
 /// An articulation's 3-D ground truth in the camera optical frame (m).
@@ -94,26 +121,51 @@ pub struct CocoAnnotation {
     pub id: u64,
     /// The image it is in.
     pub image_id: u64,
-    /// Index into [`CATEGORIES`], 1-based.
+    /// Index into [`CATEGORIES`], 1-based, or [`FRONT_OF_UNKNOWN_TYPE`] or [`NOT_A_FRONT`].
     pub category_id: u32,
-    /// The visible mask.
-    pub segmentation: CocoRle,
-    /// Mask pixels.
+    /// The visible mask; `None` where only a box is known.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub segmentation: Option<CocoRle>,
+    /// Mask pixels (the box's area where there is no mask).
     pub area: f64,
-    /// `[x, y, w, h]` of the mask (px).
+    /// `[x, y, w, h]` of the mask, or the labelled box (px).
     pub bbox: [f64; 4],
     /// 0 (every instance is a single object).
+    #[serde(default)]
     pub iscrowd: u8,
-    /// `[u, v, visibility]` of the handle (visibility 2 = visible, 1 = occluded).
+    /// `[u, v, visibility]` of the handle (visibility 2 = visible, 1 = occluded, 0 = no handle
+    /// labelled: `u` and `v` are then 0).
+    #[serde(default)]
     pub keypoints: [f64; 3],
-    /// 1.
+    /// Labelled keypoints (0 or 1).
+    #[serde(default)]
     pub num_keypoints: u32,
-    /// The handle's orientation.
-    pub handle_orientation: HandleOrientation,
-    /// 3-D ground truth.
-    pub truth: CocoTruth,
-    /// The front's id in its scene.
-    pub front: String,
+    /// The handle's orientation; `None` where it is not labelled.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub handle_orientation: Option<HandleOrientation>,
+    /// 3-D ground truth (simulated views only).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub truth: Option<CocoTruth>,
+    /// The front's id in its scene (simulated views only).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub front: Option<String>,
+}
+
+impl CocoAnnotation {
+    /// The articulation type, for categories 1-3.
+    pub fn kind(&self) -> Option<ArticulationKind> {
+        CATEGORIES.get((self.category_id as usize).wrapping_sub(1)).copied()
+    }
+
+    /// Whether this marks a front (of known or unknown type), not a hard negative.
+    pub fn is_front(&self) -> bool {
+        self.kind().is_some() || self.category_id == FRONT_OF_UNKNOWN_TYPE
+    }
+
+    /// The handle keypoint `[u, v]`, where one is labelled.
+    pub fn handle(&self) -> Option<[f64; 2]> {
+        (self.keypoints[2] > 0.0).then_some([self.keypoints[0], self.keypoints[1]])
+    }
 }
 
 /// One category.
@@ -138,6 +190,33 @@ pub struct CocoDataset {
     pub annotations: Vec<CocoAnnotation>,
     /// Categories.
     pub categories: Vec<CocoCategory>,
+}
+
+/// The two categories beyond the articulation types ([`FRONT_OF_UNKNOWN_TYPE`], [`NOT_A_FRONT`]).
+pub fn extra_categories() -> Vec<CocoCategory> {
+    vec![
+        CocoCategory {
+            id: FRONT_OF_UNKNOWN_TYPE,
+            name: FRONT_OF_UNKNOWN_TYPE_NAME.into(),
+            keypoints: vec!["handle".into()],
+        },
+        CocoCategory {
+            id: NOT_A_FRONT,
+            name: NOT_A_FRONT_NAME.into(),
+            keypoints: vec![],
+        },
+    ]
+}
+
+/// The name a category id must carry in this schema.
+pub fn expected_category_name(id: u32) -> Option<&'static str> {
+    match id {
+        FRONT_OF_UNKNOWN_TYPE => Some(FRONT_OF_UNKNOWN_TYPE_NAME),
+        NOT_A_FRONT => Some(NOT_A_FRONT_NAME),
+        _ => CATEGORIES
+            .get((id as usize).wrapping_sub(1))
+            .map(|k| category_name(*k)),
+    }
 }
 
 /// The categories as written in a dataset.
@@ -167,9 +246,9 @@ pub struct DatasetSummary {
 /// Checks a dataset's structure; `source` names it in errors.
 pub fn validate(dataset: &CocoDataset, source: &str) -> Result<DatasetSummary> {
     let bad = |what: String| Error::invalid(source, what);
-    if dataset.info.version != DATASET_VERSION {
+    if !READABLE_VERSIONS.contains(&dataset.info.version.as_str()) {
         return Err(bad(format!(
-            "info.version is {:?}, expected {DATASET_VERSION:?}",
+            "info.version is {:?}, expected one of {READABLE_VERSIONS:?}",
             dataset.info.version
         )));
     }
@@ -177,6 +256,21 @@ pub fn validate(dataset: &CocoDataset, source: &str) -> Result<DatasetSummary> {
     for c in &dataset.categories {
         if !category_ids.insert(c.id) {
             return Err(bad(format!("category id {} appears twice", c.id)));
+        }
+        match expected_category_name(c.id) {
+            Some(name) if name == c.name => {}
+            Some(name) => {
+                return Err(bad(format!(
+                    "category {} is named {:?}; in this schema id {} is {name:?}",
+                    c.id, c.name, c.id
+                )))
+            }
+            None => {
+                return Err(bad(format!(
+                    "category id {} ({:?}) is not one of this schema's ids 1-5",
+                    c.id, c.name
+                )))
+            }
         }
     }
     let mut images = std::collections::BTreeMap::new();
@@ -187,9 +281,9 @@ pub fn validate(dataset: &CocoDataset, source: &str) -> Result<DatasetSummary> {
         if images.insert(image.id, image).is_some() {
             return Err(bad(format!("image id {} appears twice", image.id)));
         }
-        image
-            .intrinsics
-            .validate(&format!("{source}: images[{k}].intrinsics"))?;
+        if let Some(intrinsics) = &image.intrinsics {
+            intrinsics.validate(&format!("{source}: images[{k}].intrinsics"))?;
+        }
     }
     let mut ids = BTreeSet::new();
     let mut per_category = vec![0usize; dataset.categories.len()];
@@ -207,20 +301,22 @@ pub fn validate(dataset: &CocoDataset, source: &str) -> Result<DatasetSummary> {
             .position(|c| c.id == a.category_id)
             .ok_or_else(|| at(format!("category_id {} is not a category", a.category_id)))?;
         per_category[category] += 1;
-        if a.segmentation.size != [image.height, image.width] {
-            return Err(at(format!(
-                "segmentation size {:?} is not the image's [{}, {}]",
-                a.segmentation.size, image.height, image.width
-            )));
-        }
-        let mask = decode_rle(&a.segmentation, &format!("annotations[{k}].segmentation"))
-            .map_err(|e| e.within(source))?;
-        let area = mask.iter().filter(|&&m| m).count();
-        if area == 0 || (area as f64 - a.area).abs() > 0.5 {
-            return Err(at(format!(
-                "area {} does not match the mask's {area} pixels",
-                a.area
-            )));
+        if let Some(segmentation) = &a.segmentation {
+            if segmentation.size != [image.height, image.width] {
+                return Err(at(format!(
+                    "segmentation size {:?} is not the image's [{}, {}]",
+                    segmentation.size, image.height, image.width
+                )));
+            }
+            let mask = decode_rle(segmentation, &format!("annotations[{k}].segmentation"))
+                .map_err(|e| e.within(source))?;
+            let area = mask.iter().filter(|&&m| m).count();
+            if area == 0 || (area as f64 - a.area).abs() > 0.5 {
+                return Err(at(format!(
+                    "area {} does not match the mask's {area} pixels",
+                    a.area
+                )));
+            }
         }
         let [x, y, w, h] = a.bbox;
         let inside = x >= 0.0
@@ -236,23 +332,35 @@ pub fn validate(dataset: &CocoDataset, source: &str) -> Result<DatasetSummary> {
             )));
         }
         let [u, v, visibility] = a.keypoints;
-        if !(0.0..image.width as f64).contains(&u)
-            || !(0.0..image.height as f64).contains(&v)
-            || !(visibility == 1.0 || visibility == 2.0)
+        let labelled = visibility == 1.0 || visibility == 2.0;
+        if labelled
+            && !((0.0..image.width as f64).contains(&u) && (0.0..image.height as f64).contains(&v))
         {
             return Err(at(format!(
-                "keypoints {:?} are not [u, v, 1 or 2] inside the image",
+                "keypoints {:?}: the handle lies outside the {}x{} image",
+                a.keypoints, image.width, image.height
+            )));
+        }
+        if !(labelled || a.keypoints == [0.0; 3]) {
+            return Err(at(format!(
+                "keypoints {:?} are neither [u, v, 1 or 2] nor [0, 0, 0] (no handle)",
                 a.keypoints
             )));
         }
-        let t = &a.truth;
-        let finite = t
-            .handle_camera
-            .iter()
-            .chain(t.normal_camera.iter())
-            .all(|v| v.is_finite());
-        if !finite {
-            return Err(at("truth has a non-finite number".into()));
+        if a.category_id == NOT_A_FRONT && (labelled || a.handle_orientation.is_some()) {
+            return Err(at(
+                "a not_a_front annotation cannot carry a handle or its orientation".into(),
+            ));
+        }
+        if let Some(t) = &a.truth {
+            let finite = t
+                .handle_camera
+                .iter()
+                .chain(t.normal_camera.iter())
+                .all(|v| v.is_finite());
+            if !finite {
+                return Err(at("truth has a non-finite number".into()));
+            }
         }
     }
     Ok(DatasetSummary {

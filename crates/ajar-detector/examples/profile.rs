@@ -3,7 +3,6 @@
 
 use std::time::Instant;
 
-use ajar_detector::model::STRIDES;
 use ajar_detector::network::Network;
 use ajar_detector::roi::roi_align_levels;
 use ajar_detector::DetectorConfig;
@@ -18,8 +17,10 @@ fn main() {
             Device::flex()
         };
         let net = Network::new(&config, &device);
+        let strides = config.strides();
+        let pooled_levels = config.levels() - 1;
         for _ in 0..3 {
-            let x = Tensor::<4>::random([2, 3, 320, 256], Distribution::Normal(0.0, 1.0), &device);
+            let x = Tensor::<4>::random([2, 3, 288, 384], Distribution::Normal(0.0, 1.0), &device);
             let t = Instant::now();
             let p = net.pyramid(x);
             let s = p.levels[0].clone().sum();
@@ -38,13 +39,13 @@ fn main() {
             let rois: Vec<(usize, [f32; 4])> = (0..128)
                 .map(|i| (i % 2, [10.0 + i as f32, 20.0, 100.0 + i as f32, 150.0]))
                 .collect();
-            let pooled = roi_align_levels(&p.levels[..3], &STRIDES, &rois, 7, &device);
+            let pooled = roi_align_levels(&p.levels[..pooled_levels], &strides[..pooled_levels], &rois, 7, &device);
             let (c, _, _) = net.box_head(pooled);
             let s3 = s2.clone() + c.sum();
             let _ = s3.clone().into_data();
             let t_box = t.elapsed();
             let t = Instant::now();
-            let pooled = roi_align_levels(&p.levels[..3], &STRIDES, &rois[..16], 14, &device);
+            let pooled = roi_align_levels(&p.levels[..pooled_levels], &strides[..pooled_levels], &rois[..16], 14, &device);
             let m = net.mask_head(pooled.clone());
             let k = net.keypoint_head(pooled);
             let s4 = s3 + m.sum() + k.sum();

@@ -1,28 +1,61 @@
-//! The detector's shape: backbone depth and width, input scale, FPN levels, anchors and the
-//! sizes of the RoI heads. A config travels inside every weights file, so a model always loads
-//! with the shape it was trained with.
+//! The detector's shape: the trunk (MobileNetV2 with ImageNet weights, or the original small
+//! ResNet), input scale, FPN levels, anchors and the sizes of the RoI heads. A config travels
+//! inside every weights file, so a model always loads with the shape it was trained with.
+//!
+//! A config that names no `backbone` is the original ResNet design on P3-P6 (every weights
+//! file written before MobileNetV2 came), so those files still load; `DetectorConfig::default()`
+//! is the MobileNetV2 design on P2-P6.
 
 use serde::{Deserialize, Serialize};
 
 use ajar_core::{Error, Result};
 
+/// The trunk under the feature pyramid.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Backbone {
+    /// A small ResNet of basic blocks with group normalisation (`widths`, `blocks`), trained
+    /// from scratch: the design of the first shipped model, kept for comparison.
+    Resnet,
+    /// MobileNetV2 1.0 ([`crate::mobilenet`]), initialised from ImageNet weights.
+    MobilenetV2,
+}
+
+impl Backbone {
+    /// Per-channel mean and spread of [0, 1] pixel values that normalise the input: the
+    /// published MobileNetV2 wants `pixel / 127.5 - 1`.
+    pub fn input_normalisation(self) -> crate::input::Normalisation {
+        let (mean, spread) = match self {
+            Self::Resnet => (0.45, 0.25),
+            Self::MobilenetV2 => (0.5, 0.5),
+        };
+        crate::input::Normalisation { mean, spread }
+    }
+}
+
 /// Everything that fixes the network's shape and its pre- and post-processing.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct DetectorConfig {
+    /// The trunk.
+    pub backbone: Backbone,
     /// The image is scaled so that its longer side is this many pixels (the network input is
     /// then padded to a multiple of 32). 320 = half of a 640x480 frame.
     pub input_long_side: usize,
-    /// Channels of the stem (stride 2) and of the four ResNet stages (strides 4, 8, 16, 32).
+    /// ResNet only: channels of the stem (stride 2) and of the four stages (strides 4, 8, 16,
+    /// 32).
     pub widths: [usize; 5],
-    /// Basic blocks in each of the four stages.
+    /// ResNet only: basic blocks in each of the four stages.
     pub blocks: [usize; 4],
-    /// Channels of every FPN level (P3, P4, P5 and the pooled P6).
+    /// The finest pyramid level: 2 (P2 from C2, stride 4, for small fronts) or 3 (P3, stride
+    /// 8). The pyramid runs from it to P5, and P6 is pooled from P5.
+    pub fpn_lowest_level: usize,
+    /// Channels of every FPN level.
     pub fpn_channels: usize,
     /// Groups of every group normalisation.
     pub norm_groups: usize,
-    /// Anchor side (input pixels) at P3, P4, P5, P6; each level has one size.
-    pub anchor_sizes: [f32; 4],
+    /// Anchor side (input pixels) at each level from the lowest to P6; each level has one size.
+    pub anchor_sizes: Vec<f32>,
     /// Anchor aspect ratios (height / width), the same at every level.
     pub anchor_ratios: Vec<f32>,
     /// Width of the two fully connected layers of the box head (shared with the orientation
@@ -60,12 +93,14 @@ pub struct DetectorConfig {
 impl Default for DetectorConfig {
     fn default() -> Self {
         Self {
-            input_long_side: 320,
+            backbone: Backbone::MobilenetV2,
+            input_long_side: 384,
             widths: [16, 32, 64, 96, 128],
             blocks: [1, 1, 1, 1],
+            fpn_lowest_level: 2,
             fpn_channels: 64,
             norm_groups: 8,
-            anchor_sizes: [32.0, 64.0, 128.0, 256.0],
+            anchor_sizes: vec![16.0, 32.0, 64.0, 128.0, 256.0],
             anchor_ratios: vec![0.33, 0.6, 1.0, 1.7, 3.0],
             box_head_width: 256,
             mask_head_channels: 48,
@@ -101,13 +136,41 @@ impl DetectorConfig {
     /// Reads a config from TOML or JSON text (by the file's extension); `source` names it in
     /// errors. Missing fields take their defaults.
     pub fn parse(text: &str, source: &str) -> Result<Self> {
-        let config: Self = if source.ends_with(".json") {
-            serde_json::from_str(text).map_err(|e| Error::invalid(source, e.to_string()))?
+        Self::parse_over(text, source, &Self::default())
+    }
+
+    /// Like [`DetectorConfig::parse`], with the missing fields taken from `base`.
+    pub fn parse_over(text: &str, source: &str, base: &Self) -> Result<Self> {
+        let bad = |e: String| Error::invalid(source, e);
+        let given: serde_json::Value = if source.ends_with(".json") {
+            serde_json::from_str(text).map_err(|e| bad(e.to_string()))?
         } else {
-            toml::from_str(text).map_err(|e| Error::invalid(source, e.to_string()))?
+            toml::from_str(text).map_err(|e| bad(e.to_string()))?
         };
+        let serde_json::Value::Object(given) = given else {
+            return Err(bad("is not a table of settings".into()));
+        };
+        let mut merged = serde_json::to_value(base).map_err(|e| bad(e.to_string()))?;
+        if let Some(map) = merged.as_object_mut() {
+            map.extend(given);
+        }
+        let config: Self = serde_json::from_value(merged).map_err(|e| bad(e.to_string()))?;
         config.validate(source)?;
         Ok(config)
+    }
+
+    /// Reads the config stored in a weights file: one without a `backbone` was written before
+    /// MobileNetV2 came and is completed from the original ResNet design.
+    pub fn parse_stored(text: &str, source: &str) -> Result<Self> {
+        let names_backbone = serde_json::from_str::<serde_json::Value>(text)
+            .ok()
+            .is_some_and(|v| v.get("backbone").is_some());
+        let base = if names_backbone {
+            Self::default()
+        } else {
+            Self::resnet()
+        };
+        Self::parse_over(text, source, &base)
     }
 
     /// Checks that the numbers make a network; `source` names the config in errors.
@@ -127,6 +190,20 @@ impl DetectorConfig {
         }
         if self.blocks.contains(&0) {
             return fault("every stage needs at least one block".into());
+        }
+        if !(2..=3).contains(&self.fpn_lowest_level) {
+            return fault(format!(
+                "fpn_lowest_level {} is neither 2 nor 3",
+                self.fpn_lowest_level
+            ));
+        }
+        if self.anchor_sizes.len() != self.levels() {
+            return fault(format!(
+                "anchor_sizes has {} sizes; levels P{} to P6 need {}",
+                self.anchor_sizes.len(),
+                self.fpn_lowest_level,
+                self.levels()
+            ));
         }
         let groups = self.norm_groups;
         let divides = |c: usize| groups > 0 && c.is_multiple_of(groups);
@@ -172,6 +249,29 @@ impl DetectorConfig {
     pub fn anchors_per_cell(&self) -> usize {
         self.anchor_ratios.len()
     }
+
+    /// Pyramid levels, from the lowest to P6.
+    pub fn levels(&self) -> usize {
+        7 - self.fpn_lowest_level
+    }
+
+    /// Input pixels per cell of each pyramid level, from the lowest to P6.
+    pub fn strides(&self) -> Vec<f32> {
+        (self.fpn_lowest_level..=6)
+            .map(|k| (1u32 << k) as f32)
+            .collect()
+    }
+
+    /// The original ResNet design (P3-P6, 320 px): what a config naming no backbone means.
+    pub fn resnet() -> Self {
+        Self {
+            backbone: Backbone::Resnet,
+            input_long_side: 320,
+            fpn_lowest_level: 3,
+            anchor_sizes: vec![32.0, 64.0, 128.0, 256.0],
+            ..Self::default()
+        }
+    }
 }
 
 #[cfg(test)]
@@ -184,6 +284,23 @@ mod tests {
         config.validate("default").unwrap();
         let text = toml::to_string(&config).unwrap();
         assert_eq!(DetectorConfig::parse(&text, "c.toml").unwrap(), config);
+    }
+
+    #[test]
+    fn a_config_without_a_backbone_is_the_original_resnet() {
+        let text = serde_json::to_string(&DetectorConfig::resnet()).unwrap();
+        let mut value: serde_json::Value = serde_json::from_str(&text).unwrap();
+        let map = value.as_object_mut().unwrap();
+        map.remove("backbone");
+        map.remove("fpn_lowest_level");
+        let config = DetectorConfig::parse_stored(&value.to_string(), "old.json").unwrap();
+        assert_eq!(config, DetectorConfig::resnet());
+        assert_eq!(config.strides(), vec![8.0, 16.0, 32.0, 64.0]);
+        assert_eq!(DetectorConfig::default().strides(), vec![4.0, 8.0, 16.0, 32.0, 64.0]);
+        let partial = DetectorConfig::parse("norm_groups = 4", "c.toml").unwrap();
+        assert_eq!(partial.backbone, Backbone::MobilenetV2);
+        let err = DetectorConfig::parse("anchor_sizes = [32.0]", "c.toml").unwrap_err();
+        assert!(err.to_string().contains("need 5"), "{err}");
     }
 
     #[test]

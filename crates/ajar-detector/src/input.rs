@@ -59,9 +59,6 @@ fn sorted_box(a: [f32; 2], c: [f32; 2]) -> [f32; 4] {
     ]
 }
 
-/// Per-channel mean and spread the network's input is normalised by (of [0, 1] values).
-const MEAN: f32 = 0.45;
-const SPREAD: f32 = 0.25;
 
 /// Rounds up to a multiple of 32.
 pub fn canvas_side(v: usize) -> usize {
@@ -71,6 +68,16 @@ pub fn canvas_side(v: usize) -> usize {
 /// The scale that brings a `width x height` image's longer side to `long_side`.
 pub fn fit_scale(width: usize, height: usize, long_side: usize) -> f32 {
     long_side as f32 / width.max(height) as f32
+}
+
+/// How [0, 1] pixel values become the network's input: `(value - mean) / spread`, the same for
+/// every channel (see [`crate::config::Backbone::input_normalisation`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Normalisation {
+    /// Subtracted.
+    pub mean: f32,
+    /// Divides.
+    pub spread: f32,
 }
 
 /// Colour changes applied while sampling (identity: gain 1, bias 0, saturation 1).
@@ -102,7 +109,9 @@ pub fn render_input(
     view: &ViewTransform,
     (canvas_w, canvas_h): (usize, usize),
     colour: ColourJitter,
+    normalisation: Normalisation,
 ) -> Vec<f32> {
+    let Normalisation { mean, spread } = normalisation;
     let plane = canvas_w * canvas_h;
     let mut out = vec![0.0f32; 3 * plane];
     // Samples per axis so that downscaling averages the pixels it covers.
@@ -147,7 +156,7 @@ pub fn render_input(
             for c in 0..3 {
                 let jittered =
                     (grey + (v[c] - grey) * colour.saturation) * colour.gain + colour.bias;
-                out[c * plane + row * canvas_w + col] = (jittered.clamp(0.0, 1.0) - MEAN) / SPREAD;
+                out[c * plane + row * canvas_w + col] = (jittered.clamp(0.0, 1.0) - mean) / spread;
             }
         }
     }
@@ -191,9 +200,13 @@ mod tests {
             flip: false,
             image_width: 4.0,
         };
-        let out = render_input(&rgb, (4, 2), &view, (3, 2), ColourJitter::default());
-        let black = (0.0 - MEAN) / SPREAD;
-        let white = (1.0 - MEAN) / SPREAD;
+        let n = Normalisation {
+            mean: 0.45,
+            spread: 0.25,
+        };
+        let out = render_input(&rgb, (4, 2), &view, (3, 2), ColourJitter::default(), n);
+        let black = (0.0 - n.mean) / n.spread;
+        let white = (1.0 - n.mean) / n.spread;
         assert!((out[0] - black).abs() < 1e-5, "{out:?}");
         assert!((out[1] - white).abs() < 1e-5, "{out:?}");
         // Outside the image (column 2, row 1) stays zero.

@@ -15,6 +15,7 @@ pub mod config;
 pub mod detections;
 pub mod flip_test;
 pub mod input;
+pub mod mobilenet;
 pub mod model;
 pub mod network;
 pub mod roi;

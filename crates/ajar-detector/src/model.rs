@@ -20,8 +20,6 @@ use crate::targets::{
     HEAD_WEIGHTS,
 };
 
-/// Strides of P3..P6.
-pub const STRIDES: [f32; 4] = [8.0, 16.0, 32.0, 64.0];
 /// Anchors kept per image before the proposal NMS.
 const PRE_NMS: usize = 2000;
 /// Anchors sampled per image for the RPN loss.
@@ -44,19 +42,23 @@ pub struct RawDetection {
     pub orientation: [f32; ORIENTATIONS],
 }
 
-/// One annotated instance of a training image, in network-input pixels.
+/// One annotated instance of a training image, in network-input pixels. What an image's labels
+/// lack is `None`, and the loss uses only what is there: a front of unknown type trains "a
+/// front" (the sum of the three types' probabilities) and every type's box; no mask, no mask
+/// loss; no handle, no keypoint loss.
 #[derive(Debug, Clone)]
 pub struct TrainInstance {
     /// Box.
     pub bbox: Box2,
-    /// 0 drawer, 1 left-hinged, 2 right-hinged.
-    pub class: usize,
+    /// 0 drawer, 1 left-hinged, 2 right-hinged; `None`: a front of unknown type.
+    pub class: Option<usize>,
     /// The handle, if annotated.
     pub keypoint: Option<[f32; 2]>,
-    /// 0 none, 1 knob, 2 vertical, 3 horizontal.
-    pub orientation: usize,
-    /// The instance mask in image pixels (row-major, `mask_size`), read through `view`.
-    pub mask: std::sync::Arc<Vec<bool>>,
+    /// 0 none, 1 knob, 2 vertical, 3 horizontal; `None`: not labelled.
+    pub orientation: Option<usize>,
+    /// The instance mask in image pixels (row-major, `mask_size`), read through `view`; `None`
+    /// for a box-only label.
+    pub mask: Option<std::sync::Arc<Vec<bool>>>,
     /// `(width, height)` of the mask.
     pub mask_size: (usize, usize),
     /// How image pixels land on the canvas.
@@ -65,14 +67,29 @@ pub struct TrainInstance {
 
 impl TrainInstance {
     fn covers(&self, x: f32, y: f32) -> bool {
+        let Some(mask) = &self.mask else {
+            return false;
+        };
         let [u, v] = self.view.to_image([x, y]);
         let (w, h) = self.mask_size;
         if !(u >= 0.0 && v >= 0.0 && u < w as f32 && v < h as f32) {
             return false;
         }
-        self.mask[v as usize * w + u as usize]
+        mask[v as usize * w + u as usize]
+    }
+
+    /// The classes whose box deltas and orientation logits this instance trains.
+    fn trained_classes(&self) -> std::ops::Range<usize> {
+        match self.class {
+            Some(k) => k..k + 1,
+            None => 0..CLASSES,
+        }
     }
 }
+
+/// Hard-negative boxes (things that look like fronts and are not) sampled as background RoIs
+/// per image, beside the proposals.
+const NEGATIVE_ROIS: usize = 6;
 
 /// A training image ready for the network.
 #[derive(Debug, Clone)]
@@ -83,6 +100,8 @@ pub struct TrainSample {
     pub canvas: (usize, usize),
     /// Instances.
     pub instances: Vec<TrainInstance>,
+    /// Boxes of things that are not fronts (room doors, appliance doors), in input pixels.
+    pub negatives: Vec<Box2>,
 }
 
 /// The parts of the training loss (each a mean).
@@ -196,10 +215,18 @@ impl Detector {
             .collect();
         targets::anchors(
             &dims,
-            &STRIDES,
+            &self.config.strides(),
             &self.config.anchor_sizes,
             &self.config.anchor_ratios,
         )
+    }
+
+    /// The levels RoIs are pooled from (all but P6) and their strides.
+    fn pooled_levels<'p>(&self, pyramid: &'p Pyramid) -> (&'p [Tensor<4>], Vec<f32>) {
+        let n = pyramid.levels.len() - 1;
+        let mut strides = self.config.strides();
+        strides.truncate(n);
+        (&pyramid.levels[..n], strides)
     }
 
     /// The view that fits a `width x height` image onto the network's canvas, and the canvas.
@@ -255,6 +282,7 @@ impl Detector {
             &view,
             (cw, ch),
             ColourJitter::default(),
+            self.config.backbone.input_normalisation(),
         );
         let image = Tensor::<4>::from_data(TensorData::new(input, [1, 3, ch, cw]), device);
         let pyramid = self.network.pyramid(image);
@@ -272,9 +300,9 @@ impl Detector {
         if proposals.is_empty() {
             return Vec::new();
         }
-        let levels = &pyramid.levels[..3];
+        let (levels, strides) = self.pooled_levels(&pyramid);
         let rois: Vec<(usize, Box2)> = proposals.iter().map(|p| (0, p.0)).collect();
-        let pooled = roi_align_levels(levels, &STRIDES, &rois, BOX_POOL, device);
+        let pooled = roi_align_levels(levels, &strides, &rois, BOX_POOL, device);
         let (class_logits, box_deltas, orientation_logits) = self.network.box_head(pooled);
         let n = rois.len();
         let probs = to_vec(softmax(class_logits, 1).reshape([n * (CLASSES + 1)]));
@@ -316,7 +344,7 @@ impl Detector {
             return Vec::new();
         }
         let final_rois: Vec<(usize, Box2)> = kept.iter().map(|k| (0, k.0)).collect();
-        let pooled = roi_align_levels(levels, &STRIDES, &final_rois, MASK_POOL, device);
+        let pooled = roi_align_levels(levels, &strides, &final_rois, MASK_POOL, device);
         let m = final_rois.len();
         let cells = MASK_SIDE * MASK_SIDE;
         let masks = to_vec(
@@ -412,6 +440,16 @@ impl Detector {
                 rois.push((b, roi));
                 roi_truth.push(t);
             }
+            // A hard negative that overlaps a front is left to the ordinary sampling.
+            let negatives = sample.negatives.iter().filter(|n| {
+                truth
+                    .iter()
+                    .all(|t| ajar_perception::boxes::iou(n, t) < 0.5)
+            });
+            for &negative in negatives.take(NEGATIVE_ROIS) {
+                rois.push((b, negative));
+                roi_truth.push(None);
+            }
         }
         let sampled = rpn_index.len().max(1) as f32;
         let x = logits.select(0, ints(rpn_index, device));
@@ -431,18 +469,41 @@ impl Detector {
         };
 
         // Box head on the sampled RoIs.
-        let levels = &pyramid.levels[..3];
-        let pooled = roi_align_levels(levels, &STRIDES, &rois, BOX_POOL, device);
+        let (levels, strides) = self.pooled_levels(&pyramid);
+        let pooled = roi_align_levels(levels, &strides, &rois, BOX_POOL, device);
         let (class_logits, box_deltas, orientation_logits) = self.network.box_head(pooled);
         let n = rois.len();
+        // Background and known types: -log p(label); a front of unknown type: -log of the
+        // three types' probabilities together.
+        let class_of = |b: usize, t: Option<usize>| t.map(|t| batch[b].instances[t].class);
         let labels: Vec<i64> = rois
             .iter()
             .zip(&roi_truth)
-            .map(|((b, _), t)| t.map_or(0, |t| batch[*b].instances[t].class as i64 + 1))
+            .map(|((b, _), &t)| match class_of(*b, t) {
+                None => 0,
+                Some(Some(k)) => k as i64 + 1,
+                Some(None) => 0, // masked out below
+            })
             .collect();
-        let label_tensor =
-            Tensor::<2, Int>::from_data(TensorData::new(labels.clone(), [n, 1]), device);
-        let class = -log_softmax(class_logits, 1).gather(1, label_tensor).mean();
+        let unknown: Vec<f32> = rois
+            .iter()
+            .zip(&roi_truth)
+            .map(|((b, _), &t)| f32::from(u8::from(class_of(*b, t) == Some(None))))
+            .collect();
+        let known: Vec<f32> = unknown.iter().map(|u| 1.0 - u).collect();
+        let label_tensor = Tensor::<2, Int>::from_data(TensorData::new(labels, [n, 1]), device);
+        let log_p = log_softmax(class_logits, 1);
+        let log_front = log_p
+            .clone()
+            .slice([0..n, 1..CLASSES + 1])
+            .exp()
+            .sum_dim(1)
+            .clamp_min(1e-12)
+            .log();
+        let column = |v: Vec<f32>| Tensor::<2>::from_data(TensorData::new(v, [n, 1]), device);
+        let class = -(log_p.gather(1, label_tensor) * column(known)
+            + log_front * column(unknown))
+        .mean();
         let mut box_index = Vec::new();
         let mut box_target = Vec::new();
         let mut orientation_index = Vec::new();
@@ -453,17 +514,23 @@ impl Detector {
         for (r, (&(b, roi), t)) in rois.iter().zip(&roi_truth).enumerate() {
             let Some(t) = *t else { continue };
             let instance = &batch[b].instances[t];
-            let k = instance.class;
             let code = targets::encode(&roi, &instance.bbox, HEAD_WEIGHTS);
-            for (j, c) in code.iter().enumerate() {
-                box_index.push((r * 4 * CLASSES + 4 * k + j) as i64);
-                box_target.push(*c);
+            for k in instance.trained_classes() {
+                for (j, c) in code.iter().enumerate() {
+                    box_index.push((r * 4 * CLASSES + 4 * k + j) as i64);
+                    box_target.push(*c);
+                }
+                if let Some(label) = instance.orientation {
+                    for o in 0..ORIENTATIONS {
+                        orientation_index
+                            .push((r * ORIENTATIONS * CLASSES + k * ORIENTATIONS + o) as i64);
+                    }
+                    orientation_label.push(label as i64);
+                }
             }
-            for o in 0..ORIENTATIONS {
-                orientation_index.push((r * ORIENTATIONS * CLASSES + k * ORIENTATIONS + o) as i64);
-            }
-            orientation_label.push(instance.orientation as i64);
-            if per_image_masks[b] < self.config.mask_rois_per_image {
+            // The mask and keypoint heads learn from instances that carry either.
+            let teaches = instance.mask.is_some() || instance.keypoint.is_some();
+            if teaches && per_image_masks[b] < self.config.mask_rois_per_image {
                 per_image_masks[b] += 1;
                 mask_rois.push((b, roi));
                 mask_of.push(instance);
@@ -471,10 +538,10 @@ impl Detector {
         }
         let zero = || Tensor::<1>::zeros([1], device);
         let foreground = orientation_label.len();
-        let (r#box, orientation) = if foreground == 0 {
-            (zero(), zero())
+        let r#box = if box_index.is_empty() {
+            zero()
         } else {
-            let r#box = smooth_l1(
+            smooth_l1(
                 box_deltas
                     .reshape([n * 4 * CLASSES])
                     .select(0, ints(box_index, device)),
@@ -482,7 +549,11 @@ impl Detector {
                 1.0,
             )
             .sum()
-                / n as f32;
+                / n as f32
+        };
+        let orientation = if foreground == 0 {
+            zero()
+        } else {
             let o = orientation_logits
                 .reshape([n * ORIENTATIONS * CLASSES])
                 .select(0, ints(orientation_index, device))
@@ -491,7 +562,7 @@ impl Detector {
                 TensorData::new(orientation_label, [foreground, 1]),
                 device,
             );
-            (r#box, -log_softmax(o, 1).gather(1, o_label).mean())
+            -log_softmax(o, 1).gather(1, o_label).mean()
         };
 
         // Mask and keypoint heads on (a capped number of) foreground RoIs.
@@ -500,14 +571,16 @@ impl Detector {
         } else {
             let m = mask_rois.len();
             let cells = MASK_SIDE * MASK_SIDE;
-            let pooled = roi_align_levels(levels, &STRIDES, &mask_rois, MASK_POOL, device);
+            let pooled = roi_align_levels(levels, &strides, &mask_rois, MASK_POOL, device);
             let mut rows = Vec::new();
             let mut target = Vec::with_capacity(m * cells);
             let mut kp_rows = Vec::new();
             let mut kp_cells = Vec::new();
             for (i, (&(_, roi), instance)) in mask_rois.iter().zip(&mask_of).enumerate() {
-                rows.push((i * CLASSES + instance.class) as i64);
-                target.extend(mask_target(&roi, MASK_SIDE, |x, y| instance.covers(x, y)));
+                if let (Some(class), Some(_)) = (instance.class, &instance.mask) {
+                    rows.push((i * CLASSES + class) as i64);
+                    target.extend(mask_target(&roi, MASK_SIDE, |x, y| instance.covers(x, y)));
+                }
                 if let Some(cell) = instance
                     .keypoint
                     .and_then(|kp| keypoint_cell(&roi, MASK_SIDE, kp))
@@ -516,16 +589,21 @@ impl Detector {
                     kp_cells.push(cell as i64);
                 }
             }
-            let mask_logits = self
-                .network
-                .mask_head(pooled.clone())
-                .reshape([m * CLASSES, cells])
-                .select(0, ints(rows, device))
-                .reshape([m * cells]);
-            let y = floats(target, device);
-            let mask = -(y.clone() * log_sigmoid(mask_logits.clone())
-                + (y.neg() + 1.0) * log_sigmoid(mask_logits.neg()))
-            .mean();
+            let mask = if rows.is_empty() {
+                zero()
+            } else {
+                let with_mask = rows.len();
+                let mask_logits = self
+                    .network
+                    .mask_head(pooled.clone())
+                    .reshape([m * CLASSES, cells])
+                    .select(0, ints(rows, device))
+                    .reshape([with_mask * cells]);
+                let y = floats(target, device);
+                -(y.clone() * log_sigmoid(mask_logits.clone())
+                    + (y.neg() + 1.0) * log_sigmoid(mask_logits.neg()))
+                .mean()
+            };
             let keypoint = if kp_rows.is_empty() {
                 zero()
             } else {

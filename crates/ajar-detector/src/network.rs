@@ -1,11 +1,12 @@
-//! The network: a ResNet trunk of basic blocks with group normalisation, a feature pyramid
-//! (P3-P5 from the last three stages, P6 pooled from P5), the RPN head shared across levels,
-//! and the RoI heads: box/class, mask, handle keypoint heatmap and handle orientation.
+//! The network: a trunk (MobileNetV2 with ImageNet weights, see [`crate::mobilenet`], or the
+//! original small ResNet of basic blocks with group normalisation), a feature pyramid (from
+//! C2 or C3 up to C5, P6 pooled from P5), the RPN head shared across levels, and the RoI heads:
+//! box/class, mask, handle keypoint heatmap and handle orientation.
 //!
 //! ```text
-//! image ─ stem/2 ─ C2/4 ─ C3/8 ─ C4/16 ─ C5/32
-//!                          │       │       │
-//!                          P3 ◄─── P4 ◄─── P5 ─ P6 (avg pool)      top-down, nearest x2
+//! image ─ trunk ─ C2/4 ─ C3/8 ─ C4/16 ─ C5/32
+//!                  │       │       │       │
+//!                 (P2) ◄── P3 ◄─── P4 ◄─── P5 ─ P6 (avg pool)      top-down, nearest x2
 //!   RPN: 3x3 conv on every level → objectness (A) + box deltas (4A) per cell
 //!   RoIAlign 7x7  → FC → FC ─┬─ class (1 + 3), box deltas (3 x 4)
 //!                            └─ orientation (3 x 4: none, knob, vertical, horizontal)
@@ -22,7 +23,8 @@ use burn::tensor::module::avg_pool2d;
 use burn::tensor::ops::AvgPoolOptions;
 use burn::tensor::{Device, Tensor};
 
-use crate::config::{DetectorConfig, CLASSES, MASK_POOL, ORIENTATIONS};
+use crate::config::{Backbone, DetectorConfig, CLASSES, MASK_POOL, ORIENTATIONS};
+use crate::mobilenet::{MobileNetV2, TAP_CHANNELS};
 
 fn conv(input: usize, output: usize, kernel: usize, stride: usize, device: &Device) -> Conv2d {
     let pad = kernel / 2;
@@ -91,7 +93,7 @@ impl BasicBlock {
     }
 }
 
-/// The FPN levels the heads read: P3, P4, P5, P6 (strides 8, 16, 32, 64).
+/// The FPN levels the heads read, from the lowest (P2 or P3) to P6.
 pub struct Pyramid {
     /// `[batch, fpn_channels, h, w]` per level.
     pub levels: Vec<Tensor<4>>,
@@ -108,8 +110,12 @@ pub struct RpnOutput {
 /// The whole network's parameters.
 #[derive(Module, Debug)]
 pub struct Network {
-    stem: ConvNorm,
+    /// ResNet trunk only (named as in the first shipped model's file).
+    stem: Option<ConvNorm>,
+    /// ResNet trunk only: four stages (empty for MobileNetV2).
     stages: Vec<Vec<BasicBlock>>,
+    /// MobileNetV2 trunk only.
+    mobilenet: Option<MobileNetV2>,
     lateral: Vec<Conv2d>,
     smooth: Vec<Conv2d>,
     rpn_conv: Conv2d,
@@ -142,7 +148,8 @@ impl Network {
         let c = config;
         let w = c.widths;
         let mut stages = Vec::new();
-        for stage in 0..4 {
+        let resnet = c.backbone == Backbone::Resnet;
+        for stage in 0..if resnet { 4 } else { 0 } {
             let mut blocks = Vec::new();
             for block in 0..c.blocks[stage] {
                 let (input, stride) = if block == 0 {
@@ -168,11 +175,24 @@ impl Network {
                 .with_stride([2, 2])
                 .init(device)
         };
+        // Channels of C2..C5, and the taps the pyramid reads.
+        let taps: [usize; 4] = match c.backbone {
+            Backbone::Resnet => [w[1], w[2], w[3], w[4]],
+            Backbone::MobilenetV2 => TAP_CHANNELS,
+        };
+        let first = c.fpn_lowest_level - 2;
         Self {
-            stem: ConvNorm::new(c, 3, w[0], 3, 2, device),
+            stem: resnet.then(|| ConvNorm::new(c, 3, w[0], 3, 2, device)),
             stages,
-            lateral: (2..5).map(|i| conv(w[i], f, 1, 1, device)).collect(),
-            smooth: (0..3).map(|_| conv(f, f, 3, 1, device)).collect(),
+            mobilenet: (!resnet).then(|| MobileNetV2::new(device)),
+            lateral: taps[first..]
+                .iter()
+                .map(|&channels| conv(channels, f, 1, 1, device))
+                .collect(),
+            smooth: taps[first..]
+                .iter()
+                .map(|_| conv(f, f, 3, 1, device))
+                .collect(),
             rpn_conv: conv(f, f, 3, 1, device),
             rpn_objectness: conv(f, a, 1, 1, device),
             rpn_deltas: conv(f, 4 * a, 1, 1, device),
@@ -191,9 +211,15 @@ impl Network {
         }
     }
 
-    /// Trunk and pyramid of a `[batch, 3, h, w]` image tensor (h and w multiples of 32).
-    pub fn pyramid(&self, image: Tensor<4>) -> Pyramid {
-        let mut x = self.stem.forward(image);
+    /// The trunk's `[C2, C3, C4, C5]`.
+    fn trunk(&self, image: Tensor<4>) -> Vec<Tensor<4>> {
+        if let Some(mobilenet) = &self.mobilenet {
+            return mobilenet.forward(image).into();
+        }
+        let mut x = image;
+        if let Some(stem) = &self.stem {
+            x = stem.forward(x);
+        }
         let mut trunk = Vec::new();
         for stage in &self.stages {
             for block in stage {
@@ -201,18 +227,40 @@ impl Network {
             }
             trunk.push(x.clone());
         }
-        // trunk = [C2, C3, C4, C5]; laterals of C3..C5.
-        let lateral: Vec<Tensor<4>> = (0..3)
-            .map(|i| self.lateral[i].forward(trunk[i + 1].clone()))
+        trunk
+    }
+
+    /// The MobileNetV2 trunk, for loading its published weights; `None` for the ResNet.
+    pub fn mobilenet_mut(&mut self) -> Option<&mut MobileNetV2> {
+        self.mobilenet.as_mut()
+    }
+
+    /// Trunk and pyramid of a `[batch, 3, h, w]` image tensor (h and w multiples of 32).
+    pub fn pyramid(&self, image: Tensor<4>) -> Pyramid {
+        let trunk = self.trunk(image);
+        // The laterals of the last `lateral.len()` taps (C2..C5 or C3..C5), coarsest first
+        // for the top-down pass.
+        let taps = &trunk[trunk.len() - self.lateral.len()..];
+        let mut top_down: Vec<Tensor<4>> = Vec::with_capacity(taps.len());
+        for (tap, lateral) in taps.iter().zip(&self.lateral).rev() {
+            let l = lateral.forward(tap.clone());
+            let merged = match top_down.last() {
+                Some(coarser) => l + upsample2(coarser.clone()),
+                None => l,
+            };
+            top_down.push(merged);
+        }
+        top_down.reverse();
+        let mut levels: Vec<Tensor<4>> = top_down
+            .into_iter()
+            .zip(&self.smooth)
+            .map(|(p, smooth)| smooth.forward(p))
             .collect();
-        let p5 = lateral[2].clone();
-        let p4 = lateral[1].clone() + upsample2(p5.clone());
-        let p3 = lateral[0].clone() + upsample2(p4.clone());
-        let p3 = self.smooth[0].forward(p3);
-        let p4 = self.smooth[1].forward(p4);
-        let p5 = self.smooth[2].forward(p5);
+        let Some(p5) = levels.last().cloned() else {
+            unreachable!("the pyramid has at least one lateral")
+        };
         let p6 = avg_pool2d(
-            p5.clone(),
+            p5,
             AvgPoolOptions {
                 kernel_size: [2, 2],
                 stride: [2, 2],
@@ -221,9 +269,8 @@ impl Network {
                 ceil_mode: false,
             },
         );
-        Pyramid {
-            levels: vec![p3, p4, p5, p6],
-        }
+        levels.push(p6);
+        Pyramid { levels }
     }
 
     /// The RPN head on every level.

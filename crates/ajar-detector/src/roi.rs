@@ -16,15 +16,15 @@ const SAMPLES: usize = 2;
 /// The canonical box side of level 4.
 const CANONICAL: f32 = 112.0;
 
-/// The pyramid level (0 = P3, 1 = P4, 2 = P5) a box is pooled from.
-pub fn level_of(b: &Box2) -> usize {
+/// The index into the pooled levels (0 = `lowest`, P2 or P3, up to P5) a box is pooled from.
+pub fn level_of(b: &Box2, lowest: usize) -> usize {
     let side = ((b[2] - b[0]).max(1e-3) * (b[3] - b[1]).max(1e-3)).sqrt();
     let k = (4.0 + (side / CANONICAL).log2()).floor();
-    (k.clamp(3.0, 5.0) as usize) - 3
+    (k.clamp(lowest as f32, 5.0) as usize) - lowest
 }
 
-/// Pools `rois` (each with the index of its image in the batch) from `levels` (P3, P4, P5 of a
-/// batch, strides 8, 16, 32) into `[n, channels, out, out]`.
+/// Pools `rois` (each with the index of its image in the batch) from `levels` (P2 or P3 to P5
+/// of a batch, with their `strides`) into `[n, channels, out, out]`.
 pub fn roi_align_levels(
     levels: &[Tensor<4>],
     strides: &[f32],
@@ -55,7 +55,7 @@ pub fn roi_align_levels(
     let mut weight: Vec<f32> = Vec::with_capacity(taps);
     let norm = 1.0 / (SAMPLES * SAMPLES) as f32;
     for &(image, roi) in rois {
-        let level = level_of(&roi);
+        let level = level_of(&roi, 6 - levels.len());
         let [_, _, h, w] = levels[level].dims();
         let base = offsets[level] + image * h * w;
         for (y, x) in roi_sample_points(&roi, 1.0 / strides[level], out, SAMPLES) {
@@ -93,9 +93,14 @@ mod tests {
 
     #[test]
     fn levels_follow_box_size() {
-        assert_eq!(level_of(&[0.0, 0.0, 30.0, 30.0]), 0);
-        assert_eq!(level_of(&[0.0, 0.0, 112.0, 112.0]), 1);
-        assert_eq!(level_of(&[0.0, 0.0, 300.0, 300.0]), 2);
+        assert_eq!(level_of(&[0.0, 0.0, 30.0, 30.0], 3), 0);
+        assert_eq!(level_of(&[0.0, 0.0, 112.0, 112.0], 3), 1);
+        assert_eq!(level_of(&[0.0, 0.0, 300.0, 300.0], 3), 2);
+        // With P2 below: small boxes go to P2, the rest as before, one index up.
+        assert_eq!(level_of(&[0.0, 0.0, 20.0, 20.0], 2), 0);
+        assert_eq!(level_of(&[0.0, 0.0, 30.0, 30.0], 2), 0);
+        assert_eq!(level_of(&[0.0, 0.0, 60.0, 60.0], 2), 1);
+        assert_eq!(level_of(&[0.0, 0.0, 300.0, 300.0], 2), 3);
     }
 
     #[test]
@@ -124,7 +129,7 @@ mod tests {
         assert_eq!(pooled.dims(), [2, 2, 3, 3]);
         let got: Vec<f32> = pooled.into_data().try_to_vec::<f32>().unwrap();
         for (r, &(image, roi)) in rois.iter().enumerate() {
-            let level = level_of(&roi);
+            let level = level_of(&roi, 6 - levels.len());
             let (h, w) = dims[level];
             let plane = 2 * h * w;
             let map = FeatureMap {

@@ -1,7 +1,11 @@
-//! Training on a COCO dataset of this project's schema: images read from disk as needed,
-//! augmented (horizontal flip that swaps left- and right-hinged, scale 0.8-1.25 with a random
-//! crop or pad, colour gain, bias and saturation), batched on one canvas, AdamW with warm-up
-//! and cosine decay, gradient-norm clipping, checkpoints that resume.
+//! Training on one or more COCO datasets of this project's schema (simulated views with every
+//! label, real photographs with boxes only, or anything between), each drawn from with its own
+//! weight: images read from disk as needed (PNG or JPEG), augmented (horizontal flip that
+//! swaps left- and right-hinged, scale 0.8-1.25 with a random crop or pad, colour gain, bias
+//! and saturation), batched on one canvas, AdamW with warm-up and cosine decay, gradient-norm
+//! clipping, checkpoints that resume. A run starts from a fresh network (its MobileNetV2 trunk
+//! from the published ImageNet weights, where given), from a trained model (`--init`,
+//! fine-tuning), or from a checkpoint (`--resume`).
 //!
 //! A checkpoint is an ordinary weights file (see [`crate::weights`]) whose metadata also holds
 //! the step and the loss history, so `--resume` needs nothing else. AdamW's moment estimates
@@ -18,12 +22,12 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
-use ajar_core::coco::{CocoAnnotation, CocoDataset};
+use ajar_core::coco::{CocoAnnotation, CocoDataset, NOT_A_FRONT};
 use ajar_core::mask::decode_rle;
 use ajar_core::{Error, HandleOrientation, Result};
-use ajar_image::read_png_rgb8;
+use ajar_image::read_image_rgb8;
 
-use crate::config::DetectorConfig;
+use crate::config::{Backbone, DetectorConfig};
 use crate::input::{render_input, ColourJitter};
 use crate::model::{Detector, LossParts, TrainInstance, TrainSample};
 use crate::weights;
@@ -53,6 +57,9 @@ pub struct TrainSettings {
     pub checkpoint_every: usize,
     /// Augment (off for the tiny-batch tests).
     pub augment: bool,
+    /// The published MobileNetV2 weights (`pretrained/mobilenetv2/mobilenetv2_1.0_224_imagenet.safetensors`)
+    /// a fresh MobileNetV2 network's trunk starts from; `None`: random initialisation.
+    pub backbone_weights: Option<PathBuf>,
 }
 
 impl Default for TrainSettings {
@@ -67,6 +74,7 @@ impl Default for TrainSettings {
             seed: 0,
             checkpoint_every: 250,
             augment: true,
+            backbone_weights: None,
         }
     }
 }
@@ -93,7 +101,27 @@ pub struct TrainLog {
     pub steps: Vec<StepLog>,
 }
 
-/// One annotated image of the dataset, read from disk when a batch needs it.
+/// One dataset to train on and how often it is drawn from, relative to the others.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrainData {
+    /// The dataset folder (`annotations.json` in it).
+    pub dir: PathBuf,
+    /// Relative probability of drawing an image from it (> 0).
+    pub weight: f64,
+}
+
+/// How a run starts.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Start<'a> {
+    /// A new network of the given config (its trunk from `backbone_weights` where set).
+    Fresh,
+    /// The weights (and config) of a trained model, with a new log: fine-tuning.
+    Init(&'a Path),
+    /// A checkpoint: its weights, config and log.
+    Resume(&'a Path),
+}
+
+/// One annotated image of a dataset, read from disk when a batch needs it.
 #[derive(Debug, Clone)]
 struct Entry {
     rgb: PathBuf,
@@ -105,14 +133,18 @@ struct Entry {
 /// The training images of a dataset folder; refuses evaluation seeds and empty sets.
 fn entries(dir: &Path, dataset: &CocoDataset) -> Result<Vec<Entry>> {
     let source = dir.join("annotations.json").display().to_string();
+    let mut by_image: BTreeMap<u64, Vec<CocoAnnotation>> = BTreeMap::new();
+    for a in &dataset.annotations {
+        by_image.entry(a.image_id).or_default().push(a.clone());
+    }
     let mut out = Vec::new();
     for image in &dataset.images {
-        if image.seed >= EVALUATION_SEEDS_FROM {
+        if let Some(seed) = image.seed.filter(|&s| s >= EVALUATION_SEEDS_FROM) {
             return Err(Error::invalid(
                 &source,
                 format!(
-                    "image {} has seed {}: seeds from {EVALUATION_SEEDS_FROM} are for evaluation, never training",
-                    image.id, image.seed
+                    "image {} has seed {seed}: seeds from {EVALUATION_SEEDS_FROM} are for evaluation, never training",
+                    image.id
                 ),
             ));
         }
@@ -120,12 +152,7 @@ fn entries(dir: &Path, dataset: &CocoDataset) -> Result<Vec<Entry>> {
             rgb: dir.join(&image.file_name),
             width: image.width,
             height: image.height,
-            annotations: dataset
-                .annotations
-                .iter()
-                .filter(|a| a.image_id == image.id)
-                .cloned()
-                .collect(),
+            annotations: by_image.remove(&image.id).unwrap_or_default(),
         });
     }
     if out.is_empty() {
@@ -149,7 +176,7 @@ fn sample(
     augment: bool,
     rng: &mut impl Rng,
 ) -> Result<TrainSample> {
-    let (w, h, rgb) = read_png_rgb8(&entry.rgb)?;
+    let (w, h, rgb) = read_image_rgb8(&entry.rgb)?;
     if (w, h) != (entry.width, entry.height) {
         return Err(Error::invalid(
             entry.rgb.display().to_string(),
@@ -180,9 +207,11 @@ fn sample(
             saturation: rng.random_range(0.6..1.4),
         };
     }
-    let input = render_input(&rgb, (w, h), &view, canvas, colour);
+    let normalisation = detector.config.backbone.input_normalisation();
+    let input = render_input(&rgb, (w, h), &view, canvas, colour, normalisation);
     let (cw, ch) = (canvas.0 as f32, canvas.1 as f32);
     let mut instances = Vec::new();
+    let mut negatives = Vec::new();
     for a in &entry.annotations {
         let at = format!("{}: annotation {}", entry.rgb.display(), a.id);
         let [x, y, bw, bh] = a.bbox.map(|v| v as f32);
@@ -201,24 +230,35 @@ fn sample(
         {
             continue;
         }
-        let mut class = (a.category_id as usize)
-            .checked_sub(1)
-            .filter(|&c| c < crate::config::CLASSES)
-            .ok_or_else(|| Error::invalid(&at, format!("category {} unknown", a.category_id)))?;
-        if view.flip && class > 0 {
-            class = 3 - class; // left-hinged (1) <-> right-hinged (2)
+        if a.category_id == NOT_A_FRONT {
+            negatives.push(clipped);
+            continue;
         }
-        let keypoint = (a.keypoints[2] > 0.0)
+        if !a.is_front() {
+            return Err(Error::invalid(&at, format!("category {} unknown", a.category_id)));
+        }
+        // 0 drawer, 1 left-hinged, 2 right-hinged; a mirror swaps the hinge sides.
+        let class = a
+            .kind()
+            .and_then(ajar_core::coco::category_id)
+            .map(|id| id as usize - 1)
+            .map(|c| if view.flip && c > 0 { 3 - c } else { c });
+        let keypoint = a
+            .handle()
             // Keypoints are pixel indices (centres at integers); the view maps continuous
             // coordinates (pixel i covers [i, i + 1)).
-            .then(|| view.to_input([a.keypoints[0] as f32 + 0.5, a.keypoints[1] as f32 + 0.5]))
+            .map(|[u, v]| view.to_input([u as f32 + 0.5, v as f32 + 0.5]))
             .filter(|k| k[0] >= 0.0 && k[1] >= 0.0 && k[0] < cw && k[1] < ch);
+        let mask = match &a.segmentation {
+            Some(rle) => Some(Arc::new(decode_rle(rle, &at)?)),
+            None => None,
+        };
         instances.push(TrainInstance {
             bbox: clipped,
             class,
             keypoint,
-            orientation: orientation_label(a.handle_orientation),
-            mask: Arc::new(decode_rle(&a.segmentation, &at)?),
+            orientation: a.handle_orientation.map(orientation_label),
+            mask,
             mask_size: (w, h),
             view,
         });
@@ -227,6 +267,7 @@ fn sample(
         input,
         canvas,
         instances,
+        negatives,
     })
 }
 
@@ -259,26 +300,44 @@ pub fn learning_rate(settings: &TrainSettings, step: usize) -> f64 {
     peak * (0.1 + 0.9 * 0.5 * (1.0 + (std::f64::consts::PI * t).cos()))
 }
 
-/// Trains a detector on the dataset in `data`, writing checkpoints (and the final model) to
-/// `out`. `resume` continues from a checkpoint (its config and history win over `config`);
+/// Trains a detector on the datasets in `data` (each drawn from by its weight), writing
+/// checkpoints (and the final model) to `out`. `start` says where the weights come from (a
+/// checkpoint's config and history win over `config`, as does an `Init` model's config);
 /// `on_step` sees every step (for progress bars and logs).
 pub fn train(
-    data: &Path,
+    data: &[TrainData],
     out: &Path,
     config: DetectorConfig,
     settings: &TrainSettings,
-    resume: Option<&Path>,
+    start: Start<'_>,
     mut on_step: impl FnMut(&StepLog),
 ) -> Result<TrainLog> {
-    let dataset = ajar_perception::dataset::read_dataset(data)?;
-    ajar_core::coco::validate(
-        &dataset,
-        &data.join("annotations.json").display().to_string(),
-    )?;
-    let entries = entries(data, &dataset)?;
+    if data.is_empty() {
+        return Err(Error::invalid("training data", "no dataset given"));
+    }
+    let mut sets = Vec::with_capacity(data.len());
+    for d in data {
+        if !(d.weight.is_finite() && d.weight > 0.0) {
+            return Err(Error::invalid(
+                d.dir.display().to_string(),
+                format!("weight {} must be positive and finite", d.weight),
+            ));
+        }
+        let dataset = ajar_perception::dataset::read_dataset(&d.dir)?;
+        ajar_core::coco::validate(
+            &dataset,
+            &d.dir.join("annotations.json").display().to_string(),
+        )?;
+        sets.push((entries(&d.dir, &dataset)?, d.weight));
+    }
+    let total_weight: f64 = sets.iter().map(|s| s.1).sum();
     let device = Device::flex().autodiff();
-    let (mut detector, mut log) = match resume {
-        Some(path) => {
+    let fresh_log = || TrainLog {
+        settings: settings.clone(),
+        steps: Vec::new(),
+    };
+    let (mut detector, mut log) = match start {
+        Start::Resume(path) => {
             // One read: the header's log, then the weights from the same bytes.
             let source = path.display().to_string();
             let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
@@ -303,18 +362,37 @@ pub fn train(
                 },
             )
         }
-        None => {
+        Start::Init(path) => (weights::load(path, &device)?, fresh_log()),
+        Start::Fresh => {
             config.validate("detector config")?;
             device.seed(settings.seed);
-            (
-                Detector::new(config, &device),
-                TrainLog {
-                    settings: settings.clone(),
-                    steps: Vec::new(),
-                },
-            )
+            let mut detector = Detector::new(config, &device);
+            match (&settings.backbone_weights, detector.network.mobilenet_mut()) {
+                (Some(path), Some(trunk)) => {
+                    weights::load_mobilenet_v2(trunk, path, "")?;
+                }
+                (Some(path), None) => {
+                    return Err(Error::invalid(
+                        path.display().to_string(),
+                        format!(
+                            "backbone_weights are MobileNetV2's, but the config's backbone is {:?}",
+                            detector.config.backbone
+                        ),
+                    ))
+                }
+                (None, _) => {}
+            }
+            (detector, fresh_log())
         }
     };
+    if detector.config.backbone == Backbone::MobilenetV2
+        && settings.backbone_weights.is_none()
+        && start == Start::Fresh
+    {
+        eprintln!(
+            "warning: training a MobileNetV2 detector from random weights (no backbone_weights given)"
+        );
+    }
     let mut optimizer = AdamWConfig::new()
         .with_weight_decay(settings.weight_decay)
         .with_grad_clipping(Some(GradientClippingConfig::Norm(settings.clip_norm)))
@@ -327,7 +405,16 @@ pub fn train(
             ChaCha8Rng::seed_from_u64(settings.seed ^ (step as u64).wrapping_mul(0x9E37_79B9));
         let mut batch = Vec::with_capacity(settings.batch);
         for _ in 0..settings.batch {
-            let entry = &entries[rng.random_range(0..entries.len())];
+            let mut pick = rng.random_range(0.0..total_weight);
+            let mut set = &sets[0].0;
+            for (entries, weight) in &sets {
+                set = entries;
+                if pick < *weight {
+                    break;
+                }
+                pick -= weight;
+            }
+            let entry = &set[rng.random_range(0..set.len())];
             batch.push(sample(entry, &detector, settings.augment, &mut rng)?);
         }
         let (loss, parts) = detector.losses(&batch, &device, &mut rng);

@@ -133,7 +133,7 @@ pub fn load_bytes(bytes: Vec<u8>, source: &str, device: &Device) -> Result<Detec
         .metadata
         .get("ajar_config")
         .ok_or_else(|| fault("has no ajar_config in its metadata".into()))?;
-    let config = DetectorConfig::parse(config_text, &format!("{source}: ajar_config.json"))?;
+    let config = DetectorConfig::parse_stored(config_text, &format!("{source}: ajar_config.json"))?;
     let mut network = Network::new(&config, device);
     // Compare shapes ourselves first: the message can then name the tensor.
     let expected: BTreeMap<String, Vec<usize>> = network
@@ -165,4 +165,61 @@ pub fn load_bytes(bytes: Vec<u8>, source: &str, device: &Device) -> Result<Detec
         return Err(fault(format!("cannot apply the weights: {result}")));
     }
     Ok(Detector { config, network })
+}
+
+/// Tensors of the published MobileNetV2 trunk (stem and blocks 0-16, weights and biases).
+pub const MOBILENET_TRUNK_TENSORS: usize = 102;
+
+/// Loads the published MobileNetV2 1.0 ImageNet weights (`pretrained/mobilenetv2`, names
+/// `stem.*`, `blocks.N.{expand,dw,project}.*`, `head.*`, `classifier.*`) into `module`, whose
+/// trunk is at `trunk_prefix` (e.g. `"mobilenet."` in the detector's network) and whose
+/// `head` and `classifier`, if it has them, are at the top. Every trunk tensor must be found
+/// with its shape; tensors the module does not have (the classifier, for a detector) are left.
+/// Returns how many tensors were applied.
+pub fn load_mobilenet_v2<M: burn::module::Module>(
+    module: &mut M,
+    path: &Path,
+    trunk_prefix: &str,
+) -> Result<usize> {
+    let source = path.display().to_string();
+    let fault = |what: String| Error::invalid(&source, what);
+    // Check the file before handing it over: a wrong path or file then reads as such.
+    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+    let header = read_header(&bytes, &source)?;
+    for name in ["stem.weight", "blocks.16.project.weight"] {
+        if !header.shapes.contains_key(name) {
+            return Err(fault(format!(
+                "has no tensor {name}: not the published MobileNetV2 weights (pretrained/mobilenetv2)"
+            )));
+        }
+    }
+    let mut store = SafetensorsStore::from_bytes(Some(bytes))
+        .with_key_remapping(r"^stem\.(weight|bias)$", format!("{trunk_prefix}stem.conv.$1"))
+        .with_key_remapping(
+            r"^blocks\.(\d+)\.dw\.(weight|bias)$",
+            format!("{trunk_prefix}blocks.$1.dw.conv.$2"),
+        )
+        .with_key_remapping(
+            r"^blocks\.(\d+)\.(expand|project)\.",
+            format!("{trunk_prefix}blocks.$1.$2."),
+        )
+        .with_from_adapter(burn::store::PyTorchToBurnAdapter)
+        .allow_partial(true);
+    let result = module
+        .load_from(&mut store)
+        .map_err(|e| fault(format!("cannot read the weights: {e}")))?;
+    if !result.errors.is_empty() {
+        return Err(fault(format!("cannot apply the weights: {result}")));
+    }
+    let trunk = result
+        .applied
+        .iter()
+        .filter(|p| p.starts_with(trunk_prefix))
+        .count();
+    if trunk != MOBILENET_TRUNK_TENSORS {
+        return Err(fault(format!(
+            "applied {trunk} of the trunk's {MOBILENET_TRUNK_TENSORS} tensors under {trunk_prefix:?}: {result}"
+        )));
+    }
+    Ok(result.applied.len())
 }

@@ -1,4 +1,5 @@
-//! Images for ajar: PNG files, rotation between the Stretch's raw and upright views, and drawing.
+//! Images for ajar: PNG files, colour JPEGs ([`read_image_rgb8`] reads either), rotation between
+//! the Stretch's raw and upright views, and drawing.
 //!
 //! The Stretch's head camera is mounted rolled by 90 degrees, so its raw frames (what the driver
 //! publishes and what the simulator writes) have the world's up pointing to the image's left.
@@ -6,13 +7,16 @@
 //! maps pixel coordinates back. The drawing functions work on [`RgbImage`] and are enough for
 //! overlays: lines, polygons, discs, translucent masks and 8x8 bitmap text.
 //!
-//! Not for: image processing (filters, resampling) or decoding formats other than PNG.
+//! Not for: image processing (filters, resampling), writing JPEG, or formats other than PNG and
+//! JPEG.
 
 mod draw;
 mod png_io;
+mod read;
 
 pub use draw::{blend_mask, draw_disc, draw_line, draw_polygon, draw_text, text_width};
 pub use png_io::{read_png_gray16, read_png_rgb8, write_png_gray16, write_png_rgb8};
+pub use read::{image_size, read_image_rgb8, MAX_SIDE};
 
 /// A row-major RGB8 image.
 #[derive(Debug, Clone, PartialEq, Eq)]

@@ -11,6 +11,7 @@
 //! Not here: simulation (perception consumes files or frames and never imports the simulator).
 
 pub mod boxes;
+pub mod coco_import;
 pub mod dataset;
 pub mod detection;
 pub mod lift;

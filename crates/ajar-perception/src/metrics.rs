@@ -1,13 +1,36 @@
 //! How well a detector did on annotated images: COCO-style AP at IoU 0.5 on masks and boxes,
-//! and, on the detections matched to ground truth, articulation-type accuracy, handle keypoint
-//! error and handle-orientation accuracy, overall and per class.
+//! per class and class-agnostic; on the detections matched to ground truth, articulation-type
+//! accuracy, handle keypoint error and handle-orientation accuracy, overall and per class; and
+//! figures at the score the robot acts on ([`AcceptedFigures`]).
+//!
+//! Partly labelled truth (imported photographs, see `crate::coco_import`) is scored by what it
+//! has:
+//!
+//! - Truth without a mask (boxes only) is matched by box IoU, also where mask IoU would be used
+//!   (mask AP, the matched pairs, the accepted figures): "mask AP" on a box-only dataset is box
+//!   AP of the predicted masks' instances against the labelled boxes, matched by the boxes.
+//! - Truth of unknown type (`kind: None`, the `front` category) counts only toward class-agnostic
+//!   figures: [`AgnosticFigures`], the pairs' keypoint and orientation figures (not type
+//!   accuracy), recall and precision at the accepted score. In the per-class AP a detection that
+//!   matches no truth of its class but overlaps a front of unknown type by IoU >= 0.5 is
+//!   ignored (neither hit nor false), as COCO ignores detections on "ignore" regions.
+//! - A truth keypoint of `None` (no handle labelled) leaves the pair out of the keypoint
+//!   figures; a truth orientation of `None` (not labelled) leaves it out of the orientation
+//!   figures. Hard negatives (`not_a_front`) are not truth: the caller leaves them out, and an
+//!   image without any front is a negative image.
 //!
 //! AP50 per class: detections of that class in score order are matched greedily to unmatched
 //! ground truth of that class with IoU >= 0.5; precision is made monotone and averaged at 101
 //! recall points (COCO's interpolation). The overall figure is the mean over classes that have
-//! ground truth. The matched-pair figures pair each ground truth with the best-scoring
-//! detection of any class whose mask overlaps it by IoU >= 0.5 (each detection used once), so a
-//! wrong type counts against type accuracy rather than vanishing from it.
+//! ground truth; the class-agnostic one matches every detection against every front. The
+//! matched-pair figures pair each ground truth with the best-scoring detection of any class
+//! whose mask overlaps it by IoU >= 0.5 (each detection used once), so a wrong type counts
+//! against type accuracy rather than vanishing from it.
+//!
+//! Masks are stored inside their tight box ([`BoxMask`]), so a dataset of large photographs
+//! with many detections stays small in memory.
+//!
+//! Not for: running the detector, reading datasets, or AP over IoU thresholds other than 0.5.
 
 use std::collections::BTreeMap;
 
@@ -17,18 +40,97 @@ use ajar_core::{ArticulationKind, HandleOrientation};
 
 use crate::boxes::{iou, Box2};
 
+/// A binary mask kept inside its tight box (image pixel coordinates).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct BoxMask {
+    /// Left column of the box.
+    pub x0: usize,
+    /// Top row of the box.
+    pub y0: usize,
+    /// Box width (0 for an empty mask).
+    pub width: usize,
+    /// Box height (0 for an empty mask).
+    pub height: usize,
+    /// Row-major `width * height` bits inside the box.
+    pub bits: Vec<bool>,
+    /// Set pixels.
+    pub area: usize,
+}
+
+impl BoxMask {
+    /// Crops a row-major mask of an `image_width`-wide image to its set pixels.
+    pub fn from_full(mask: &[bool], image_width: usize) -> BoxMask {
+        let b = mask_box(mask, image_width);
+        let (x0, y0) = (b[0] as usize, b[1] as usize);
+        let (width, height) = (b[2] as usize - x0, b[3] as usize - y0);
+        let mut bits = Vec::with_capacity(width * height);
+        for y in y0..y0 + height {
+            bits.extend_from_slice(&mask[y * image_width + x0..y * image_width + x0 + width]);
+        }
+        let area = bits.iter().filter(|&&m| m).count();
+        BoxMask {
+            x0,
+            y0,
+            width,
+            height,
+            bits,
+            area,
+        }
+    }
+
+    /// Whether image pixel (x, y) is set.
+    pub fn get(&self, x: usize, y: usize) -> bool {
+        x >= self.x0
+            && y >= self.y0
+            && x < self.x0 + self.width
+            && y < self.y0 + self.height
+            && self.bits[(y - self.y0) * self.width + (x - self.x0)]
+    }
+
+    /// The row-major mask of a `width` x `height` image (pixels outside it dropped).
+    pub fn to_full(&self, width: usize, height: usize) -> Vec<bool> {
+        let mut out = vec![false; width * height];
+        for y in self.y0..(self.y0 + self.height).min(height) {
+            for x in self.x0..(self.x0 + self.width).min(width) {
+                out[y * width + x] = self.get(x, y);
+            }
+        }
+        out
+    }
+}
+
+/// Mask IoU of two cropped masks (0 when both are empty).
+pub fn box_mask_iou(a: &BoxMask, b: &BoxMask) -> f32 {
+    let (x0, y0) = (a.x0.max(b.x0), a.y0.max(b.y0));
+    let x1 = (a.x0 + a.width).min(b.x0 + b.width);
+    let y1 = (a.y0 + a.height).min(b.y0 + b.height);
+    let mut inter = 0usize;
+    for y in y0..y1 {
+        for x in x0..x1 {
+            inter += usize::from(a.get(x, y) && b.get(x, y));
+        }
+    }
+    let union = a.area + b.area - inter;
+    if union == 0 {
+        0.0
+    } else {
+        inter as f32 / union as f32
+    }
+}
+
 /// One instance, true or predicted, in image pixels.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Instance {
-    /// Articulation type.
-    pub kind: ArticulationKind,
-    /// Box.
+    /// Articulation type; `None` for a true front of unknown type.
+    pub kind: Option<ArticulationKind>,
+    /// Box `[x0, y0, x1, y1]`.
     pub bbox: Box2,
-    /// Row-major mask of the image's size.
-    pub mask: Vec<bool>,
-    /// Handle keypoint.
-    pub keypoint: [f32; 2],
-    /// Handle orientation (`None`: the detector says there is no handle).
+    /// The mask; `None` for truth labelled with a box only.
+    pub mask: Option<BoxMask>,
+    /// Handle keypoint; `None` for truth without a labelled handle.
+    pub keypoint: Option<[f32; 2]>,
+    /// Handle orientation (predicted `None`: the detector says there is no handle; true
+    /// `None`: not labelled).
     pub orientation: Option<HandleOrientation>,
     /// Confidence (1 for ground truth).
     pub score: f32,
@@ -41,10 +143,22 @@ pub struct ImageResult {
     pub width: usize,
     /// Height (px).
     pub height: usize,
-    /// Ground truth.
+    /// Ground truth: fronts only (hard negatives are not truth).
     pub truth: Vec<Instance>,
-    /// Detections.
+    /// Detections, everything the detector returned (above its own score threshold).
     pub predicted: Vec<Instance>,
+}
+
+/// The overlap that decides a match: mask IoU where both have masks, else box IoU.
+pub fn overlap(a: &Instance, b: &Instance) -> f32 {
+    match (&a.mask, &b.mask) {
+        (Some(ma), Some(mb)) => box_mask_iou(ma, mb),
+        _ => iou(&a.bbox, &b.bbox),
+    }
+}
+
+fn box_overlap(a: &Instance, b: &Instance) -> f32 {
+    iou(&a.bbox, &b.bbox)
 }
 
 /// Figures for one class (or all).
@@ -62,11 +176,82 @@ pub struct Figures {
     pub box_ap50: f64,
     /// Fraction of matched pairs of the right type.
     pub type_accuracy: f64,
-    /// Median handle keypoint error of matched pairs (px).
+    /// Median handle keypoint error of matched pairs whose truth has a handle (px).
     pub keypoint_median_px: f64,
-    /// Fraction of matched pairs with the right handle orientation.
+    /// Fraction of matched pairs with the right handle orientation, of those whose truth has
+    /// one labelled.
     pub orientation_accuracy: f64,
 }
+
+/// Class-agnostic figures: every detection against every front, whatever their types.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct AgnosticFigures {
+    /// True fronts (known and unknown type).
+    pub truths: usize,
+    /// Of them, fronts of unknown type.
+    pub unknown_type: usize,
+    /// Detections.
+    pub detections: usize,
+    /// Fronts with a matched detection.
+    pub matched: usize,
+    /// Mask AP at IoU 0.5 (box IoU against box-only truth).
+    pub mask_ap50: f64,
+    /// Box AP at IoU 0.5.
+    pub box_ap50: f64,
+}
+
+/// One class at the accepted score.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct AcceptedClass {
+    /// True fronts of this class (`front`: of unknown type).
+    pub truths: usize,
+    /// Of them, found by an accepted detection of any type (IoU >= 0.5).
+    pub found: usize,
+    /// `found / truths`.
+    pub recall_iou50: Option<f64>,
+    /// Found by an accepted detection of this type, over `truths` (not for `front`).
+    pub typed_recall_iou50: Option<f64>,
+    /// Accepted detections of this class.
+    pub detections: usize,
+    /// Of them, the share that found a front (of any type).
+    pub precision_iou50: Option<f64>,
+}
+
+/// Figures at the score the robot acts on: the detections it accepts (the rule of
+/// [`accepted`]) and the target the skill would choose among them ([`skill_target`]).
+/// Ratios are `None` where their denominator is 0.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct AcceptedFigures {
+    /// The score floor (the detector's `accept_score`).
+    pub accept_score: f32,
+    /// Accepted detections.
+    pub detections: usize,
+    /// True fronts.
+    pub truths: usize,
+    /// Share of true fronts found by an accepted detection (IoU >= 0.5, class-agnostic, mask
+    /// IoU where the truth has a mask, else box; one detection per front).
+    pub recall_iou50: Option<f64>,
+    /// Share of accepted detections that found a front.
+    pub precision_iou50: Option<f64>,
+    /// Images without any front.
+    pub negative_images: usize,
+    /// Accepted detections per negative image.
+    pub false_per_negative_image: Option<f64>,
+    /// Images with at least one front.
+    pub target_images: usize,
+    /// Of them, images where the skill would choose any target at all.
+    pub targets_chosen: usize,
+    /// Share of `target_images` whose chosen target is a real front (IoU >= 0.5 with its best
+    /// front) with its handle keypoint within [`TARGET_HANDLE_FRACTION`] of the image width of
+    /// that front's labelled handle (IoU alone where the front has none).
+    pub target_ok: Option<f64>,
+    /// By true class (`drawer`, `left_hinged`, `right_hinged`, `front`).
+    pub per_class: BTreeMap<String, AcceptedClass>,
+}
+
+/// How near (as a fraction of the image width) the chosen target's handle must be to the
+/// labelled one for [`AcceptedFigures::target_ok`].
+pub const TARGET_HANDLE_FRACTION: f64 = 0.05;
 
 /// Per-image error counts, to find the worst cases.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -101,11 +286,15 @@ impl ImageErrors {
 pub struct DetectionMetrics {
     /// Images evaluated.
     pub images: usize,
-    /// All classes.
+    /// All classes of known type.
     #[serde(flatten)]
     pub overall: Figures,
     /// By class name (`drawer`, `left_hinged`, `right_hinged`).
     pub per_class: BTreeMap<String, Figures>,
+    /// Every front, whatever its type.
+    pub agnostic: AgnosticFigures,
+    /// At the score the robot acts on.
+    pub accepted: AcceptedFigures,
     /// Matched pairs by true type, then detected type.
     pub type_confusion: BTreeMap<String, BTreeMap<String, usize>>,
     /// Matched pairs by true handle orientation, then detected.
@@ -124,39 +313,10 @@ fn orientation_name(o: Option<HandleOrientation>) -> String {
     }
 }
 
-/// Pixels of a `width`-wide image inside `window` (clipped to the image) for which `set` holds.
-fn count_in(width: usize, height: usize, window: &Box2, set: impl Fn(usize) -> bool) -> usize {
-    let (x0, y0) = (
-        window[0].floor().max(0.0) as usize,
-        window[1].floor().max(0.0) as usize,
-    );
-    let x1 = (window[2].ceil().max(0.0) as usize).min(width);
-    let y1 = (window[3].ceil().max(0.0) as usize).min(height);
-    (y0..y1)
-        .map(|y| (x0..x1).filter(|&x| set(y * width + x)).count())
-        .sum()
-}
-
-/// Mask IoU. Masks are taken to be empty outside their own box (true of COCO boxes, which
-/// enclose their masks, and of predictions, which are pasted inside theirs), so only the boxes
-/// are scanned, not the whole image.
-pub fn mask_iou(a: &Instance, b: &Instance, width: usize) -> f32 {
-    let inter_box = [
-        a.bbox[0].max(b.bbox[0]),
-        a.bbox[1].max(b.bbox[1]),
-        a.bbox[2].min(b.bbox[2]),
-        a.bbox[3].min(b.bbox[3]),
-    ];
-    let height = a.mask.len().min(b.mask.len()) / width.max(1);
-    let area_a = count_in(width, height, &a.bbox, |i| a.mask[i]);
-    let area_b = count_in(width, height, &b.bbox, |i| b.mask[i]);
-    // An empty or inverted intersection box scans nothing.
-    let inter = count_in(width, height, &inter_box, |i| a.mask[i] && b.mask[i]);
-    let union = area_a + area_b - inter;
-    if union == 0 {
-        0.0
-    } else {
-        inter as f32 / union as f32
+fn kind_name(kind: Option<ArticulationKind>) -> &'static str {
+    match kind {
+        Some(k) => ajar_core::coco::category_name(k),
+        None => ajar_core::coco::FRONT_OF_UNKNOWN_TYPE_NAME,
     }
 }
 
@@ -222,13 +382,17 @@ fn median(mut v: Vec<f64>) -> f64 {
     }
 }
 
-/// Greedy matching of one class's detections to its ground truth in one image: for each
-/// detection (in the order given), whether it hit.
-fn match_class(
+fn ratio(a: usize, b: usize) -> Option<f64> {
+    (b > 0).then(|| a as f64 / b as f64)
+}
+
+/// Greedy matching: each detection (in the order given) takes the unused truth it overlaps
+/// most, if by at least 0.5. The matched truth index per detection.
+fn greedy(
     pred: &[&Instance],
     truth: &[&Instance],
     overlap: &dyn Fn(&Instance, &Instance) -> f32,
-) -> Vec<bool> {
+) -> Vec<Option<usize>> {
     let mut used = vec![false; truth.len()];
     pred.iter()
         .map(|p| {
@@ -237,12 +401,29 @@ fn match_class(
                 .map(|t| (t, overlap(p, truth[t])))
                 .filter(|&(_, v)| v >= 0.5)
                 .max_by(|a, b| a.1.total_cmp(&b.1));
-            if let Some((t, _)) = best {
+            best.map(|(t, _)| {
                 used[t] = true;
-                true
-            } else {
-                false
-            }
+                t
+            })
+        })
+        .collect()
+}
+
+/// One class's AP inputs in one image: `(score, hit)` per detection, leaving out detections
+/// that match no truth of the class but lie on a front of unknown type.
+fn class_hits(
+    pred: &[&Instance],
+    truth: &[&Instance],
+    unknown: &[&Instance],
+    overlap: &dyn Fn(&Instance, &Instance) -> f32,
+) -> Vec<(f32, bool)> {
+    greedy(pred, truth, overlap)
+        .into_iter()
+        .zip(pred)
+        .filter_map(|(m, p)| match m {
+            Some(_) => Some((p.score, true)),
+            None if unknown.iter().any(|u| overlap(p, u) >= 0.5) => None,
+            None => Some((p.score, false)),
         })
         .collect()
 }
@@ -253,75 +434,270 @@ const KINDS: [ArticulationKind; 3] = [
     ArticulationKind::RightHinged,
 ];
 
-/// Evaluates `images`.
-pub fn evaluate(images: &[ImageResult]) -> DetectionMetrics {
-    // AP inputs per class: (score, hit) for masks and boxes, and truth counts.
+/// The detections the robot acts on, best first, by the rule of
+/// `ajar_detector::detections::accept` (kept in step with it; perception cannot depend on the
+/// detector): in score order, a detection is skipped when it scores under `accept_score`, says
+/// "no handle" (orientation `None`) or has no keypoint, when its keypoint falls outside the
+/// image, or when the keypoint's pixel lies in the mask of one already accepted.
+pub fn accepted(
+    predicted: &[Instance],
+    width: usize,
+    height: usize,
+    accept_score: f32,
+) -> Vec<&Instance> {
+    if width == 0 || height == 0 {
+        return Vec::new();
+    }
+    let mut order: Vec<&Instance> = predicted
+        .iter()
+        .filter(|p| p.score >= accept_score)
+        .collect();
+    order.sort_by(|a, b| b.score.total_cmp(&a.score));
+    let mut out: Vec<&Instance> = Vec::new();
+    for p in order {
+        let (Some(_), Some([u, v])) = (p.orientation, p.keypoint) else {
+            continue;
+        };
+        if !(u >= 0.0 && v >= 0.0 && u < width as f32 && v < height as f32) {
+            continue;
+        }
+        let (x, y) = (
+            (u.round() as usize).min(width - 1),
+            (v.round() as usize).min(height - 1),
+        );
+        if out
+            .iter()
+            .any(|d| d.mask.as_ref().is_some_and(|m| m.get(x, y)))
+        {
+            continue;
+        }
+        out.push(p);
+    }
+    out
+}
+
+/// The target the skill would choose among accepted detections (best first), by its first
+/// look's rule (`ajar_control::look::perceive`): of the detections whose keypoint lies inside
+/// the image (`keypoint_inside`: within [0, w - 1] x [0, h - 1]), the one whose handle keypoint
+/// is nearest the principal point, the earlier (better-scoring) one on a tie. Without
+/// intrinsics the principal point is taken as the image centre ((w - 1) / 2, (h - 1) / 2). The
+/// skill also skips detections that fail to lift to 3-D (too little depth on the front): with
+/// 2-D photographs every detection counts as lifted.
+pub fn skill_target<'a>(
+    accepted: &[&'a Instance],
+    width: usize,
+    height: usize,
+) -> Option<&'a Instance> {
+    let (cx, cy) = ((width as f64 - 1.0) / 2.0, (height as f64 - 1.0) / 2.0);
+    let mut best: Option<(f64, &Instance)> = None;
+    for &d in accepted {
+        let Some([u, v]) = d.keypoint.map(|k| k.map(f64::from)) else {
+            continue;
+        };
+        if !(u >= 0.0 && v >= 0.0 && u <= width as f64 - 1.0 && v <= height as f64 - 1.0) {
+            continue;
+        }
+        let distance = (u - cx).hypot(v - cy);
+        if best.is_none_or(|(s, _)| distance < s) {
+            best = Some((distance, d));
+        }
+    }
+    best.map(|(_, d)| d)
+}
+
+/// Whether a chosen target is right: a real front (IoU >= 0.5 with the front it overlaps
+/// most) whose labelled handle, if any, lies within [`TARGET_HANDLE_FRACTION`] of the image
+/// width of the target's handle keypoint.
+pub fn target_is_ok(target: &Instance, truth: &[Instance], width: usize) -> bool {
+    let best = truth
+        .iter()
+        .map(|t| (t, overlap(target, t)))
+        .filter(|&(_, v)| v >= 0.5)
+        .max_by(|a, b| a.1.total_cmp(&b.1));
+    let Some((front, _)) = best else {
+        return false;
+    };
+    match (front.keypoint, target.keypoint) {
+        (Some(t), Some(p)) => {
+            let d = f64::from(t[0] - p[0]).hypot(f64::from(t[1] - p[1]));
+            d <= TARGET_HANDLE_FRACTION * width as f64
+        }
+        (Some(_), None) => false,
+        (None, _) => true,
+    }
+}
+
+/// The figures at `accept_score` (see [`AcceptedFigures`]).
+pub fn evaluate_accepted(images: &[ImageResult], accept_score: f32) -> AcceptedFigures {
+    // Per class name: truths, found, found by its own type, detections, detections that hit.
+    let names = ["drawer", "left_hinged", "right_hinged", "front"];
+    let mut per: BTreeMap<&str, [usize; 5]> = names.iter().map(|n| (*n, [0; 5])).collect();
+    let (mut detections, mut truths, mut found) = (0, 0, 0);
+    let (mut negative_images, mut negative_detections) = (0, 0);
+    let (mut target_images, mut chosen, mut ok) = (0, 0, 0);
+    for image in images {
+        let acc = accepted(&image.predicted, image.width, image.height, accept_score);
+        let truth: Vec<&Instance> = image.truth.iter().collect();
+        let matches = greedy(&acc, &truth, &overlap);
+        detections += acc.len();
+        truths += truth.len();
+        found += matches.iter().flatten().count();
+        for t in &truth {
+            per.entry(kind_name(t.kind)).or_default()[0] += 1;
+        }
+        for (p, m) in acc.iter().zip(&matches) {
+            let detected = per.entry(kind_name(p.kind)).or_default();
+            detected[3] += 1;
+            detected[4] += usize::from(m.is_some());
+            if let Some(t) = m {
+                let t = truth[*t];
+                let counts = per.entry(kind_name(t.kind)).or_default();
+                counts[1] += 1;
+                counts[2] += usize::from(t.kind.is_some() && t.kind == p.kind);
+            }
+        }
+        if truth.is_empty() {
+            negative_images += 1;
+            negative_detections += acc.len();
+        } else {
+            target_images += 1;
+            if let Some(target) = skill_target(&acc, image.width, image.height) {
+                chosen += 1;
+                ok += usize::from(target_is_ok(target, &image.truth, image.width));
+            }
+        }
+    }
+    let per_class = per
+        .into_iter()
+        .map(|(name, [t, f, typed, d, h])| {
+            let unknown = name == ajar_core::coco::FRONT_OF_UNKNOWN_TYPE_NAME;
+            (
+                name.to_string(),
+                AcceptedClass {
+                    truths: t,
+                    found: f,
+                    recall_iou50: ratio(f, t),
+                    typed_recall_iou50: if unknown { None } else { ratio(typed, t) },
+                    detections: d,
+                    precision_iou50: ratio(h, d),
+                },
+            )
+        })
+        .collect();
+    AcceptedFigures {
+        accept_score,
+        detections,
+        truths,
+        recall_iou50: ratio(found, truths),
+        precision_iou50: ratio(found, detections),
+        negative_images,
+        false_per_negative_image: ratio(negative_detections, negative_images),
+        target_images,
+        targets_chosen: chosen,
+        target_ok: ratio(ok, target_images),
+        per_class,
+    }
+}
+
+/// A matched pair: whether the type is right (`None`: truth of unknown type), the keypoint
+/// error (`None`: no labelled handle), whether the orientation is right (`None`: unlabelled).
+type Pair = (Option<bool>, Option<f64>, Option<bool>);
+
+/// Evaluates `images`; the [`AcceptedFigures`] at `accept_score`.
+pub fn evaluate(images: &[ImageResult], accept_score: f32) -> DetectionMetrics {
+    // AP inputs per class (3 = class-agnostic): (score, hit) for masks and boxes.
     let mut mask_hits: BTreeMap<usize, Vec<(f32, bool)>> = BTreeMap::new();
     let mut box_hits: BTreeMap<usize, Vec<(f32, bool)>> = BTreeMap::new();
-    // Matched pairs per true class: (type right, keypoint error, orientation right).
-    let mut pairs: BTreeMap<usize, Vec<(bool, f64, bool)>> = BTreeMap::new();
-    let mut truths = [0usize; 3];
-    let mut detections = [0usize; 3];
+    // Matched pairs per true class.
+    let mut pairs: BTreeMap<usize, Vec<Pair>> = BTreeMap::new();
+    let mut truths = [0usize; 4];
+    let mut detections = [0usize; 4];
+    let (mut unknown_type, mut agnostic_matched) = (0, 0);
     let mut errors = Vec::with_capacity(images.len());
     let mut type_confusion: BTreeMap<String, BTreeMap<String, usize>> = BTreeMap::new();
     let mut orientation_confusion: BTreeMap<String, BTreeMap<String, usize>> = BTreeMap::new();
-    let class_of = |k: ArticulationKind| KINDS.iter().position(|&c| c == k);
+    let class_of = |k: Option<ArticulationKind>| KINDS.iter().position(|&c| Some(c) == k);
     for (index, image) in images.iter().enumerate() {
         let mut order: Vec<&Instance> = image.predicted.iter().collect();
         order.sort_by(|a, b| b.score.total_cmp(&a.score));
+        let unknown: Vec<&Instance> = image.truth.iter().filter(|t| t.kind.is_none()).collect();
+        unknown_type += unknown.len();
         for (c, &kind) in KINDS.iter().enumerate() {
-            let pred: Vec<&Instance> = order.iter().copied().filter(|p| p.kind == kind).collect();
-            let truth: Vec<&Instance> = image.truth.iter().filter(|t| t.kind == kind).collect();
+            let pred: Vec<&Instance> = order
+                .iter()
+                .copied()
+                .filter(|p| p.kind == Some(kind))
+                .collect();
+            let truth: Vec<&Instance> = image
+                .truth
+                .iter()
+                .filter(|t| t.kind == Some(kind))
+                .collect();
             truths[c] += truth.len();
             detections[c] += pred.len();
-            let width = image.width;
-            let by_mask = match_class(&pred, &truth, &|a, b| mask_iou(a, b, width));
-            let by_box = match_class(&pred, &truth, &|a, b| iou(&a.bbox, &b.bbox));
-            for (i, p) in pred.iter().enumerate() {
-                mask_hits.entry(c).or_default().push((p.score, by_mask[i]));
-                box_hits.entry(c).or_default().push((p.score, by_box[i]));
-            }
+            mask_hits
+                .entry(c)
+                .or_default()
+                .extend(class_hits(&pred, &truth, &unknown, &overlap));
+            box_hits.entry(c).or_default().extend(class_hits(
+                &pred,
+                &truth,
+                &unknown,
+                &box_overlap,
+            ));
         }
-        // Class-agnostic pairs by mask IoU, best-scoring detection first.
-        let mut used = vec![false; image.truth.len()];
+        // Class-agnostic: every detection against every front.
+        let all: Vec<&Instance> = image.truth.iter().collect();
+        truths[3] += all.len();
+        detections[3] += order.len();
+        mask_hits
+            .entry(3)
+            .or_default()
+            .extend(class_hits(&order, &all, &[], &overlap));
+        box_hits
+            .entry(3)
+            .or_default()
+            .extend(class_hits(&order, &all, &[], &box_overlap));
+        // Class-agnostic pairs by mask IoU (box IoU for box-only truth), best score first.
+        let matches = greedy(&order, &all, &overlap);
         let mut e = ImageErrors {
             image: index,
-            missed: 0,
+            missed: all.len() - matches.iter().flatten().count(),
             false_positives: 0,
             wrong_type: 0,
             keypoint_off: 0,
             wrong_orientation: 0,
         };
-        for p in &order {
-            let best = (0..image.truth.len())
-                .filter(|&t| !used[t])
-                .map(|t| (t, mask_iou(p, &image.truth[t], image.width)))
-                .filter(|&(_, v)| v >= 0.5)
-                .max_by(|a, b| a.1.total_cmp(&b.1));
-            let Some((t, _)) = best else {
+        for (p, m) in order.iter().zip(&matches) {
+            let Some(t) = m else {
                 e.false_positives += 1;
                 continue;
             };
-            used[t] = true;
-            let truth = &image.truth[t];
-            let right_type = p.kind == truth.kind;
-            let dx = (p.keypoint[0] - truth.keypoint[0]) as f64;
-            let dy = (p.keypoint[1] - truth.keypoint[1]) as f64;
-            let error = (dx * dx + dy * dy).sqrt();
-            let right_orientation = p.orientation == truth.orientation;
-            *type_confusion
-                .entry(ajar_core::coco::category_name(truth.kind).to_string())
-                .or_default()
-                .entry(ajar_core::coco::category_name(p.kind).to_string())
-                .or_default() += 1;
-            *orientation_confusion
-                .entry(orientation_name(truth.orientation))
-                .or_default()
-                .entry(orientation_name(p.orientation))
-                .or_default() += 1;
-            e.wrong_type += usize::from(!right_type);
-            e.keypoint_off += usize::from(error > 10.0);
-            e.wrong_orientation += usize::from(!right_orientation);
+            agnostic_matched += 1;
+            let truth = all[*t];
+            let right_type = truth.kind.map(|k| p.kind == Some(k));
+            let error = match (p.keypoint, truth.keypoint) {
+                (Some(a), Some(b)) => Some(f64::from(a[0] - b[0]).hypot(f64::from(a[1] - b[1]))),
+                _ => None,
+            };
+            let right_orientation = truth.orientation.map(|o| p.orientation == Some(o));
+            if truth.kind.is_some() {
+                *type_confusion
+                    .entry(kind_name(truth.kind).to_string())
+                    .or_default()
+                    .entry(kind_name(p.kind).to_string())
+                    .or_default() += 1;
+            }
+            if truth.orientation.is_some() {
+                *orientation_confusion
+                    .entry(orientation_name(truth.orientation))
+                    .or_default()
+                    .entry(orientation_name(p.orientation))
+                    .or_default() += 1;
+            }
+            e.wrong_type += usize::from(right_type == Some(false));
+            e.keypoint_off += usize::from(error.is_some_and(|d| d > 10.0));
+            e.wrong_orientation += usize::from(right_orientation == Some(false));
             if let Some(c) = class_of(truth.kind) {
                 pairs
                     .entry(c)
@@ -329,35 +705,35 @@ pub fn evaluate(images: &[ImageResult]) -> DetectionMetrics {
                     .push((right_type, error, right_orientation));
             }
         }
-        e.missed = used.iter().filter(|u| !**u).count();
         errors.push(e);
     }
+    let ap = |hits: &BTreeMap<usize, Vec<(f32, bool)>>, c: usize| {
+        average_precision(hits.get(&c).cloned().unwrap_or_default(), truths[c])
+    };
     let figures = |classes: &[usize]| -> Figures {
         let with_truth: Vec<usize> = classes.iter().copied().filter(|&c| truths[c] > 0).collect();
         let mean_ap = |hits: &BTreeMap<usize, Vec<(f32, bool)>>| {
             if with_truth.is_empty() {
                 return 0.0;
             }
-            with_truth
-                .iter()
-                .map(|c| average_precision(hits.get(c).cloned().unwrap_or_default(), truths[*c]))
-                .sum::<f64>()
-                / with_truth.len() as f64
+            with_truth.iter().map(|&c| ap(hits, c)).sum::<f64>() / with_truth.len() as f64
         };
-        let all: Vec<(bool, f64, bool)> = classes
+        let all: Vec<Pair> = classes
             .iter()
             .flat_map(|c| pairs.get(c).cloned().unwrap_or_default())
             .collect();
-        let n = all.len().max(1) as f64;
+        let share = |values: Vec<bool>| {
+            values.iter().filter(|&&v| v).count() as f64 / values.len().max(1) as f64
+        };
         Figures {
             truths: classes.iter().map(|&c| truths[c]).sum(),
             detections: classes.iter().map(|&c| detections[c]).sum(),
             matched: all.len(),
             mask_ap50: mean_ap(&mask_hits),
             box_ap50: mean_ap(&box_hits),
-            type_accuracy: all.iter().filter(|p| p.0).count() as f64 / n,
-            keypoint_median_px: median(all.iter().map(|p| p.1).collect()),
-            orientation_accuracy: all.iter().filter(|p| p.2).count() as f64 / n,
+            type_accuracy: share(all.iter().filter_map(|p| p.0).collect()),
+            keypoint_median_px: median(all.iter().filter_map(|p| p.1).collect()),
+            orientation_accuracy: share(all.iter().filter_map(|p| p.2).collect()),
         }
     };
     let per_class = KINDS
@@ -369,6 +745,15 @@ pub fn evaluate(images: &[ImageResult]) -> DetectionMetrics {
         images: images.len(),
         overall: figures(&[0, 1, 2]),
         per_class,
+        agnostic: AgnosticFigures {
+            truths: truths[3],
+            unknown_type,
+            detections: detections[3],
+            matched: agnostic_matched,
+            mask_ap50: ap(&mask_hits, 3),
+            box_ap50: ap(&box_hits, 3),
+        },
+        accepted: evaluate_accepted(images, accept_score),
         type_confusion,
         orientation_confusion,
         errors,
@@ -379,6 +764,16 @@ pub fn evaluate(images: &[ImageResult]) -> DetectionMetrics {
 mod tests {
     use super::*;
 
+    fn full_mask(b: [usize; 4], width: usize, height: usize) -> Vec<bool> {
+        let mut mask = vec![false; width * height];
+        for y in b[1]..b[3] {
+            for x in b[0]..b[2] {
+                mask[y * width + x] = true;
+            }
+        }
+        mask
+    }
+
     fn instance(
         kind: ArticulationKind,
         b: [usize; 4],
@@ -386,20 +781,42 @@ mod tests {
         width: usize,
         height: usize,
     ) -> Instance {
-        let mut mask = vec![false; width * height];
-        for y in b[1]..b[3] {
-            for x in b[0]..b[2] {
-                mask[y * width + x] = true;
-            }
-        }
         Instance {
-            kind,
+            kind: Some(kind),
             bbox: b.map(|v| v as f32),
-            mask,
-            keypoint: [(b[0] + b[2]) as f32 / 2.0, (b[1] + b[3]) as f32 / 2.0],
+            mask: Some(BoxMask::from_full(&full_mask(b, width, height), width)),
+            keypoint: Some([(b[0] + b[2]) as f32 / 2.0, (b[1] + b[3]) as f32 / 2.0]),
             orientation: Some(HandleOrientation::Horizontal),
             score,
         }
+    }
+
+    /// A front of unknown type labelled with a box only and no handle.
+    fn box_only_front(b: [usize; 4]) -> Instance {
+        Instance {
+            kind: None,
+            bbox: b.map(|v| v as f32),
+            mask: None,
+            keypoint: None,
+            orientation: None,
+            score: 1.0,
+        }
+    }
+
+    #[test]
+    fn cropped_masks_round_trip_and_overlap() {
+        let (w, h) = (12, 9);
+        let a = full_mask([2, 1, 6, 5], w, h);
+        let m = BoxMask::from_full(&a, w);
+        assert_eq!((m.x0, m.y0, m.width, m.height, m.area), (2, 1, 4, 4, 16));
+        assert_eq!(m.to_full(w, h), a);
+        assert!(m.get(2, 1) && !m.get(6, 1) && !m.get(0, 0));
+        let b = BoxMask::from_full(&full_mask([4, 1, 8, 5], w, h), w);
+        // 8 shared of 24.
+        assert!((box_mask_iou(&m, &b) - 8.0 / 24.0).abs() < 1e-6);
+        let empty = BoxMask::from_full(&vec![false; w * h], w);
+        assert_eq!(empty.area, 0);
+        assert_eq!(box_mask_iou(&empty, &empty), 0.0);
     }
 
     #[test]
@@ -426,18 +843,21 @@ mod tests {
         // The drawer found exactly; the door found with the wrong type and a shifted
         // keypoint; one false positive.
         let mut door = instance(ArticulationKind::RightHinged, [20, 0, 30, 19], 0.8, w, h);
-        door.keypoint = [25.0 + 3.0, 10.0 + 4.0];
+        door.keypoint = Some([25.0 + 3.0, 10.0 + 4.0]);
         let predicted = vec![
             instance(ArticulationKind::Drawer, [0, 0, 10, 10], 0.9, w, h),
             door,
             instance(ArticulationKind::Drawer, [30, 20, 40, 30], 0.3, w, h),
         ];
-        let m = evaluate(&[ImageResult {
-            width: w,
-            height: h,
-            truth,
-            predicted,
-        }]);
+        let m = evaluate(
+            &[ImageResult {
+                width: w,
+                height: h,
+                truth,
+                predicted,
+            }],
+            0.7,
+        );
         assert_eq!(m.overall.matched, 2);
         assert!((m.overall.type_accuracy - 0.5).abs() < 1e-12);
         // Keypoint errors 0 and 5: median 2.5.
@@ -452,7 +872,173 @@ mod tests {
         assert!((m.per_class["drawer"].mask_ap50 - 1.0).abs() < 1e-12);
         assert_eq!(m.per_class["left_hinged"].mask_ap50, 0.0);
         assert!((m.overall.mask_ap50 - 0.5).abs() < 1e-12);
+        // Class-agnostic: two hits then the false positive: AP 1.
+        assert!((m.agnostic.mask_ap50 - 1.0).abs() < 1e-12);
+        assert_eq!((m.agnostic.truths, m.agnostic.matched), (2, 2));
         assert_eq!(mask_box(&m_mask(w, h), w), [1.0, 2.0, 3.0, 4.0]);
+    }
+
+    #[test]
+    fn fronts_of_unknown_type_count_only_class_agnostically() {
+        let (w, h) = (40, 30);
+        let truth = vec![
+            instance(ArticulationKind::Drawer, [0, 0, 10, 10], 1.0, w, h),
+            box_only_front([20, 0, 30, 10]),
+        ];
+        // The better-scoring drawer lies on the front of unknown type (box IoU 0.9): ignored
+        // by the drawer AP, a hit for the class-agnostic AP.
+        let predicted = vec![
+            instance(ArticulationKind::Drawer, [0, 0, 10, 10], 0.9, w, h),
+            instance(ArticulationKind::Drawer, [20, 0, 30, 9], 0.95, w, h),
+        ];
+        let m = evaluate(
+            &[ImageResult {
+                width: w,
+                height: h,
+                truth,
+                predicted,
+            }],
+            0.7,
+        );
+        assert!((m.per_class["drawer"].mask_ap50 - 1.0).abs() < 1e-12);
+        assert_eq!(m.per_class["drawer"].truths, 1);
+        assert!((m.agnostic.mask_ap50 - 1.0).abs() < 1e-12);
+        assert_eq!((m.agnostic.truths, m.agnostic.unknown_type), (2, 1));
+        assert_eq!((m.overall.matched, m.agnostic.matched), (1, 2));
+        assert_eq!(m.errors[0].false_positives + m.errors[0].missed, 0);
+        // The unknown front's pair has no type, keypoint or orientation to judge.
+        assert_eq!(m.type_confusion["drawer"]["drawer"], 1);
+        assert_eq!(m.type_confusion.len(), 1);
+        assert_eq!(m.orientation_confusion["horizontal"]["horizontal"], 1);
+        assert_eq!(m.overall.type_accuracy, 1.0);
+    }
+
+    #[test]
+    fn acceptance_follows_the_robots_rule() {
+        let (w, h) = (10, 4);
+        let mut a = instance(ArticulationKind::LeftHinged, [0, 0, 5, 4], 0.9, w, h);
+        a.keypoint = Some([2.0, 1.0]);
+        // Its keypoint lies inside the first one's mask.
+        let mut b = instance(ArticulationKind::LeftHinged, [3, 0, 8, 4], 0.8, w, h);
+        b.keypoint = Some([4.0, 2.0]);
+        // Keypoint outside the image.
+        let mut c = instance(ArticulationKind::LeftHinged, [6, 0, 10, 4], 0.75, w, h);
+        c.keypoint = Some([12.0, 1.0]);
+        // No handle.
+        let mut d = instance(ArticulationKind::LeftHinged, [6, 0, 10, 4], 0.75, w, h);
+        d.orientation = None;
+        // Too unsure.
+        let mut e = instance(ArticulationKind::LeftHinged, [5, 0, 6, 4], 0.3, w, h);
+        e.keypoint = Some([5.0, 1.0]);
+        let mut f = instance(ArticulationKind::LeftHinged, [6, 0, 10, 4], 0.6, w, h);
+        f.keypoint = Some([8.0, 3.0]);
+        let all = vec![e, f, a, b, c, d];
+        let got = accepted(&all, w, h, 0.5);
+        assert_eq!(got.len(), 2);
+        assert_eq!(got[0].score, 0.9);
+        assert_eq!(got[1].keypoint, Some([8.0, 3.0]));
+        assert_eq!(accepted(&all, w, h, 0.2).len(), 3);
+    }
+
+    #[test]
+    fn the_skill_takes_the_handle_nearest_the_centre() {
+        let (w, h) = (101, 51);
+        let mut near = instance(ArticulationKind::Drawer, [40, 20, 60, 30], 0.7, w, h);
+        near.keypoint = Some([52.0, 25.0]);
+        let mut far = instance(ArticulationKind::Drawer, [0, 0, 20, 20], 0.9, w, h);
+        far.keypoint = Some([10.0, 10.0]);
+        // On the border: u = w - 0.5 is accepted by the detector but not inside for the skill.
+        let mut edge = instance(ArticulationKind::Drawer, [90, 20, 101, 30], 0.95, w, h);
+        edge.keypoint = Some([100.5, 25.0]);
+        // As near as `near` (mirror image) but scoring less: the tie goes to the better score.
+        let mut twin = near.clone();
+        twin.keypoint = Some([48.0, 25.0]);
+        twin.score = 0.6;
+        let acc = vec![&edge, &far, &near, &twin];
+        assert_eq!(skill_target(&acc, w, h).map(|t| t.score), Some(0.7));
+        assert!(skill_target(&[&edge], w, h).is_none());
+        assert!(skill_target(&[], w, h).is_none());
+    }
+
+    #[test]
+    fn accepted_figures_of_a_hand_made_set() {
+        let (w, h) = (100, 100);
+        // Image A: a drawer with mask and handle, a box-only front of unknown type.
+        let a = ImageResult {
+            width: w,
+            height: h,
+            truth: vec![
+                instance(ArticulationKind::Drawer, [0, 0, 20, 20], 1.0, w, h),
+                box_only_front([60, 60, 90, 90]),
+            ],
+            predicted: {
+                let drawer = instance(ArticulationKind::Drawer, [0, 0, 20, 20], 0.9, w, h);
+                // Box IoU 28/30 with the box-only front; its handle is nearer the centre.
+                let mut door = instance(ArticulationKind::RightHinged, [60, 60, 90, 88], 0.8, w, h);
+                door.keypoint = Some([75.0, 74.0]);
+                let unsure = instance(ArticulationKind::Drawer, [30, 0, 50, 20], 0.5, w, h);
+                let mut no_handle = instance(ArticulationKind::Drawer, [0, 30, 20, 50], 0.95, w, h);
+                no_handle.orientation = None;
+                vec![drawer, door, unsure, no_handle]
+            },
+        };
+        // Image B: no front; one false detection accepted, one below the score.
+        let b = ImageResult {
+            width: w,
+            height: h,
+            truth: vec![],
+            predicted: vec![
+                instance(ArticulationKind::LeftHinged, [10, 10, 40, 90], 0.75, w, h),
+                instance(ArticulationKind::Drawer, [50, 10, 80, 30], 0.3, w, h),
+            ],
+        };
+        // Image C: the door found, but its handle 13 px (over 5% of 100 px) off.
+        let c = ImageResult {
+            width: w,
+            height: h,
+            truth: {
+                let mut door = instance(ArticulationKind::LeftHinged, [40, 40, 60, 60], 1.0, w, h);
+                door.keypoint = Some([45.0, 50.0]);
+                vec![door]
+            },
+            predicted: {
+                let mut door = instance(ArticulationKind::LeftHinged, [40, 40, 60, 60], 0.9, w, h);
+                door.keypoint = Some([58.0, 50.0]);
+                vec![door]
+            },
+        };
+        let f = evaluate_accepted(&[a, b, c], 0.7);
+        assert_eq!((f.detections, f.truths), (4, 3));
+        assert_eq!(f.recall_iou50, Some(1.0));
+        assert_eq!(f.precision_iou50, Some(0.75));
+        assert_eq!(f.negative_images, 1);
+        assert_eq!(f.false_per_negative_image, Some(1.0));
+        // A: the skill takes the door on the unknown front (no labelled handle: IoU decides),
+        // right; C: the right front with the handle too far off, wrong.
+        assert_eq!((f.target_images, f.targets_chosen), (2, 2));
+        assert_eq!(f.target_ok, Some(0.5));
+        let drawer = &f.per_class["drawer"];
+        assert_eq!((drawer.truths, drawer.found, drawer.detections), (1, 1, 1));
+        assert_eq!(drawer.typed_recall_iou50, Some(1.0));
+        let front = &f.per_class["front"];
+        assert_eq!((front.truths, front.found), (1, 1));
+        assert_eq!(
+            (front.typed_recall_iou50, front.precision_iou50),
+            (None, None)
+        );
+        let right = &f.per_class["right_hinged"];
+        assert_eq!((right.truths, right.detections), (0, 1));
+        assert_eq!(
+            (right.recall_iou50, right.precision_iou50),
+            (None, Some(1.0))
+        );
+        // Left-hinged: one found (C), one false (B).
+        assert_eq!(f.per_class["left_hinged"].precision_iou50, Some(0.5));
+        // Nothing to judge: ratios are absent, not zero.
+        let empty = evaluate_accepted(&[], 0.7);
+        assert_eq!((empty.recall_iou50, empty.target_ok), (None, None));
+        let json = serde_json::to_value(&empty).unwrap();
+        assert!(json["target_ok"].is_null());
     }
 
     fn m_mask(w: usize, h: usize) -> Vec<bool> {

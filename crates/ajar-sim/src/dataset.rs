@@ -2,47 +2,88 @@
 //! ([`ajar_core::coco`]).
 //!
 //! View `k` of a dataset with seed `S` comes from seed `S + k`: a generated room (its own layout,
-//! materials, colours, clutter and front states), the robot placed 0.8-2.5 m from a front with a
-//! handle, facing it straight or turned up to 35 degrees, the head aimed near (not at) the handle
-//! so fronts are also cut by the image border, a seeded exposure, a seeded D435 sensor and a
-//! calibration error between the believed and the true robot. Seeds of 1,000,000 and above are
-//! reserved for evaluation; [`write_dataset`] refuses to mix the two ranges.
+//! materials, colours, clutter and front states), a seeded D435 sensor and a calibration error
+//! between the believed and the true robot, and a [`DatasetLook`] drawn from the seed (domain
+//! randomisation, [`crate::randomise`]): most views re-draw the materials from wide palettes (dark
+//! fronts, white on white, lacquer, glass, oak, brushed steel), put shaker, raised or glass panels
+//! on fronts, leave some fronts ajar, fill the bare walls with distractors that are never labelled
+//! (pictures, mirrors, TVs, windows, room doors, fridges, dishwashers and ovens, beds, sofas,
+//! tables and chairs, bookcases, radiators, bins, boxes, curtains: [`crate::distractors`]), light
+//! the room with one to four lights of random colour temperature plus daylight from windows, cast
+//! the main light's shadows, and pass the colour image through a camera pipeline (white balance,
+//! vignetting, blur, noise, JPEG blocks: [`crate::camera_effects`]); depth is never touched by
+//! it. Where the robot stands: 0.8-2.5 m from a front with a handle, facing it straight or
+//! turned up to 35 degrees, the head aimed near (not at) the handle so fronts are also cut by the
+//! image border; or (one view in four) 0.8-4 m away with the head aimed loosely; or (one in ten)
+//! anywhere in the room looking at a distractor or a bare wall, so some views hold no front and
+//! are written with no annotations. One view in ten is plain ([`DatasetLook::PLAIN`]: no
+//! randomisation). Seeds of 1,000,000 and above are reserved for evaluation; [`write_dataset`]
+//! refuses to mix the two ranges.
 //!
-//! Not yet: distractor objects without handles (appliances, shelves, room doors) and randomised
-//! lights; fronts left ajar.
+//! Not yet: handle designs beyond the generator's (cup, ring, recessed, handle-less push-open
+//! fronts), top- and bottom-hinged flaps, soft shadows and shadows of the other lights.
 
 use std::path::Path;
 
+use nalgebra::Point3;
 use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
 
 use ajar_core::coco::{
     categories, category_id, CocoAnnotation, CocoDataset, CocoImage, CocoInfo, CocoTruth,
     DATASET_VERSION,
 };
 use ajar_core::mask::{decode_rle, encode_rle};
-use ajar_core::{Error, Result};
+use ajar_core::{BasePose, Error, Result};
 use ajar_image::{upright, upright_from_raw, write_png_gray16, write_png_rgb8};
 use ajar_robot::StretchModel;
 
 use crate::camera::{d435_intrinsics, SensorNoise};
+use crate::distractors::{clear_around, distractors, Item};
 use crate::generate::{generate, GenerateParams};
+use crate::randomise::{ajar_joints, front_panels, random_lights, restyle, Aim, DatasetLook};
 use crate::render::RenderSettings;
-use crate::view::{handle_height_range, place_facing, random_calibration_error, render_view, View};
+use crate::scene::{Light, Scene};
+use crate::view::{
+    base_fits, handle_height_range, place_facing, random_calibration_error, render_view_with,
+    travel_posture, Placement, View,
+};
 use crate::world::{front_truths, initial_joints};
 
 /// First seed reserved for evaluation data.
 pub const EVALUATION_SEEDS_FROM: u64 = 1_000_000;
 
-/// One dataset view from `seed`.
+/// One dataset view from `seed`, with the look drawn from it ([`DatasetLook::draw`]).
 pub fn dataset_view(seed: u64) -> Result<View> {
-    let scene = generate(seed, &GenerateParams::default());
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed ^ 0x6461_7461);
+    dataset_view_with(seed, &DatasetLook::draw(seed))
+}
+
+/// One dataset view from `seed` with the given look. [`DatasetLook::PLAIN`] gives the view
+/// without domain randomisation.
+pub fn dataset_view_with(seed: u64, look: &DatasetLook) -> Result<View> {
+    let mut scene = generate(seed, &GenerateParams::default());
+    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x6461_7461);
+    // The look's own draws, so a plain look leaves the view's draws as they were.
+    let mut look_rng = ChaCha8Rng::seed_from_u64(look.seed ^ 0x7261_6e64);
+    if look.restyle {
+        restyle(&mut scene, &mut look_rng);
+    }
+    let mut items = if look.distractors {
+        distractors(&scene, &mut look_rng)
+    } else {
+        Vec::new()
+    };
+    if look.lights {
+        let daylight: Vec<Light> = items.iter().filter_map(|i| i.light).collect();
+        scene.lights = random_lights(&scene, &mut look_rng, &daylight);
+    }
     let intrinsics = d435_intrinsics(&mut rng);
     let calibration = random_calibration_error(&mut rng, 1.0);
     let believed = StretchModel::builtin();
     let true_model = believed.with_calibration(&calibration)?;
-    let joints = initial_joints(&scene);
+    let joints = ajar_joints(&scene, &initial_joints(&scene), look.ajar, &mut look_rng);
     let truths = front_truths(&scene, &joints);
+    let panels = front_panels(&scene, &truths, look.panels, &mut look_rng);
     let (low, high) = handle_height_range(&believed);
     let candidates: Vec<usize> = truths
         .iter()
@@ -51,41 +92,123 @@ pub fn dataset_view(seed: u64) -> Result<View> {
         .map(|t| t.index)
         .collect();
     let mut last_error = None;
-    for _ in 0..12 {
-        let Some(&target) = candidates.get(rng.random_range(0..candidates.len().max(1))) else {
-            break;
-        };
-        let distance = rng.random_range(0.8..2.5);
-        let yaw = rng.random_range(-0.6..0.6);
-        let lateral = rng.random_range(-0.3..0.3);
-        match place_facing(&scene, &truths, target, distance, yaw, lateral, &believed) {
-            Ok(mut placement) => {
-                // Aim near the handle, not at it: fronts cut by the border, the target off centre.
-                placement.joints.head_pan += rng.random_range(-0.25..0.25);
-                placement.joints.head_tilt += rng.random_range(-0.15..0.15);
-                let settings = RenderSettings {
-                    exposure: rng.random_range(0.7..1.35),
-                    ..RenderSettings::default()
-                };
-                return Ok(render_view(
-                    &scene,
-                    &joints,
-                    &placement,
-                    &true_model,
-                    &intrinsics,
-                    &SensorNoise::REALISTIC,
-                    &settings,
-                    seed,
-                    Some(target),
-                ));
+    for attempt in 0..12 {
+        let (placement, target) = if look.aim == Aim::Away && attempt < 8 {
+            match place_away(&scene, &items, &believed, &mut look_rng) {
+                Ok(placement) => (placement, None),
+                Err(e) => {
+                    last_error = Some(e);
+                    continue;
+                }
             }
-            Err(e) => last_error = Some(e),
-        }
+        } else {
+            let Some(&target) = candidates.get(rng.random_range(0..candidates.len().max(1))) else {
+                break;
+            };
+            let room = look.aim == Aim::Room;
+            let distance = rng.random_range(0.8..if room { 4.0 } else { 2.5 });
+            let yaw = rng.random_range(-0.6..0.6);
+            let lateral = rng.random_range(-0.3..0.3);
+            match place_facing(&scene, &truths, target, distance, yaw, lateral, &believed) {
+                Ok(mut placement) => {
+                    // Aim near the handle, not at it: fronts cut by the border, the target off
+                    // centre (from further away, more loosely).
+                    let (pan, tilt) = if room { (0.45, 0.25) } else { (0.25, 0.15) };
+                    placement.joints.head_pan += rng.random_range(-pan..pan);
+                    placement.joints.head_tilt += rng.random_range(-tilt..tilt);
+                    (placement, Some(target))
+                }
+                Err(e) => {
+                    last_error = Some(e);
+                    continue;
+                }
+            }
+        };
+        // Distractors where the robot stands are not there.
+        clear_around(&mut items, &placement.base);
+        let settings = RenderSettings {
+            exposure: rng.random_range(look.exposure.0..look.exposure.1),
+            ambient: look.ambient,
+            shadows: look.shadows,
+            ..RenderSettings::default()
+        };
+        let mut extra = panels;
+        extra.extend(items.into_iter().flat_map(|i| i.solids));
+        let mut view = render_view_with(
+            &scene,
+            &joints,
+            &placement,
+            &true_model,
+            &intrinsics,
+            &SensorNoise::REALISTIC,
+            &settings,
+            seed,
+            target,
+            extra,
+        );
+        let (w, h) = (view.rendered.width, view.rendered.height);
+        look.camera.apply(&mut view.rgb, w, h, seed ^ 0x6566_6663);
+        return Ok(view);
     }
     Err(last_error.unwrap_or_else(|| Error::Infeasible {
         what: format!("a dataset view from seed {seed}"),
         why: "the room has no front with a handle within reach".into(),
     }))
+}
+
+/// The robot somewhere in the room, 0.8-4 m from a distractor (or a bare wall) and looking at it.
+fn place_away(
+    scene: &Scene,
+    items: &[Item],
+    believed: &StretchModel,
+    rng: &mut ChaCha8Rng,
+) -> Result<Placement> {
+    let [sx, sy, _] = scene.room.size;
+    let look_at = match items.get(rng.random_range(0..items.len().max(1))) {
+        Some(item) if rng.random_bool(0.85) => item.centre,
+        _ => {
+            // A bare wall: the back wall or a side wall, away from the cabinets.
+            let z = rng.random_range(0.3..1.8);
+            match rng.random_range(0..3) {
+                0 => Point3::new(rng.random_range(0.3..sx - 0.3), sy, z),
+                1 => Point3::new(0.0, rng.random_range(1.0..sy - 0.3), z),
+                _ => Point3::new(sx, rng.random_range(1.0..sy - 0.3), z),
+            }
+        }
+    };
+    for _ in 0..20 {
+        let (x, y) = (
+            rng.random_range(0.4..sx - 0.4),
+            rng.random_range(0.9..sy - 0.4),
+        );
+        let distance = (look_at.x - x).hypot(look_at.y - y);
+        if !(0.8..=4.0).contains(&distance) {
+            continue;
+        }
+        let yaw = (look_at.y - y).atan2(look_at.x - x) + rng.random_range(-0.6..0.6);
+        let base = BasePose::new(x, y, yaw);
+        let centre = base.world_from_base() * Point3::new(-0.12, 0.0, 0.0);
+        let blocked = items
+            .iter()
+            .any(|i| i.blocks(&centre, crate::view::FOOTPRINT_RADIUS));
+        if blocked || base_fits(scene, &base).is_err() {
+            continue;
+        }
+        let mut joints = travel_posture();
+        let target = base.world_from_base().inverse() * look_at;
+        (joints.head_pan, joints.head_tilt) = believed.head_angles_to_look_at(&target);
+        joints.head_pan += rng.random_range(-0.2..0.2);
+        joints.head_tilt += rng.random_range(-0.15..0.15);
+        return Ok(Placement { base, joints });
+    }
+    Err(Error::Infeasible {
+        what: format!("a view away from the fronts in {:?}", scene.name),
+        why: "no free spot 0.8-4 m from what to look at".into(),
+    })
+}
+
+fn depth_file_name(id: u64) -> String {
+    format!("depth/{id:07}.png")
 }
 
 /// The view's images (upright) and annotations, image id `id`, files named after it.
@@ -103,9 +226,9 @@ fn annotate(
         file_name: format!("rgb/{id:07}.png"),
         width: uw,
         height: uh,
-        depth_file: format!("depth/{id:07}.png"),
-        intrinsics: view.intrinsics.clone(),
-        seed,
+        depth_file: Some(depth_file_name(id)),
+        intrinsics: Some(view.intrinsics.clone()),
+        seed: Some(seed),
     };
     let mut annotations = Vec::new();
     for object in &view.labels.objects {
@@ -128,7 +251,7 @@ fn annotate(
             id: first_annotation + annotations.len() as u64,
             image_id: id,
             category_id,
-            segmentation: encode_rle(&mask, uw, uh),
+            segmentation: Some(encode_rle(&mask, uw, uh)),
             area: area as f64,
             bbox: [
                 x0 as f64,
@@ -139,14 +262,14 @@ fn annotate(
             iscrowd: 0,
             keypoints: [u, v, if object.handle_visible { 2.0 } else { 1.0 }],
             num_keypoints: 1,
-            handle_orientation: object.handle_orientation,
-            truth: CocoTruth {
+            handle_orientation: Some(object.handle_orientation),
+            truth: Some(CocoTruth {
                 handle_camera: object.handle_camera,
                 normal_camera: object.normal_camera,
                 axis_camera: object.axis_camera.as_ref().map(|a| [a.point, a.direction]),
                 radius: object.radius,
-            },
-            front: object.id.clone(),
+            }),
+            front: Some(object.id.clone()),
         });
     }
     Ok((image, annotations))
@@ -190,7 +313,7 @@ pub fn write_dataset(
                 &upright(&view.rgb, w, h, 3),
             )?;
             write_png_gray16(
-                &out.join(&image.depth_file),
+                &out.join(depth_file_name(k)),
                 h,
                 w,
                 &upright(&view.depth_mm, w, h, 1),
@@ -244,6 +367,105 @@ mod tests {
             );
         }
         let _ = std::fs::remove_dir_all(dir);
+    }
+
+    #[test]
+    fn distractors_are_seen_and_never_labelled() {
+        use crate::render::NO_SOLID;
+        use crate::world::Part;
+        let (mut seen, mut pixels) = (0usize, 0usize);
+        for seed in 0..6u64 {
+            let look = DatasetLook {
+                distractors: true,
+                aim: if seed % 2 == 0 { Aim::Away } else { Aim::Room },
+                ..DatasetLook::draw(seed)
+            };
+            let view = dataset_view_with(seed, &look).unwrap();
+            // Extras (front panels, then distractors) follow the robot's links.
+            let first_extra = view
+                .solids
+                .iter()
+                .rposition(|s| matches!(s.part, Part::Robot(_)))
+                .unwrap()
+                + 1;
+            let distractor = |id: u32| {
+                id != NO_SOLID
+                    && id as usize >= first_extra
+                    && view.solids[id as usize].part == Part::Clutter
+            };
+            let masks: Vec<Vec<bool>> = view
+                .labels
+                .objects
+                .iter()
+                .map(|o| decode_rle(&o.mask_rle, &o.id).unwrap())
+                .collect();
+            for (i, &id) in view.rendered.solid.iter().enumerate() {
+                if distractor(id) {
+                    seen += 1;
+                    assert!(
+                        masks.iter().all(|m| !m[i]),
+                        "seed {seed}: a distractor in a mask"
+                    );
+                }
+            }
+            pixels += view.rendered.solid.len();
+            for object in &view.labels.objects {
+                assert!(
+                    view.solids.iter().any(|s| s.part.front().is_some()),
+                    "{}",
+                    object.id
+                );
+            }
+        }
+        assert!(
+            seen * 20 > pixels,
+            "distractors cover {seen} of {pixels} pixels"
+        );
+    }
+
+    #[test]
+    fn a_view_with_no_front_is_written_with_no_annotations() {
+        let seed = (0..400u64)
+            .filter(|&s| DatasetLook::draw(s).aim == Aim::Away)
+            .take(12)
+            .find(|&s| dataset_view(s).is_ok_and(|v| v.labels.objects.is_empty()))
+            .expect("an away view with no front among the first twelve");
+        let dir = std::env::temp_dir().join(format!("ajar-dataset-empty-{}", std::process::id()));
+        let dataset = write_dataset(1, seed, &dir, &|| {}).unwrap();
+        assert_eq!(dataset.images.len(), 1);
+        assert!(dataset.annotations.is_empty());
+        ajar_core::coco::validate(&dataset, "dataset").unwrap();
+        assert!(dir.join("rgb/0000000.png").is_file() && dir.join("depth/0000000.png").is_file());
+        let _ = std::fs::remove_dir_all(dir);
+    }
+
+    #[test]
+    fn camera_effects_change_colour_only() {
+        use crate::camera_effects::CameraEffects;
+        let base = DatasetLook {
+            camera: CameraEffects::NONE,
+            ..DatasetLook::draw(12)
+        };
+        let strong = DatasetLook {
+            camera: CameraEffects {
+                gain: [1.1, 1.0, 0.9],
+                vignetting: 0.3,
+                blur_sigma: 1.2,
+                noise_sigma: 4.0,
+                jpeg_quality: Some(30),
+            },
+            ..base
+        };
+        let (a, b) = (
+            dataset_view_with(12, &base).unwrap(),
+            dataset_view_with(12, &strong).unwrap(),
+        );
+        assert_eq!(a.depth_mm, b.depth_mm);
+        assert_eq!(a.rendered, b.rendered);
+        assert_eq!(a.labels, b.labels);
+        assert_ne!(a.rgb, b.rgb);
+        let again = dataset_view_with(12, &strong).unwrap();
+        assert_eq!(again.rgb, b.rgb);
     }
 
     #[test]

@@ -9,14 +9,20 @@
 //! shading is Lambert plus a highlight, and geometry is boxes, cylinders and spheres.
 
 pub mod camera;
+pub mod camera_effects;
 pub mod dataset;
+pub mod distractors;
+pub mod furnishings;
+pub mod furniture;
 pub mod generate;
 pub mod import;
 pub mod labels;
 pub mod mesh;
 pub mod physics;
+pub mod randomise;
 pub mod render;
 pub mod scene;
+pub mod shadow;
 pub mod sim_robot;
 pub mod texture;
 pub mod view;

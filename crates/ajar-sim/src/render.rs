@@ -7,7 +7,8 @@
 //! into horizontal bands rasterised in parallel. (3) A shading pass turns each pixel's (solid,
 //! depth) into a colour: the point's position in the solid's own frame gives the procedural texture
 //! and an exact normal (box face, cylinder side or cap, sphere), then Lambert and Blinn-Phong terms
-//! from the room's point lights, an ambient term, exposure and the sRGB curve.
+//! from the room's point lights (the first one optionally shadowed, see [`crate::shadow`]), an
+//! ambient term, exposure and the sRGB curve.
 //!
 //! Pixel (u, v) samples the ray through u = fx x / z + cx, v = fy y / z + cy at integer u, v (pixel
 //! centres), the convention of [`ajar_core::CameraIntrinsics`].
@@ -19,6 +20,7 @@ use ajar_core::{CameraIntrinsics, Shape};
 
 use crate::mesh::{tessellate, Triangle};
 use crate::scene::Light;
+use crate::shadow::ShadowMap;
 use crate::texture::surface;
 use crate::world::Solid;
 
@@ -34,6 +36,8 @@ pub struct RenderSettings {
     pub exposure: f32,
     /// Nearest rendered distance (m).
     pub near: f64,
+    /// Whether the first light casts shadows (a shadow map; off by default, dataset views only).
+    pub shadows: bool,
 }
 
 impl Default for RenderSettings {
@@ -42,6 +46,7 @@ impl Default for RenderSettings {
             ambient: 0.28,
             exposure: 1.0,
             near: 0.05,
+            shadows: false,
         }
     }
 }
@@ -107,21 +112,10 @@ pub fn render(
 ) -> Rendered {
     let (width, height) = (intrinsics.width as usize, intrinsics.height as usize);
     let camera_from_room = room_from_camera.inverse();
-    let triangles = project(solids, intrinsics, &camera_from_room, settings.near);
-
-    // Rasterise in bands of rows.
-    let band_rows = 16usize;
-    let mut inv_depth = vec![0f32; width * height];
-    let mut solid_ids = vec![NO_SOLID; width * height];
-    inv_depth
-        .par_chunks_mut(width * band_rows)
-        .zip(solid_ids.par_chunks_mut(width * band_rows))
-        .enumerate()
-        .for_each(|(band, (depth_band, solid_band))| {
-            let v0 = (band * band_rows) as i32;
-            let v1 = v0 + (depth_band.len() / width) as i32;
-            rasterise_band(&triangles, width, v0, v1, depth_band, solid_band);
-        });
+    let (inv_depth, solid_ids) = depth_buffer(solids, intrinsics, &camera_from_room, settings.near);
+    // Shadows of the first light, only when asked (dataset views).
+    let shadow = (settings.shadows && !lights.is_empty())
+        .then(|| ShadowMap::build(solids, &lights[0], room_from_camera));
 
     let shade: Vec<ShadeSolid> = solids
         .iter()
@@ -183,7 +177,9 @@ pub fn render(
                 let z = 1.0 / inv_depth[i];
                 depth_row[u] = z;
                 let p = Vector3::new((u as f32 - cx) / fx * z, (v as f32 - cy) / fy * z, z);
-                let colour = shade_point(&shade[id as usize], &p, &lights_camera, settings);
+                let shadowed = shadow.as_ref().is_some_and(|m| m.occluded(&p));
+                let colour =
+                    shade_point(&shade[id as usize], &p, &lights_camera, settings, shadowed);
                 for c in 0..3 {
                     rgb_row[u * 3 + c] = to_srgb8(table, colour[c] * settings.exposure);
                 }
@@ -196,6 +192,31 @@ pub fn render(
         depth_m,
         solid: solid_ids,
     }
+}
+
+/// Per pixel: the nearest solid's 1/z (0 where none) and its index ([`NO_SOLID`] where none),
+/// rasterised in parallel bands of rows.
+pub(crate) fn depth_buffer(
+    solids: &[Solid],
+    intrinsics: &CameraIntrinsics,
+    camera_from_room: &Isometry3<f64>,
+    near: f64,
+) -> (Vec<f32>, Vec<u32>) {
+    let (width, height) = (intrinsics.width as usize, intrinsics.height as usize);
+    let triangles = project(solids, intrinsics, camera_from_room, near);
+    let band_rows = 16usize;
+    let mut inv_depth = vec![0f32; width * height];
+    let mut solid_ids = vec![NO_SOLID; width * height];
+    inv_depth
+        .par_chunks_mut(width * band_rows)
+        .zip(solid_ids.par_chunks_mut(width * band_rows))
+        .enumerate()
+        .for_each(|(band, (depth_band, solid_band))| {
+            let v0 = (band * band_rows) as i32;
+            let v1 = v0 + (depth_band.len() / width) as i32;
+            rasterise_band(&triangles, width, v0, v1, depth_band, solid_band);
+        });
+    (inv_depth, solid_ids)
 }
 
 /// Moves, culls, tessellates, clips and projects every solid.
@@ -426,6 +447,7 @@ fn shade_point(
     p_camera: &Vector3<f32>,
     lights: &[(Vector3<f32>, f32, [f32; 3])],
     settings: &RenderSettings,
+    shadowed: bool,
 ) -> [f32; 3] {
     let local = s.rotation * p_camera + s.translation;
     let normal = s.to_camera * shape_normal(&s.shape, &local);
@@ -439,7 +461,10 @@ fn shade_point(
     let view = -p_camera.normalize();
     let mut diffuse = [settings.ambient; 3];
     let mut specular = [0f32; 3];
-    for (position, intensity, colour) in lights {
+    for (k, (position, intensity, colour)) in lights.iter().enumerate() {
+        if shadowed && k == 0 {
+            continue;
+        }
         let to_light = position - p_camera;
         let d2 = to_light.norm_squared().max(0.04);
         let l = to_light / d2.sqrt();

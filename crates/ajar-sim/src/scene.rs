@@ -135,6 +135,16 @@ pub enum MaterialKind {
     Plaster,
     /// Smooth plastic.
     Plastic,
+    /// High-gloss lacquer: a flat colour with a sharp, strong highlight (dataset views).
+    Lacquer,
+    /// Dark glass with a sky-and-room reflection gradient (dataset views).
+    Glass,
+    /// Open straight grain, coarser than [`MaterialKind::Wood`] (dataset views).
+    Oak,
+    /// Woven cloth: sofas, beds, curtains (dataset views).
+    Fabric,
+    /// A painting or print: colour blobs over the base colour (dataset views).
+    Picture,
 }
 
 /// A point light.

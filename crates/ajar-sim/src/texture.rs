@@ -1,4 +1,5 @@
-//! Procedural surface appearance: wood, laminate, paint, metal, tile, carpet, plaster, plastic.
+//! Procedural surface appearance: wood, laminate, paint, metal, tile, carpet, plaster, plastic,
+//! and for dataset views lacquer, glass, oak, fabric and pictures.
 //!
 //! Every texture is a function of the point in the solid's own frame (metres), so patterns stick
 //! to moving fronts and need no UV maps. Noise is value noise on a hashed integer lattice, cheap
@@ -121,6 +122,57 @@ pub fn surface(
             specular: 0.0,
             shininess_log2: 0,
         },
+        MaterialKind::Lacquer => Surface {
+            albedo: scale(0.98 + 0.02 * noise2(along * 20.0, (a + b) * 20.0, pattern_seed)),
+            specular: 0.7,
+            shininess_log2: 7,
+        },
+        MaterialKind::Glass => {
+            // A dim reflection: brighter toward the top (sky, ceiling lights) with soft streaks.
+            let streak = noise2(along * 1.5 + a * 3.0, b * 0.5, pattern_seed);
+            let f = 0.35 + 0.25 * (p[2] * 1.5).clamp(-0.5, 0.5) + 0.3 * streak;
+            Surface {
+                albedo: scale(f.clamp(0.05, 1.0)),
+                specular: 1.0,
+                shininess_log2: 7,
+            }
+        }
+        MaterialKind::Oak => {
+            // Straight open grain: stripes across the grain axis, wobbled, with dark pores.
+            let wobble = noise2(along * 1.2, a * 4.0, pattern_seed) * 0.6;
+            let stripe = ((a * 90.0 + wobble * 6.0).sin() * 0.5 + 0.5).powi(3);
+            let pores = noise2(along * 60.0, a * 400.0, pattern_seed + 5);
+            let f = 0.82 + 0.16 * stripe - 0.12 * (pores - 0.5).max(0.0);
+            Surface {
+                albedo: scale(f.clamp(0.0, 1.0)),
+                specular: 0.08,
+                shininess_log2: 4,
+            }
+        }
+        MaterialKind::Fabric => {
+            let weave = ((along * 900.0).sin() * (a * 900.0 + b * 900.0).sin()) * 0.5 + 0.5;
+            let folds = noise2(along * 4.0, (a + b) * 4.0, pattern_seed);
+            Surface {
+                albedo: scale((0.78 + 0.1 * weave + 0.2 * folds).min(1.0)),
+                specular: 0.0,
+                shininess_log2: 0,
+            }
+        }
+        MaterialKind::Picture => {
+            // Three overlapping colour fields: a cheap stand-in for a painting or photograph.
+            let n = |k: i32, f: f32| noise2(along * f, (a + b) * f, pattern_seed * 7 + k);
+            let (r, g, bl) = (n(0, 6.0), n(1, 9.0), n(2, 14.0));
+            let detail = 0.8 + 0.2 * n(3, 60.0);
+            Surface {
+                albedo: [
+                    (color[0] * 0.4 + 0.6 * r) * detail,
+                    (color[1] * 0.4 + 0.6 * g) * detail,
+                    (color[2] * 0.4 + 0.6 * bl) * detail,
+                ],
+                specular: 0.15,
+                shininess_log2: 6,
+            }
+        }
     }
 }
 
@@ -129,6 +181,8 @@ pub fn loses_depth(kind: MaterialKind, color: [f64; 3]) -> f64 {
     let luminance = 0.2126 * color[0] + 0.7152 * color[1] + 0.0722 * color[2];
     let shiny = match kind {
         MaterialKind::Metal => 0.35,
+        MaterialKind::Glass => 0.45,
+        MaterialKind::Lacquer => 0.1,
         MaterialKind::Plastic => 0.05,
         _ => 0.0,
     };
@@ -153,7 +207,10 @@ mod tests {
     #[test]
     fn every_material_stays_in_range() {
         use MaterialKind::*;
-        for kind in [Wood, Laminate, Paint, Metal, Tile, Carpet, Plaster, Plastic] {
+        for kind in [
+            Wood, Laminate, Paint, Metal, Tile, Carpet, Plaster, Plastic, Lacquer, Glass, Oak,
+            Fabric, Picture,
+        ] {
             for i in 0..200 {
                 let p = [i as f32 * 0.013, i as f32 * 0.007, i as f32 * 0.021];
                 let s = surface(kind, [0.5, 0.4, 0.3], p, [2, 0, 1], 1);

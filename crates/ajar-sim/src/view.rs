@@ -193,8 +193,38 @@ pub fn render_view(
     seed: u64,
     target: Option<usize>,
 ) -> View {
+    render_view_with(
+        scene,
+        front_joints,
+        placement,
+        true_model,
+        intrinsics,
+        noise,
+        settings,
+        seed,
+        target,
+        Vec::new(),
+    )
+}
+
+/// [`render_view`] with `extra` solids after the scene's and the robot's (dataset views'
+/// distractors and front panels; a [`Part::Front`] among them belongs to that front's label).
+#[allow(clippy::too_many_arguments)]
+pub fn render_view_with(
+    scene: &Scene,
+    front_joints: &[f64],
+    placement: &Placement,
+    true_model: &StretchModel,
+    intrinsics: &CameraIntrinsics,
+    noise: &SensorNoise,
+    settings: &RenderSettings,
+    seed: u64,
+    target: Option<usize>,
+    extra: Vec<Solid>,
+) -> View {
     let mut all = solids(scene, front_joints);
     all.extend(robot_solids(true_model, placement));
+    all.extend(extra);
     let room_from_base = placement.base.world_from_base();
     let room_from_camera = room_from_base
         * true_model.base_from_camera(placement.joints.head_pan, placement.joints.head_tilt);
