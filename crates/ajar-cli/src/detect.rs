@@ -95,8 +95,16 @@ pub fn describe(m: &DetectionMetrics, model: &str, data: &Path, ms: f64) -> Stri
     let g = &m.agnostic;
     s += &format!(
         "class-agnostic: {} fronts ({} of unknown type), {} detections, {} matched; maskAP50 \
-         {:.3}, boxAP50 {:.3}\n",
-        g.truths, g.unknown_type, g.detections, g.matched, g.mask_ap50, g.box_ap50
+         {:.3}, boxAP50 {:.3}, keypoint median {} px, orientation {}\n",
+        g.truths,
+        g.unknown_type,
+        g.detections,
+        g.matched,
+        g.mask_ap50,
+        g.box_ap50,
+        g.keypoint_median_px
+            .map_or_else(|| "-".to_string(), |v| format!("{v:.2}")),
+        percent(g.orientation_accuracy)
     );
     s += &accepted_table(&m.accepted);
     for (what, confusion) in [
@@ -117,6 +125,27 @@ pub fn describe(m: &DetectionMetrics, model: &str, data: &Path, ms: f64) -> Stri
 
 fn percent(v: Option<f64>) -> String {
     v.map_or_else(|| "-".to_string(), |v| format!("{:.1}%", 100.0 * v))
+}
+
+/// The acted-on figures at every candidate accept score, and the one that serves the robot
+/// best on this data (choose it on held-out views, never on the set you report).
+fn sweep_table(sweep: &[AcceptedFigures], suggested: f32) -> String {
+    let mut s =
+        String::from("accept score sweep: score  recall  precision  false/neg  target_ok\n");
+    for f in sweep {
+        s += &format!(
+            "                    {:>5.2} {:>7} {:>10} {:>10} {:>10}\n",
+            f.accept_score,
+            percent(f.recall_iou50),
+            percent(f.precision_iou50),
+            f.false_per_negative_image
+                .map_or("-".into(), |v| format!("{v:.2}")),
+            percent(f.target_ok)
+        );
+    }
+    s + &format!(
+        "suggested accept_score on this data: {suggested:.2} (`ajar model set-accept-score` writes it into a model)\n"
+    )
 }
 
 /// The figures at the accepted score, as text.
@@ -278,6 +307,7 @@ pub fn detect_eval(
     }
     bar.finish_and_clear();
     let metrics = evaluate(&results, detector.config.accept_score);
+    let (suggested, sweep) = ajar_perception::metrics::choose_accept_score(&results);
     times.sort_by(f64::total_cmp);
     let ms = times.get(times.len() / 2).copied().unwrap_or(f64::NAN);
     if let Some(dir) = out {
@@ -313,6 +343,8 @@ pub fn detect_eval(
         let mut value = serde_json::to_value(&metrics)?;
         value["model"] = name.clone().into();
         value["detect_ms_median"] = ms.into();
+        value["accept_sweep"] = serde_json::to_value(&sweep)?;
+        value["suggested_accept_score"] = suggested.into();
         std::fs::write(
             dir.join("metrics.json"),
             serde_json::to_string_pretty(&value)?,
@@ -326,9 +358,11 @@ pub fn detect_eval(
         }
         value["model"] = name.into();
         value["detect_ms_median"] = ms.into();
+        value["accept_sweep"] = serde_json::to_value(&sweep)?;
+        value["suggested_accept_score"] = suggested.into();
         return Ok(serde_json::to_string_pretty(&value)? + "\n");
     }
-    Ok(describe(&metrics, &name, data, ms))
+    Ok(describe(&metrics, &name, data, ms) + &sweep_table(&sweep, suggested))
 }
 
 #[cfg(test)]

@@ -158,10 +158,13 @@ enum Command {
         #[arg(long)]
         seed: Option<u64>,
     },
+    /// Change a trained model's post-processing.
+    #[command(subcommand)]
+    Model(ModelCommand),
     /// Evaluate the detector on an annotated dataset (simulated or imported): mask/box AP50,
     /// type, keypoint and orientation figures per class and class-agnostic; recall, precision,
-    /// false detections per negative image and the skill's target at the accepted score;
-    /// overlays of the worst images.
+    /// false detections per negative image and the skill's target at the accepted score, and
+    /// the accept score these images suggest; overlays of the worst images.
     DetectEval {
         /// Dataset folder (annotations.json; images beside it or at absolute paths).
         #[arg(long)]
@@ -296,6 +299,24 @@ enum RobotCommand {
         /// Output file; default: standard output.
         #[arg(long)]
         out: Option<PathBuf>,
+    },
+}
+
+#[derive(Subcommand)]
+enum ModelCommand {
+    /// Write a copy of a model with another accept score (the score the robot acts on),
+    /// keeping its weights and training log; choose it on held-out views with
+    /// `ajar detect-eval`, never on the images you report.
+    SetAcceptScore {
+        /// The model (weights file).
+        #[arg(long)]
+        model: PathBuf,
+        /// The new accept score, above the model's score_threshold and at most 1.
+        #[arg(long)]
+        score: f32,
+        /// Where to write the copy (may be --model itself).
+        #[arg(long)]
+        out: PathBuf,
     },
 }
 
@@ -465,6 +486,17 @@ fn main() -> ExitCode {
             frames,
             model,
         }) => perceive::bench_perceive(frames, json, model.as_deref()),
+        Command::Model(ModelCommand::SetAcceptScore { model, score, out }) => {
+            ajar_detector::weights::set_accept_score(&model, &out, score)
+                .map(|config| {
+                    format!(
+                        "wrote {} with accept_score {:.2}\n",
+                        out.display(),
+                        config.accept_score
+                    )
+                })
+                .map_err(anyhow::Error::from)
+        }
         Command::DetectEval {
             data,
             model,

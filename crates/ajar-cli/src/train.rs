@@ -105,29 +105,22 @@ pub fn train(args: &TrainArgs) -> Result<String> {
     let bar = crate::progress_bar(settings.steps, "steps")?;
     let started = std::time::Instant::now();
     let mut recent: Vec<f32> = Vec::new();
-    let log = ajar_detector::train::train(
-        &data,
-        &args.out,
-        config,
-        &settings,
-        start,
-        |step| {
-            bar.set_position(step.step as u64);
-            recent.push(step.loss.total());
-            if recent.len() > 50 {
-                recent.remove(0);
-            }
-            let mean = recent.iter().sum::<f32>() / recent.len() as f32;
-            bar.set_message(format!(" loss {mean:.3} ({:.2} s/step)", step.seconds));
-            // Without a terminal (nohup, CI) the bar is hidden: log a line now and then.
-            if bar.is_hidden() && step.step % 50 == 0 {
-                eprintln!(
-                    "step {}/{}: loss {mean:.3} (mean of 50), lr {:.2e}, {:.2} s/step",
-                    step.step, settings.steps, step.learning_rate, step.seconds
-                );
-            }
-        },
-    )
+    let log = ajar_detector::train::train(&data, &args.out, config, &settings, start, |step| {
+        bar.set_position(step.step as u64);
+        recent.push(step.loss.total());
+        if recent.len() > 50 {
+            recent.remove(0);
+        }
+        let mean = recent.iter().sum::<f32>() / recent.len() as f32;
+        bar.set_message(format!(" loss {mean:.3} ({:.2} s/step)", step.seconds));
+        // Without a terminal (nohup, CI) the bar is hidden: log a line now and then.
+        if bar.is_hidden() && step.step % 50 == 0 {
+            eprintln!(
+                "step {}/{}: loss {mean:.3} (mean of 50), lr {:.2e}, {:.2} s/step",
+                step.step, settings.steps, step.learning_rate, step.seconds
+            );
+        }
+    })
     .with_context(|| format!("training on {}", args.data.join(", ")))?;
     bar.finish_and_clear();
     let log_path = beside(&args.out, ".train.json");

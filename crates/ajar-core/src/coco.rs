@@ -84,7 +84,8 @@ pub struct CocoInfo {
 pub struct CocoImage {
     /// Unique id.
     pub id: u64,
-    /// Colour PNG, relative to the dataset folder.
+    /// Colour image (PNG or JPEG), relative to the dataset folder or absolute (an imported
+    /// dataset refers to the photos where they lie).
     pub file_name: String,
     /// Upright width (px).
     pub width: usize,
@@ -154,7 +155,9 @@ pub struct CocoAnnotation {
 impl CocoAnnotation {
     /// The articulation type, for categories 1-3.
     pub fn kind(&self) -> Option<ArticulationKind> {
-        CATEGORIES.get((self.category_id as usize).wrapping_sub(1)).copied()
+        CATEGORIES
+            .get((self.category_id as usize).wrapping_sub(1))
+            .copied()
     }
 
     /// Whether this marks a front (of known or unknown type), not a hard negative.

@@ -39,13 +39,25 @@ fn main() {
             let rois: Vec<(usize, [f32; 4])> = (0..128)
                 .map(|i| (i % 2, [10.0 + i as f32, 20.0, 100.0 + i as f32, 150.0]))
                 .collect();
-            let pooled = roi_align_levels(&p.levels[..pooled_levels], &strides[..pooled_levels], &rois, 7, &device);
+            let pooled = roi_align_levels(
+                &p.levels[..pooled_levels],
+                &strides[..pooled_levels],
+                &rois,
+                7,
+                &device,
+            );
             let (c, _, _) = net.box_head(pooled);
             let s3 = s2.clone() + c.sum();
             let _ = s3.clone().into_data();
             let t_box = t.elapsed();
             let t = Instant::now();
-            let pooled = roi_align_levels(&p.levels[..pooled_levels], &strides[..pooled_levels], &rois[..16], 14, &device);
+            let pooled = roi_align_levels(
+                &p.levels[..pooled_levels],
+                &strides[..pooled_levels],
+                &rois[..16],
+                14,
+                &device,
+            );
             let m = net.mask_head(pooled.clone());
             let k = net.keypoint_head(pooled);
             let s4 = s3 + m.sum() + k.sum();

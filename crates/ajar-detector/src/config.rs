@@ -296,7 +296,10 @@ mod tests {
         let config = DetectorConfig::parse_stored(&value.to_string(), "old.json").unwrap();
         assert_eq!(config, DetectorConfig::resnet());
         assert_eq!(config.strides(), vec![8.0, 16.0, 32.0, 64.0]);
-        assert_eq!(DetectorConfig::default().strides(), vec![4.0, 8.0, 16.0, 32.0, 64.0]);
+        assert_eq!(
+            DetectorConfig::default().strides(),
+            vec![4.0, 8.0, 16.0, 32.0, 64.0]
+        );
         let partial = DetectorConfig::parse("norm_groups = 4", "c.toml").unwrap();
         assert_eq!(partial.backbone, Backbone::MobilenetV2);
         let err = DetectorConfig::parse("anchor_sizes = [32.0]", "c.toml").unwrap_err();

@@ -59,7 +59,6 @@ fn sorted_box(a: [f32; 2], c: [f32; 2]) -> [f32; 4] {
     ]
 }
 
-
 /// Rounds up to a multiple of 32.
 pub fn canvas_side(v: usize) -> usize {
     v.div_ceil(32) * 32

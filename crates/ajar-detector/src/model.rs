@@ -501,9 +501,8 @@ impl Detector {
             .clamp_min(1e-12)
             .log();
         let column = |v: Vec<f32>| Tensor::<2>::from_data(TensorData::new(v, [n, 1]), device);
-        let class = -(log_p.gather(1, label_tensor) * column(known)
-            + log_front * column(unknown))
-        .mean();
+        let class =
+            -(log_p.gather(1, label_tensor) * column(known) + log_front * column(unknown)).mean();
         let mut box_index = Vec::new();
         let mut box_target = Vec::new();
         let mut orientation_index = Vec::new();

@@ -169,12 +169,15 @@ fn orientation_label(o: HandleOrientation) -> usize {
     }
 }
 
-/// Reads one image and its instances and lays them on the canvas, augmented or not.
+/// Reads one image and its instances and lays them on the canvas, augmented or not. With
+/// `canvas` given (the batch's, set by its first image) the image is scaled to fit inside it,
+/// so images of other sizes and shapes share one batch.
 fn sample(
     entry: &Entry,
     detector: &Detector,
     augment: bool,
     rng: &mut impl Rng,
+    canvas: Option<(usize, usize)>,
 ) -> Result<TrainSample> {
     let (w, h, rgb) = read_image_rgb8(&entry.rgb)?;
     if (w, h) != (entry.width, entry.height) {
@@ -186,7 +189,14 @@ fn sample(
             ),
         ));
     }
-    let (base, canvas) = detector.view_for(w, h);
+    let (mut base, own_canvas) = detector.view_for(w, h);
+    let canvas = match canvas {
+        Some(c) => {
+            base.scale = (c.0 as f32 / w as f32).min(c.1 as f32 / h as f32);
+            c
+        }
+        None => own_canvas,
+    };
     let mut view = base;
     let mut colour = ColourJitter::default();
     if augment {
@@ -235,7 +245,10 @@ fn sample(
             continue;
         }
         if !a.is_front() {
-            return Err(Error::invalid(&at, format!("category {} unknown", a.category_id)));
+            return Err(Error::invalid(
+                &at,
+                format!("category {} unknown", a.category_id),
+            ));
         }
         // 0 drawer, 1 left-hinged, 2 right-hinged; a mirror swaps the hinge sides.
         let class = a
@@ -285,7 +298,7 @@ pub fn dataset_samples(
     entries(dir, &dataset)?
         .iter()
         .take(n)
-        .map(|e| sample(e, detector, augment, &mut rng))
+        .map(|e| sample(e, detector, augment, &mut rng, None))
         .collect()
 }
 
@@ -415,7 +428,14 @@ pub fn train(
                 pick -= weight;
             }
             let entry = &set[rng.random_range(0..set.len())];
-            batch.push(sample(entry, &detector, settings.augment, &mut rng)?);
+            let canvas = batch.first().map(|s: &TrainSample| s.canvas);
+            batch.push(sample(
+                entry,
+                &detector,
+                settings.augment,
+                &mut rng,
+                canvas,
+            )?);
         }
         let (loss, parts) = detector.losses(&batch, &device, &mut rng);
         if !parts.total().is_finite() {

@@ -194,7 +194,10 @@ pub fn load_mobilenet_v2<M: burn::module::Module>(
         }
     }
     let mut store = SafetensorsStore::from_bytes(Some(bytes))
-        .with_key_remapping(r"^stem\.(weight|bias)$", format!("{trunk_prefix}stem.conv.$1"))
+        .with_key_remapping(
+            r"^stem\.(weight|bias)$",
+            format!("{trunk_prefix}stem.conv.$1"),
+        )
         .with_key_remapping(
             r"^blocks\.(\d+)\.dw\.(weight|bias)$",
             format!("{trunk_prefix}blocks.$1.dw.conv.$2"),
@@ -222,4 +225,36 @@ pub fn load_mobilenet_v2<M: burn::module::Module>(
         )));
     }
     Ok(result.applied.len())
+}
+
+/// Copies the model at `path` to `out` with its `accept_score` (the score the robot acts on)
+/// set to `score`, keeping every tensor and the rest of the metadata (the training log).
+/// Choose the score on held-out views (`ajar detect-eval` suggests one), never on the images
+/// the model is then reported on.
+pub fn set_accept_score(path: &Path, out: &Path, score: f32) -> Result<DetectorConfig> {
+    if !(0.0..=1.0).contains(&score) {
+        return Err(Error::invalid(
+            "accept score",
+            format!("{score} is outside [0, 1]"),
+        ));
+    }
+    let source = path.display().to_string();
+    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+    let header = read_header(&bytes, &source)?;
+    let mut detector = load_bytes(bytes, &source, &Device::flex())?;
+    if score <= detector.config.score_threshold {
+        return Err(Error::invalid(
+            "accept score",
+            format!(
+                "{score} is not above the model's score_threshold {}: nothing below that is detected",
+                detector.config.score_threshold
+            ),
+        ));
+    }
+    detector.config.accept_score = score;
+    let mut metadata = header.metadata;
+    metadata.remove("ajar_format");
+    metadata.remove("ajar_config");
+    save(&detector, out, &metadata)?;
+    Ok(detector.config)
 }

@@ -21,7 +21,7 @@ fn tiny() -> DetectorConfig {
         mask_head_channels: 8,
         mask_head_convs: 1,
         rois_per_image: 32,
-        ..DetectorConfig::default()
+        ..DetectorConfig::resnet()
     }
 }
 
@@ -64,6 +64,75 @@ fn training_steps_reduce_the_loss_on_a_tiny_batch() {
     let _ = std::fs::remove_dir_all(&data);
 }
 
+/// Rewrites a rendered dataset as a real photo with boxes gives it: fronts of unknown type,
+/// no masks, truth, orientation, seed or depth, and a hard negative on the first image.
+fn as_box_only_photos(dir: &Path) {
+    use ajar_core::coco::{self, CocoDataset, FRONT_OF_UNKNOWN_TYPE, NOT_A_FRONT};
+    let path = dir.join("annotations.json");
+    let mut dataset: CocoDataset =
+        serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    for a in &mut dataset.annotations {
+        a.category_id = FRONT_OF_UNKNOWN_TYPE;
+        a.segmentation = None;
+        a.area = a.bbox[2] * a.bbox[3];
+        a.truth = None;
+        a.front = None;
+        a.handle_orientation = None;
+    }
+    for image in &mut dataset.images {
+        (image.seed, image.depth_file, image.intrinsics) = (None, None, None);
+    }
+    let mut negative = dataset.annotations[0].clone();
+    negative.id = 999_999;
+    negative.image_id = dataset.images[0].id;
+    negative.category_id = NOT_A_FRONT;
+    negative.bbox = [5.0, 5.0, 60.0, 150.0];
+    negative.area = 9000.0;
+    negative.keypoints = [0.0; 3];
+    negative.num_keypoints = 0;
+    dataset.annotations.push(negative);
+    dataset.categories.extend(coco::extra_categories());
+    coco::validate(&dataset, "box-only").unwrap();
+    std::fs::write(&path, serde_json::to_string(&dataset).unwrap()).unwrap();
+}
+
+#[test]
+fn box_only_fronts_of_unknown_type_train_only_what_they_have() {
+    let data = rendered_dataset("boxes", 2, 40);
+    as_box_only_photos(&data);
+    let device = Device::flex().autodiff();
+    device.seed(3);
+    let mut detector = Detector::new(tiny(), &device);
+    let batch = dataset_samples(&data, &detector, 2, false, 0).unwrap();
+    assert_eq!(
+        batch[0].negatives.len(),
+        1,
+        "the hard negative is kept as such"
+    );
+    let instances: Vec<_> = batch.iter().flat_map(|s| &s.instances).collect();
+    assert!(!instances.is_empty());
+    assert!(instances
+        .iter()
+        .all(|i| i.class.is_none() && i.mask.is_none() && i.orientation.is_none()));
+    let mut optimizer = AdamWConfig::new().init();
+    let mut first = None;
+    let mut last = f32::NAN;
+    for step in 0..20 {
+        let mut rng = <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(9);
+        let (loss, parts) = detector.losses(&batch, &device, &mut rng);
+        assert!(parts.total().is_finite(), "step {step}: {parts:?}");
+        // Nothing to learn a mask or an orientation from: those parts stay exactly zero.
+        assert_eq!((parts.mask, parts.orientation), (0.0, 0.0), "{parts:?}");
+        first.get_or_insert(parts.class + parts.rpn_class);
+        last = parts.class + parts.rpn_class;
+        let grads = GradientsParams::from_grads(loss.backward(), &detector.network);
+        detector.network = optimizer.step(2e-3, detector.network, grads);
+    }
+    let first = first.unwrap();
+    assert!(last < 0.8 * first, "front-or-not loss {first} -> {last}");
+    let _ = std::fs::remove_dir_all(&data);
+}
+
 fn saved_tiny(dir: &Path) -> (PathBuf, Detector, Device) {
     let device = Device::flex();
     device.seed(5);
@@ -92,6 +161,38 @@ fn weights_round_trip_and_inference_is_deterministic() {
     let c = loaded.detect(&rgb, h, w, &device);
     assert_eq!(a, b);
     assert_eq!(a, c);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn the_accept_score_is_rewritten_and_nothing_else() {
+    let dir = temp_dir("accept");
+    let (path, detector, device) = saved_tiny(&dir);
+    let out = dir.join("accept.safetensors");
+    let config = weights::set_accept_score(&path, &out, 0.55).unwrap();
+    assert_eq!(config.accept_score, 0.55);
+    let loaded = weights::load(&out, &device).unwrap();
+    assert_eq!(
+        loaded.config,
+        DetectorConfig {
+            accept_score: 0.55,
+            ..detector.config.clone()
+        }
+    );
+    let view = ajar_sim::dataset::dataset_view(41).unwrap();
+    let (w, h) = (
+        view.intrinsics.width as usize,
+        view.intrinsics.height as usize,
+    );
+    let rgb = ajar_image::upright(&view.rgb, w, h, 3);
+    assert_eq!(
+        detector.detect(&rgb, h, w, &device),
+        loaded.detect(&rgb, h, w, &device)
+    );
+    for bad in [0.1, 1.5, f32::NAN] {
+        let err = weights::set_accept_score(&path, &out, bad).unwrap_err();
+        assert!(err.to_string().contains("accept score"), "{err}");
+    }
     let _ = std::fs::remove_dir_all(&dir);
 }
 

@@ -10,8 +10,11 @@ use ajar_detector::weights::load_mobilenet_v2;
 use burn::tensor::{Device, Tensor, TensorData};
 
 fn pretrained_dir() -> Option<PathBuf> {
-    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/pretrained/mobilenetv2");
-    dir.join("testvec_mnv2_cat.safetensors").is_file().then_some(dir)
+    let dir =
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/pretrained/mobilenetv2");
+    dir.join("testvec_mnv2_cat.safetensors")
+        .is_file()
+        .then_some(dir)
 }
 
 fn tensor(vectors: &safetensors::SafeTensors, name: &str) -> (Vec<f32>, Vec<usize>) {
@@ -34,7 +37,7 @@ fn max_abs_diff(got: Vec<f32>, want: &[f32]) -> f32 {
 }
 
 fn values<const D: usize>(t: Tensor<D>) -> Vec<f32> {
-    t.into_data().convert::<f32>().to_vec::<f32>().unwrap()
+    t.into_data().convert::<f32>().try_to_vec::<f32>().unwrap()
 }
 
 #[test]
@@ -89,10 +92,18 @@ fn trunk_head_and_logits_match_the_published_network() {
 fn a_file_that_is_not_mobilenet_is_refused_by_name() {
     let device = Device::flex();
     let mut net = MobileNetV2Classifier::new(&device);
-    let shipped = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../models/ajar-detector.safetensors");
+    let shipped =
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../models/ajar-detector.safetensors");
     let err = load_mobilenet_v2(&mut net, &shipped, "trunk.").unwrap_err();
-    assert!(err.to_string().contains("not the published MobileNetV2"), "{err}");
-    let err = load_mobilenet_v2(&mut net, &shipped.with_file_name("missing.safetensors"), "trunk.")
-        .unwrap_err();
+    assert!(
+        err.to_string().contains("not the published MobileNetV2"),
+        "{err}"
+    );
+    let err = load_mobilenet_v2(
+        &mut net,
+        &shipped.with_file_name("missing.safetensors"),
+        "trunk.",
+    )
+    .unwrap_err();
     assert!(err.to_string().contains("missing.safetensors"), "{err}");
 }

@@ -1,7 +1,7 @@
 //! PNG files: 8-bit RGB colour and 16-bit grey depth (millimetres), with errors naming the file.
 
 use std::fs::File;
-use std::io::{BufReader, BufWriter};
+use std::io::BufWriter;
 use std::path::Path;
 
 use ajar_core::{Error, Result};
@@ -86,22 +86,10 @@ pub fn write_png_gray16(path: &Path, width: usize, height: usize, values: &[u16]
     )
 }
 
+/// The PNG at `path`, decoded as stored (sizes over `MAX_SIDE` refused before decoding).
 fn read(path: &Path) -> Result<(png::OutputInfo, Vec<u8>)> {
-    let name = path.display().to_string();
-    let file = File::open(path).map_err(|e| Error::io(path, e))?;
-    let decoder = png::Decoder::new(BufReader::new(file));
-    let mut reader = decoder
-        .read_info()
-        .map_err(|e| Error::invalid(&name, format!("not a readable PNG: {e}")))?;
-    let size = reader
-        .output_buffer_size()
-        .ok_or_else(|| Error::invalid(&name, "PNG too large"))?;
-    let mut buf = vec![0; size];
-    let info = reader
-        .next_frame(&mut buf)
-        .map_err(|e| Error::invalid(&name, format!("truncated or corrupt PNG: {e}")))?;
-    buf.truncate(info.buffer_size());
-    Ok((info, buf))
+    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+    crate::read::decode_png(path, &bytes, png::Transformations::IDENTITY)
 }
 
 /// Reads an 8-bit RGB (or RGBA, alpha dropped) PNG as (width, height, row-major RGB8).

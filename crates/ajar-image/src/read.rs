@@ -93,15 +93,21 @@ fn png_size(path: &Path, bytes: &[u8]) -> Result<(usize, usize)> {
     }
 }
 
-fn read_png(path: &Path, bytes: &[u8]) -> Result<(usize, usize, Vec<u8>)> {
+/// Decodes a PNG held in `bytes` with `transformations`, refusing one over [`MAX_SIDE`] on a
+/// side from its header before allocating anything: every PNG this crate reads comes here.
+pub(crate) fn decode_png(
+    path: &Path,
+    bytes: &[u8],
+    transformations: png::Transformations,
+) -> Result<(png::OutputInfo, Vec<u8>)> {
     let name = path.display().to_string();
     let (w, h) = png_size(path, bytes)?;
     check_size(path, w, h)?;
     let mut decoder = png::Decoder::new(std::io::Cursor::new(bytes));
-    decoder.set_transformations(png::Transformations::EXPAND | png::Transformations::STRIP_16);
-    // Room for the largest image allowed, as RGBA.
+    decoder.set_transformations(transformations);
+    // Room for the largest image allowed, as 16-bit RGBA.
     decoder.set_limits(png::Limits {
-        bytes: 4 * MAX_SIDE * MAX_SIDE,
+        bytes: 8 * MAX_SIDE * MAX_SIDE,
     });
     let mut reader = decoder
         .read_info()
@@ -114,6 +120,17 @@ fn read_png(path: &Path, bytes: &[u8]) -> Result<(usize, usize, Vec<u8>)> {
         .next_frame(&mut buf)
         .map_err(|e| Error::invalid(&name, format!("truncated or corrupt PNG: {e}")))?;
     buf.truncate(info.buffer_size());
+    Ok((info, buf))
+}
+
+fn read_png(path: &Path, bytes: &[u8]) -> Result<(usize, usize, Vec<u8>)> {
+    let name = path.display().to_string();
+    let (info, buf) = decode_png(
+        path,
+        bytes,
+        png::Transformations::EXPAND | png::Transformations::STRIP_16,
+    )?;
+    let (w, h) = (info.width as usize, info.height as usize);
     let rgb = match info.color_type {
         png::ColorType::Rgb => buf,
         png::ColorType::Rgba => buf

@@ -10,8 +10,9 @@
 //!   (mask AP, the matched pairs, the accepted figures): "mask AP" on a box-only dataset is box
 //!   AP of the predicted masks' instances against the labelled boxes, matched by the boxes.
 //! - Truth of unknown type (`kind: None`, the `front` category) counts only toward class-agnostic
-//!   figures: [`AgnosticFigures`], the pairs' keypoint and orientation figures (not type
-//!   accuracy), recall and precision at the accepted score. In the per-class AP a detection that
+//!   figures: [`AgnosticFigures`] (AP, and the matched pairs' keypoint and orientation figures;
+//!   the per-class and overall [`Figures`] leave it out), recall, precision and the target at
+//!   the accepted score. In the per-class AP a detection that
 //!   matches no truth of its class but overlaps a front of unknown type by IoU >= 0.5 is
 //!   ignored (neither hit nor false), as COCO ignores detections on "ignore" regions.
 //! - A truth keypoint of `None` (no handle labelled) leaves the pair out of the keypoint
@@ -198,6 +199,11 @@ pub struct AgnosticFigures {
     pub mask_ap50: f64,
     /// Box AP at IoU 0.5.
     pub box_ap50: f64,
+    /// Median handle keypoint error of matched pairs whose truth has a handle (px).
+    pub keypoint_median_px: Option<f64>,
+    /// Fraction of matched pairs with the right handle orientation, of those whose truth has
+    /// one labelled.
+    pub orientation_accuracy: Option<f64>,
 }
 
 /// One class at the accepted score.
@@ -247,6 +253,35 @@ pub struct AcceptedFigures {
     pub target_ok: Option<f64>,
     /// By true class (`drawer`, `left_hinged`, `right_hinged`, `front`).
     pub per_class: BTreeMap<String, AcceptedClass>,
+}
+
+/// Accept scores [`choose_accept_score`] tries.
+pub const ACCEPT_CANDIDATES: [f32; 8] = [0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 0.95];
+
+/// The accept score that serves the robot best on `images` (held-out views, never the set
+/// the figures are reported on): the highest `target_ok`, then the fewest false detections per
+/// negative image, then the higher score. Returns it with the figures at every candidate.
+pub fn choose_accept_score(images: &[ImageResult]) -> (f32, Vec<AcceptedFigures>) {
+    let sweep: Vec<AcceptedFigures> = ACCEPT_CANDIDATES
+        .iter()
+        .map(|&s| evaluate_accepted(images, s))
+        .collect();
+    let key = |f: &AcceptedFigures| {
+        (
+            f.target_ok.unwrap_or(0.0),
+            -f.false_per_negative_image.unwrap_or(0.0),
+            f64::from(f.accept_score),
+        )
+    };
+    let best = sweep
+        .iter()
+        .max_by(|a, b| {
+            key(a)
+                .partial_cmp(&key(b))
+                .unwrap_or(std::cmp::Ordering::Equal)
+        })
+        .map_or(ACCEPT_CANDIDATES[0], |f| f.accept_score);
+    (best, sweep)
 }
 
 /// How near (as a fraction of the image width) the chosen target's handle must be to the
@@ -612,7 +647,8 @@ pub fn evaluate(images: &[ImageResult], accept_score: f32) -> DetectionMetrics {
     let mut pairs: BTreeMap<usize, Vec<Pair>> = BTreeMap::new();
     let mut truths = [0usize; 4];
     let mut detections = [0usize; 4];
-    let (mut unknown_type, mut agnostic_matched) = (0, 0);
+    let mut unknown_type = 0;
+    let mut agnostic_pairs: Vec<Pair> = Vec::new();
     let mut errors = Vec::with_capacity(images.len());
     let mut type_confusion: BTreeMap<String, BTreeMap<String, usize>> = BTreeMap::new();
     let mut orientation_confusion: BTreeMap<String, BTreeMap<String, usize>> = BTreeMap::new();
@@ -673,7 +709,6 @@ pub fn evaluate(images: &[ImageResult], accept_score: f32) -> DetectionMetrics {
                 e.false_positives += 1;
                 continue;
             };
-            agnostic_matched += 1;
             let truth = all[*t];
             let right_type = truth.kind.map(|k| p.kind == Some(k));
             let error = match (p.keypoint, truth.keypoint) {
@@ -698,6 +733,7 @@ pub fn evaluate(images: &[ImageResult], accept_score: f32) -> DetectionMetrics {
             e.wrong_type += usize::from(right_type == Some(false));
             e.keypoint_off += usize::from(error.is_some_and(|d| d > 10.0));
             e.wrong_orientation += usize::from(right_orientation == Some(false));
+            agnostic_pairs.push((right_type, error, right_orientation));
             if let Some(c) = class_of(truth.kind) {
                 pairs
                     .entry(c)
@@ -749,9 +785,17 @@ pub fn evaluate(images: &[ImageResult], accept_score: f32) -> DetectionMetrics {
             truths: truths[3],
             unknown_type,
             detections: detections[3],
-            matched: agnostic_matched,
+            matched: agnostic_pairs.len(),
             mask_ap50: ap(&mask_hits, 3),
             box_ap50: ap(&box_hits, 3),
+            keypoint_median_px: {
+                let errors: Vec<f64> = agnostic_pairs.iter().filter_map(|p| p.1).collect();
+                (!errors.is_empty()).then(|| median(errors))
+            },
+            orientation_accuracy: {
+                let right: Vec<bool> = agnostic_pairs.iter().filter_map(|p| p.2).collect();
+                ratio(right.iter().filter(|&&r| r).count(), right.len())
+            },
         },
         accepted: evaluate_accepted(images, accept_score),
         type_confusion,
@@ -904,6 +948,9 @@ mod tests {
         assert_eq!(m.per_class["drawer"].truths, 1);
         assert!((m.agnostic.mask_ap50 - 1.0).abs() < 1e-12);
         assert_eq!((m.agnostic.truths, m.agnostic.unknown_type), (2, 1));
+        // Only the drawer's pair has a labelled handle and orientation.
+        assert_eq!(m.agnostic.keypoint_median_px, Some(0.0));
+        assert_eq!(m.agnostic.orientation_accuracy, Some(1.0));
         assert_eq!((m.overall.matched, m.agnostic.matched), (1, 2));
         assert_eq!(m.errors[0].false_positives + m.errors[0].missed, 0);
         // The unknown front's pair has no type, keypoint or orientation to judge.
@@ -1046,5 +1093,50 @@ mod tests {
         mask[2 * w + 1] = true;
         mask[3 * w + 2] = true;
         mask
+    }
+
+    #[test]
+    fn the_accept_score_is_chosen_for_the_target_then_the_negatives() {
+        let (w, h) = (100, 100);
+        // A front found at 0.65; on a negative image a false detection at 0.75.
+        let with_front = ImageResult {
+            width: w,
+            height: h,
+            truth: vec![instance(
+                ArticulationKind::Drawer,
+                [40, 40, 60, 60],
+                1.0,
+                w,
+                h,
+            )],
+            predicted: vec![instance(
+                ArticulationKind::Drawer,
+                [40, 40, 60, 60],
+                0.65,
+                w,
+                h,
+            )],
+        };
+        let negative = ImageResult {
+            width: w,
+            height: h,
+            truth: vec![],
+            predicted: vec![instance(
+                ArticulationKind::Drawer,
+                [10, 10, 30, 30],
+                0.75,
+                w,
+                h,
+            )],
+        };
+        let (best, sweep) = choose_accept_score(&[with_front, negative]);
+        assert_eq!(sweep.len(), ACCEPT_CANDIDATES.len());
+        // 0.3-0.6 all find the target; of them none avoids the 0.75 false detection, so the
+        // highest, 0.6, wins the tie.
+        assert_eq!(best, 0.6);
+        let at = |s: f32| sweep.iter().find(|f| f.accept_score == s).unwrap();
+        assert_eq!(at(0.6).target_ok, Some(1.0));
+        assert_eq!(at(0.7).target_ok, Some(0.0));
+        assert_eq!(at(0.8).false_per_negative_image, Some(0.0));
     }
 }
