@@ -4,8 +4,10 @@
 //! articulation type (drawer, left-hinged, right-hinged), a box, an instance mask, the handle
 //! keypoint and the handle orientation ([`model::Detector::detect`]); [`detections`] turns those
 //! into the [`ajar_perception::Detection`]s that lifting consumes. It also trains
-//! ([`train::train`]) on the COCO datasets `ajar dataset` writes, and reads and writes its
-//! weights as safetensors with the config inside ([`weights`]).
+//! ([`train::train`]) on a weighted mix of COCO datasets of ajar's schema (simulated views
+//! from `ajar dataset`, labelled photographs from `ajar dataset import`, partly labelled ones
+//! too), starting its MobileNetV2 trunk ([`mobilenet`]) from the published ImageNet weights, and
+//! reads and writes its weights as safetensors with the config inside ([`weights`]).
 //!
 //! The network code holds no backend type: tensors carry their device, and the CPU backend
 //! (burn's pure-Rust `flex`, multi-threaded) is the default; another burn backend is a Cargo

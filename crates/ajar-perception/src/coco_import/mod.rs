@@ -36,8 +36,12 @@ use ajar_core::coco::{
     self, CocoAnnotation, CocoDataset, CocoImage, CocoInfo, DATASET_VERSION, FRONT_OF_UNKNOWN_TYPE,
     FRONT_OF_UNKNOWN_TYPE_NAME, NOT_A_FRONT, NOT_A_FRONT_NAME,
 };
-use ajar_core::mask::{decode_rle, encode_rle, CocoRle, RleCounts};
+use ajar_core::mask::encode_rle;
+
+mod masks;
 use ajar_core::{ArticulationKind, Error, HandleOrientation, Result};
+pub use masks::rasterise_polygons;
+use masks::segmentation_mask;
 
 /// How far (px) a box or keypoint may overhang the image and still be clipped into it.
 pub const BOX_TOLERANCE_PX: f64 = 2.0;
@@ -223,51 +227,6 @@ struct InAnnotation {
     handle_orientation: Value,
 }
 
-/// Rasterises polygons (`[x0, y0, x1, y1, ...]` each, in pixels, (0, 0) the top-left corner of
-/// the top-left pixel) into a row-major `width` x `height` mask: a pixel is set when its centre
-/// lies inside some polygon by the even-odd rule (edges half-open, so two polygons sharing an
-/// edge do not both take its pixels and a square of side n covers n^2 pixels).
-pub fn rasterise_polygons(polygons: &[Vec<f64>], width: usize, height: usize) -> Vec<bool> {
-    let mut mask = vec![false; width * height];
-    let mut crossings = Vec::new();
-    for poly in polygons {
-        let points: Vec<(f64, f64)> = poly.chunks_exact(2).map(|p| (p[0], p[1])).collect();
-        if points.len() < 3 {
-            continue;
-        }
-        let (lo, hi) = points
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
-                (lo.min(p.1), hi.max(p.1))
-            });
-        let first = (lo - 0.5).ceil().max(0.0) as usize;
-        let last = ((hi - 0.5).floor().max(-1.0) + 1.0).min(height as f64) as usize;
-        for y in first..last {
-            let yc = y as f64 + 0.5;
-            crossings.clear();
-            for (i, &(x0, y0)) in points.iter().enumerate() {
-                let (x1, y1) = points[(i + 1) % points.len()];
-                if (y0 <= yc) != (y1 <= yc) {
-                    crossings.push(x0 + (yc - y0) * (x1 - x0) / (y1 - y0));
-                }
-            }
-            crossings.sort_by(f64::total_cmp);
-            for pair in crossings.chunks_exact(2) {
-                // Pixels whose centre x + 0.5 lies in [a, b).
-                let a = (pair[0] - 0.5).ceil().max(0.0);
-                let b = (pair[1] - 0.5).ceil().min(width as f64);
-                if b > a {
-                    let row = y * width;
-                    for m in &mut mask[row + a as usize..row + b as usize] {
-                        *m = true;
-                    }
-                }
-            }
-        }
-    }
-    mask
-}
-
 fn orientation_from_box(w: f64, h: f64) -> HandleOrientation {
     let aspect = w / h;
     if aspect >= HANDLE_ASPECT {
@@ -285,74 +244,6 @@ fn orientation_name(o: Option<HandleOrientation>) -> &'static str {
         Some(HandleOrientation::Vertical) => "vertical",
         Some(HandleOrientation::Knob) => "knob",
         None => "unknown",
-    }
-}
-
-/// An instance mask from a foreign `segmentation`; `Ok(None)` for box only.
-fn segmentation_mask(
-    value: &Value,
-    width: usize,
-    height: usize,
-    at: &dyn Fn(String) -> Error,
-) -> Result<Option<Vec<bool>>> {
-    match value {
-        Value::Null => Ok(None),
-        Value::Array(items) if items.is_empty() => Ok(None),
-        Value::Array(items) => {
-            // Polygons: a list of lists; a bare list of numbers is one polygon.
-            let polygons: Vec<&Value> = if items.iter().all(Value::is_number) {
-                vec![value]
-            } else {
-                items.iter().collect()
-            };
-            let mut out = Vec::with_capacity(polygons.len());
-            for (p, poly) in polygons.iter().enumerate() {
-                let Some(coords) = poly.as_array() else {
-                    return Err(at(format!(
-                        "segmentation[{p}] is not a list of coordinates"
-                    )));
-                };
-                let coords: Option<Vec<f64>> = coords.iter().map(Value::as_f64).collect();
-                let Some(coords) = coords.filter(|c| c.iter().all(|v| v.is_finite())) else {
-                    return Err(at(format!("segmentation[{p}] holds a non-number")));
-                };
-                if coords.len() % 2 != 0 {
-                    return Err(at(format!(
-                        "segmentation[{p}] has an odd count of coordinates ({})",
-                        coords.len()
-                    )));
-                }
-                if coords.len() < 6 {
-                    return Err(at(format!(
-                        "segmentation[{p}] is a polygon of {} points; a polygon needs at least 3",
-                        coords.len() / 2
-                    )));
-                }
-                out.push(coords);
-            }
-            Ok(Some(rasterise_polygons(&out, width, height)))
-        }
-        Value::Object(_) => {
-            let rle: CocoRle = serde_json::from_value(value.clone())
-                .map_err(|e| at(format!("segmentation is not COCO RLE: {e}")))?;
-            if rle.size != [height, width] {
-                return Err(at(format!(
-                    "segmentation size {:?} is not the image's [{height}, {width}]",
-                    rle.size
-                )));
-            }
-            if let RleCounts::Runs(runs) = &rle.counts {
-                if runs.is_empty() {
-                    return Ok(None);
-                }
-            }
-            decode_rle(&rle, "segmentation")
-                .map(Some)
-                .map_err(|e| at(e.to_string()))
-        }
-        other => Err(at(format!(
-            "segmentation {other} is neither polygons nor RLE"
-        ))),
     }
 }
 
@@ -383,29 +274,15 @@ struct Open {
     bbox: [f64; 4],
 }
 
-/// Reads the COCO file `coco` whose `file_name`s are relative to `images`, and converts it as
-/// described in the module documentation. The result is valid by [`coco::validate`].
-pub fn import_coco(
-    coco: &Path,
-    images: &Path,
+/// Each foreign category's target and the place of the handle among its keypoints.
+fn map_categories(
+    categories: &[InCategory],
     map: &CategoryMap,
-) -> Result<(CocoDataset, ImportSummary)> {
-    let source = coco.display().to_string();
-    let bad = |what: String| Error::invalid(&source, what);
-    let text = std::fs::read_to_string(coco).map_err(|e| Error::io(coco, e))?;
-    let file: InFile =
-        serde_json::from_str(&text).map_err(|e| bad(format!("not COCO instances JSON: {e}")))?;
-    if file.categories.is_empty() {
-        return Err(bad(
-            "no categories: a COCO file names its categories in `categories`".into(),
-        ));
-    }
-    let images_dir = std::fs::canonicalize(images).map_err(|e| Error::io(images, e))?;
-
-    // Categories.
+    bad: &dyn Fn(String) -> Error,
+) -> Result<BTreeMap<u64, (Target, Option<usize>)>> {
     let mut targets: BTreeMap<u64, (Target, Option<usize>)> = BTreeMap::new();
     let mut unknown = Vec::new();
-    for c in &file.categories {
+    for c in categories {
         let Some(target) = map.target(&c.name) else {
             unknown.push(c.name.clone());
             continue;
@@ -429,20 +306,20 @@ pub fn import_coco(
             example.join(",")
         )));
     }
-    let mut summary = ImportSummary {
-        unused_map_entries: map
-            .entries
-            .keys()
-            .filter(|name| !file.categories.iter().any(|c| &c.name == *name))
-            .cloned()
-            .collect(),
-        ..ImportSummary::default()
-    };
+    Ok(targets)
+}
 
-    // Images.
-    let mut out_images = Vec::with_capacity(file.images.len());
+/// The images, checked against their files' headers, and each id's index.
+fn import_images(
+    in_images: &[InImage],
+    images_dir: &Path,
+    images: &Path,
+    source: &str,
+) -> Result<(Vec<CocoImage>, BTreeMap<u64, usize>)> {
+    let bad = |what: String| Error::invalid(source, what);
+    let mut out_images = Vec::with_capacity(in_images.len());
     let mut index_of = BTreeMap::new();
-    for (k, image) in file.images.iter().enumerate() {
+    for (k, image) in in_images.iter().enumerate() {
         let at = |what: String| bad(format!("images[{k}] (id {}): {what}", image.id));
         if index_of.insert(image.id, k).is_some() {
             return Err(at("the id appears twice".into()));
@@ -462,7 +339,7 @@ pub fn import_coco(
                 images.display()
             )));
         }
-        let (w, h) = ajar_image::image_size(&path).map_err(|e| e.within(&source))?;
+        let (w, h) = ajar_image::image_size(&path).map_err(|e| e.within(source))?;
         if (w, h) != (image.width, image.height) {
             return Err(at(format!(
                 "{} is {w}x{h}, but the annotations say {}x{}",
@@ -492,6 +369,148 @@ pub fn import_coco(
             seed: None,
         });
     }
+
+    Ok((out_images, index_of))
+}
+
+/// The handle keypoint `[u, v, visibility]` from a foreign keypoint list (`[0, 0, 0]`: none).
+fn handle_keypoint(
+    values: &[f64],
+    handle_slot: Option<usize>,
+    image: &CocoImage,
+    at: &dyn Fn(String) -> Error,
+) -> Result<[f64; 3]> {
+    let (width, height) = (image.width as f64, image.height as f64);
+    let mut keypoints = [0.0; 3];
+    if !values.is_empty() {
+        if !values.len().is_multiple_of(3) || values.iter().any(|v| !v.is_finite()) {
+            return Err(at(format!(
+                "keypoints {:?} are not [u, v, visibility] triples",
+                values
+            )));
+        }
+        let Some(slot) = handle_slot else {
+            return Err(at(
+                "its category's keypoints have none named \"handle\"".into()
+            ));
+        };
+        let Some(&[u, v, visibility]) = values.get(3 * slot..3 * slot + 3) else {
+            return Err(at(format!(
+                "keypoints {:?} have no triple for the handle (keypoint {slot})",
+                values
+            )));
+        };
+        if visibility > 0.0 {
+            let out = (-u).max(-v).max(u - width).max(v - height);
+            if out > BOX_TOLERANCE_PX || !(visibility == 1.0 || visibility == 2.0) {
+                return Err(at(format!(
+                    "keypoint [{u}, {v}, {visibility}] lies outside the {}x{} image (or its \
+                     visibility is not 0, 1 or 2)",
+                    image.width, image.height
+                )));
+            }
+            // On or just past the border: the last pixel.
+            let u = u.clamp(0.0, width - 0.5);
+            let v = v.clamp(0.0, height - 0.5);
+            keypoints = [u, v, visibility];
+        }
+    }
+    Ok(keypoints)
+}
+
+/// Gives each handle box to the smallest front without a handle that contains its centre.
+fn assign_handles(
+    handle_boxes: &BTreeMap<u64, Vec<[f64; 4]>>,
+    open: &mut BTreeMap<u64, Vec<Open>>,
+    annotations: &mut [CocoAnnotation],
+    summary: &mut ImportSummary,
+) {
+    for (image_id, boxes) in handle_boxes {
+        let fronts = open.entry(*image_id).or_default();
+        for [x, y, w, h] in boxes {
+            let (cx, cy) = (x + w / 2.0, y + h / 2.0);
+            let best = fronts
+                .iter()
+                .enumerate()
+                .filter(|(_, f)| {
+                    let [fx, fy, fw, fh] = f.bbox;
+                    (fx..=fx + fw).contains(&cx) && (fy..=fy + fh).contains(&cy)
+                })
+                .min_by(|a, b| (a.1.bbox[2] * a.1.bbox[3]).total_cmp(&(b.1.bbox[2] * b.1.bbox[3])))
+                .map(|(i, _)| i);
+            let Some(i) = best else {
+                summary.handles_unassigned += 1;
+                continue;
+            };
+            let front = fronts.swap_remove(i);
+            let a = &mut annotations[front.index];
+            a.keypoints = [cx, cy, 2.0];
+            a.num_keypoints = 1;
+            if a.handle_orientation.is_none() {
+                a.handle_orientation = Some(orientation_from_box(*w, *h));
+            }
+            summary.handles_assigned += 1;
+        }
+    }
+}
+
+/// Fills the summary's counts of images, fronts and negatives.
+fn count(annotations: &[CocoAnnotation], images: usize, summary: &mut ImportSummary) {
+    let mut with_fronts = BTreeSet::new();
+    for a in annotations {
+        if a.is_front() {
+            with_fronts.insert(a.image_id);
+            summary.fronts += 1;
+            let name = coco::expected_category_name(a.category_id).unwrap_or("?");
+            *summary
+                .fronts_per_category
+                .entry(name.to_string())
+                .or_default() += 1;
+            summary.fronts_with_mask += usize::from(a.segmentation.is_some());
+            summary.fronts_with_handle += usize::from(a.handle().is_some());
+            *summary
+                .handle_orientations
+                .entry(orientation_name(a.handle_orientation).to_string())
+                .or_default() += 1;
+        } else {
+            summary.negatives += 1;
+        }
+    }
+    summary.images = images;
+    summary.images_without_fronts = images - with_fronts.len();
+}
+
+/// Reads the COCO file `coco` whose `file_name`s are relative to `images`, and converts it as
+/// described in the module documentation. The result is valid by [`coco::validate`].
+pub fn import_coco(
+    coco: &Path,
+    images: &Path,
+    map: &CategoryMap,
+) -> Result<(CocoDataset, ImportSummary)> {
+    let source = coco.display().to_string();
+    let bad = |what: String| Error::invalid(&source, what);
+    let text = std::fs::read_to_string(coco).map_err(|e| Error::io(coco, e))?;
+    let file: InFile =
+        serde_json::from_str(&text).map_err(|e| bad(format!("not COCO instances JSON: {e}")))?;
+    if file.categories.is_empty() {
+        return Err(bad(
+            "no categories: a COCO file names its categories in `categories`".into(),
+        ));
+    }
+    let images_dir = std::fs::canonicalize(images).map_err(|e| Error::io(images, e))?;
+
+    let targets = map_categories(&file.categories, map, &bad)?;
+    let mut summary = ImportSummary {
+        unused_map_entries: map
+            .entries
+            .keys()
+            .filter(|name| !file.categories.iter().any(|c| &c.name == *name))
+            .cloned()
+            .collect(),
+        ..ImportSummary::default()
+    };
+
+    let (out_images, index_of) = import_images(&file.images, &images_dir, images, &source)?;
 
     // Annotations, image by image in input order; handle boxes wait for their image's fronts.
     let mut annotations: Vec<CocoAnnotation> = Vec::new();
@@ -560,41 +579,7 @@ pub fn import_coco(
             }
             other => other,
         };
-        // The handle keypoint.
-        let mut keypoints = [0.0; 3];
-        if !a.keypoints.is_empty() {
-            if a.keypoints.len() % 3 != 0 || a.keypoints.iter().any(|v| !v.is_finite()) {
-                return Err(at(format!(
-                    "keypoints {:?} are not [u, v, visibility] triples",
-                    a.keypoints
-                )));
-            }
-            let Some(slot) = handle_slot else {
-                return Err(at(
-                    "its category's keypoints have none named \"handle\"".into()
-                ));
-            };
-            let Some(&[u, v, visibility]) = a.keypoints.get(3 * slot..3 * slot + 3) else {
-                return Err(at(format!(
-                    "keypoints {:?} have no triple for the handle (keypoint {slot})",
-                    a.keypoints
-                )));
-            };
-            if visibility > 0.0 {
-                let out = (-u).max(-v).max(u - width).max(v - height);
-                if out > BOX_TOLERANCE_PX || !(visibility == 1.0 || visibility == 2.0) {
-                    return Err(at(format!(
-                        "keypoint [{u}, {v}, {visibility}] lies outside the {}x{} image (or its \
-                         visibility is not 0, 1 or 2)",
-                        image.width, image.height
-                    )));
-                }
-                // On or just past the border: the last pixel.
-                let u = u.clamp(0.0, width - 0.5);
-                let v = v.clamp(0.0, height - 0.5);
-                keypoints = [u, v, visibility];
-            }
-        }
+        let mut keypoints = handle_keypoint(&a.keypoints, handle_slot, image, &at)?;
         let orientation = match &a.attributes {
             Value::Object(attributes) => attributes.get("handle_orientation"),
             _ => None,
@@ -635,34 +620,7 @@ pub fn import_coco(
         });
     }
 
-    // Handle boxes to the smallest front without a handle that contains their centre.
-    for (image_id, boxes) in &handle_boxes {
-        let fronts = open.entry(*image_id).or_default();
-        for [x, y, w, h] in boxes {
-            let (cx, cy) = (x + w / 2.0, y + h / 2.0);
-            let best = fronts
-                .iter()
-                .enumerate()
-                .filter(|(_, f)| {
-                    let [fx, fy, fw, fh] = f.bbox;
-                    (fx..=fx + fw).contains(&cx) && (fy..=fy + fh).contains(&cy)
-                })
-                .min_by(|a, b| (a.1.bbox[2] * a.1.bbox[3]).total_cmp(&(b.1.bbox[2] * b.1.bbox[3])))
-                .map(|(i, _)| i);
-            let Some(i) = best else {
-                summary.handles_unassigned += 1;
-                continue;
-            };
-            let front = fronts.swap_remove(i);
-            let a = &mut annotations[front.index];
-            a.keypoints = [cx, cy, 2.0];
-            a.num_keypoints = 1;
-            if a.handle_orientation.is_none() {
-                a.handle_orientation = Some(orientation_from_box(*w, *h));
-            }
-            summary.handles_assigned += 1;
-        }
-    }
+    assign_handles(&handle_boxes, &mut open, &mut annotations, &mut summary);
 
     // Categories used, in id order.
     let used: BTreeSet<u32> = annotations.iter().map(|a| a.category_id).collect();
@@ -672,28 +630,7 @@ pub fn import_coco(
         .filter(|c| used.contains(&c.id))
         .collect();
 
-    let mut with_fronts = BTreeSet::new();
-    for a in &annotations {
-        if a.is_front() {
-            with_fronts.insert(a.image_id);
-            summary.fronts += 1;
-            let name = coco::expected_category_name(a.category_id).unwrap_or("?");
-            *summary
-                .fronts_per_category
-                .entry(name.to_string())
-                .or_default() += 1;
-            summary.fronts_with_mask += usize::from(a.segmentation.is_some());
-            summary.fronts_with_handle += usize::from(a.handle().is_some());
-            *summary
-                .handle_orientations
-                .entry(orientation_name(a.handle_orientation).to_string())
-                .or_default() += 1;
-        } else {
-            summary.negatives += 1;
-        }
-    }
-    summary.images = out_images.len();
-    summary.images_without_fronts = out_images.len() - with_fronts.len();
+    count(&annotations, out_images.len(), &mut summary);
     let dataset = CocoDataset {
         info: CocoInfo {
             version: DATASET_VERSION.to_string(),
@@ -723,31 +660,6 @@ pub fn write_dataset(dir: &Path, dataset: &CocoDataset) -> Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn area(mask: &[bool]) -> usize {
-        mask.iter().filter(|&&m| m).count()
-    }
-
-    #[test]
-    fn polygons_rasterise_at_pixel_centres() {
-        // An axis-aligned 10 x 10 square covers exactly 100 pixels, those of [10, 20)^2.
-        let square = vec![10.0, 10.0, 20.0, 10.0, 20.0, 20.0, 10.0, 20.0];
-        let m = rasterise_polygons(std::slice::from_ref(&square), 32, 24);
-        assert_eq!(area(&m), 100);
-        assert!(m[10 * 32 + 10] && m[19 * 32 + 19] && !m[20 * 32 + 20] && !m[9 * 32 + 10]);
-        // The right triangle (0, 0), (10, 0), (0, 10): centres with x + y < 10, i + j <= 8,
-        // 1 + 2 + ... + 9 = 45 pixels (the hypotenuse's own centres are outside, half-open).
-        let m = rasterise_polygons(&[vec![0.0, 0.0, 10.0, 0.0, 0.0, 10.0]], 16, 16);
-        assert_eq!(area(&m), 45);
-        assert!(m[8] && !m[9] && m[8 * 16]);
-        // Two polygons of one instance join; one hanging off the image is clipped to it.
-        let off = vec![28.0, -5.0, 40.0, -5.0, 40.0, 2.0, 28.0, 2.0];
-        let m = rasterise_polygons(&[square, off], 32, 24);
-        assert_eq!(area(&m), 100 + 4 * 2);
-        // A bow tie's crossing parts both count (even-odd over the outline).
-        let bow = vec![0.0, 0.0, 4.0, 4.0, 4.0, 0.0, 0.0, 4.0];
-        assert_eq!(area(&rasterise_polygons(&[bow], 8, 8)), 8);
-    }
 
     #[test]
     fn handle_box_shapes_give_orientations() {
