@@ -245,6 +245,18 @@ fn overlay(rgb: &[u8], w: usize, h: usize, r: &ImageResult, title: &str) -> RgbI
     img
 }
 
+/// A detection of an image `width` pixels wide as the metrics read it.
+fn predicted_instance(r: &ajar_detector::RawDetection, width: usize) -> Instance {
+    Instance {
+        kind: Some(kind_of(r.class)),
+        bbox: r.bbox,
+        mask: Some(BoxMask::from_full(&r.mask, width)),
+        keypoint: Some(r.keypoint),
+        orientation: orientation_of(&r.orientation),
+        score: r.score,
+    }
+}
+
 /// Runs `ajar detect-eval`.
 pub fn detect_eval(
     data: &Path,
@@ -286,17 +298,7 @@ pub fn detect_eval(
         let began = Instant::now();
         let raw = detector.detect(&rgb, w, h, &device);
         times.push(began.elapsed().as_secs_f64() * 1e3);
-        let predicted = raw
-            .into_iter()
-            .map(|r| Instance {
-                kind: Some(kind_of(r.class)),
-                bbox: r.bbox,
-                mask: Some(BoxMask::from_full(&r.mask, w)),
-                keypoint: Some(r.keypoint),
-                orientation: orientation_of(&r.orientation),
-                score: r.score,
-            })
-            .collect();
+        let predicted = raw.iter().map(|r| predicted_instance(r, w)).collect();
         results.push(ImageResult {
             width: w,
             height: h,
@@ -407,17 +409,7 @@ mod tests {
         }
         for n in [1, 3, 8, 40] {
             let raw = &raw[..n];
-            let instances: Vec<Instance> = raw
-                .iter()
-                .map(|r| Instance {
-                    kind: Some(kind_of(r.class)),
-                    bbox: r.bbox,
-                    mask: Some(BoxMask::from_full(&r.mask, w)),
-                    keypoint: Some(r.keypoint),
-                    orientation: orientation_of(&r.orientation),
-                    score: r.score,
-                })
-                .collect();
+            let instances: Vec<Instance> = raw.iter().map(|r| predicted_instance(r, w)).collect();
             for score in [0.0, 0.3, 0.7] {
                 let robot: Vec<[f64; 2]> = accept(raw, w, h, score)
                     .iter()
