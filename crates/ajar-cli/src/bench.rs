@@ -1,51 +1,115 @@
-//! `ajar bench ...`: speed figures measured on this machine.
+//! `ajar bench ...`: speed (and, for lifting and planning, accuracy) figures measured on this
+//! machine. The planning and lifting benchmarks themselves live with what they measure
+//! (`ajar_planning::benchset`, `ajar_perception::bench` on `ajar_eval`'s simulated views).
 
+use std::collections::BTreeMap;
 use std::hint::black_box;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::Result;
-use rand::rngs::StdRng;
-use rand::{Rng, SeedableRng};
 use serde::Serialize;
 
-use ajar_core::BasePose;
-use ajar_robot::{Configuration, StretchModel};
+use ajar_perception::{lift_plane_quad, LiftSettings};
+use ajar_planning::Solver;
+use ajar_planning::SolverFigures;
+use ajar_robot::StretchModel;
 
-/// Median over `samples` batches of the per-call time (µs) of `f(i)`.
-pub fn median_us(samples: usize, batch: usize, mut f: impl FnMut(usize)) -> f64 {
-    let mut times: Vec<f64> = (0..samples)
-        .map(|s| {
-            let start = Instant::now();
-            for k in 0..batch {
-                f(s * batch + k);
-            }
-            start.elapsed().as_secs_f64() * 1e6 / batch as f64
-        })
-        .collect();
-    times.sort_by(f64::total_cmp);
-    times[times.len() / 2]
+use crate::common::load_detector;
+
+/// What `ajar bench` was asked.
+#[derive(clap::Args)]
+pub(crate) struct BenchArgs {
+    #[command(subcommand)]
+    command: BenchCommand,
 }
 
-fn random_inputs(model: &StretchModel, n: usize) -> Vec<(BasePose, Configuration)> {
-    let mut rng = StdRng::seed_from_u64(7);
-    (0..n)
-        .map(|_| {
-            let mut q = Configuration::default();
-            for info in model.joints().iter().filter(|i| i.present) {
-                q.set(
-                    info.joint,
-                    rng.random_range(info.limits.lower..=info.limits.upper),
-                );
-            }
-            let base = BasePose::new(
-                rng.random_range(-2.0..2.0),
-                rng.random_range(-2.0..2.0),
-                rng.random_range(-3.1..3.1),
-            );
-            (base, q)
-        })
-        .collect()
+#[derive(clap::Subcommand)]
+enum BenchCommand {
+    /// Frames per second of a 640x480 RGB-D render of a kitchen.
+    Sim {
+        /// Print one JSON object.
+        #[arg(long)]
+        json: bool,
+        /// Frames to time.
+        #[arg(long, default_value_t = 60)]
+        frames: usize,
+    },
+    /// Median time of the detector plus lifting on 640x480 simulated frames.
+    Perceive {
+        /// Print one JSON object.
+        #[arg(long)]
+        json: bool,
+        /// Frames to time.
+        #[arg(long, default_value_t = 30)]
+        frames: usize,
+        /// Weights file; default: the shipped model.
+        #[arg(long)]
+        model: Option<PathBuf>,
+    },
+    /// Accuracy of lifting (ours and the authors') on simulated views, and its speed.
+    Lift {
+        /// Number of views.
+        #[arg(long, default_value_t = 500)]
+        n: usize,
+        /// Print one JSON object.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Success rate and median plan time of both solvers on the seeded benchmark set.
+    Plan {
+        /// Number of articulations.
+        #[arg(long, default_value_t = 1000)]
+        n: usize,
+        /// Print one JSON object.
+        #[arg(long)]
+        json: bool,
+        /// Run ours only (the baseline can take minutes).
+        #[arg(long)]
+        skip_baseline: bool,
+    },
+    /// Median time of grasp-centre FK plus the whole-body Jacobian (built-in and URDF-loaded).
+    Robot {
+        /// URDF for the URDF-loaded measurement; default: the official file from ../shared if
+        /// found, else the built-in model exported to URDF and read back.
+        #[arg(long)]
+        urdf: Option<PathBuf>,
+        /// Print one JSON object.
+        #[arg(long)]
+        json: bool,
+        /// Number of timed batches per figure (the median is over these).
+        #[arg(long, default_value_t = 301)]
+        samples: usize,
+    },
+}
+
+/// Runs `ajar bench ...`.
+pub(crate) fn run(args: BenchArgs) -> Result<String> {
+    match args.command {
+        BenchCommand::Sim { json, frames } => sim(json, frames),
+        BenchCommand::Perceive {
+            json,
+            frames,
+            model,
+        } => perceive(frames, json, model.as_deref()),
+        BenchCommand::Lift { n, json } => lift(n, json),
+        BenchCommand::Plan {
+            n,
+            json,
+            skip_baseline,
+        } => plan(n, json, skip_baseline),
+        BenchCommand::Robot {
+            urdf,
+            json,
+            samples,
+        } => robot(urdf.as_deref(), json, samples),
+    }
+}
+
+/// The median ([`ajar_core::median`]: the mean of the two middle values of an even
+/// count), NaN for none.
+fn median(v: &[f64]) -> f64 {
+    ajar_core::median(v).unwrap_or(f64::NAN)
 }
 
 #[derive(Serialize)]
@@ -66,34 +130,24 @@ fn official_urdf() -> Option<PathBuf> {
         .find(|p| p.is_file())
 }
 
-pub fn robot(urdf: Option<&Path>, json: bool, samples: usize) -> Result<String> {
+/// `ajar bench robot`: grasp-centre FK with the whole-body Jacobian, the camera pose and every
+/// link's pose, built-in and URDF-loaded (timed by `ajar_robot::bench`).
+fn robot(urdf: Option<&Path>, json: bool, samples: usize) -> Result<String> {
     anyhow::ensure!(samples > 0, "--samples must be at least 1");
     let builtin = StretchModel::builtin();
     let urdf_model = match urdf.map(Path::to_path_buf).or_else(official_urdf) {
         Some(path) => StretchModel::from_urdf_file(&path)?,
         None => StretchModel::from_urdf_str(
-            &ajar_robot::urdf::write_urdf(builtin.tree()),
+            &ajar_robot::write_urdf(builtin.tree()),
             "built-in model exported to URDF",
         )?,
     };
-    let inputs = random_inputs(&builtin, 1024);
-    let fk_jacobian = |model: &StretchModel| {
-        median_us(samples, 2000, |i| {
-            let (base, q) = &inputs[i & 1023];
-            black_box(model.grasp_center_whole_body(black_box(base), black_box(q)));
-        })
-    };
+    let times = ajar_robot::time_kinematics(&builtin, &urdf_model, samples);
     let result = RobotBench {
-        fk_jacobian_median_us: fk_jacobian(&builtin),
-        fk_jacobian_urdf_median_us: fk_jacobian(&urdf_model),
-        camera_pose_median_us: median_us(samples, 2000, |i| {
-            let (_, q) = &inputs[i & 1023];
-            black_box(builtin.base_from_camera(black_box(q.head_pan), black_box(q.head_tilt)));
-        }),
-        link_poses_median_us: median_us(samples, 200, |i| {
-            let (_, q) = &inputs[i & 1023];
-            black_box(builtin.link_poses(black_box(q)));
-        }),
+        fk_jacobian_median_us: times.fk_jacobian_us,
+        fk_jacobian_urdf_median_us: times.fk_jacobian_urdf_us,
+        camera_pose_median_us: times.camera_pose_us,
+        link_poses_median_us: times.link_poses_us,
         urdf_model: urdf_model.source().to_string(),
     };
     if json {
@@ -125,11 +179,11 @@ struct SimBench {
     threads: usize,
 }
 
-pub fn sim(json: bool, frames: usize) -> Result<String> {
-    use ajar_sim::camera::{capture, SensorNoise};
-    use ajar_sim::generate::{generate, GenerateParams};
-    use ajar_sim::render::{render, RenderSettings};
-    use ajar_sim::scene::Environment;
+/// `ajar bench sim`: the renderer, the sensor and physics on a kitchen.
+fn sim(json: bool, frames: usize) -> Result<String> {
+    use ajar_sim::{
+        capture, generate, render, Environment, GenerateParams, RenderSettings, SensorNoise,
+    };
     anyhow::ensure!(frames > 0, "--frames must be at least 1");
     let scene = generate(
         1,
@@ -138,7 +192,7 @@ pub fn sim(json: bool, frames: usize) -> Result<String> {
             ..Default::default()
         },
     );
-    let (view, _) = ajar_sim::view::sample_view(&scene, 1)?;
+    let (view, _) = ajar_sim::sample_view(&scene, 1)?;
     let solids = view.solids.clone();
     let mut render_ms = Vec::with_capacity(frames);
     let mut sensor_ms = Vec::with_capacity(frames);
@@ -161,15 +215,11 @@ pub fn sim(json: bool, frames: usize) -> Result<String> {
         ));
         sensor_ms.push(start.elapsed().as_secs_f64() * 1e3);
     }
-    let median = |v: &mut Vec<f64>| {
-        v.sort_by(f64::total_cmp);
-        v[v.len() / 2]
-    };
-    let (r, s) = (median(&mut render_ms), median(&mut sensor_ms));
+    let (r, s) = (median(&render_ms), median(&sensor_ms));
 
     // Physics: the arm pushes a closed drawer (guarded, so it stops on contact and pushes again).
     use ajar_robot::{DriverJoint, JointGoal, Robot};
-    let (mut robot, _) = ajar_sim::sim_robot::pushing_benchmark(3)?;
+    let (mut robot, _) = ajar_sim::pushing_benchmark(3)?;
     let fronts = robot.physics.state.len();
     let start = Instant::now();
     let simulated_start = robot.physics.time_s;
@@ -210,5 +260,129 @@ pub fn sim(json: bool, frames: usize) -> Result<String> {
         result.physics_fronts,
         result.physics_realtime_factor,
         result.physics_step_us_median
+    ))
+}
+
+/// `ajar bench perceive`: the detector plus lifting of every accepted detection, per 640x480
+/// frame, on held-out simulated views (seeds from 1,000,000).
+fn perceive(frames: usize, json: bool, model: Option<&Path>) -> Result<String> {
+    anyhow::ensure!(frames > 0, "--frames must be at least 1");
+    let (detector, device, name) = load_detector(model)?;
+    let mut detect_ms = Vec::new();
+    let mut total_ms = Vec::new();
+    let mut lifted_per_frame = Vec::new();
+    let mut seed = ajar_sim::EVALUATION_SEEDS_FROM + 500_000;
+    // One untimed frame first: the first pass allocates.
+    let mut warm = true;
+    while total_ms.len() < frames {
+        seed += 1;
+        let Ok(view) = ajar_sim::dataset_view(seed) else {
+            continue;
+        };
+        let k = &view.intrinsics;
+        let (w, h) = (k.width as usize, k.height as usize);
+        let start = Instant::now();
+        let dets = ajar_detector::detect_raw_frame(&detector, &view.rgb, w, h, &device);
+        let detected = start.elapsed().as_secs_f64() * 1e3;
+        let lifted = dets
+            .iter()
+            .filter(|d| lift_plane_quad(&[&view.depth_mm], k, d, &LiftSettings::default()).is_ok())
+            .count();
+        let total = start.elapsed().as_secs_f64() * 1e3;
+        if std::mem::take(&mut warm) {
+            continue;
+        }
+        detect_ms.push(detected);
+        total_ms.push(total);
+        lifted_per_frame.push(lifted as f64);
+    }
+    let value = serde_json::json!({
+        "model": name,
+        "frames": frames,
+        "width": 640,
+        "height": 480,
+        "perceive_ms_median": median(&total_ms),
+        "detect_ms_median": median(&detect_ms),
+        "lifted_per_frame_median": median(&lifted_per_frame),
+        "threads": rayon::current_num_threads(),
+    });
+    if json {
+        return Ok(serde_json::to_string_pretty(&value)? + "\n");
+    }
+    Ok(format!(
+        "{frames} held-out 640x480 frames with {name}: detector + lifting {:.0} ms median (detector {:.0} ms), {} fronts lifted per frame\n",
+        median(&total_ms),
+        median(&detect_ms),
+        median(&lifted_per_frame)
+    ))
+}
+
+/// `ajar bench lift`: lifting's accuracy and speed on simulated views.
+fn lift(n: usize, json: bool) -> Result<String> {
+    let bench = ajar_eval::lift_benchmark(n)?;
+    if json {
+        return Ok(serde_json::to_string(&bench.to_json())? + "\n");
+    }
+    Ok(bench.to_text())
+}
+
+#[derive(Serialize)]
+struct PlanBench {
+    n: usize,
+    ajar_success_rate: f64,
+    baseline_success_rate: f64,
+    ajar_median_ms: f64,
+    baseline_median_ms: f64,
+    ajar_p90_ms: f64,
+    baseline_p90_ms: f64,
+    ajar_failure_reasons: BTreeMap<String, usize>,
+    baseline_failure_reasons: BTreeMap<String, usize>,
+    ajar_table_pose_kept: f64,
+}
+
+/// `ajar bench plan`: both solvers (or ours only) on the first `n` cases of the benchmark set.
+fn plan(n: usize, json: bool, skip_baseline: bool) -> Result<String> {
+    anyhow::ensure!(n > 0, "--n must be at least 1");
+    let model = StretchModel::builtin();
+    let cases = ajar_planning::bench_cases(0, n);
+    let ours = ajar_planning::measure_solver(&model, &cases, Solver::SeqIkCollisionAware)?;
+    let baseline = if skip_baseline {
+        SolverFigures {
+            success_rate: f64::NAN,
+            median_ms: f64::NAN,
+            p90_ms: f64::NAN,
+            failure_reasons: BTreeMap::new(),
+            table_pose_kept: 0.0,
+        }
+    } else {
+        ajar_planning::measure_solver(&model, &cases, Solver::Baseline)?
+    };
+    let result = PlanBench {
+        n,
+        ajar_success_rate: ours.success_rate,
+        baseline_success_rate: baseline.success_rate,
+        ajar_median_ms: ours.median_ms,
+        baseline_median_ms: baseline.median_ms,
+        ajar_p90_ms: ours.p90_ms,
+        baseline_p90_ms: baseline.p90_ms,
+        ajar_failure_reasons: ours.failure_reasons,
+        baseline_failure_reasons: baseline.failure_reasons,
+        ajar_table_pose_kept: ours.table_pose_kept,
+    };
+    if json {
+        return Ok(serde_json::to_string(&result)? + "\n");
+    }
+    Ok(format!(
+        "{n} articulations: ajar {:.1}% success, {:.3} ms median, {:.2} ms p90 (table pose kept {:.0}%), failures {:?}\n\
+         baseline {:.1}% success, {:.3} ms median, {:.2} ms p90, failures {:?}\n",
+        100.0 * result.ajar_success_rate,
+        result.ajar_median_ms,
+        result.ajar_p90_ms,
+        100.0 * result.ajar_table_pose_kept,
+        result.ajar_failure_reasons,
+        100.0 * result.baseline_success_rate,
+        result.baseline_median_ms,
+        result.baseline_p90_ms,
+        result.baseline_failure_reasons
     ))
 }

@@ -1,12 +1,78 @@
 //! `ajar dataset`: render simulated views as a COCO dataset; `ajar dataset check`: validate one;
 //! `ajar dataset import`: convert a COCO export of labelled photographs to ajar's schema (the
-//! conversion is `ajar_perception::coco_import`; this prints its summary).
+//! conversion is `ajar_detector::coco_import`; this prints its summary).
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 
-use ajar_core::coco::DatasetSummary;
+use ajar_core::DatasetSummary;
+
+use crate::common::progress_bar;
+
+/// What `ajar dataset` was asked: render views, or `check` or `import` a dataset.
+#[derive(clap::Args)]
+pub(crate) struct DatasetArgs {
+    #[command(subcommand)]
+    check: Option<DatasetCommand>,
+    /// Views to render (view k from seed S + k).
+    #[arg(long, default_value_t = 100)]
+    n: usize,
+    /// First seed S (seeds from 1,000,000 are for evaluation only).
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Output folder (rgb/, depth/, annotations.json).
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
+
+#[derive(clap::Subcommand)]
+enum DatasetCommand {
+    /// Check a dataset of ajar's COCO schema (annotations.json, images, depth), made here or
+    /// elsewhere; names the first fault.
+    Check {
+        /// The dataset folder.
+        dir: PathBuf,
+    },
+    /// Import labelled photographs from COCO instances JSON (as CVAT or Label Studio export
+    /// it: polygons, RLE or boxes only; one `handle` keypoint; attributes.handle_orientation)
+    /// into OUT/annotations.json in ajar's schema; images are referred to, not copied.
+    Import {
+        /// The COCO file.
+        #[arg(long)]
+        coco: PathBuf,
+        /// The folder the COCO file's `file_name`s are relative to.
+        #[arg(long)]
+        images: PathBuf,
+        /// Output folder (annotations.json).
+        #[arg(long)]
+        out: PathBuf,
+        /// Category names onto ours, FROM=TO,...; TO is drawer, left_hinged, right_hinged,
+        /// front (a front of unknown type), not_a_front (hard negative), handle (a handle box
+        /// giving its front the handle point and orientation) or ignore. drawer, left_hinged,
+        /// right_hinged map to themselves. DoorDetect: cabinet_door=front,handle=handle,
+        /// door=not_a_front,refrigerator_door=not_a_front
+        #[arg(long)]
+        map: Option<String>,
+    },
+}
+
+/// Runs `ajar dataset ...`.
+pub(crate) fn run(args: DatasetArgs) -> Result<String> {
+    match args.check {
+        Some(DatasetCommand::Check { dir }) => check(&dir),
+        Some(DatasetCommand::Import {
+            coco,
+            images,
+            out,
+            map,
+        }) => import(&coco, &images, &out, map.as_deref()),
+        None => match args.out {
+            Some(out) => generate(args.n, args.seed, &out),
+            None => Err(anyhow::anyhow!("ajar dataset: --out DIR is required")),
+        },
+    }
+}
 
 fn describe(summary: &DatasetSummary) -> String {
     let per: Vec<String> = summary
@@ -23,14 +89,14 @@ fn describe(summary: &DatasetSummary) -> String {
 }
 
 /// Renders `n` views from `seed` into `out`.
-pub fn generate(n: usize, seed: u64, out: &Path) -> Result<String> {
+fn generate(n: usize, seed: u64, out: &Path) -> Result<String> {
     anyhow::ensure!(n > 0, "--n: must be at least 1");
-    let bar = crate::progress_bar(n, "views")?;
+    let bar = progress_bar(n, "views")?;
     let start = std::time::Instant::now();
-    let dataset = ajar_sim::dataset::write_dataset(n, seed, out, &|| bar.inc(1))
+    let dataset = ajar_sim::write_dataset(n, seed, out, &|| bar.inc(1))
         .with_context(|| format!("writing the dataset to {}", out.display()))?;
     bar.finish_and_clear();
-    let summary = ajar_core::coco::validate(&dataset, "the dataset just written")?;
+    let summary = ajar_core::validate_dataset(&dataset, "the dataset just written")?;
     Ok(format!(
         "{} in {:.1} s; wrote {}\n",
         describe(&summary),
@@ -40,8 +106,8 @@ pub fn generate(n: usize, seed: u64, out: &Path) -> Result<String> {
 }
 
 /// Checks the dataset in `dir`.
-pub fn check(dir: &Path) -> Result<String> {
-    let summary = ajar_perception::dataset::check_dataset(dir)?;
+fn check(dir: &Path) -> Result<String> {
+    let summary = ajar_detector::check_dataset(dir)?;
     Ok(format!(
         "{}: valid; {}\n",
         dir.display(),
@@ -50,8 +116,8 @@ pub fn check(dir: &Path) -> Result<String> {
 }
 
 /// Imports `coco` (file names relative to `images`) into `out/annotations.json`.
-pub fn import(coco: &Path, images: &Path, out: &Path, map: Option<&str>) -> Result<String> {
-    use ajar_perception::coco_import::{import_coco, write_dataset, CategoryMap};
+fn import(coco: &Path, images: &Path, out: &Path, map: Option<&str>) -> Result<String> {
+    use ajar_detector::{import_coco, write_dataset, CategoryMap};
     let start = std::time::Instant::now();
     let map = CategoryMap::parse(map.unwrap_or(""), "--map")?;
     let (dataset, s) = import_coco(coco, images, &map)?;

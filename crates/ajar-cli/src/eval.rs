@@ -4,77 +4,110 @@ use std::path::{Path, PathBuf};
 
 use anyhow::Result;
 
-use ajar_eval::condition::{parse_lengths, parse_solver};
+use ajar_eval::parse_lengths;
 use ajar_eval::{
     Condition, Detections, FloorChoice, FrameKeeping, Perception, RunOptions, Shard, Suite,
 };
+use ajar_planning::Solver;
+
+use crate::common::{choice, load_detector, progress_bar};
+
+/// What `ajar eval` was asked: a run, or `merge`.
+#[derive(clap::Args)]
+pub(crate) struct EvalArgs {
+    #[command(subcommand)]
+    merge: Option<EvalCommand>,
+    #[command(flatten)]
+    study: StudyArgs,
+}
+
+#[derive(clap::Subcommand)]
+enum EvalCommand {
+    /// Join the folders of a sharded run into the files the whole run writes.
+    Merge {
+        /// Shard output folders.
+        #[arg(required = true)]
+        dirs: Vec<PathBuf>,
+        /// Output folder.
+        #[arg(long)]
+        out: PathBuf,
+    },
+}
+
+/// Runs `ajar eval` or `ajar eval merge`.
+pub(crate) fn run(args: EvalArgs) -> Result<String> {
+    match args.merge {
+        Some(EvalCommand::Merge { dirs, out }) => merge(&dirs, &out),
+        None => study(&args.study),
+    }
+}
 
 /// The command line's description of a run.
 #[derive(clap::Args)]
-pub struct EvalArgs {
+struct StudyArgs {
     /// `paper31` (31 objects in 13 rooms, the paper's study), `large` (N generated rooms)
     /// or `dir:PATH` (every scene file or URDF object in a folder).
     #[arg(long, default_value = "paper31")]
-    pub suite: String,
+    suite: String,
     /// Episodes of `large` (default 300; episode k uses the room of seed S + k).
     #[arg(long)]
-    pub episodes: Option<usize>,
+    episodes: Option<usize>,
     /// First seed S of `large` (default 1000000, rooms the detector never saw) or of the
     /// rooms `dir:` places URDF objects in.
     #[arg(long)]
-    pub seed: Option<u64>,
+    seed: Option<u64>,
     /// Floor: `tile`, `carpet` or `mixed` (as each room was generated).
-    #[arg(long, default_value = "mixed")]
-    pub floor: String,
+    #[arg(long, default_value = "mixed", value_parser = choice::<FloorChoice>("floor"))]
+    floor: FloorChoice,
     /// Calibration error level (1 = a typical uncalibrated Stretch, 0 = perfect).
     #[arg(long, default_value_t = 1.0)]
-    pub calibration_error: f64,
+    calibration_error: f64,
     /// Depth noise level (1 = a realistic D435i, 0 = perfect depth).
     #[arg(long, default_value_t = 1.0)]
-    pub depth_noise: f64,
+    depth_noise: f64,
     /// Remove every front's recoil spring.
     #[arg(long)]
-    pub no_recoil: bool,
+    no_recoil: bool,
     /// Detections: `model` (the learned detector) or `gt2d` (the simulator's 2-D labels).
-    #[arg(long, default_value = "model")]
-    pub perception: String,
+    #[arg(long, default_value = "model", value_parser = choice::<Perception>("source"))]
+    perception: Perception,
     /// Detector weights for `--perception model`; default: the shipped model.
     #[arg(long)]
-    pub model: Option<PathBuf>,
+    model: Option<PathBuf>,
     /// `ajar` (ours) or `baseline` (the authors' SeqIK recipe).
-    #[arg(long, alias = "solver", default_value = "ajar")]
-    pub planner: String,
+    #[arg(long, alias = "solver", default_value = "ajar", value_parser = choice::<Solver>("planner"))]
+    planner: Solver,
     /// Go straight to the planned grasp instead of closing the last centimetres by touch.
     #[arg(long)]
-    pub no_contact_correction: bool,
+    no_contact_correction: bool,
     /// Keep the base still after navigating: plan the pull with lift, arm and wrist only.
     #[arg(long, alias = "arm-only")]
-    pub no_whole_body: bool,
+    no_whole_body: bool,
     /// Trust odometry after navigating instead of looking again (the authors' way).
     #[arg(long)]
-    pub no_look_again: bool,
+    no_look_again: bool,
     /// Radius error injected into doors (m); a list (0,0.05,0.1) runs every episode at each.
     #[arg(long, default_value = "0")]
-    pub radius_error: String,
+    radius_error: String,
     /// Handle position error injected (m, seeded direction); a list sweeps it.
     #[arg(long, default_value = "0")]
-    pub handle_error: String,
+    handle_error: String,
     /// Run only shard i of n (episode k belongs to shard k % n); join with `ajar eval merge`.
     #[arg(long)]
-    pub shard: Option<String>,
+    shard: Option<String>,
     /// Camera frames kept: `all` (frames, strip and page per episode), `strip`, `none`.
-    #[arg(long, default_value = "all")]
-    pub frames: String,
+    #[arg(long, default_value = "all", value_parser = choice::<FrameKeeping>("choice"))]
+    frames: FrameKeeping,
     /// Output folder.
     #[arg(long, default_value = "out/eval")]
-    pub out: PathBuf,
+    out: PathBuf,
 }
 
 /// Runs the study the arguments describe.
-pub fn eval(args: &EvalArgs) -> Result<String> {
-    let perception = Perception::parse(&args.perception)?;
+fn study(args: &StudyArgs) -> Result<String> {
+    let perception = args.perception;
     let condition = Condition {
-        floor: FloorChoice::parse(&args.floor)?,
+        floor: args.floor,
         calibration_error: args.calibration_error,
         depth_noise: args.depth_noise,
         recoil: !args.no_recoil,
@@ -87,7 +120,7 @@ pub fn eval(args: &EvalArgs) -> Result<String> {
                     .map_or("shipped".into(), |p| p.display().to_string()),
             ),
         },
-        planner: parse_solver(&args.planner)?,
+        planner: args.planner,
         contact_correction: !args.no_contact_correction,
         whole_body: !args.no_whole_body,
         look_again: !args.no_look_again,
@@ -97,12 +130,12 @@ pub fn eval(args: &EvalArgs) -> Result<String> {
     condition.validate()?;
     let options = RunOptions {
         shard: args.shard.as_deref().map(Shard::parse).transpose()?,
-        frames: FrameKeeping::parse(&args.frames)?,
+        frames: args.frames,
     };
     let suite = Suite::build(&args.suite, args.episodes, args.seed)?;
     let loaded = match perception {
         Perception::Gt2d => None,
-        Perception::Model => Some(crate::detect::load_model(args.model.as_deref())?),
+        Perception::Model => Some(load_detector(args.model.as_deref())?),
     };
     let detections = match &loaded {
         Some((detector, device, _)) => Detections::Model(detector, device),
@@ -113,7 +146,7 @@ pub fn eval(args: &EvalArgs) -> Result<String> {
         Some(s) => (0..total).filter(|&k| s.holds(k)).count(),
         None => total,
     };
-    let bar = crate::progress_bar(mine, "episodes")?;
+    let bar = progress_bar(mine, "episodes")?;
     let opened = std::sync::atomic::AtomicUsize::new(0);
     let summary = ajar_eval::run(&suite, &condition, detections, &options, &args.out, &|r| {
         if r.success {
@@ -140,7 +173,7 @@ fn files(out: &Path) -> String {
 }
 
 /// Joins shard folders into `out`.
-pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<String> {
+fn merge(dirs: &[PathBuf], out: &Path) -> Result<String> {
     let summary = ajar_eval::merge(dirs, out)?;
     Ok(format!(
         "merged {} shards\n{}wrote {}\n",

@@ -1,22 +1,62 @@
 //! `ajar robot ...`: the kinematic model from the command line.
 
 use std::collections::BTreeMap;
-use std::path::Path;
-
 use std::fmt::Write;
+use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context, Result};
 use serde::Serialize;
 
 use ajar_core::PoseJson;
-use ajar_robot::{Configuration, StretchModel};
+use ajar_robot::Configuration;
 
-/// The built-in model, or the URDF at `urdf`.
-pub fn load_model(urdf: Option<&Path>) -> Result<StretchModel> {
-    Ok(match urdf {
-        Some(path) => StretchModel::from_urdf_file(path)?,
-        None => StretchModel::builtin(),
-    })
+use crate::common::load_robot_model;
+
+/// What `ajar robot` was asked.
+#[derive(clap::Args)]
+pub(crate) struct RobotArgs {
+    #[command(subcommand)]
+    command: RobotCommand,
+}
+
+#[derive(clap::Subcommand)]
+enum RobotCommand {
+    /// Joints with types and limits; grasp-centre and camera poses at the zero configuration.
+    Info {
+        /// A Stretch URDF (nominal or a robot's calibrated stretch.urdf); default: built-in model.
+        #[arg(long)]
+        urdf: Option<PathBuf>,
+        /// Print JSON instead of text.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Pose of every link in base_link, as JSON.
+    Fk {
+        /// A Stretch URDF; default: built-in model.
+        #[arg(long)]
+        urdf: Option<PathBuf>,
+        /// Joint values by driver name, e.g. joint_lift=0.5,joint_arm=0.3 (unnamed joints are 0).
+        #[arg(long, default_value = "")]
+        q: String,
+    },
+    /// Write the model (built-in or loaded) as URDF with its collision primitives.
+    Urdf {
+        /// A Stretch URDF to read instead of the built-in model.
+        #[arg(long)]
+        urdf: Option<PathBuf>,
+        /// Output file; default: standard output.
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+}
+
+/// Runs `ajar robot ...`.
+pub(crate) fn run(args: RobotArgs) -> Result<String> {
+    match args.command {
+        RobotCommand::Info { urdf, json } => info(urdf.as_deref(), json),
+        RobotCommand::Fk { urdf, q } => fk(urdf.as_deref(), &q),
+        RobotCommand::Urdf { urdf, out } => export(urdf.as_deref(), out.as_deref()),
+    }
 }
 
 #[derive(Serialize)]
@@ -46,10 +86,10 @@ struct Info {
     camera_color_optical_frame_at_zero: PoseJson,
 }
 
-pub fn info(urdf: Option<&Path>, json: bool) -> Result<String> {
-    let model = load_model(urdf)?;
+fn info(urdf: Option<&Path>, json: bool) -> Result<String> {
+    let model = load_robot_model(urdf)?;
     let zero = Configuration::default();
-    let base = ajar_robot::limits::BASE;
+    let base = ajar_robot::BASE_LIMITS;
     let info = Info {
         model: model.source().to_string(),
         name: model.tree().name.clone(),
@@ -162,8 +202,8 @@ struct FkOutput {
     links: BTreeMap<String, PoseJson>,
 }
 
-pub fn fk(urdf: Option<&Path>, q: &str) -> Result<String> {
-    let model = load_model(urdf)?;
+fn fk(urdf: Option<&Path>, q: &str) -> Result<String> {
+    let model = load_robot_model(urdf)?;
     let positions = model
         .tree_positions_from_named(&parse_assignments(q)?)
         .context("--q")?;
@@ -177,9 +217,9 @@ pub fn fk(urdf: Option<&Path>, q: &str) -> Result<String> {
     Ok(serde_json::to_string_pretty(&output)? + "\n")
 }
 
-pub fn export(urdf: Option<&Path>, out: Option<&Path>) -> Result<String> {
-    let model = load_model(urdf)?;
-    let text = ajar_robot::urdf::write_urdf(model.tree());
+fn export(urdf: Option<&Path>, out: Option<&Path>) -> Result<String> {
+    let model = load_robot_model(urdf)?;
+    let text = ajar_robot::write_urdf(model.tree());
     match out {
         Some(path) => {
             std::fs::write(path, text).with_context(|| format!("writing {}", path.display()))?;

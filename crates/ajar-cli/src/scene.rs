@@ -1,6 +1,6 @@
 //! `ajar scene ...`: generated and saved scenes, rendered from the robot's head camera.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 use serde::Serialize;
@@ -8,9 +8,47 @@ use serde::Serialize;
 use ajar_core::{BasePose, PoseJson};
 use ajar_image::{upright, write_png_gray16, write_png_rgb8};
 use ajar_robot::{Calibration, Configuration, StretchModel};
-use ajar_sim::generate::{generate, GenerateParams};
-use ajar_sim::scene::Scene;
-use ajar_sim::view::{depth_picture, overlay, sample_view, View};
+use ajar_sim::{depth_picture, generate, overlay, sample_view, GenerateParams, Scene, View};
+
+/// What `ajar scene` was asked.
+#[derive(clap::Args)]
+pub(crate) struct SceneArgs {
+    #[command(subcommand)]
+    command: SceneCommand,
+}
+
+#[derive(clap::Subcommand)]
+enum SceneCommand {
+    /// Generate a room from a seed, place the robot ~1.5 m from a front and render what it sees.
+    Render {
+        /// Scene seed (the same seed gives the same files).
+        #[arg(long)]
+        seed: u64,
+        /// Output folder.
+        #[arg(long)]
+        out: PathBuf,
+    },
+    /// The same for a saved scene file (JSON or TOML).
+    Show {
+        /// The scene.
+        #[arg(long)]
+        scene: PathBuf,
+        /// Seed for the robot's placement and the sensor.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// Output folder.
+        #[arg(long)]
+        out: PathBuf,
+    },
+}
+
+/// Runs `ajar scene ...`.
+pub(crate) fn run(args: SceneArgs) -> Result<String> {
+    match args.command {
+        SceneCommand::Render { seed, out } => render(seed, &out),
+        SceneCommand::Show { scene, seed, out } => show(&scene, seed, &out),
+    }
+}
 
 #[derive(Serialize)]
 struct ViewFile {
@@ -29,7 +67,7 @@ fn write_json(path: &Path, value: &impl Serialize) -> Result<()> {
 }
 
 /// Writes every file of a view into `out`.
-pub fn write_view(
+fn write_view(
     scene: &Scene,
     view: &View,
     calibration: &Calibration,
@@ -83,13 +121,13 @@ pub fn write_view(
     ))
 }
 
-pub fn render(seed: u64, out: &Path) -> Result<String> {
+fn render(seed: u64, out: &Path) -> Result<String> {
     let scene = generate(seed, &GenerateParams::default());
     let (view, calibration) = sample_view(&scene, seed)?;
     write_view(&scene, &view, &calibration, seed, out)
 }
 
-pub fn show(scene_path: &Path, seed: u64, out: &Path) -> Result<String> {
+fn show(scene_path: &Path, seed: u64, out: &Path) -> Result<String> {
     let scene = Scene::load(scene_path)?;
     let (view, calibration) = sample_view(&scene, seed)?;
     write_view(&scene, &view, &calibration, seed, out)

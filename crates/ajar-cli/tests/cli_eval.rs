@@ -240,7 +240,7 @@ fn a_folder_of_scenes_and_urdf_objects_runs_and_a_bad_file_is_named() {
     for file in ["cabinet.urdf", "handle.obj"] {
         std::fs::copy(data.join(file), dir.join(file)).unwrap();
     }
-    let scene = ajar_sim::generate::generate(5, &Default::default());
+    let scene = ajar_sim::generate(5, &Default::default());
     std::fs::write(dir.join("kitchen.json"), scene.to_json()).unwrap();
     let out = dir.join("out");
     let (ok, stdout, stderr) = ajar(&[

@@ -1,8 +1,8 @@
 //! Errors injected into what perception reports, for studies of how much error the rest of the
 //! skill tolerates (the paper's radius-error experiment, and its handle-position twin).
 //!
-//! Geometry, in the handle frame of the design (origin at the handle, +y out of the front along
-//! its normal, z up, +x to the left when facing the front):
+//! Geometry, in the handle frame (origin at the handle, +y out of the front along its normal,
+//! z up, +x to the left when facing the front):
 //!
 //! ```text
 //!            hinge axis (door)         a radius error e moves the axis e farther from the

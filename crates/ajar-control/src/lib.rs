@@ -16,15 +16,19 @@
 //! Not here: detection (the caller passes a detector), maps, or judging success (only the world
 //! knows how far the front opened; the simulator's episode does that).
 
-pub mod contact;
-pub mod inject;
-pub mod look;
-pub mod navigate;
-pub mod skill;
-pub mod timing;
+mod contact;
+mod inject;
+mod look;
+mod navigate;
+mod skill;
+mod timing;
 
 pub use contact::{correct_by_touch, CorrectionReport, CorrectionSettings, TouchMotion};
-pub use inject::InjectedError;
+pub use inject::{InjectedError, MIN_RADIUS_M};
+pub use look::{head_at, perceive, Sighting};
 pub use navigate::{navigate, NavigationReport, NavigationSettings};
-pub use skill::{open_front, Attempt, SkillSettings, Stage};
+pub use skill::{
+    open_front, Approach, Attempt, DetectFn, Outcome, PreGrasp, SceneFn, Skill, SkillSettings,
+    Stage, StageFailure,
+};
 pub use timing::{Step, StepTime};

@@ -11,7 +11,7 @@ use std::time::Duration;
 use nalgebra::{Point3, Vector3};
 
 use ajar_core::{Articulation, Error, Result, RgbdFrame};
-use ajar_perception::{keypoint_inside, lift_ours, Detection, LiftSettings, Lifted};
+use ajar_perception::{keypoint_inside, lift_plane_quad, Detection, LiftSettings, Lifted};
 use ajar_robot::{DriverJoint, JointGoal, Robot, StretchModel};
 
 use crate::inject::InjectedError;
@@ -57,7 +57,7 @@ pub fn perceive<R: Robot>(
     let mut best: Option<(f64, Articulation, Option<String>, usize)> = None;
     let mut all = Vec::new();
     for d in &detections {
-        let Ok(lifted) = lift_ours(&[&frame.depth_mm], k, d, &settings) else {
+        let Ok(lifted) = lift_plane_quad(&[&frame.depth_mm], k, d, &settings) else {
             continue;
         };
         let a = injected.apply(

@@ -5,9 +5,7 @@ use ajar_control::{
 };
 use ajar_core::BasePose;
 use ajar_robot::{Configuration, DriverJoint, Robot, StretchModel};
-use ajar_sim::generate::{generate, GenerateParams};
-use ajar_sim::scene::FloorType;
-use ajar_sim::sim_robot::{pushing_benchmark, SimRobot};
+use ajar_sim::{generate, pushing_benchmark, FloorType, GenerateParams, SimRobot};
 use rand::SeedableRng;
 
 fn empty_room(floor: FloorType) -> SimRobot {
@@ -22,7 +20,7 @@ fn empty_room(floor: FloorType) -> SimRobot {
     scene.clutter.clear();
     let model = StretchModel::builtin();
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(4);
-    let intrinsics = ajar_sim::camera::d435_intrinsics(&mut rng);
+    let intrinsics = ajar_sim::d435_intrinsics(&mut rng);
     let start = BasePose::new(
         scene.room.size[0] / 2.0 - 0.5,
         scene.room.size[1] / 2.0 - 0.5,

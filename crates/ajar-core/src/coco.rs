@@ -15,7 +15,7 @@
 //! doors, refrigerator doors). Training uses of each annotation only what it has. Version 1
 //! files (every field present) read as they are.
 //!
-//! [`validate`] checks the structure (ids, references, boxes, masks, keypoints, attributes) and
+//! [`validate_dataset`] checks the structure (ids, references, boxes, masks, keypoints, attributes) and
 //! names the first fault it finds; reading the image files is the caller's (it needs PNG I/O).
 
 use std::collections::BTreeSet;
@@ -45,15 +45,15 @@ pub const FRONT_OF_UNKNOWN_TYPE_NAME: &str = "front";
 pub const NOT_A_FRONT_NAME: &str = "not_a_front";
 
 /// The categories, in id order (1-based, as COCO).
-pub const CATEGORIES: [ArticulationKind; 3] = [
+pub const FRONT_CATEGORIES: [ArticulationKind; 3] = [
     ArticulationKind::Drawer,
     ArticulationKind::LeftHinged,
     ArticulationKind::RightHinged,
 ];
 
-/// The category id of an articulation type, if it is one of [`CATEGORIES`].
+/// The category id of an articulation type, if it is one of [`FRONT_CATEGORIES`].
 pub fn category_id(kind: ArticulationKind) -> Option<u32> {
-    CATEGORIES
+    FRONT_CATEGORIES
         .iter()
         .position(|k| *k == kind)
         .map(|i| i as u32 + 1)
@@ -122,7 +122,7 @@ pub struct CocoAnnotation {
     pub id: u64,
     /// The image it is in.
     pub image_id: u64,
-    /// Index into [`CATEGORIES`], 1-based, or [`FRONT_OF_UNKNOWN_TYPE`] or [`NOT_A_FRONT`].
+    /// Index into [`FRONT_CATEGORIES`], 1-based, or [`FRONT_OF_UNKNOWN_TYPE`] or [`NOT_A_FRONT`].
     pub category_id: u32,
     /// The visible mask; `None` where only a box is known.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -155,7 +155,7 @@ pub struct CocoAnnotation {
 impl CocoAnnotation {
     /// The articulation type, for categories 1-3.
     pub fn kind(&self) -> Option<ArticulationKind> {
-        CATEGORIES
+        FRONT_CATEGORIES
             .get((self.category_id as usize).wrapping_sub(1))
             .copied()
     }
@@ -216,15 +216,15 @@ pub fn expected_category_name(id: u32) -> Option<&'static str> {
     match id {
         FRONT_OF_UNKNOWN_TYPE => Some(FRONT_OF_UNKNOWN_TYPE_NAME),
         NOT_A_FRONT => Some(NOT_A_FRONT_NAME),
-        _ => CATEGORIES
+        _ => FRONT_CATEGORIES
             .get((id as usize).wrapping_sub(1))
             .map(|k| category_name(*k)),
     }
 }
 
 /// The categories as written in a dataset.
-pub fn categories() -> Vec<CocoCategory> {
-    CATEGORIES
+pub fn dataset_categories() -> Vec<CocoCategory> {
+    FRONT_CATEGORIES
         .iter()
         .enumerate()
         .map(|(i, kind)| CocoCategory {
@@ -247,7 +247,7 @@ pub struct DatasetSummary {
 }
 
 /// Checks a dataset's structure; `source` names it in errors.
-pub fn validate(dataset: &CocoDataset, source: &str) -> Result<DatasetSummary> {
+pub fn validate_dataset(dataset: &CocoDataset, source: &str) -> Result<DatasetSummary> {
     let bad = |what: String| Error::invalid(source, what);
     if !READABLE_VERSIONS.contains(&dataset.info.version.as_str()) {
         return Err(bad(format!(

@@ -3,9 +3,9 @@
 
 use std::time::Instant;
 
-use ajar_detector::network::Network;
-use ajar_detector::roi::roi_align_levels;
+use ajar_detector::roi_align_levels;
 use ajar_detector::DetectorConfig;
+use ajar_detector::Network;
 use burn::tensor::{Device, Distribution, Tensor};
 
 fn main() {

@@ -82,8 +82,10 @@ pub struct DetectorConfig {
     pub detection_nms: f32,
     /// At most this many detections per image.
     pub max_detections: usize,
-    /// Detect the mirrored image too and average each detection with its mirror twin
-    /// (keypoint, box, scores): about twice the time, steadier keypoints.
+    /// Mirror test-time augmentation ([`crate::mirror_tta`]): detect the mirrored image too and
+    /// average each detection with its mirror twin (keypoint, box, scores): about twice the
+    /// time, steadier keypoints. The key keeps its first name, `flip_test`, in config files and
+    /// weights.
     pub flip_test: bool,
     /// NMS across classes after the class-wise one: a front has one articulation type, so of
     /// two boxes of different types overlapping this much only the better stays.
@@ -120,17 +122,17 @@ impl Default for DetectorConfig {
 }
 
 /// RoIAlign output of the box and orientation heads.
-pub const BOX_POOL: usize = 7;
+pub(crate) const BOX_POOL: usize = 7;
 /// RoIAlign output of the mask and keypoint heads; they predict at twice this.
-pub const MASK_POOL: usize = 14;
+pub(crate) const MASK_POOL: usize = 14;
 /// Side of the predicted masks and keypoint heatmaps.
-pub const MASK_SIDE: usize = 2 * MASK_POOL;
-/// Foreground classes: drawer, left-hinged, right-hinged (see `ajar_core::coco::CATEGORIES`);
+pub(crate) const MASK_SIDE: usize = 2 * MASK_POOL;
+/// Foreground classes: drawer, left-hinged, right-hinged (see `ajar_core::FRONT_CATEGORIES`);
 /// the box head has one more, background, at index 0.
-pub const CLASSES: usize = 3;
+pub(crate) const CLASSES: usize = 3;
 /// Handle orientations the orientation head tells apart: none, knob, vertical, horizontal (the
 /// authors' order).
-pub const ORIENTATIONS: usize = 4;
+pub(crate) const ORIENTATIONS: usize = 4;
 
 impl DetectorConfig {
     /// Reads a config from TOML or JSON text (by the file's extension); `source` names it in

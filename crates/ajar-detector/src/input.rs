@@ -21,7 +21,7 @@ pub struct ViewTransform {
 
 impl ViewTransform {
     /// Image pixel to input pixel.
-    pub fn to_input(&self, [x, y]: [f32; 2]) -> [f32; 2] {
+    pub fn to_input(self, [x, y]: [f32; 2]) -> [f32; 2] {
         let x = if self.flip { self.image_width - x } else { x };
         [
             x * self.scale + self.offset[0],
@@ -30,7 +30,7 @@ impl ViewTransform {
     }
 
     /// Input pixel to image pixel.
-    pub fn to_image(&self, [x, y]: [f32; 2]) -> [f32; 2] {
+    pub fn to_image(self, [x, y]: [f32; 2]) -> [f32; 2] {
         let (x, y) = (
             (x - self.offset[0]) / self.scale,
             (y - self.offset[1]) / self.scale,
@@ -60,12 +60,12 @@ fn sorted_box(a: [f32; 2], c: [f32; 2]) -> [f32; 4] {
 }
 
 /// Rounds up to a multiple of 32.
-pub fn canvas_side(v: usize) -> usize {
+pub(crate) fn canvas_side(v: usize) -> usize {
     v.div_ceil(32) * 32
 }
 
 /// The scale that brings a `width x height` image's longer side to `long_side`.
-pub fn fit_scale(width: usize, height: usize, long_side: usize) -> f32 {
+pub(crate) fn fit_scale(width: usize, height: usize, long_side: usize) -> f32 {
     long_side as f32 / width.max(height) as f32
 }
 
@@ -81,7 +81,7 @@ pub struct Normalisation {
 
 /// Colour changes applied while sampling (identity: gain 1, bias 0, saturation 1).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ColourJitter {
+pub(crate) struct ColourJitter {
     /// Multiplies every channel.
     pub gain: f32,
     /// Added to every channel (0-1 units).
@@ -102,7 +102,7 @@ impl Default for ColourJitter {
 
 /// Renders a `width x height` RGB8 image onto a `canvas_w x canvas_h` normalised `3 x h x w`
 /// canvas through `view`; canvas pixels outside the image are zero (the mean colour).
-pub fn render_input(
+pub(crate) fn render_input(
     rgb: &[u8],
     (width, height): (usize, usize),
     view: &ViewTransform,

@@ -9,24 +9,48 @@
 //! too), starting its MobileNetV2 trunk ([`mobilenet`]) from the published ImageNet weights, and
 //! reads and writes its weights as safetensors with the config inside ([`weights`]).
 //!
+//! Its support code lives here too: box IoU, non-maximum suppression and the CPU RoIAlign
+//! ([`boxes`]); reading and checking datasets ([`dataset`]) and importing COCO labels made
+//! elsewhere as training data ([`coco_import`]); and the evaluation of detections against
+//! annotated images ([`metrics`]: AP50, matched-pair figures, figures at the accept score).
+//!
 //! The network code holds no backend type: tensors carry their device, and the CPU backend
 //! (burn's pure-Rust `flex`, multi-threaded) is the default; another burn backend is a Cargo
 //! feature of `burn` away. Not here: lifting to 3-D (`ajar-perception`), simulation, the CLI.
 
-pub mod config;
-pub mod detections;
-pub mod flip_test;
-pub mod input;
-pub mod mobilenet;
-pub mod model;
-pub mod network;
-pub mod roi;
-pub mod targets;
-pub mod train;
-pub mod weights;
+mod boxes;
+mod coco_import;
+mod config;
+mod dataset;
+mod detections;
+mod input;
+mod loss_plot;
+mod losses;
+pub mod metrics;
+mod mirror_tta;
+mod mobilenet;
+mod model;
+mod network;
+mod roi;
+mod targets;
+mod train;
+mod weights;
 
-pub use config::DetectorConfig;
+pub use coco_import::{import_coco, write_dataset, CategoryMap, ImportSummary};
+pub use config::{Backbone, DetectorConfig};
+pub use dataset::{check_dataset, read_dataset};
+pub use detections::{accept, detect_raw_frame, kind_of, orientation_of};
+pub use loss_plot::plot_losses;
+pub use mobilenet::{MobileNetV2, MobileNetV2Classifier};
 pub use model::{Detector, RawDetection};
+pub use network::Network;
+pub use roi::roi_align_levels;
+pub use train::{dataset_samples, train, Start, StepLog, TrainData, TrainLog, TrainSettings};
+pub use weights::{
+    load as load_weights, load_bytes as load_weights_bytes, load_mobilenet_v2,
+    read_header as read_weights_header, save as save_weights, set_accept_score,
+    Header as WeightsHeader,
+};
 
 /// The shipped model's weights (`models/ajar-detector.safetensors`, see its model card in
 /// `models/README.md`), built into the binary so that it is found without configuration.

@@ -58,13 +58,13 @@ const STEM: usize = 32;
 const TAPS: [usize; 4] = [2, 5, 12, 16];
 
 /// Channels of C2, C3, C4 and C5.
-pub const TAP_CHANNELS: [usize; 4] = [24, 32, 96, 320];
+pub(crate) const TAP_CHANNELS: [usize; 4] = [24, 32, 96, 320];
 
 /// Channels of the head convolution (the classifier's input).
-pub const HEAD_CHANNELS: usize = 1280;
+pub(crate) const HEAD_CHANNELS: usize = 1280;
 
 /// ImageNet classes of the classifier (index 0 = background).
-pub const CLASSIFIER_CLASSES: usize = 1001;
+pub(crate) const CLASSIFIER_CLASSES: usize = 1001;
 
 fn relu6(x: Tensor<4>) -> Tensor<4> {
     x.clamp(0.0, 6.0)
@@ -72,7 +72,7 @@ fn relu6(x: Tensor<4>) -> Tensor<4> {
 
 /// A 3x3 convolution (dense or depthwise) with TensorFlow "SAME" padding at its stride.
 #[derive(Module, Debug)]
-pub struct SameConv3x3 {
+pub(crate) struct SameConv3x3 {
     conv: Conv2d,
     stride: usize,
 }
@@ -111,7 +111,7 @@ fn pointwise(input: usize, output: usize, device: &Device) -> Conv2d {
 
 /// One inverted residual block (block 0 has no expansion).
 #[derive(Module, Debug)]
-pub struct InvertedResidual {
+pub(crate) struct InvertedResidual {
     expand: Option<Conv2d>,
     dw: SameConv3x3,
     project: Conv2d,

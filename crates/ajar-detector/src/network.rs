@@ -40,7 +40,7 @@ fn norm(groups: usize, channels: usize, device: &Device) -> GroupNorm {
 
 /// conv-norm-relu.
 #[derive(Module, Debug)]
-pub struct ConvNorm {
+pub(crate) struct ConvNorm {
     conv: Conv2d,
     norm: GroupNorm,
 }
@@ -60,7 +60,7 @@ impl ConvNorm {
 
 /// A ResNet basic block: two 3x3 convolutions and a shortcut (1x1 when the shape changes).
 #[derive(Module, Debug)]
-pub struct BasicBlock {
+pub(crate) struct BasicBlock {
     conv1: Conv2d,
     norm1: GroupNorm,
     conv2: Conv2d,

@@ -3,13 +3,13 @@
 //! Each RoI reads the level its size calls for (the FPN paper's rule, `k = 4 + log2(s / 112)`
 //! with `s` the square root of the box area in network-input pixels at our half-resolution
 //! input, clamped to P3..P5). The sample points and their bilinear taps are computed in plain
-//! Rust by `ajar_perception::boxes` (the same code as the CPU reference); the network gathers
+//! Rust by `crate::boxes` (the same code as the CPU reference); the network gathers
 //! the tapped cells from all levels flattened side by side, weights and sums them. Gradients flow
 //! to the features, not to the box coordinates (as in detectron2).
 
 use burn::tensor::{Device, Int, Tensor, TensorData};
 
-use ajar_perception::boxes::{bilinear_taps, roi_sample_points, Box2};
+use crate::boxes::{bilinear_taps, roi_sample_points, Box2};
 
 /// Samples per bin along each axis.
 const SAMPLES: usize = 2;
@@ -17,7 +17,7 @@ const SAMPLES: usize = 2;
 const CANONICAL: f32 = 112.0;
 
 /// The index into the pooled levels (0 = `lowest`, P2 or P3, up to P5) a box is pooled from.
-pub fn level_of(b: &Box2, lowest: usize) -> usize {
+pub(crate) fn level_of(b: &Box2, lowest: usize) -> usize {
     let side = ((b[2] - b[0]).max(1e-3) * (b[3] - b[1]).max(1e-3)).sqrt();
     let k = (4.0 + (side / CANONICAL).log2()).floor();
     (k.clamp(lowest as f32, 5.0) as usize) - lowest
@@ -89,7 +89,7 @@ pub fn roi_align_levels(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use ajar_perception::boxes::{roi_align, FeatureMap};
+    use crate::boxes::{roi_align, FeatureMap};
 
     #[test]
     fn levels_follow_box_size() {

@@ -1,7 +1,7 @@
 //! The geometry around the network, in plain Rust: anchors, box coding, proposals, and the
 //! matching and sampling that turn ground truth into training targets.
 //!
-//! Boxes are `[x0, y0, x1, y1]` in network-input pixels (see `ajar_perception::boxes`). An
+//! Boxes are `[x0, y0, x1, y1]` in network-input pixels (see `crate::boxes`). An
 //! anchor of side `s` and ratio `r` (height / width) sits at the centre of each cell of its
 //! level: width `s / sqrt(r)`, height `s * sqrt(r)`. A box is coded against a reference box as
 //! `(wx dx / w, wy dy / h, ww ln(w' / w), wh ln(h' / h))`, the Faster R-CNN parameterisation:
@@ -10,18 +10,18 @@
 use rand::seq::SliceRandom;
 use rand::Rng;
 
-use ajar_perception::boxes::{iou, nms, Box2};
+use crate::boxes::{iou, nms, Box2};
 
 /// Weights of the RPN's box coding.
-pub const RPN_WEIGHTS: [f32; 4] = [1.0, 1.0, 1.0, 1.0];
+pub(crate) const RPN_WEIGHTS: [f32; 4] = [1.0, 1.0, 1.0, 1.0];
 /// Weights of the box head's coding.
-pub const HEAD_WEIGHTS: [f32; 4] = [10.0, 10.0, 5.0, 5.0];
+pub(crate) const HEAD_WEIGHTS: [f32; 4] = [10.0, 10.0, 5.0, 5.0];
 /// The largest log-scale a delta may apply (detectron2's ln(1000 / 16)).
 const MAX_LOG_SCALE: f32 = 4.135;
 
 /// Anchors of every level in the order the RPN's outputs are flattened: level, row, column,
 /// ratio. `level_dims` are the `(height, width)` of P3..P6, `strides` their strides.
-pub fn anchors(
+pub(crate) fn anchors(
     level_dims: &[(usize, usize)],
     strides: &[f32],
     sizes: &[f32],
@@ -44,7 +44,7 @@ pub fn anchors(
 }
 
 /// Codes `target` against `reference`.
-pub fn encode(reference: &Box2, target: &Box2, weights: [f32; 4]) -> [f32; 4] {
+pub(crate) fn encode(reference: &Box2, target: &Box2, weights: [f32; 4]) -> [f32; 4] {
     let (rw, rh) = (reference[2] - reference[0], reference[3] - reference[1]);
     let (rx, ry) = (reference[0] + rw / 2.0, reference[1] + rh / 2.0);
     let (tw, th) = (target[2] - target[0], target[3] - target[1]);
@@ -58,7 +58,7 @@ pub fn encode(reference: &Box2, target: &Box2, weights: [f32; 4]) -> [f32; 4] {
 }
 
 /// Applies `deltas` to `reference` (the inverse of [`encode`]).
-pub fn decode(reference: &Box2, deltas: &[f32], weights: [f32; 4]) -> Box2 {
+pub(crate) fn decode(reference: &Box2, deltas: &[f32], weights: [f32; 4]) -> Box2 {
     let (rw, rh) = (reference[2] - reference[0], reference[3] - reference[1]);
     let (rx, ry) = (reference[0] + rw / 2.0, reference[1] + rh / 2.0);
     let cx = rx + deltas[0] / weights[0] * rw;
@@ -69,7 +69,7 @@ pub fn decode(reference: &Box2, deltas: &[f32], weights: [f32; 4]) -> Box2 {
 }
 
 /// Clips a box to a `width x height` image.
-pub fn clip(b: &Box2, width: f32, height: f32) -> Box2 {
+pub(crate) fn clip(b: &Box2, width: f32, height: f32) -> Box2 {
     [
         b[0].clamp(0.0, width),
         b[1].clamp(0.0, height),
@@ -80,7 +80,7 @@ pub fn clip(b: &Box2, width: f32, height: f32) -> Box2 {
 
 /// For each box, the index of the ground-truth box it overlaps most and that IoU (`None` when
 /// there is no ground truth).
-pub fn best_match(boxes: &[Box2], truth: &[Box2]) -> Vec<Option<(usize, f32)>> {
+pub(crate) fn best_match(boxes: &[Box2], truth: &[Box2]) -> Vec<Option<(usize, f32)>> {
     boxes
         .iter()
         .map(|b| {
@@ -95,7 +95,7 @@ pub fn best_match(boxes: &[Box2], truth: &[Box2]) -> Vec<Option<(usize, f32)>> {
 
 /// The RPN's training targets for one image.
 #[derive(Debug, Clone, PartialEq)]
-pub struct RpnTargets {
+pub(crate) struct RpnTargets {
     /// Sampled anchor indices and their label (1 object, 0 background).
     pub sampled: Vec<(usize, f32)>,
     /// Positive anchor indices and their coded ground truth.
@@ -104,7 +104,7 @@ pub struct RpnTargets {
 
 /// Labels anchors (object at IoU >= 0.7 or when an anchor is some box's best, background
 /// below 0.3, else ignored) and samples `per_image` of them, at most half objects.
-pub fn rpn_targets(
+pub(crate) fn rpn_targets(
     anchors: &[Box2],
     truth: &[Box2],
     per_image: usize,
@@ -155,7 +155,7 @@ pub fn rpn_targets(
 /// Proposals of one image from its anchors, objectness logits and deltas (flattened in anchor
 /// order): the best `pre_nms` by score, decoded and clipped to the `width x height` image,
 /// boxes under 1 px dropped, NMS at 0.7, the best `keep` returned with their logits.
-pub fn proposals(
+pub(crate) fn proposals(
     anchors: &[Box2],
     logits: &[f32],
     deltas: &[f32],
@@ -189,7 +189,7 @@ pub fn proposals(
 /// The RoIs that train the box head, for one image: `rois` (proposals plus the ground truth),
 /// each with the ground-truth index it stands for (`None` for background: IoU below 0.5).
 /// At most a quarter are foreground.
-pub fn sample_rois(
+pub(crate) fn sample_rois(
     proposals: &[Box2],
     truth: &[Box2],
     per_image: usize,
@@ -214,7 +214,7 @@ pub fn sample_rois(
 
 /// The `side x side` mask target of `roi`: 1 where the ground-truth mask covers the cell's
 /// centre. `covered(x, y)` reads the mask at network-input pixel coordinates.
-pub fn mask_target(roi: &Box2, side: usize, covered: impl Fn(f32, f32) -> bool) -> Vec<f32> {
+pub(crate) fn mask_target(roi: &Box2, side: usize, covered: impl Fn(f32, f32) -> bool) -> Vec<f32> {
     let (w, h) = (
         (roi[2] - roi[0]) / side as f32,
         (roi[3] - roi[1]) / side as f32,
@@ -231,7 +231,7 @@ pub fn mask_target(roi: &Box2, side: usize, covered: impl Fn(f32, f32) -> bool) 
 }
 
 /// The heatmap cell (row-major in `side x side`) of a keypoint inside `roi`, `None` outside.
-pub fn keypoint_cell(roi: &Box2, side: usize, keypoint: [f32; 2]) -> Option<usize> {
+pub(crate) fn keypoint_cell(roi: &Box2, side: usize, keypoint: [f32; 2]) -> Option<usize> {
     let u = (keypoint[0] - roi[0]) / (roi[2] - roi[0]) * side as f32;
     let v = (keypoint[1] - roi[1]) / (roi[3] - roi[1]) * side as f32;
     if !(u >= 0.0 && v >= 0.0 && u < side as f32 && v < side as f32) {
@@ -242,7 +242,7 @@ pub fn keypoint_cell(roi: &Box2, side: usize, keypoint: [f32; 2]) -> Option<usiz
 
 /// The keypoint a heatmap puts in `roi`: the best cell, refined by the softmax-weighted centre
 /// of its 3x3 neighbourhood (sub-cell precision), in network-input pixels.
-pub fn keypoint_from_heatmap(roi: &Box2, side: usize, logits: &[f32]) -> [f32; 2] {
+pub(crate) fn keypoint_from_heatmap(roi: &Box2, side: usize, logits: &[f32]) -> [f32; 2] {
     let best = (0..logits.len())
         .max_by(|&a, &b| logits[a].total_cmp(&logits[b]))
         .unwrap_or(0);

@@ -22,8 +22,8 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
-use ajar_core::coco::{CocoAnnotation, CocoDataset, NOT_A_FRONT};
-use ajar_core::mask::decode_rle;
+use ajar_core::decode_rle;
+use ajar_core::{CocoAnnotation, CocoDataset, NOT_A_FRONT};
 use ajar_core::{Error, HandleOrientation, Result};
 use ajar_image::read_image_rgb8;
 
@@ -33,7 +33,7 @@ use crate::model::{Detector, LossParts, TrainInstance, TrainSample};
 use crate::weights;
 
 /// Images with seeds from here on are for evaluation only.
-pub const EVALUATION_SEEDS_FROM: u64 = 1_000_000;
+pub(crate) const EVALUATION_SEEDS_FROM: u64 = 1_000_000;
 
 /// How to train.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -253,7 +253,7 @@ fn sample(
         // 0 drawer, 1 left-hinged, 2 right-hinged; a mirror swaps the hinge sides.
         let class = a
             .kind()
-            .and_then(ajar_core::coco::category_id)
+            .and_then(ajar_core::category_id)
             .map(|id| id as usize - 1)
             .map(|c| if view.flip && c > 0 { 3 - c } else { c });
         let keypoint = a
@@ -293,7 +293,7 @@ pub fn dataset_samples(
     augment: bool,
     seed: u64,
 ) -> Result<Vec<TrainSample>> {
-    let dataset = ajar_perception::dataset::read_dataset(dir)?;
+    let dataset = crate::dataset::read_dataset(dir)?;
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     entries(dir, &dataset)?
         .iter()
@@ -303,7 +303,7 @@ pub fn dataset_samples(
 }
 
 /// Learning rate at 1-based `step`: linear warm-up, then cosine decay to a tenth.
-pub fn learning_rate(settings: &TrainSettings, step: usize) -> f64 {
+pub(crate) fn learning_rate(settings: &TrainSettings, step: usize) -> f64 {
     let peak = settings.learning_rate;
     if step <= settings.warmup {
         return peak * step as f64 / settings.warmup.max(1) as f64;
@@ -336,8 +336,8 @@ pub fn train(
                 format!("weight {} must be positive and finite", d.weight),
             ));
         }
-        let dataset = ajar_perception::dataset::read_dataset(&d.dir)?;
-        ajar_core::coco::validate(
+        let dataset = crate::dataset::read_dataset(&d.dir)?;
+        ajar_core::validate_dataset(
             &dataset,
             &d.dir.join("annotations.json").display().to_string(),
         )?;

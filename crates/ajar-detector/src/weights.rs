@@ -17,7 +17,7 @@ use crate::model::Detector;
 use crate::network::Network;
 
 /// The format tag in every file.
-pub const FORMAT: &str = "ajar-detector-1";
+pub(crate) const FORMAT: &str = "ajar-detector-1";
 
 /// Writes `detector` to `path` (through a temporary file, so a crash leaves the old file),
 /// with `metadata` added to the header.
@@ -168,7 +168,7 @@ pub fn load_bytes(bytes: Vec<u8>, source: &str, device: &Device) -> Result<Detec
 }
 
 /// Tensors of the published MobileNetV2 trunk (stem and blocks 0-16, weights and biases).
-pub const MOBILENET_TRUNK_TENSORS: usize = 102;
+pub(crate) const MOBILENET_TRUNK_TENSORS: usize = 102;
 
 /// Loads the published MobileNetV2 1.0 ImageNet weights (`pretrained/mobilenetv2`, names
 /// `stem.*`, `blocks.N.{expand,dw,project}.*`, `head.*`, `classifier.*`) into `module`, whose

@@ -5,9 +5,9 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use ajar_detector::model::Detector;
-use ajar_detector::train::dataset_samples;
-use ajar_detector::{weights, DetectorConfig, Device};
+use ajar_detector::dataset_samples;
+use ajar_detector::Detector;
+use ajar_detector::{DetectorConfig, Device};
 use burn::optim::{AdamWConfig, GradientsParams};
 
 /// A network small enough to train a few steps in a test.
@@ -34,7 +34,7 @@ fn temp_dir(name: &str) -> PathBuf {
 
 fn rendered_dataset(name: &str, n: usize, seed: u64) -> PathBuf {
     let dir = temp_dir(name);
-    ajar_sim::dataset::write_dataset(n, seed, &dir, &|| {}).unwrap();
+    ajar_sim::write_dataset(n, seed, &dir, &|| {}).unwrap();
     dir
 }
 
@@ -67,7 +67,7 @@ fn training_steps_reduce_the_loss_on_a_tiny_batch() {
 /// Rewrites a rendered dataset as a real photo with boxes gives it: fronts of unknown type,
 /// no masks, truth, orientation, seed or depth, and a hard negative on the first image.
 fn as_box_only_photos(dir: &Path) {
-    use ajar_core::coco::{self, CocoDataset, FRONT_OF_UNKNOWN_TYPE, NOT_A_FRONT};
+    use ajar_core::{CocoDataset, FRONT_OF_UNKNOWN_TYPE, NOT_A_FRONT};
     let path = dir.join("annotations.json");
     let mut dataset: CocoDataset =
         serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
@@ -91,8 +91,8 @@ fn as_box_only_photos(dir: &Path) {
     negative.keypoints = [0.0; 3];
     negative.num_keypoints = 0;
     dataset.annotations.push(negative);
-    dataset.categories.extend(coco::extra_categories());
-    coco::validate(&dataset, "box-only").unwrap();
+    dataset.categories.extend(ajar_core::extra_categories());
+    ajar_core::validate_dataset(&dataset, "box-only").unwrap();
     std::fs::write(&path, serde_json::to_string(&dataset).unwrap()).unwrap();
 }
 
@@ -138,7 +138,7 @@ fn saved_tiny(dir: &Path) -> (PathBuf, Detector, Device) {
     device.seed(5);
     let detector = Detector::new(tiny(), &device);
     let path = dir.join("tiny.safetensors");
-    weights::save(&detector, &path, &BTreeMap::new()).unwrap();
+    ajar_detector::save_weights(&detector, &path, &BTreeMap::new()).unwrap();
     (path, detector, device)
 }
 
@@ -146,9 +146,9 @@ fn saved_tiny(dir: &Path) -> (PathBuf, Detector, Device) {
 fn weights_round_trip_and_inference_is_deterministic() {
     let dir = temp_dir("roundtrip");
     let (path, detector, device) = saved_tiny(&dir);
-    let loaded = weights::load(&path, &device).unwrap();
+    let loaded = ajar_detector::load_weights(&path, &device).unwrap();
     assert_eq!(loaded.config, detector.config);
-    let view = ajar_sim::dataset::dataset_view(41).unwrap();
+    let view = ajar_sim::dataset_view(41).unwrap();
     let (w, h) = (
         view.intrinsics.width as usize,
         view.intrinsics.height as usize,
@@ -169,9 +169,9 @@ fn the_accept_score_is_rewritten_and_nothing_else() {
     let dir = temp_dir("accept");
     let (path, detector, device) = saved_tiny(&dir);
     let out = dir.join("accept.safetensors");
-    let config = weights::set_accept_score(&path, &out, 0.55).unwrap();
+    let config = ajar_detector::set_accept_score(&path, &out, 0.55).unwrap();
     assert_eq!(config.accept_score, 0.55);
-    let loaded = weights::load(&out, &device).unwrap();
+    let loaded = ajar_detector::load_weights(&out, &device).unwrap();
     assert_eq!(
         loaded.config,
         DetectorConfig {
@@ -179,7 +179,7 @@ fn the_accept_score_is_rewritten_and_nothing_else() {
             ..detector.config.clone()
         }
     );
-    let view = ajar_sim::dataset::dataset_view(41).unwrap();
+    let view = ajar_sim::dataset_view(41).unwrap();
     let (w, h) = (
         view.intrinsics.width as usize,
         view.intrinsics.height as usize,
@@ -190,7 +190,7 @@ fn the_accept_score_is_rewritten_and_nothing_else() {
         loaded.detect(&rgb, h, w, &device)
     );
     for bad in [0.1, 1.5, f32::NAN] {
-        let err = weights::set_accept_score(&path, &out, bad).unwrap_err();
+        let err = ajar_detector::set_accept_score(&path, &out, bad).unwrap_err();
         assert!(err.to_string().contains("accept score"), "{err}");
     }
     let _ = std::fs::remove_dir_all(&dir);
@@ -202,7 +202,7 @@ fn bad_weights_files_are_refused_with_the_fault_named() {
     let (path, _, device) = saved_tiny(&dir);
     let bytes = std::fs::read(&path).unwrap();
     let refuse = |bytes: Vec<u8>| {
-        weights::load_bytes(bytes, "w.safetensors", &device)
+        ajar_detector::load_weights_bytes(bytes, "w.safetensors", &device)
             .unwrap_err()
             .to_string()
     };
@@ -239,7 +239,7 @@ fn bad_weights_files_are_refused_with_the_fault_named() {
     changed.extend_from_slice(&bytes[8 + header_len..]);
     let e = refuse(changed);
     assert!(e.contains("not an ajar detector"), "{e}");
-    let e = weights::load(&dir.join("missing.safetensors"), &device)
+    let e = ajar_detector::load_weights(&dir.join("missing.safetensors"), &device)
         .unwrap_err()
         .to_string();
     assert!(e.contains("missing.safetensors"), "{e}");

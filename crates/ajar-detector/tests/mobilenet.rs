@@ -5,8 +5,8 @@
 
 use std::path::PathBuf;
 
-use ajar_detector::mobilenet::MobileNetV2Classifier;
-use ajar_detector::weights::load_mobilenet_v2;
+use ajar_detector::load_mobilenet_v2;
+use ajar_detector::MobileNetV2Classifier;
 use burn::tensor::{Device, Tensor, TensorData};
 
 fn pretrained_dir() -> Option<PathBuf> {

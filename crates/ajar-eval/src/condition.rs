@@ -8,10 +8,11 @@ use serde::{Deserialize, Serialize};
 
 use ajar_control::{InjectedError, SkillSettings};
 use ajar_planning::Solver;
-use ajar_sim::scene::{FloorType, MaterialKind, Scene};
+use ajar_sim::{FloorType, MaterialKind, Scene};
 
 /// Where the 2-D detections come from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "clap", derive(clap::ValueEnum))]
 #[serde(rename_all = "snake_case")]
 pub enum Perception {
     /// The simulator's labels of what the camera sees (masks, handle keypoints, orientations),
@@ -21,19 +22,9 @@ pub enum Perception {
     Model,
 }
 
-impl Perception {
-    /// Parses `--perception`.
-    pub fn parse(name: &str) -> Result<Self> {
-        match name {
-            "gt2d" => Ok(Self::Gt2d),
-            "model" => Ok(Self::Model),
-            other => bail!("--perception: unknown source {other:?}; use gt2d or model"),
-        }
-    }
-}
-
 /// The floor every episode drives on.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "clap", derive(clap::ValueEnum))]
 #[serde(rename_all = "snake_case")]
 pub enum FloorChoice {
     /// Tile everywhere.
@@ -42,27 +33,6 @@ pub enum FloorChoice {
     Carpet,
     /// Whatever each room was generated with (tile, wood or carpet).
     Mixed,
-}
-
-impl FloorChoice {
-    /// Parses `--floor`.
-    pub fn parse(name: &str) -> Result<Self> {
-        match name {
-            "tile" => Ok(Self::Tile),
-            "carpet" => Ok(Self::Carpet),
-            "mixed" => Ok(Self::Mixed),
-            other => bail!("--floor: unknown floor {other:?}; use tile, carpet or mixed"),
-        }
-    }
-}
-
-/// Parses `--solver`.
-pub fn parse_solver(name: &str) -> Result<Solver> {
-    match name {
-        "ajar" => Ok(Solver::Ajar),
-        "baseline" => Ok(Solver::Baseline),
-        other => bail!("--planner: unknown planner {other:?}; use ajar or baseline"),
-    }
 }
 
 /// Parses a list of lengths in metres (`0,0.05,0.1`), each finite and at most 1 m in size.
@@ -128,7 +98,7 @@ impl Default for Condition {
             recoil: true,
             perception: Perception::Model,
             model: Some("shipped".into()),
-            planner: Solver::Ajar,
+            planner: Solver::SeqIkCollisionAware,
             contact_correction: true,
             whole_body: true,
             look_again: true,
@@ -286,8 +256,6 @@ mod tests {
         let e = parse_lengths("--radius-error", "0,five").unwrap_err();
         assert!(format!("{e:#}").contains("--radius-error"), "{e:#}");
         assert!(parse_lengths("--handle-error", "3").is_err());
-        assert!(FloorChoice::parse("grass").is_err());
-        assert!(parse_solver("rrt").is_err());
         let twice = Condition {
             radius_error_m: vec![0.0, 0.05, 0.05],
             ..Condition::default()
@@ -310,7 +278,7 @@ mod tests {
 
     #[test]
     fn the_floor_and_recoil_change_the_scene_only_as_asked() {
-        let scene = ajar_sim::generate::generate(3, &Default::default());
+        let scene = ajar_sim::generate(3, &Default::default());
         let mut carpet = scene.clone();
         Condition {
             floor: FloorChoice::Carpet,

@@ -13,11 +13,10 @@ use ajar_control::{open_front, Attempt, InjectedError, Stage, StepTime, TouchMot
 use ajar_core::{Articulation, ArticulationKind, RgbdFrame};
 use ajar_perception::Detection;
 use ajar_robot::StretchModel;
-use ajar_sim::camera::SensorNoise;
-use ajar_sim::scene::FloorType;
-use ajar_sim::sim_robot::SimRobot;
-use ajar_sim::view::{sample_view_with, ViewOptions};
-use ajar_sim::world::{front_truths, initial_joints, FrontTruth};
+use ajar_sim::{
+    front_truths, initial_joints, sample_view_with, FloorType, FrontTruth, SensorNoise, SimRobot,
+    ViewOptions,
+};
 
 use crate::condition::{Condition, Injection, Perception};
 use crate::suite::EpisodeSpec;
@@ -42,18 +41,18 @@ impl Detections<'_> {
 }
 
 /// A door opened past this counts as open (the paper's criterion).
-pub const DOOR_OPEN_RAD: f64 = 60.0 * std::f64::consts::PI / 180.0;
+pub(crate) const DOOR_OPEN_RAD: f64 = 60.0 * std::f64::consts::PI / 180.0;
 /// A drawer out this far counts as open (m): 70% of the 0.21 m the 7th waypoint asks, the rest
 /// being the grasp's give; a grasp that held to the 7th waypoint always gets there.
-pub const DRAWER_OPEN_M: f64 = 0.15;
+pub(crate) const DRAWER_OPEN_M: f64 = 0.15;
 /// Waypoints that must be executed for a success (of 10).
-pub const WAYPOINTS_FOR_SUCCESS: usize = 7;
+pub(crate) const WAYPOINTS_FOR_SUCCESS: usize = 7;
 /// A handle first believed farther than this from the truth (m) is a perception error (seen
 /// from 1.5 m through a typical calibration error, a correct detection is 2-8 cm off; looking
 /// again after navigating and touch take that out) ...
-pub const HANDLE_ERROR_LIMIT_M: f64 = 0.1;
+pub(crate) const HANDLE_ERROR_LIMIT_M: f64 = 0.1;
 /// ... and so is a door radius off by more than this (m).
-pub const RADIUS_ERROR_LIMIT_M: f64 = 0.1;
+pub(crate) const RADIUS_ERROR_LIMIT_M: f64 = 0.1;
 
 /// How what the skill believed of its target compares with the simulator's truth: the handle's
 /// position as first seen (in the frame where the robot started, where the truth is known), the
@@ -88,7 +87,7 @@ impl BeliefCheck {
 
 /// The root cause of a failure: the stage at fault, [`Stage::Perception`] whenever what the
 /// skill believed of its target was wrong ([`BeliefCheck::wrong`]), whatever stage then failed.
-pub fn root_cause(stage: Stage, belief: Option<&BeliefCheck>) -> Stage {
+pub(crate) fn root_cause(stage: Stage, belief: Option<&BeliefCheck>) -> Stage {
     if belief.is_some_and(BeliefCheck::wrong) {
         Stage::Perception
     } else {
@@ -188,7 +187,7 @@ fn gt_detections(robot: &mut SimRobot, _frame: &RgbdFrame) -> ajar_core::Result<
         .map(|o| {
             Ok(Detection {
                 kind: o.kind,
-                mask: ajar_core::mask::decode_rle(&o.mask_rle, &o.id)?,
+                mask: ajar_core::decode_rle(&o.mask_rle, &o.id)?,
                 handle_px: o.handle_px,
                 handle_orientation: o.handle_orientation,
                 score: 1.0,
@@ -200,7 +199,7 @@ fn gt_detections(robot: &mut SimRobot, _frame: &RgbdFrame) -> ajar_core::Result<
 
 /// The direction of an injected handle error, in the handle frame: uniform on the sphere, from
 /// the episode's seed (the same for every magnitude of a sweep).
-pub fn handle_error_direction(seed: u64) -> Vector3<f64> {
+pub(crate) fn handle_error_direction(seed: u64) -> Vector3<f64> {
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed ^ 0x6861_6e64_6c65);
     let z: f64 = rng.random_range(-1.0..1.0);
     let phi: f64 = rng.random_range(0.0..std::f64::consts::TAU);
@@ -243,7 +242,7 @@ fn check_belief(
 }
 
 /// Whether a front of `kind` at joint value `q` (m or rad) counts as opened.
-pub fn is_open(kind: ArticulationKind, q: f64) -> bool {
+pub(crate) fn is_open(kind: ArticulationKind, q: f64) -> bool {
     match kind {
         ArticulationKind::Drawer => q >= DRAWER_OPEN_M,
         _ => q > DOOR_OPEN_RAD,
@@ -383,7 +382,7 @@ pub fn run_episode_with(
         Detections::Gt2d => gt_detections(robot, frame),
         Detections::Model(detector, device) => {
             let k = &frame.intrinsics;
-            Ok(ajar_detector::detections::detect_raw_frame(
+            Ok(ajar_detector::detect_raw_frame(
                 detector,
                 &frame.rgb,
                 k.width as usize,
@@ -410,7 +409,7 @@ pub fn run_episode_with(
     let fronts: Vec<ArticulationKind> = robot
         .scene()
         .fronts()
-        .map(|(_, f)| ajar_sim::world::articulation_kind(f))
+        .map(|(_, f)| ajar_sim::articulation_kind(f))
         .collect();
     let openings: Vec<f64> = robot.physics.state.iter().map(|s| s.q).collect();
     let aimed_index = truths
@@ -428,10 +427,11 @@ pub fn run_episode_with(
     let door = kind != ArticulationKind::Drawer;
     let executed = attempt.waypoints_executed >= WAYPOINTS_FOR_SUCCESS;
     let success = executed && is_open(kind, opening);
-    let (stage, reason) = match (attempt.stage, &attempt.reason) {
+    let failure = attempt.failure();
+    let (stage, reason) = match (failure.map(|f| f.stage), failure.map(|f| f.reason.clone())) {
         // Past 7 waypoints the skill may still stop early (a slip at the 9th): a success.
-        _ if success => (None, attempt.reason.clone()),
-        (Some(stage), reason) => (Some(stage), reason.clone()),
+        (_, reason) if success => (None, reason),
+        (Some(stage), reason) => (Some(stage), reason),
         (None, _) if pulled != aimed_index => (
             Some(Stage::Perception),
             Some(format!(
@@ -511,7 +511,7 @@ pub fn run_episode_with(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::suite::Suite;
+    use crate::suite::{DemoEpisode, Suite};
 
     fn gt2d_condition() -> Condition {
         Condition {
@@ -522,14 +522,8 @@ mod tests {
     }
 
     fn gt2d(seed: u64) -> EpisodeRecord {
-        let suite = Suite::build("large", Some(1), Some(seed)).unwrap();
-        let run = EpisodeRun {
-            spec: &suite.specs[0],
-            index: 0,
-            injection: Injection::default(),
-            swept: false,
-        };
-        run_episode(&run, &gt2d_condition(), Detections::Gt2d)
+        let demo = DemoEpisode::of_seed(seed).unwrap();
+        run_episode(&demo.run(), &gt2d_condition(), Detections::Gt2d)
             .unwrap()
             .record
     }
@@ -577,14 +571,8 @@ mod tests {
         let belief = normal.belief.clone().unwrap();
         assert!(!belief.wrong(), "{belief:?}");
         // ... and with pads that barely grip, the handle slides out: never a success.
-        let suite = Suite::build("large", Some(1), Some(5)).unwrap();
-        let run = EpisodeRun {
-            spec: &suite.specs[0],
-            index: 0,
-            injection: Injection::default(),
-            swept: false,
-        };
-        let slippery = run_episode_with(&run, &gt2d_condition(), Detections::Gt2d, |r| {
+        let demo = DemoEpisode::of_seed(5).unwrap();
+        let slippery = run_episode_with(&demo.run(), &gt2d_condition(), Detections::Gt2d, |r| {
             r.physics.params.pad_friction = 0.02
         })
         .unwrap()

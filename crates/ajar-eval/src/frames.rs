@@ -13,6 +13,7 @@ use crate::episode::EpisodeRecord;
 
 /// How much of the camera a run keeps.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "clap", derive(clap::ValueEnum))]
 pub enum FrameKeeping {
     /// Every frame at half size, the strip and a page per episode.
     All,
@@ -22,20 +23,8 @@ pub enum FrameKeeping {
     None,
 }
 
-impl FrameKeeping {
-    /// Parses `--frames`.
-    pub fn parse(name: &str) -> Result<Self> {
-        match name {
-            "all" => Ok(Self::All),
-            "strip" => Ok(Self::Strip),
-            "none" => Ok(Self::None),
-            other => anyhow::bail!("--frames: unknown choice {other:?}; use all, strip or none"),
-        }
-    }
-}
-
 /// The labelled frames of the strip, in order, and what the strip calls them.
-pub const STRIP: [(&str, &str); 3] = [
+pub(crate) const STRIP: [(&str, &str); 3] = [
     ("before navigation", "start"),
     ("pre-grasp", "pre-grasp"),
     ("end", "end"),
@@ -44,7 +33,7 @@ pub const STRIP: [(&str, &str); 3] = [
 const PANEL_W: usize = 120;
 
 /// A frame upright and shrunk `factor` times by averaging blocks of pixels.
-pub fn shrink(frame: &RgbdFrame, factor: usize) -> RgbImage {
+pub(crate) fn shrink(frame: &RgbdFrame, factor: usize) -> RgbImage {
     let (w, h) = (
         frame.intrinsics.width as usize,
         frame.intrinsics.height as usize,
@@ -78,7 +67,7 @@ fn file_name(label: &str) -> String {
 }
 
 /// Writes `frames` (label, frame) for `record` into `dir` as `keeping` asks.
-pub fn write_episode_frames(
+pub(crate) fn write_episode_frames(
     dir: &Path,
     record: &EpisodeRecord,
     frames: &[(String, RgbdFrame)],

@@ -12,22 +12,38 @@
 //! waypoints, doors past 60 degrees), and the root cause of a failure from what the skill
 //! believed of its target against the truth ([`episode::root_cause`]).
 //!
+//! Beside the study: the demo's episode of a seed ([`DemoEpisode`]), the report of one attempt
+//! ([`attempt_report`], for `ajar demo` and `ajar run`), pictures of a look and of a plan
+//! ([`pictures`]), the simulated views of the lifting benchmark ([`lift_benchmark`]) and the
+//! detector's evaluation on an annotated dataset ([`detector_eval`]).
+//!
 //! Not here: the skill itself (`ajar-control`), the simulator (`ajar-sim`), the command line.
 
-pub mod condition;
-pub mod episode;
-pub mod frames;
-pub mod plots;
-pub mod report;
-pub mod study;
-pub mod suite;
-pub mod summary;
+mod attempt_report;
+mod condition;
+mod detector_eval;
+mod episode;
+mod frames;
+mod lift_views;
+mod pictures;
+mod plots;
+mod report;
+mod study;
+mod suite;
+mod summary;
 
-pub use condition::{Condition, FloorChoice, Injection, Perception};
+pub use attempt_report::{
+    write_demo_report, write_dry_run, write_frames, write_page, write_plan, write_robot_report,
+};
+pub use condition::{parse_lengths, Condition, FloorChoice, Injection, Perception};
+pub use detector_eval::{evaluate_detector, read_evaluation_set, DetectorEvaluation};
 pub use episode::{
     prepare, run_episode, run_episode_with, Detections, Episode, EpisodeRecord, EpisodeRun, World,
 };
 pub use frames::FrameKeeping;
+pub use lift_views::lift_benchmark;
+pub use pictures::{draw_lifted, draw_plan};
+pub use report::escape as html_escape;
 pub use study::{merge, run, RunOptions, Shard};
-pub use suite::{EpisodeSpec, Suite};
+pub use suite::{DemoEpisode, EpisodeSpec, Suite};
 pub use summary::{table, Summary};

@@ -31,7 +31,7 @@ fn head(width: f64, height: f64, title: &str) -> String {
 }
 
 /// Horizontal bars of success rates with their Wilson intervals as whiskers.
-pub fn rate_bars(title: &str, rates: &[(String, Rate)]) -> String {
+pub(crate) fn rate_bars(title: &str, rates: &[(String, Rate)]) -> String {
     let row = 22.0;
     let (x0, w) = (130.0, 260.0);
     let mut svg = head(560.0, 34.0 + row * rates.len() as f64, title);
@@ -67,7 +67,7 @@ pub fn rate_bars(title: &str, rates: &[(String, Rate)]) -> String {
 }
 
 /// One bar split into the shares of failures, with a legend (the paper's failure breakdown).
-pub fn share_bar(title: &str, shares: &[(String, Share)]) -> String {
+pub(crate) fn share_bar(title: &str, shares: &[(String, Share)]) -> String {
     let (x0, w) = (0.0, 520.0);
     let mut svg = head(560.0, 64.0 + 18.0 * shares.len() as f64, title);
     let mut x = x0;
@@ -101,7 +101,7 @@ pub fn share_bar(title: &str, shares: &[(String, Share)]) -> String {
 
 /// Median door opening (degrees, left axis) and door success (%, right axis) against a swept
 /// error (cm).
-pub fn sweep_plot(title: &str, points: &[SweepPoint]) -> String {
+pub(crate) fn sweep_plot(title: &str, points: &[SweepPoint]) -> String {
     let (x0, y0, w, h) = (50.0, 30.0, 420.0, 200.0);
     if points.len() < 2 {
         let mut svg = head(560.0, 56.0, title);
@@ -168,7 +168,7 @@ pub fn sweep_plot(title: &str, points: &[SweepPoint]) -> String {
 }
 
 /// Mean robot (simulated) seconds per step as bars, wall seconds beside them.
-pub fn step_bars(title: &str, steps: &[StepSummary]) -> String {
+pub(crate) fn step_bars(title: &str, steps: &[StepSummary]) -> String {
     let row = 22.0;
     let (x0, w) = (90.0, 220.0);
     let longest = steps.iter().map(|s| s.mean_robot_s).fold(1e-9, f64::max);

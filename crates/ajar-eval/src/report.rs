@@ -16,7 +16,7 @@ pub fn escape(text: &str) -> String {
 }
 
 /// One line on what an episode did.
-pub fn outcome(r: &EpisodeRecord) -> String {
+pub(crate) fn outcome(r: &EpisodeRecord) -> String {
     let opening = format!("{:.2} {}", r.opening, r.opening_unit);
     if r.success {
         format!(
@@ -52,7 +52,12 @@ fn condition_table(summary: &Summary) -> String {
 
 /// The report of `summary` over `records`; `strips` says whether episodes/<id>/strip.png exist,
 /// `pages` whether episodes/<id>/index.html do.
-pub fn report(summary: &Summary, records: &[EpisodeRecord], strips: bool, pages: bool) -> String {
+pub(crate) fn report(
+    summary: &Summary,
+    records: &[EpisodeRecord],
+    strips: bool,
+    pages: bool,
+) -> String {
     let rates = |m: &std::collections::BTreeMap<String, crate::summary::Rate>| {
         m.iter()
             .map(|(k, r)| (k.replace('_', " "), r.clone()))

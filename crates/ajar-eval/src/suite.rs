@@ -22,19 +22,22 @@ use serde::{Deserialize, Serialize};
 
 use ajar_core::ArticulationKind;
 use ajar_robot::StretchModel;
-use ajar_sim::generate::{generate, GenerateParams};
-use ajar_sim::scene::{Environment, Scene, UnitPose};
-use ajar_sim::view::{handle_height_range, place_facing};
-use ajar_sim::world::{front_truths, initial_joints, FrontTruth};
+use ajar_sim::{
+    front_truths, generate, handle_height_range, initial_joints, place_facing, Environment,
+    FrontTruth, GenerateParams, Scene, UnitPose,
+};
+
+use crate::condition::Injection;
+use crate::episode::EpisodeRun;
 
 /// First seed of the paper31 rooms (and, from `PAPER31_SEED + 50_000`, of its episodes).
-pub const PAPER31_SEED: u64 = 2_000_000;
+pub(crate) const PAPER31_SEED: u64 = 2_000_000;
 /// Default first seed of `large`: the first room the detector was never trained on.
-pub const LARGE_SEED: u64 = ajar_sim::dataset::EVALUATION_SEEDS_FROM;
+pub(crate) const LARGE_SEED: u64 = ajar_sim::EVALUATION_SEEDS_FROM;
 /// How far the robot stands from each paper31 object (m), as in the paper.
-pub const PAPER31_DISTANCE_M: f64 = 1.5;
+pub(crate) const PAPER31_DISTANCE_M: f64 = 1.5;
 /// The yaw offsets of the paper31 placements, cycled: straight, slightly left, slightly right.
-pub const PAPER31_YAW_OFFSETS: [f64; 3] = [0.0, 0.2, -0.2];
+pub(crate) const PAPER31_YAW_OFFSETS: [f64; 3] = [0.0, 0.2, -0.2];
 
 use ArticulationKind::{Drawer as D, LeftHinged as L, RightHinged as R};
 
@@ -165,6 +168,36 @@ impl Suite {
     }
 }
 
+/// The demo's episode of a seed S: the one episode of suite `large` from seed S, without
+/// injected errors. `ajar demo --seed S` runs it, `ajar sim-driver --seed S` serves its robot.
+#[derive(Debug, Clone)]
+pub struct DemoEpisode {
+    spec: EpisodeSpec,
+}
+
+impl DemoEpisode {
+    /// The demo's episode of `seed`.
+    pub fn of_seed(seed: u64) -> Result<Self> {
+        let suite = Suite::build("large", Some(1), Some(seed))?;
+        let spec = suite
+            .specs
+            .into_iter()
+            .next()
+            .context("suite large of one episode is empty")?;
+        Ok(Self { spec })
+    }
+
+    /// The run of it: alone in its run, nothing injected, not swept.
+    pub fn run(&self) -> EpisodeRun<'_> {
+        EpisodeRun {
+            spec: &self.spec,
+            index: 0,
+            injection: Injection::default(),
+            swept: false,
+        }
+    }
+}
+
 fn environment_name(environment: Environment) -> String {
     match serde_json::to_value(environment) {
         Ok(serde_json::Value::String(s)) => s,
@@ -197,7 +230,7 @@ fn reachable(truths: &[FrontTruth]) -> impl Iterator<Item = &FrontTruth> {
 
 /// The paper31 suite: for each room, the first seed whose room holds the objects asked for,
 /// each with room to stand 1.5 m in front of it at its yaw offset.
-pub fn paper31() -> Result<Vec<EpisodeSpec>> {
+pub(crate) fn paper31() -> Result<Vec<EpisodeSpec>> {
     let believed = StretchModel::builtin();
     let mut specs = Vec::new();
     for (k, (label, environment, kinds)) in PAPER31_ROOMS.iter().enumerate() {
@@ -259,14 +292,14 @@ pub fn paper31() -> Result<Vec<EpisodeSpec>> {
 
 /// A URDF object against the wall y = 0 of the room generated from `seed` (its furniture and
 /// clutter removed; its size, floor, walls and lights kept).
-pub fn urdf_in_generated_room(path: &Path, seed: u64) -> Result<Scene> {
+pub(crate) fn urdf_in_generated_room(path: &Path, seed: u64) -> Result<Scene> {
     let id = path
         .file_stem()
         .and_then(|s| s.to_str())
         .unwrap_or("object")
         .to_string();
     let mut scene = generate(seed, &GenerateParams::default());
-    let mut unit = ajar_sim::import::import_urdf_unit(
+    let mut unit = ajar_sim::import_urdf_unit(
         path,
         &id,
         UnitPose {
@@ -386,7 +419,7 @@ mod tests {
             .map(|s| {
                 let id = s.target.as_deref().unwrap();
                 let (_, front) = s.scene.fronts().find(|(_, f)| f.id == id).unwrap();
-                ajar_sim::world::articulation_kind(front)
+                ajar_sim::articulation_kind(front)
             })
             .collect();
         let count = |k| kinds.iter().filter(|&&x| x == k).count();
@@ -407,7 +440,7 @@ mod tests {
         assert!(seeds
             .iter()
             .chain(&room_seeds)
-            .all(|&s| s >= ajar_sim::dataset::EVALUATION_SEEDS_FROM));
+            .all(|&s| s >= ajar_sim::EVALUATION_SEEDS_FROM));
         // Fixed: built twice, the same.
         let again = paper31().unwrap();
         assert!(specs

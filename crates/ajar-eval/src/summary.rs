@@ -8,6 +8,7 @@ use std::collections::BTreeMap;
 use serde::{Deserialize, Serialize};
 
 use ajar_control::Step;
+use ajar_core::median;
 use ajar_core::ArticulationKind;
 
 use crate::condition::Condition;
@@ -19,7 +20,7 @@ const Z95: f64 = 1.959_963_984_540_054;
 
 /// The Wilson score interval of `successes` in `n` trials at 95%: `[low, high]`. Unlike the
 /// normal approximation it stays inside [0, 1] and means something for 31 episodes.
-pub fn wilson_interval(successes: usize, n: usize) -> [f64; 2] {
+pub(crate) fn wilson_interval(successes: usize, n: usize) -> [f64; 2] {
     if n == 0 {
         return [0.0, 1.0];
     }
@@ -176,7 +177,7 @@ pub struct Summary {
 }
 
 /// The serde name of a unit enum value (`left_hinged`).
-pub fn name_of<T: Serialize>(value: &T) -> String {
+pub(crate) fn name_of<T: Serialize>(value: &T) -> String {
     match serde_json::to_value(value) {
         Ok(serde_json::Value::String(s)) => s,
         Ok(other) => other.to_string(),
@@ -184,28 +185,14 @@ pub fn name_of<T: Serialize>(value: &T) -> String {
     }
 }
 
-fn median(mut values: Vec<f64>) -> Option<f64> {
-    if values.is_empty() {
-        return None;
-    }
-    values.sort_by(f64::total_cmp);
-    let n = values.len();
-    Some(if n % 2 == 1 {
-        values[n / 2]
-    } else {
-        (values[n / 2 - 1] + values[n / 2]) / 2.0
-    })
-}
-
 fn openings<'a>(records: impl Iterator<Item = &'a EpisodeRecord> + Clone) -> Openings {
     let of = |drawer: bool| {
-        median(
-            records
-                .clone()
-                .filter(|r| (r.kind == ArticulationKind::Drawer) == drawer)
-                .map(|r| r.opening)
-                .collect(),
-        )
+        let values: Vec<f64> = records
+            .clone()
+            .filter(|r| (r.kind == ArticulationKind::Drawer) == drawer)
+            .map(|r| r.opening)
+            .collect();
+        median(&values)
     };
     Openings {
         drawer_m: of(true),
@@ -265,7 +252,7 @@ fn shares<K: Ord>(
 }
 
 /// Summarises episode records (in any order: they are sorted by index first).
-pub fn summarise(
+pub(crate) fn summarise(
     suite: &SuiteInfo,
     condition: &Condition,
     shard: Option<String>,
@@ -326,7 +313,12 @@ pub fn summarise(
                 wall_s: wall / k as f64,
             })
             .collect(),
-        median_handle_error_m: median(beliefs.iter().map(|b| b.handle_error_m).collect()),
+        median_handle_error_m: median(
+            &beliefs
+                .iter()
+                .map(|b| b.handle_error_m)
+                .collect::<Vec<f64>>(),
+        ),
         kind_correct: [
             beliefs.iter().filter(|b| b.kind_correct).count(),
             beliefs.len(),
@@ -449,8 +441,9 @@ mod tests {
 
     #[test]
     fn medians_of_odd_and_even_lists() {
-        assert_eq!(median(vec![3.0, 1.0, 2.0]), Some(2.0));
-        assert_eq!(median(vec![4.0, 1.0, 2.0, 3.0]), Some(2.5));
-        assert_eq!(median(vec![]), None);
+        // The study's medians are `ajar_core::median`.
+        assert_eq!(median(&[3.0, 1.0, 2.0]), Some(2.0));
+        assert_eq!(median(&[4.0, 1.0, 2.0, 3.0]), Some(2.5));
+        assert_eq!(median(&[]), None);
     }
 }

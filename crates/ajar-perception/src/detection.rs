@@ -6,7 +6,7 @@
 
 use serde::Deserialize;
 
-use ajar_core::mask::{decode_rle, CocoRle};
+use ajar_core::{decode_rle, CocoRle};
 use ajar_core::{ArticulationKind, Error, HandleOrientation, Result};
 
 /// One detected front, in raw image pixels.

@@ -13,21 +13,22 @@
 //!    distance to that line, and a check of the hinge side against where the handle sits on the
 //!    front (handles are on the free edge).
 //!
-//! The authors' recipe ([`lift_authors`]): total least squares on at most 1,000 sampled points with
-//! 5 refits on inliers within 1 cm, vertical component of the normal zeroed, corners and handle
-//! read from the depth at their pixels, axis through the hinge-side corners, radius = horizontal
-//! distance from the handle to the hinge-side edge midpoint.
+//! The authors' recipe ([`lift_paper_recipe`]): total least squares on at most 1,000 sampled
+//! points with 5 refits on inliers within 1 cm, vertical component of the normal zeroed, corners
+//! and handle read from the depth at their pixels, axis through the hinge-side corners, radius =
+//! horizontal distance from the handle to the hinge-side edge midpoint.
 
 use nalgebra::{Point3, Unit, Vector3};
 use rand::seq::SliceRandom;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
+use ajar_core::quantile;
 use ajar_core::{Articulation, ArticulationKind, CameraIntrinsics, Error, HingeAxis, Result};
 
 use crate::detection::Detection;
 use crate::plane::{self, Plane};
-use crate::quad::{quad_authors, Px};
+use crate::quad::{quad_paper_recipe, Px};
 
 /// Stand-off assumed when the handle's own depth is missing (m).
 const TYPICAL_STANDOFF_M: f64 = 0.035;
@@ -284,8 +285,9 @@ fn articulation(
     }
 }
 
-/// Ours (see the module docs). `frames` are one or more aligned depth images (mm).
-pub fn lift_ours(
+/// Ours: a RANSAC plane, the quadrilateral's corners on it, the handle from its own depth (see
+/// the module docs). `frames` are one or more aligned depth images (mm).
+pub fn lift_plane_quad(
     frames: &[&[u16]],
     k: &CameraIntrinsics,
     detection: &Detection,
@@ -324,7 +326,7 @@ pub fn lift_ours(
         normal,
         offset: normal.dot(&anchor),
     };
-    let quad = crate::quad::quad_ours_within(&detection.mask, w, h, bounds)
+    let quad = crate::quad::quad_largest_on_hull_within(&detection.mask, w, h, bounds)
         .ok_or_else(|| Error::invalid("detection mask", "too small to have four corners"))?;
     let mut lifted = [Point3::origin(); 4];
     for (c, px) in lifted.iter_mut().zip(quad.iter()) {
@@ -334,8 +336,9 @@ pub fn lift_ours(
     }
     let corners = order_corners(lifted, &normal, &up);
     // The handle: its own depth pixels right at the keypoint (a 5 px disc, which a bar fills at
-    // these distances). Their median height above the face is robust to the sensor's noise; the
-    // grip axis lies a bar's radius behind the visible surface.
+    // these distances). Their middle height above the face (the upper median, quantile 0.5 by
+    // nearest rank) is robust to the sensor's noise; the grip axis lies a bar's radius behind the
+    // visible surface.
     let [hu, hv] = detection.handle_px;
     let mut heights: Vec<f64> = Vec::new();
     let r = 2i64;
@@ -350,9 +353,9 @@ pub fn lift_ours(
             }
         }
     }
-    heights.sort_by(f64::total_cmp);
     let measured = (heights.len() >= 4)
-        .then(|| heights[heights.len() / 2])
+        .then(|| quantile(&heights, 0.5))
+        .flatten()
         .filter(|h| (0.01..0.1).contains(h));
     let standoff = measured.map_or(TYPICAL_STANDOFF_M, |h| {
         (h - BAR_RADIUS_M).clamp(0.008, 0.09)
@@ -396,7 +399,7 @@ pub fn lift_ours(
 }
 
 /// The authors' recipe (see the module docs).
-pub fn lift_authors(
+pub fn lift_paper_recipe(
     frames: &[&[u16]],
     k: &CameraIntrinsics,
     detection: &Detection,
@@ -427,7 +430,7 @@ pub fn lift_authors(
         );
         depth_at(frames, v as usize * w + u as usize).map(|z| Point3::from(ray(k, u, v) * z))
     };
-    let quad = quad_authors(&detection.mask, w, h)
+    let quad = quad_paper_recipe(&detection.mask, w, h)
         .ok_or_else(|| Error::invalid("detection mask", "too small to have four corners"))?;
     // Depth read at the corner pixels; a missing reading leaves the corner on the plane's ray
     // (the authors' code would fail there; this keeps the comparison running).

@@ -10,7 +10,7 @@ use rand::Rng;
 
 /// A plane `n . x = d` with unit normal `n`.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Plane {
+pub(crate) struct Plane {
     /// Unit normal.
     pub normal: Unit<Vector3<f64>>,
     /// Offset along the normal.
@@ -19,13 +19,13 @@ pub struct Plane {
 
 impl Plane {
     /// Signed distance of a point.
-    pub fn distance(&self, p: &Point3<f64>) -> f64 {
+    pub(crate) fn distance(&self, p: &Point3<f64>) -> f64 {
         self.normal.dot(&p.coords) - self.offset
     }
 
     /// Where the ray from the origin along `direction` meets the plane (`None` if parallel or
     /// behind).
-    pub fn intersect_ray(&self, direction: &Vector3<f64>) -> Option<Point3<f64>> {
+    pub(crate) fn intersect_ray(&self, direction: &Vector3<f64>) -> Option<Point3<f64>> {
         let denom = self.normal.dot(direction);
         if denom.abs() < 1e-9 {
             return None;
@@ -36,7 +36,7 @@ impl Plane {
 }
 
 /// Least-squares plane through points (`None` for fewer than 3 or a degenerate set).
-pub fn fit(points: &[Point3<f64>]) -> Option<Plane> {
+pub(crate) fn fit(points: &[Point3<f64>]) -> Option<Plane> {
     if points.len() < 3 {
         return None;
     }
@@ -69,7 +69,7 @@ pub fn fit(points: &[Point3<f64>]) -> Option<Plane> {
 
 /// RANSAC plane: `iterations` random triples, inliers within `threshold`, then a least-squares
 /// refit on the best inlier set (twice, re-selecting inliers).
-pub fn ransac(
+pub(crate) fn ransac(
     points: &[Point3<f64>],
     threshold: f64,
     iterations: usize,

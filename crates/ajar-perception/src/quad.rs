@@ -7,14 +7,14 @@
 //! A minimum-area rectangle is wrong under perspective and is not offered.
 
 /// A 2-D point in pixels.
-pub type Px = [f64; 2];
+pub(crate) type Px = [f64; 2];
 
 fn cross(o: Px, a: Px, b: Px) -> f64 {
     (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
 }
 
 /// The rows and columns (inclusive) a row-major mask touches, `None` if it is empty.
-pub fn mask_bounds(mask: &[bool], width: usize) -> Option<(usize, usize, usize, usize)> {
+pub(crate) fn mask_bounds(mask: &[bool], width: usize) -> Option<(usize, usize, usize, usize)> {
     // An OR-fold without early exit vectorises; most rows of a detection's mask are empty.
     let occupied = |row: &[bool]| row.iter().fold(false, |a, &b| a | b);
     let v0 = mask.chunks(width).position(occupied)?;
@@ -29,7 +29,7 @@ pub fn mask_bounds(mask: &[bool], width: usize) -> Option<(usize, usize, usize, 
 }
 
 /// Pixel centres on the mask's boundary (mask pixels with a 4-neighbour outside the mask).
-pub fn boundary(mask: &[bool], width: usize, height: usize) -> Vec<Px> {
+pub(crate) fn boundary(mask: &[bool], width: usize, height: usize) -> Vec<Px> {
     match mask_bounds(mask, width) {
         Some(bounds) => boundary_within(mask, width, height, bounds),
         None => Vec::new(),
@@ -37,7 +37,7 @@ pub fn boundary(mask: &[bool], width: usize, height: usize) -> Vec<Px> {
 }
 
 /// [`boundary`] for a mask whose bounds (from [`mask_bounds`]) are known.
-pub fn boundary_within(
+pub(crate) fn boundary_within(
     mask: &[bool],
     width: usize,
     height: usize,
@@ -68,7 +68,7 @@ pub fn boundary_within(
 }
 
 /// Convex hull (Andrew's monotone chain), counter-clockwise in image coordinates' sense.
-pub fn convex_hull(points: &[Px]) -> Vec<Px> {
+pub(crate) fn convex_hull(points: &[Px]) -> Vec<Px> {
     let mut p: Vec<Px> = points.to_vec();
     p.sort_by(|a, b| a[0].total_cmp(&b[0]).then(a[1].total_cmp(&b[1])));
     p.dedup();
@@ -108,7 +108,7 @@ fn area(q: &[Px]) -> f64 {
 /// The largest-area quadrilateral with vertices on `hull` (in hull order), or `None` for fewer
 /// than four hull vertices. Long hulls are thinned to at most 64 evenly spaced vertices for the
 /// search, and each corner is then refined on the full hull.
-pub fn max_area_quad(hull: &[Px]) -> Option<[Px; 4]> {
+pub(crate) fn max_area_quad(hull: &[Px]) -> Option<[Px; 4]> {
     if hull.len() < 4 {
         return None;
     }
@@ -170,7 +170,7 @@ pub fn max_area_quad(hull: &[Px]) -> Option<[Px; 4]> {
 }
 
 /// Douglas-Peucker simplification of a closed polygon.
-pub fn douglas_peucker(polygon: &[Px], epsilon: f64) -> Vec<Px> {
+pub(crate) fn douglas_peucker(polygon: &[Px], epsilon: f64) -> Vec<Px> {
     fn simplify(points: &[Px], epsilon: f64, out: &mut Vec<Px>) {
         let (a, b) = (points[0], points[points.len() - 1]);
         let length = ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2))
@@ -211,7 +211,7 @@ pub fn douglas_peucker(polygon: &[Px], epsilon: f64) -> Vec<Px> {
 }
 
 /// Perimeter of a closed polygon.
-pub fn perimeter(polygon: &[Px]) -> f64 {
+pub(crate) fn perimeter(polygon: &[Px]) -> f64 {
     (0..polygon.len())
         .map(|i| {
             let (a, b) = (polygon[i], polygon[(i + 1) % polygon.len()]);
@@ -222,7 +222,7 @@ pub fn perimeter(polygon: &[Px]) -> f64 {
 
 /// Moves each corner to the intersection of lines fitted to the boundary pixels along its two
 /// sides, which puts corners at sub-pixel accuracy even where a sharp corner has no pixel.
-pub fn refine_corners(corners: [Px; 4], boundary: &[Px]) -> [Px; 4] {
+pub(crate) fn refine_corners(corners: [Px; 4], boundary: &[Px]) -> [Px; 4] {
     // (point on the line, unit direction) per side i = corner i -> corner i + 1.
     let mut lines = Vec::with_capacity(4);
     for i in 0..4 {
@@ -280,12 +280,13 @@ pub fn refine_corners(corners: [Px; 4], boundary: &[Px]) -> [Px; 4] {
 
 /// Ours: the largest quadrilateral on the mask's hull, its corners refined by intersecting lines
 /// fitted to the mask's sides.
-pub fn quad_ours(mask: &[bool], width: usize, height: usize) -> Option<[Px; 4]> {
-    quad_ours_within(mask, width, height, mask_bounds(mask, width)?)
+#[cfg(test)]
+pub(crate) fn quad_largest_on_hull(mask: &[bool], width: usize, height: usize) -> Option<[Px; 4]> {
+    quad_largest_on_hull_within(mask, width, height, mask_bounds(mask, width)?)
 }
 
-/// [`quad_ours`] for a mask whose bounds are known.
-pub fn quad_ours_within(
+/// [`quad_largest_on_hull`] for a mask whose bounds are known.
+pub(crate) fn quad_largest_on_hull_within(
     mask: &[bool],
     width: usize,
     height: usize,
@@ -298,7 +299,7 @@ pub fn quad_ours_within(
 
 /// The authors': Douglas-Peucker on the hull at 0.02 x perimeter, falling back to ours when that
 /// does not give four corners.
-pub fn quad_authors(mask: &[bool], width: usize, height: usize) -> Option<[Px; 4]> {
+pub(crate) fn quad_paper_recipe(mask: &[bool], width: usize, height: usize) -> Option<[Px; 4]> {
     let hull = convex_hull(&boundary(mask, width, height));
     let simplified = douglas_peucker(&hull, 0.02 * perimeter(&hull));
     if simplified.len() == 4 {
@@ -339,7 +340,7 @@ mod tests {
             let (s, c) = tilt.sin_cos();
             let q = raw.map(|[x, y]| [cx + x * c - y * s, cy + x * s + y * c]);
             let mask = raster(&q, 200, 140);
-            let found = quad_ours(&mask, 200, 140).unwrap();
+            let found = quad_largest_on_hull(&mask, 200, 140).unwrap();
             for corner in q {
                 let d = found.iter().map(|f| (f[0] - corner[0]).hypot(f[1] - corner[1])).fold(f64::INFINITY, f64::min);
                 prop_assert!(d < 2.0, "corner {corner:?} missed by {d}: {found:?}");

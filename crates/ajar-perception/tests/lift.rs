@@ -1,7 +1,7 @@
 //! Lifting synthetic fronts of known geometry: errors for bad input, hinge sides under mirroring.
 
 use ajar_core::{ArticulationKind, CameraIntrinsics, HandleOrientation};
-use ajar_perception::{lift_authors, lift_ours, Detection, LiftSettings};
+use ajar_perception::{lift_paper_recipe, lift_plane_quad, Detection, LiftSettings};
 use nalgebra::{Point3, Vector3};
 
 const W: usize = 320;
@@ -76,7 +76,7 @@ fn settings() -> LiftSettings {
 fn a_synthetic_door_is_lifted_exactly_by_ours() {
     let Synthetic(depth, mask, px, handle, normal) = scene(0.16);
     let d = detection(ArticulationKind::LeftHinged, mask, px);
-    let lifted = lift_ours(&[&depth], &camera(), &d, &settings()).unwrap();
+    let lifted = lift_plane_quad(&[&depth], &camera(), &d, &settings()).unwrap();
     let a = &lifted.articulation;
     assert!(
         (a.handle_position - handle).norm() < 0.005,
@@ -87,7 +87,7 @@ fn a_synthetic_door_is_lifted_exactly_by_ours() {
     // Left-hinged: the axis on the viewer's left edge, 0.36 m from the handle (to 1 cm).
     let r = a.radius.unwrap();
     assert!((r - 0.36).abs() < 0.01, "radius {r}");
-    let authors = lift_authors(&[&depth], &camera(), &d, &settings()).unwrap();
+    let authors = lift_paper_recipe(&[&depth], &camera(), &d, &settings()).unwrap();
     assert!(authors.articulation.radius.is_some());
 }
 
@@ -105,7 +105,7 @@ fn mirroring_the_image_mirrors_the_hinge_side() {
             .collect()
     };
     let k = camera();
-    let left = lift_ours(
+    let left = lift_plane_quad(
         &[&depth],
         &k,
         &detection(ArticulationKind::LeftHinged, mask.clone(), px),
@@ -113,7 +113,7 @@ fn mirroring_the_image_mirrors_the_hinge_side() {
     )
     .unwrap();
     let mirrored_px = [(W - 1) as f64 - px[0], px[1]];
-    let right = lift_ours(
+    let right = lift_plane_quad(
         &[&flip(&depth)],
         &k,
         &detection(ArticulationKind::RightHinged, flip_mask(&mask), mirrored_px),
@@ -132,7 +132,7 @@ fn mirroring_the_image_mirrors_the_hinge_side() {
     assert!(la.point.x < 0.0 && ra.point.x > 0.0);
     assert!(!left.hinge_side_corrected && !right.hinge_side_corrected);
     // Told "left-hinged" for the mirrored image, the handle sits on the left edge: corrected.
-    let wrong = lift_ours(
+    let wrong = lift_plane_quad(
         &[&flip(&depth)],
         &k,
         &detection(ArticulationKind::LeftHinged, flip_mask(&mask), mirrored_px),
@@ -149,7 +149,7 @@ fn bad_input_is_named() {
     let k = camera();
     let s = settings();
     let err = |r: ajar_core::Result<ajar_perception::Lifted>| r.unwrap_err().to_string();
-    assert!(err(lift_ours(
+    assert!(err(lift_plane_quad(
         &[&depth],
         &k,
         &detection(ArticulationKind::Drawer, vec![false; W * H], px),
@@ -157,28 +157,28 @@ fn bad_input_is_named() {
     ))
     .contains("empty"));
     let zeros = vec![0u16; W * H];
-    assert!(err(lift_ours(
+    assert!(err(lift_plane_quad(
         &[&zeros],
         &k,
         &detection(ArticulationKind::Drawer, mask.clone(), px),
         &s
     ))
     .contains("depth"));
-    assert!(err(lift_ours(
+    assert!(err(lift_plane_quad(
         &[&depth],
         &k,
         &detection(ArticulationKind::Drawer, mask.clone(), [400.0, 10.0]),
         &s
     ))
     .contains("outside"));
-    assert!(err(lift_ours(
+    assert!(err(lift_plane_quad(
         &[&depth[..100]],
         &k,
         &detection(ArticulationKind::Drawer, mask.clone(), px),
         &s
     ))
     .contains("pixels"));
-    assert!(err(lift_ours(
+    assert!(err(lift_plane_quad(
         &[],
         &k,
         &detection(ArticulationKind::Drawer, mask, px),
@@ -191,7 +191,7 @@ fn bad_input_is_named() {
 fn averaging_depth_frames_is_accepted_and_stable() {
     let Synthetic(depth, mask, px, handle, _) = scene(-0.1);
     let d = detection(ArticulationKind::Drawer, mask, px);
-    let two = lift_ours(&[&depth, &depth], &camera(), &d, &settings()).unwrap();
+    let two = lift_plane_quad(&[&depth, &depth], &camera(), &d, &settings()).unwrap();
     assert!((two.articulation.handle_position - handle).norm() < 0.005);
     assert!(two.articulation.hinge_axis.is_none());
 }

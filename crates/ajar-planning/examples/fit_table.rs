@@ -5,25 +5,25 @@
 //! `cargo run --release -p ajar-planning --example fit_table` (about a minute on two cores).
 
 use ajar_core::ArticulationKind;
-use ajar_planning::{benchset, navigation, plan, PlanSettings};
+use ajar_planning::{plan, PlanSettings};
 use ajar_robot::StretchModel;
 
 fn main() -> ajar_core::Result<()> {
     let model = StretchModel::builtin();
-    let cases = benchset::cases(100_000, 240);
+    let cases = ajar_planning::bench_cases(100_000, 240);
     for kind in [ArticulationKind::LeftHinged, ArticulationKind::RightHinged] {
         let doors: Vec<_> = cases
             .iter()
             .filter(|c| c.articulation.kind == kind)
             .collect();
         // A grid around the authors' offset, 0.1 m apart.
-        let (lateral0, out0) = navigation::authors_table_offset(kind)?;
+        let (lateral0, out0) = ajar_planning::authors_table_offset(kind)?;
         let mut scored = Vec::new();
         for lateral in (-4..=6).map(|k| lateral0 + k as f64 * 0.1) {
             for out in (-1..=5).map(|k| out0 + k as f64 * 0.1) {
                 let mut all_ten = 0;
                 for case in &doors {
-                    let nav = navigation::base_pose_at(&case.articulation, lateral, out, 0.0)?;
+                    let nav = ajar_planning::base_pose_at(&case.articulation, lateral, out, 0.0)?;
                     let settings = PlanSettings {
                         fixed_navigation: Some(nav),
                         ..PlanSettings::default()

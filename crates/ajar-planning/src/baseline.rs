@@ -70,7 +70,7 @@ fn target_rotation(model: &StretchModel, target: &EeTarget) -> UnitQuaternion<f6
 }
 
 /// Solves one waypoint from the previous solution (`base`, `q`).
-pub fn solve(
+pub(crate) fn solve(
     model: &StretchModel,
     collision: &CollisionModel,
     settings: &BaselineSettings,

@@ -5,14 +5,23 @@
 //! radius 0.2-0.6 m, handle horizontal or vertical; the robot starts about 1.5 m away at a random
 //! yaw. Everything is expressed in the robot's start frame, as perception would deliver it, with
 //! the scene's primitives named so the planner can find and move the target front.
+//! [`measure`] plans a set of cases with one solver: success, time and failure reasons.
+
+use std::collections::BTreeMap;
+use std::time::Instant;
 
 use nalgebra::{Isometry3, Point3, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
+use ajar_core::{median, quantile};
 use ajar_core::{
-    Articulation, ArticulationKind, BasePose, HandleOrientation, HingeAxis, Primitive, Shape,
+    Articulation, ArticulationKind, BasePose, HandleOrientation, HingeAxis, Primitive, Result,
+    Shape,
 };
+use ajar_robot::StretchModel;
+
+use crate::plan::{plan, Plan, PlanSettings, Solver};
 
 /// One benchmark case.
 #[derive(Debug, Clone)]
@@ -172,4 +181,61 @@ pub fn case(seed: u64) -> Case {
 /// Cases `first..first + n`.
 pub fn cases(first: u64, n: usize) -> Vec<Case> {
     (first..first + n as u64).map(case).collect()
+}
+
+/// One solver over a set of cases, as `ajar bench plan` reports it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SolverFigures {
+    /// Share of cases planned successfully.
+    pub success_rate: f64,
+    /// Median plan time (ms).
+    pub median_ms: f64,
+    /// 90th percentile of the plan time (ms).
+    pub p90_ms: f64,
+    /// Failed cases by the class of their first waypoint's reason (before any `:`).
+    pub failure_reasons: BTreeMap<String, usize>,
+    /// Share of cases where the table's base pose was kept.
+    pub table_pose_kept: f64,
+}
+
+/// The class of a plan's first reason (`none` when no waypoint gives one).
+fn reason_class(plan: &Plan) -> String {
+    let first = plan
+        .waypoints
+        .iter()
+        .filter_map(|w| w.reason.as_deref())
+        .next()
+        .unwrap_or("none");
+    first.split(':').next().unwrap_or("none").to_string()
+}
+
+/// Plans every case (at least one) with `solver`, timing each.
+pub fn measure(model: &StretchModel, cases: &[Case], solver: Solver) -> Result<SolverFigures> {
+    let n = cases.len();
+    let settings = PlanSettings {
+        solver,
+        ..PlanSettings::default()
+    };
+    let mut times = Vec::with_capacity(n);
+    let mut successes = 0;
+    let mut kept = 0;
+    let mut reasons = BTreeMap::new();
+    for case in cases {
+        let start = Instant::now();
+        let result = plan(model, &case.articulation, &case.scene, &settings)?;
+        times.push(start.elapsed().as_secs_f64() * 1e3);
+        if result.success() {
+            successes += 1;
+        } else {
+            *reasons.entry(reason_class(&result)).or_insert(0) += 1;
+        }
+        kept += usize::from(result.table_target_used);
+    }
+    Ok(SolverFigures {
+        success_rate: successes as f64 / n as f64,
+        median_ms: median(&times).unwrap_or(f64::NAN),
+        p90_ms: quantile(&times, 0.9).unwrap_or(f64::NAN),
+        failure_reasons: reasons,
+        table_pose_kept: kept as f64 / n as f64,
+    })
 }

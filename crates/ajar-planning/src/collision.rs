@@ -9,7 +9,7 @@
 
 use nalgebra::{Isometry3, Point3, Translation3, Unit, UnitQuaternion, Vector3};
 
-use ajar_core::geometry::distance_to_point;
+use ajar_core::distance_to_point;
 use ajar_core::{Articulation, ArticulationKind, BasePose, Primitive, Shape};
 use ajar_robot::{CollisionSphere, Configuration, StretchModel};
 

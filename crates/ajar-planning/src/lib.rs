@@ -14,12 +14,24 @@
 //!
 //! Not here: executing the plan (ajar-control) or estimating the articulation (ajar-perception).
 
-pub mod baseline;
-pub mod benchset;
-pub mod collision;
-pub mod navigation;
-pub mod plan;
-pub mod seqik;
-pub mod trajectory;
+mod baseline;
+mod benchset;
+mod collision;
+mod navigation;
+mod plan;
+mod seqik;
+mod trajectory;
 
-pub use plan::{plan, ArticulationFile, Plan, PlanSettings, Solver, WaypointResult, WholeBodyQ};
+pub use baseline::{BaselineSettings, BaselineSolution};
+pub use benchset::{
+    case as bench_case, cases as bench_cases, measure as measure_solver, Case as BenchCase,
+    SolverFigures,
+};
+pub use collision::{Clearance, CollisionModel};
+pub use navigation::{authors_table_offset, base_pose_at};
+pub use plan::{
+    plan, ArticulationFile, AxisFile, Plan, PlanSettings, Solver, WaypointResult, WholeBodyQ,
+    POSITION_TOLERANCE_M, YAW_TOLERANCE_RAD,
+};
+pub use seqik::SeqIkSettings;
+pub use trajectory::{end_effector_targets, EeTarget, TrajectorySettings};

@@ -21,7 +21,7 @@ use ajar_core::{Articulation, ArticulationKind, BasePose, Error, Result};
 use crate::trajectory::handle_frame;
 
 /// Our (lateral, out) offsets in the handle frame: the authors' for drawers, refitted for doors.
-pub fn table_offset(kind: ArticulationKind) -> Result<(f64, f64)> {
+pub(crate) fn table_offset(kind: ArticulationKind) -> Result<(f64, f64)> {
     match kind {
         ArticulationKind::LeftHinged => Ok((0.85, 0.95)),
         ArticulationKind::RightHinged => Ok((0.375, 0.825)),
@@ -58,20 +58,20 @@ pub fn base_pose_at(
 }
 
 /// The table's base pose.
-pub fn table_target(articulation: &Articulation) -> Result<BasePose> {
+pub(crate) fn table_target(articulation: &Articulation) -> Result<BasePose> {
     let (lateral, out) = table_offset(articulation.kind)?;
     base_pose_at(articulation, lateral, out, 0.0)
 }
 
 /// The authors' navigation target, for their recipe.
-pub fn authors_table_target(articulation: &Articulation) -> Result<BasePose> {
+pub(crate) fn authors_table_target(articulation: &Articulation) -> Result<BasePose> {
     let (lateral, out) = authors_table_offset(articulation.kind)?;
     base_pose_at(articulation, lateral, out, 0.0)
 }
 
 /// Candidate poses around the table's, nearest first: lateral and out offsets within 0.3 m in
 /// 0.1 m steps, yaw within 20 degrees in 10 degree steps.
-pub fn candidates(articulation: &Articulation) -> Result<Vec<BasePose>> {
+pub(crate) fn candidates(articulation: &Articulation) -> Result<Vec<BasePose>> {
     let (lateral, out) = table_offset(articulation.kind)?;
     let mut grid = Vec::new();
     for dl in [-0.3, -0.2, -0.1, 0.0, 0.1, 0.2, 0.3] {
@@ -91,7 +91,7 @@ pub fn candidates(articulation: &Articulation) -> Result<Vec<BasePose>> {
 
 /// Tries candidates in order with `evaluate` (reached waypoints for a base pose) and keeps the
 /// best, stopping at the first that reaches `enough`. Returns (pose, its score, tries).
-pub fn search(
+pub(crate) fn search(
     candidates: &[BasePose],
     enough: usize,
     mut evaluate: impl FnMut(&BasePose) -> usize,
@@ -110,7 +110,7 @@ pub fn search(
 }
 
 /// Wraps an angle to (-pi, pi].
-pub fn wrap(angle: f64) -> f64 {
+pub(crate) fn wrap(angle: f64) -> f64 {
     let mut a = angle % std::f64::consts::TAU;
     if a > std::f64::consts::PI {
         a -= std::f64::consts::TAU;

@@ -119,14 +119,30 @@ impl ArticulationFile {
     }
 }
 
-/// Which SeqIK.
+/// Which SeqIK. Plan files, study records and the command line name them `ajar` and
+/// `baseline`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "clap", derive(clap::ValueEnum))]
 #[serde(rename_all = "snake_case")]
 pub enum Solver {
-    /// Ours.
-    Ajar,
-    /// The authors' recipe.
+    /// Ours ([`crate::seqik`]): the 4-D task on the whole body with smoothness and collision
+    /// terms, a retry from a fresh guess at the first waypoint, and a search of nearby base
+    /// poses when the table's falls short.
+    #[serde(rename = "ajar")]
+    #[cfg_attr(feature = "clap", value(name = "ajar"))]
+    SeqIkCollisionAware,
+    /// The authors' recipe ([`crate::baseline`]): 6-D damped least squares, no collision terms.
     Baseline,
+}
+
+impl Solver {
+    /// The name `ajar plan` and the plan picture print: `Ajar` or `Baseline`.
+    pub fn title(self) -> &'static str {
+        match self {
+            Solver::SeqIkCollisionAware => "Ajar",
+            Solver::Baseline => "Baseline",
+        }
+    }
 }
 
 /// Settings of a plan.
@@ -151,7 +167,7 @@ impl Default for PlanSettings {
     fn default() -> Self {
         Self {
             trajectory: TrajectorySettings::default(),
-            solver: Solver::Ajar,
+            solver: Solver::SeqIkCollisionAware,
             seqik: SeqIkSettings::default(),
             baseline: BaselineSettings::default(),
             search: true,
@@ -370,7 +386,7 @@ fn solve_from(
     };
     let mut out = Vec::with_capacity(targets.len());
     match settings.solver {
-        Solver::Ajar => {
+        Solver::SeqIkCollisionAware => {
             let mut problem = Problem {
                 model,
                 collision,
@@ -500,7 +516,7 @@ pub fn plan(
     let mut table_used = true;
     if settings.search
         && settings.fixed_navigation.is_none()
-        && settings.solver == Solver::Ajar
+        && settings.solver == Solver::SeqIkCollisionAware
         && best < all
     {
         // The table's own pose was just tried.

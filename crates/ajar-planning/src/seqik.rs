@@ -77,11 +77,11 @@ impl Default for SeqIkSettings {
 }
 
 /// The variables of one waypoint.
-pub type Vars = SVector<f64, 6>;
+pub(crate) type Vars = SVector<f64, 6>;
 
 /// A solved waypoint.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Solution {
+pub(crate) struct Solution {
     /// Variables (d, phi, lift, arm, wrist yaw, wrist pitch).
     pub vars: Vars,
     /// Base pose (start frame).
@@ -101,7 +101,7 @@ pub struct Solution {
 }
 
 /// Fixed context of a plan.
-pub struct Problem<'a> {
+pub(crate) struct Problem<'a> {
     /// The believed robot.
     pub model: &'a StretchModel,
     /// The scene.
@@ -162,7 +162,7 @@ impl Problem<'_> {
     }
 
     /// Base pose and configuration of a variable vector for a target.
-    pub fn pose(&self, v: &Vars, roll: f64) -> (BasePose, Configuration) {
+    pub(crate) fn pose(&self, v: &Vars, roll: f64) -> (BasePose, Configuration) {
         // Turn first, then drive along the new heading.
         let yaw = self.nav.yaw + v[1];
         let (s, c) = yaw.sin_cos();
@@ -181,7 +181,7 @@ impl Problem<'_> {
 
     /// A first guess for the first waypoint: base at the navigation pose, lift at the target's
     /// height, arm half out.
-    pub fn initial_guess(&self, target: &EeTarget) -> Vars {
+    pub(crate) fn initial_guess(&self, target: &EeTarget) -> Vars {
         let zero = Configuration {
             wrist_roll: target.roll,
             ..Default::default()
@@ -253,7 +253,7 @@ impl Problem<'_> {
     }
 
     /// Solves one waypoint from `start`, staying near `previous` (smoothness).
-    pub fn solve(&self, target: &EeTarget, start: &Vars, previous: &Vars) -> Solution {
+    pub(crate) fn solve(&self, target: &EeTarget, start: &Vars, previous: &Vars) -> Solution {
         let lim = limits(self.model, self.base_step(), self.arm_reserve());
         let smooth = Vars::from(self.settings.smoothness);
         let mut v = start.sup(&lim.lower).inf(&lim.upper);

@@ -56,7 +56,7 @@ pub struct EeTarget {
 }
 
 /// `S_from_handle` for an articulation expressed in the start frame.
-pub fn handle_frame(articulation: &Articulation) -> Result<Isometry3<f64>> {
+pub(crate) fn handle_frame(articulation: &Articulation) -> Result<Isometry3<f64>> {
     let n = articulation.surface_normal.into_inner();
     let out = Vector3::new(n.x, n.y, 0.0);
     if out.norm() < 0.2 {
@@ -75,7 +75,7 @@ pub fn handle_frame(articulation: &Articulation) -> Result<Isometry3<f64>> {
 }
 
 /// The wrist roll for a handle orientation.
-pub fn roll_for(orientation: HandleOrientation) -> f64 {
+pub(crate) fn roll_for(orientation: HandleOrientation) -> f64 {
     match orientation {
         HandleOrientation::Horizontal => std::f64::consts::FRAC_PI_2,
         HandleOrientation::Vertical | HandleOrientation::Knob => 0.0,

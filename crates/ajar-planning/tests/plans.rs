@@ -1,8 +1,8 @@
 //! Plans on the benchmark set, checked independently of the solver.
 
-use ajar_core::geometry::distance_to_point;
+use ajar_core::distance_to_point;
 use ajar_core::{Articulation, ArticulationKind, HandleOrientation, Shape};
-use ajar_planning::{benchset, plan, ArticulationFile, PlanSettings, Solver};
+use ajar_planning::{plan, ArticulationFile, PlanSettings, Solver};
 use ajar_robot::StretchModel;
 use nalgebra::{Point3, Vector3};
 
@@ -18,7 +18,7 @@ const GRIPPER: [&str; 5] = [
 fn reached_waypoints_meet_their_targets_inside_the_limits() {
     let model = StretchModel::builtin();
     let mut successes = 0;
-    for case in benchset::cases(100, 40) {
+    for case in ajar_planning::bench_cases(100, 40) {
         let result = plan(
             &model,
             &case.articulation,
@@ -26,11 +26,8 @@ fn reached_waypoints_meet_their_targets_inside_the_limits() {
             &PlanSettings::default(),
         )
         .unwrap();
-        let targets = ajar_planning::trajectory::end_effector_targets(
-            &case.articulation,
-            &Default::default(),
-        )
-        .unwrap();
+        let targets =
+            ajar_planning::end_effector_targets(&case.articulation, &Default::default()).unwrap();
         for (k, w) in result
             .waypoints
             .iter()
@@ -92,7 +89,7 @@ fn volume_points(
 fn no_waypoint_reported_collision_free_intersects_the_scene() {
     let model = StretchModel::builtin();
     let mut checked = 0;
-    for case in benchset::cases(300, 12) {
+    for case in ajar_planning::bench_cases(300, 12) {
         let result = plan(
             &model,
             &case.articulation,
@@ -184,7 +181,7 @@ fn an_unreachable_handle_fails_clearly() {
     }
     .to_articulation()
     .unwrap();
-    for solver in [Solver::Ajar, Solver::Baseline] {
+    for solver in [Solver::SeqIkCollisionAware, Solver::Baseline] {
         let mut settings = PlanSettings {
             solver,
             ..PlanSettings::default()

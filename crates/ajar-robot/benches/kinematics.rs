@@ -1,6 +1,8 @@
 //! FK to the grasp centre plus the whole-body Jacobian, and the camera pose, for the built-in
 //! model and a URDF-loaded one (the official dex-wrist file when ../shared is present, else the
 //! built-in model written to URDF and read back).
+// criterion_group! defines a public function that cannot carry a doc comment.
+#![allow(missing_docs)]
 
 use std::hint::black_box;
 use std::path::PathBuf;
@@ -34,7 +36,7 @@ fn urdf_model() -> (StretchModel, &'static str) {
     match StretchModel::from_urdf_file(&official) {
         Ok(model) => (model, "official-urdf"),
         Err(_) => {
-            let text = ajar_robot::urdf::write_urdf(StretchModel::builtin().tree());
+            let text = ajar_robot::write_urdf(StretchModel::builtin().tree());
             let model =
                 StretchModel::from_urdf_str(&text, "built-in export").expect("export reads back");
             (model, "exported-urdf")

@@ -10,7 +10,7 @@
 
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 
-use ajar_core::pose::isometry_from_xyz_rpy;
+use ajar_core::isometry_from_xyz_rpy;
 use ajar_core::Shape;
 
 use crate::tree::{Joint, JointKind, KinematicTree, Link, PositionLimits};
@@ -30,7 +30,7 @@ struct JointRow {
 pub const BUILTIN_NAME: &str = "stretch_re2_dex_wrist (built-in, nominal)";
 
 /// The built-in kinematic tree (no collision shapes; [`crate::StretchModel`] adds them).
-pub fn builtin_tree() -> KinematicTree {
+pub(crate) fn builtin_tree() -> KinematicTree {
     let link_index = |name: &str| {
         LINKS
             .iter()

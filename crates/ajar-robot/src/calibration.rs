@@ -17,8 +17,8 @@
 use nalgebra::{Translation3, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 
-use ajar_core::error::ensure_finite;
-use ajar_core::pose::isometry_from_xyz_rpy;
+use ajar_core::ensure_finite;
+use ajar_core::isometry_from_xyz_rpy;
 use ajar_core::{Error, Result};
 
 use crate::tree::KinematicTree;

@@ -60,7 +60,7 @@ fn to_matrix_isometry(pose: &nalgebra::Isometry3<f64>) -> IsometryMatrix3<f64> {
 impl Chain {
     /// Compiles the path from the root to `tip`. `drive(joint index)` says which input moves a
     /// moving joint; joints it returns `None` for are held at zero.
-    pub fn compile(
+    pub(crate) fn compile(
         tree: &KinematicTree,
         tip: usize,
         inputs: usize,
@@ -97,14 +97,14 @@ impl Chain {
 
     /// Pose of the tip in the root frame as (rotation matrix, translation).
     #[inline]
-    pub fn tip(&self, q: &[f64]) -> (Matrix3<f64>, Vector3<f64>) {
+    pub(crate) fn tip(&self, q: &[f64]) -> (Matrix3<f64>, Vector3<f64>) {
         let (r, t) = self.walk(q, |_, _, _, _| {});
         (r, t)
     }
 
     /// Pose of the tip and the 6 x inputs geometric Jacobian (linear rows first) in the root frame.
     #[inline]
-    pub fn tip_and_jacobian<const N: usize>(
+    pub(crate) fn tip_and_jacobian<const N: usize>(
         &self,
         q: &[f64],
         jacobian: &mut SMatrix<f64, 6, N>,

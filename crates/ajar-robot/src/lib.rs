@@ -17,18 +17,24 @@
 //!
 //! What it is not: a planner, a simulator or a driver; this crate never talks to hardware itself.
 
-pub mod builtin;
-pub mod calibration;
+mod bench;
+mod builtin;
+mod calibration;
 mod chain;
-pub mod limits;
-pub mod robot;
-pub mod stretch;
-pub mod tree;
-pub mod urdf;
+mod limits;
+mod robot;
+mod stretch;
+mod tree;
+mod urdf;
 
+pub use bench::{time_kinematics, KinematicsTimes};
+pub use builtin::BUILTIN_NAME;
 pub use calibration::Calibration;
+pub use limits::{BaseLimits, ContactEffort, MotionLimits, BASE_LIMITS};
 pub use robot::{JointGoal, MoveOutcome, Robot};
 pub use stretch::{
-    CollisionSphere, Configuration, DriverJoint, StretchModel, WholeBodyJacobian, WHOLE_BODY_DOFS,
+    CollisionSphere, Configuration, DriverJoint, DriverJointInfo, StretchModel, WholeBodyJacobian,
+    WHOLE_BODY_DOFS,
 };
 pub use tree::{Joint, JointKind, KinematicTree, Link, LinkShape, PositionLimits};
+pub use urdf::{parse_urdf, read_urdf_file, write_urdf};

@@ -1,9 +1,9 @@
 //! Speed and effort limits of the Stretch RE2 that a URDF does not carry.
 //!
 //! URDFs give position limits (the model reads those from the tree) but list 1.0 as every
-//! velocity. The figures here are Hello Robot's stretch_body defaults as summarised in
-//! DESIGN.md §2; where no source gave a figure (wrist pitch and roll, head, gripper) the value is
-//! a conservative 1 rad/s, marked as such.
+//! velocity. The figures here are Hello Robot's stretch_body defaults (see ARCHITECTURE.md,
+//! 'The Stretch and its driver'); where no source gave a figure (wrist pitch and roll, head,
+//! gripper) the value is a conservative 1 rad/s, marked as such.
 
 use serde::Serialize;
 
@@ -30,7 +30,7 @@ pub struct ContactEffort {
 }
 
 /// Lift: 0.15 m/s max, 0.11 default; contact thresholds [-10, 69].
-pub const LIFT: MotionLimits = MotionLimits {
+pub(crate) const LIFT: MotionLimits = MotionLimits {
     max_velocity: 0.15,
     default_velocity: 0.11,
     contact_effort_pct: Some(ContactEffort {
@@ -40,7 +40,7 @@ pub const LIFT: MotionLimits = MotionLimits {
 };
 
 /// Telescoping arm: 0.4 m/s max, 0.14 default; contact +-55 default, +-90 max.
-pub const ARM: MotionLimits = MotionLimits {
+pub(crate) const ARM: MotionLimits = MotionLimits {
     max_velocity: 0.4,
     default_velocity: 0.14,
     contact_effort_pct: Some(ContactEffort {
@@ -50,14 +50,14 @@ pub const ARM: MotionLimits = MotionLimits {
 };
 
 /// Wrist yaw: 3 rad/s max.
-pub const WRIST_YAW: MotionLimits = MotionLimits {
+pub(crate) const WRIST_YAW: MotionLimits = MotionLimits {
     max_velocity: 3.0,
     default_velocity: 1.0,
     contact_effort_pct: None,
 };
 
 /// Dex wrist pitch and roll, head pan and tilt, gripper: conservative 1 rad/s (no source figure).
-pub const SERVO: MotionLimits = MotionLimits {
+pub(crate) const SERVO: MotionLimits = MotionLimits {
     max_velocity: 1.0,
     default_velocity: 0.5,
     contact_effort_pct: None,
@@ -84,7 +84,7 @@ impl BaseLimits {
 }
 
 /// Stretch RE2 base: 0.3 m/s per wheel, 0.1 m/s with the arm out, wheels 0.3407 m apart.
-pub const BASE: BaseLimits = BaseLimits {
+pub const BASE_LIMITS: BaseLimits = BaseLimits {
     max_wheel_speed: 0.3,
     max_speed_arm_out: 0.1,
     wheel_track: 2.0 * 0.17035,

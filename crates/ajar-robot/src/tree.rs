@@ -119,147 +119,11 @@ impl KinematicTree {
     /// Fails on duplicate names, a joint naming an unknown link, a link with two parents, a cycle,
     /// more than one root, a non-finite number, a zero axis or inverted limits.
     pub fn new(name: &str, links: Vec<Link>, joints: Vec<Joint>, source: &str) -> Result<Self> {
-        for (i, link) in links.iter().enumerate() {
-            if links[..i].iter().any(|l| l.name == link.name) {
-                return Err(Error::invalid(
-                    source,
-                    format!("link {:?} is defined twice", link.name),
-                ));
-            }
-            for (k, shape) in link.collision.iter().enumerate() {
-                shape
-                    .shape
-                    .validate(&format!("{source}: link {:?} collision {k}", link.name))?;
-                check_isometry(
-                    &shape.link_from_shape,
-                    source,
-                    &format!("link {:?} collision {k} origin", link.name),
-                )?;
-            }
-        }
-        let mut parent_joint: Vec<Option<usize>> = vec![None; links.len()];
-        for (j, joint) in joints.iter().enumerate() {
-            if joints[..j].iter().any(|o| o.name == joint.name) {
-                return Err(Error::invalid(
-                    source,
-                    format!("joint {:?} is defined twice", joint.name),
-                ));
-            }
-            if joint.parent >= links.len() || joint.child >= links.len() {
-                return Err(Error::invalid(
-                    source,
-                    format!("joint {:?} refers to a missing link", joint.name),
-                ));
-            }
-            if joint.parent == joint.child {
-                return Err(Error::invalid(
-                    source,
-                    format!(
-                        "joint {:?} connects link {:?} to itself",
-                        joint.name, links[joint.child].name
-                    ),
-                ));
-            }
-            if let Some(other) = parent_joint[joint.child] {
-                return Err(Error::invalid(
-                    source,
-                    format!(
-                        "link {:?} is the child of both joint {:?} and joint {:?}",
-                        links[joint.child].name, joints[other].name, joint.name
-                    ),
-                ));
-            }
-            parent_joint[joint.child] = Some(j);
-            check_isometry(
-                &joint.origin,
-                source,
-                &format!("joint {:?} origin", joint.name),
-            )?;
-            let axis = joint.axis.into_inner();
-            if !axis.iter().all(|a| a.is_finite()) || (axis.norm() - 1.0).abs() > 1e-6 {
-                return Err(Error::invalid(
-                    source,
-                    format!(
-                        "joint {:?} axis {:?} is not a finite unit vector",
-                        joint.name,
-                        axis.as_slice()
-                    ),
-                ));
-            }
-            if let Some(limits) = joint.limits {
-                if !limits.lower.is_finite()
-                    || !limits.upper.is_finite()
-                    || limits.lower > limits.upper
-                {
-                    return Err(Error::invalid(
-                        source,
-                        format!(
-                            "joint {:?} has limits [{}, {}]",
-                            joint.name, limits.lower, limits.upper
-                        ),
-                    ));
-                }
-            }
-        }
-        let roots: Vec<usize> = (0..links.len())
-            .filter(|&l| parent_joint[l].is_none())
-            .collect();
-        let root =
-            match roots.as_slice() {
-                [root] => *root,
-                [] => return Err(Error::invalid(
-                    source,
-                    "the joints contain a cycle: every link has a parent, so there is no root link",
-                )),
-                many => {
-                    let names: Vec<&str> = many.iter().map(|&l| links[l].name.as_str()).collect();
-                    return Err(Error::invalid(
-                        source,
-                        format!(
-                            "the links form {} separate trees (roots {names:?}); expected one",
-                            many.len()
-                        ),
-                    ));
-                }
-            };
-        // Breadth-first from the root; a link never reached sits on a cycle.
-        let mut children: Vec<Vec<usize>> = vec![Vec::new(); links.len()];
-        for (j, joint) in joints.iter().enumerate() {
-            children[joint.parent].push(j);
-        }
-        let mut order = Vec::with_capacity(joints.len());
-        let mut frontier = vec![root];
-        while let Some(link) = frontier.pop() {
-            for &j in &children[link] {
-                order.push(j);
-                frontier.push(joints[j].child);
-            }
-        }
-        if order.len() != joints.len() {
-            let placed: Vec<bool> = {
-                let mut placed = vec![false; joints.len()];
-                order.iter().for_each(|&j| placed[j] = true);
-                placed
-            };
-            let stuck = (0..joints.len())
-                .find(|&j| !placed[j])
-                .map(|j| joints[j].name.clone());
-            return Err(Error::invalid(
-                source,
-                format!(
-                    "the joints contain a cycle (through joint {:?})",
-                    stuck.unwrap_or_default()
-                ),
-            ));
-        }
-        let mut dof_index = vec![None; joints.len()];
-        let mut dof_count = 0;
-        for (j, joint) in joints.iter().enumerate() {
-            if joint.kind.is_moving() {
-                dof_index[j] = Some(dof_count);
-                dof_count += 1;
-            }
-        }
+        check_links(&links, source)?;
+        let parent_joint = check_joints(&links, &joints, source)?;
+        let root = find_root(&links, &parent_joint, source)?;
+        let order = placement_order(&links, &joints, root, source)?;
+        let (dof_index, dof_count) = dof_indices(&joints);
         Ok(Self {
             name: name.to_string(),
             links,
@@ -359,4 +223,175 @@ fn check_isometry(pose: &Isometry3<f64>, source: &str, what: &str) -> Result<()>
         return Err(Error::invalid(source, format!("{what} is not finite")));
     }
     Ok(())
+}
+
+/// Checks the links: unique names, valid collision shapes with finite origins.
+fn check_links(links: &[Link], source: &str) -> Result<()> {
+    for (i, link) in links.iter().enumerate() {
+        if links[..i].iter().any(|l| l.name == link.name) {
+            return Err(Error::invalid(
+                source,
+                format!("link {:?} is defined twice", link.name),
+            ));
+        }
+        for (k, shape) in link.collision.iter().enumerate() {
+            shape
+                .shape
+                .validate(&format!("{source}: link {:?} collision {k}", link.name))?;
+            check_isometry(
+                &shape.link_from_shape,
+                source,
+                &format!("link {:?} collision {k} origin", link.name),
+            )?;
+        }
+    }
+    Ok(())
+}
+
+/// Checks the joints (unique names, existing and distinct links, one parent per link, finite
+/// origins, unit axes, ordered limits) and returns, for every link, the joint whose child it is.
+fn check_joints(links: &[Link], joints: &[Joint], source: &str) -> Result<Vec<Option<usize>>> {
+    let mut parent_joint: Vec<Option<usize>> = vec![None; links.len()];
+    for (j, joint) in joints.iter().enumerate() {
+        if joints[..j].iter().any(|o| o.name == joint.name) {
+            return Err(Error::invalid(
+                source,
+                format!("joint {:?} is defined twice", joint.name),
+            ));
+        }
+        if joint.parent >= links.len() || joint.child >= links.len() {
+            return Err(Error::invalid(
+                source,
+                format!("joint {:?} refers to a missing link", joint.name),
+            ));
+        }
+        if joint.parent == joint.child {
+            return Err(Error::invalid(
+                source,
+                format!(
+                    "joint {:?} connects link {:?} to itself",
+                    joint.name, links[joint.child].name
+                ),
+            ));
+        }
+        if let Some(other) = parent_joint[joint.child] {
+            return Err(Error::invalid(
+                source,
+                format!(
+                    "link {:?} is the child of both joint {:?} and joint {:?}",
+                    links[joint.child].name, joints[other].name, joint.name
+                ),
+            ));
+        }
+        parent_joint[joint.child] = Some(j);
+        check_isometry(
+            &joint.origin,
+            source,
+            &format!("joint {:?} origin", joint.name),
+        )?;
+        let axis = joint.axis.into_inner();
+        if !axis.iter().all(|a| a.is_finite()) || (axis.norm() - 1.0).abs() > 1e-6 {
+            return Err(Error::invalid(
+                source,
+                format!(
+                    "joint {:?} axis {:?} is not a finite unit vector",
+                    joint.name,
+                    axis.as_slice()
+                ),
+            ));
+        }
+        if let Some(limits) = joint.limits {
+            if !limits.lower.is_finite() || !limits.upper.is_finite() || limits.lower > limits.upper
+            {
+                return Err(Error::invalid(
+                    source,
+                    format!(
+                        "joint {:?} has limits [{}, {}]",
+                        joint.name, limits.lower, limits.upper
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(parent_joint)
+}
+
+/// The one link without a parent joint.
+fn find_root(links: &[Link], parent_joint: &[Option<usize>], source: &str) -> Result<usize> {
+    let roots: Vec<usize> = (0..links.len())
+        .filter(|&l| parent_joint[l].is_none())
+        .collect();
+    let root = match roots.as_slice() {
+        [root] => *root,
+        [] => {
+            return Err(Error::invalid(
+                source,
+                "the joints contain a cycle: every link has a parent, so there is no root link",
+            ))
+        }
+        many => {
+            let names: Vec<&str> = many.iter().map(|&l| links[l].name.as_str()).collect();
+            return Err(Error::invalid(
+                source,
+                format!(
+                    "the links form {} separate trees (roots {names:?}); expected one",
+                    many.len()
+                ),
+            ));
+        }
+    };
+    Ok(root)
+}
+
+/// Joint indices in an order where every parent link is placed before its children, walking
+/// out from the root; fails when a joint is never reached (its link sits on a cycle).
+fn placement_order(
+    links: &[Link],
+    joints: &[Joint],
+    root: usize,
+    source: &str,
+) -> Result<Vec<usize>> {
+    let mut children: Vec<Vec<usize>> = vec![Vec::new(); links.len()];
+    for (j, joint) in joints.iter().enumerate() {
+        children[joint.parent].push(j);
+    }
+    let mut order = Vec::with_capacity(joints.len());
+    let mut frontier = vec![root];
+    while let Some(link) = frontier.pop() {
+        for &j in &children[link] {
+            order.push(j);
+            frontier.push(joints[j].child);
+        }
+    }
+    if order.len() != joints.len() {
+        let placed: Vec<bool> = {
+            let mut placed = vec![false; joints.len()];
+            order.iter().for_each(|&j| placed[j] = true);
+            placed
+        };
+        let stuck = (0..joints.len())
+            .find(|&j| !placed[j])
+            .map(|j| joints[j].name.clone());
+        return Err(Error::invalid(
+            source,
+            format!(
+                "the joints contain a cycle (through joint {:?})",
+                stuck.unwrap_or_default()
+            ),
+        ));
+    }
+    Ok(order)
+}
+
+/// For every joint its index among the moving joints (`None` for fixed ones), and their count.
+fn dof_indices(joints: &[Joint]) -> (Vec<Option<usize>>, usize) {
+    let mut dof_index = vec![None; joints.len()];
+    let mut dof_count = 0;
+    for (j, joint) in joints.iter().enumerate() {
+        if joint.kind.is_moving() {
+            dof_index[j] = Some(dof_count);
+            dof_count += 1;
+        }
+    }
+    (dof_index, dof_count)
 }

@@ -9,7 +9,7 @@ use std::path::Path;
 
 use nalgebra::{Unit, Vector3};
 
-use ajar_core::pose::{isometry_from_xyz_rpy, rpy_from_rotation};
+use ajar_core::{isometry_from_xyz_rpy, rpy_from_rotation};
 use ajar_core::{Error, Result, Shape};
 
 use crate::tree::{Joint, JointKind, KinematicTree, Link, LinkShape, PositionLimits};

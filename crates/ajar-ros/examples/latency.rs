@@ -4,15 +4,22 @@
 //! A minimal driver (raw ros2-client: joint states at 100 Hz, a FollowJointTrajectory server that
 //! answers at once) numbers each joint state; `RosRobot` waits for a new joint state and sends a
 //! goal whose head pan target carries that number; the driver times the goal's arrival against
-//! the number's publication. Prints the median and the 99th percentile.
+//! the number's publication. Prints the median and the 99th percentile ([`ajar_core::stats`]).
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
+use ajar_core::{median, quantile};
 use ajar_robot::{DriverJoint, JointGoal, Robot};
-use ajar_ros::interface::*;
-use ajar_ros::msgs::*;
+use ajar_ros::interface::{
+    join, trajectory_action_type, trigger_server, ACTION_SERVER_QOS, JOINT_STATES, JOINT_STATE_QOS,
+    STOP, TRAJECTORY_ACTION,
+};
+use ajar_ros::msgs::{
+    FollowJointTrajectoryFeedback, FollowJointTrajectoryGoal, FollowJointTrajectoryResult, Header,
+    JointStateMsg, TriggerResponse,
+};
 use ajar_ros::{RosRobot, RosSettings};
 use ros2_client::action::{GetResultResponse, SendGoalResponse};
 use ros2_client::action_msgs::GoalStatusEnum;
@@ -142,13 +149,12 @@ fn main() {
     }
     stop.store(true, Ordering::SeqCst);
     driver.join().unwrap();
-    let mut l = latencies.lock().unwrap().clone();
-    l.sort_by(f64::total_cmp);
-    let at = |q: f64| l[((l.len() - 1) as f64 * q).round() as usize];
+    let l = latencies.lock().unwrap().clone();
+    let at = |q: f64| quantile(&l, q).unwrap_or(f64::NAN);
     println!(
         "joint state out -> command in, loopback, {} samples: median {:.2} ms, p99 {:.2} ms, max {:.2} ms",
         l.len(),
-        at(0.5),
+        median(&l).unwrap_or(f64::NAN),
         at(0.99),
         at(1.0)
     );

@@ -17,8 +17,18 @@ use ros2_client::{Client, Context, MessageTypeName, Node, Subscription};
 use ajar_core::{BasePose, Error, JointState, Result, RgbdFrame};
 use ajar_robot::{JointGoal, MoveOutcome, Robot, StretchModel};
 
-use crate::interface::*;
-use crate::msgs::*;
+use crate::interface::{
+    base_pose_from_msg, frame_from_msgs, goal_msg, join, joint_state_from_msg, name,
+    outcome_from_result, ros_error, service_mapping, trajectory_action_type, trigger_client,
+    Command, ACTION_CLIENT_QOS, CAMERA_QOS, COLOR_IMAGE, COLOR_INFO, DEPTH_IMAGE, HOME,
+    JOINT_STATES, JOINT_STATE_QOS, LATCHED_QOS, ODOMETRY, POSITION_MODE, ROBOT_DESCRIPTION, STOP,
+    STOW, TRAJECTORY_ACTION,
+};
+use crate::msgs::{
+    error_code, time_s, CameraInfoMsg, FollowJointTrajectoryFeedback, FollowJointTrajectoryGoal,
+    FollowJointTrajectoryResult, ImageMsg, JointStateMsg, OdometryMsg, StringMsg, TriggerRequest,
+    TriggerResponse,
+};
 
 /// The trajectory action's client.
 type TrajectoryClient = ActionClient<
@@ -120,9 +130,9 @@ pub struct RosRobot {
 }
 
 /// The longest base translation one command may ask for (m).
-pub const MAX_TRANSLATION_M: f64 = 2.0;
+pub(crate) const MAX_TRANSLATION_M: f64 = 2.0;
 /// The largest base rotation one command may ask for (rad).
-pub const MAX_ROTATION_RAD: f64 = std::f64::consts::PI;
+pub(crate) const MAX_ROTATION_RAD: f64 = std::f64::consts::PI;
 
 impl RosRobot {
     /// Joins the ROS graph as node `/ajar` and subscribes to the driver. Fails when the

@@ -13,16 +13,26 @@ use std::collections::BTreeMap;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
-use ros2_client::action::{ActionServer, GetResultResponse, SendGoalResponse};
-use ros2_client::action_msgs::{GoalInfo, GoalStatus, GoalStatusArray, GoalStatusEnum};
-use ros2_client::{MessageTypeName, Node, Publisher, Server};
+use ros2_client::action::{ActionServer, GetResultResponse, SendGoalRequest, SendGoalResponse};
+use ros2_client::action_msgs::{GoalId, GoalInfo, GoalStatus, GoalStatusArray, GoalStatusEnum};
+use ros2_client::{MessageTypeName, Node, Publisher, RmwRequestId, Server};
 use serde::Serialize;
 
 use ajar_core::{Error, Result};
 use ajar_robot::{DriverJoint, JointGoal, MoveOutcome, Robot};
 
-use crate::interface::*;
-use crate::msgs::*;
+use crate::interface::{
+    camera_info_msg, command_from_goal, driver_joint_state, goal_timeout, image_msgs, join,
+    joint_state_msg, name, odometry_msg, result_msg, ros_error, service_mapping,
+    trajectory_action_type, trigger_server, Command, ACTION_SERVER_QOS, CAMERA_QOS, COLOR_IMAGE,
+    COLOR_INFO, DEPTH_IMAGE, DEPTH_INFO, HOME, JOINT_STATES, JOINT_STATE_QOS, LATCHED_QOS,
+    NAVIGATION_MODE, ODOMETRY, POSITION_MODE, ROBOT_DESCRIPTION, STOP, STOW, TRAJECTORY_ACTION,
+};
+use crate::msgs::{
+    error_code, CameraInfoMsg, FollowJointTrajectoryFeedback, FollowJointTrajectoryGoal,
+    FollowJointTrajectoryResult, ImageMsg, JointStateMsg, OdometryMsg, StringMsg, TriggerRequest,
+    TriggerResponse,
+};
 
 /// How the driver runs.
 #[derive(Debug, Clone)]
@@ -163,148 +173,228 @@ pub fn serve<R: Robot>(
             .map_err(|e| ros_error(&format!("publishing {ROBOT_DESCRIPTION}"), format!("{e:?}")))?;
     }
     let start = Instant::now();
-    let mut report = DriverReport::default();
-    let mut last_activity = Instant::now();
-    let mut last_state = Instant::now() - settings.state_period;
-    let mut last_frame: Option<Instant> = None;
-    let mut moved = true;
-    let mut cached: Option<(ImageMsg, ImageMsg, CameraInfoMsg)> = None;
-    let mut position_mode = false;
-    // Finished goals whose result nobody has asked for yet (few: one goal runs at a time).
-    let mut results: Vec<(
-        ros2_client::action_msgs::GoalId,
-        GoalStatusEnum,
-        FollowJointTrajectoryResult,
-    )> = Vec::new();
-    let mut waiting: Vec<(ros2_client::RmwRequestId, ros2_client::action_msgs::GoalId)> =
-        Vec::new();
-    let mut statuses: Vec<GoalStatus> = Vec::new();
-    let publish_state = |robot: &mut R| -> Result<()> {
+    let mut serving = Serving::new(ends, settings);
+    loop {
+        if let Some(ended) = serving.end_reason(stop, start) {
+            serving.report.ended = ended.into();
+            break;
+        }
+        let mut busy = serving.run_goals(robot)?;
+        busy |= serving.answer_result_requests()?;
+        busy |= serving.answer_services(robot)?;
+        if serving.last_state.elapsed() >= settings.state_period {
+            serving.publish_state(robot)?;
+            serving.last_state = Instant::now();
+        }
+        serving.publish_camera(robot)?;
+        if !busy {
+            std::thread::sleep(Duration::from_micros(500));
+        }
+    }
+    let mut report = serving.report;
+    report.wall_s = start.elapsed().as_secs_f64();
+    Ok(report)
+}
+
+/// A goal that has ended: its id, final status and result.
+type FinishedGoal = (GoalId, GoalStatusEnum, FollowJointTrajectoryResult);
+
+/// What the driver keeps from one round of its loop to the next.
+struct Serving<'s> {
+    ends: Endpoints,
+    settings: &'s DriverSettings,
+    report: DriverReport,
+    last_activity: Instant,
+    last_state: Instant,
+    last_frame: Option<Instant>,
+    /// Whether the robot may have moved since the last rendered frame.
+    moved: bool,
+    /// The last rendered frame, as published.
+    cached: Option<(ImageMsg, ImageMsg, CameraInfoMsg)>,
+    position_mode: bool,
+    /// Finished goals whose result nobody has asked for yet (few: one goal runs at a time).
+    results: Vec<FinishedGoal>,
+    /// Result requests whose goal has no result yet.
+    waiting: Vec<(RmwRequestId, GoalId)>,
+    statuses: Vec<GoalStatus>,
+}
+
+impl<'s> Serving<'s> {
+    fn new(ends: Endpoints, settings: &'s DriverSettings) -> Self {
+        Self {
+            ends,
+            settings,
+            report: DriverReport::default(),
+            last_activity: Instant::now(),
+            last_state: Instant::now() - settings.state_period,
+            last_frame: None,
+            moved: true,
+            cached: None,
+            position_mode: false,
+            results: Vec::new(),
+            waiting: Vec::new(),
+            statuses: Vec::new(),
+        }
+    }
+
+    /// Why serving should stop now, if it should.
+    fn end_reason(&self, stop: &AtomicBool, start: Instant) -> Option<&'static str> {
+        if stop.load(Ordering::SeqCst) {
+            return Some("stopped (signal)");
+        }
+        if self
+            .settings
+            .max_duration
+            .is_some_and(|d| start.elapsed() > d)
+        {
+            return Some("reached --max-seconds");
+        }
+        if self
+            .settings
+            .idle_exit
+            .is_some_and(|d| self.last_activity.elapsed() > d)
+        {
+            return Some("idle");
+        }
+        None
+    }
+
+    /// Joint states and odometry, now.
+    fn publish_state<R: Robot>(&self, robot: &mut R) -> Result<()> {
         let state = robot.joint_state()?;
-        ends.joint_states
+        self.ends
+            .joint_states
             .publish(joint_state_msg(&driver_joint_state(&state)))
             .map_err(|e| ros_error(&format!("publishing {JOINT_STATES}"), format!("{e:?}")))?;
         let pose = robot.base_odometry()?;
-        ends.odometry
+        self.ends
+            .odometry
             .publish(odometry_msg(&pose, state.stamp_s))
             .map_err(|e| ros_error(&format!("publishing {ODOMETRY}"), format!("{e:?}")))?;
         Ok(())
-    };
-    loop {
-        if stop.load(Ordering::SeqCst) {
-            report.ended = "stopped (signal)".into();
-            break;
-        }
-        if settings.max_duration.is_some_and(|d| start.elapsed() > d) {
-            report.ended = "reached --max-seconds".into();
-            break;
-        }
-        if settings
-            .idle_exit
-            .is_some_and(|d| last_activity.elapsed() > d)
-        {
-            report.ended = "idle".into();
-            break;
-        }
+    }
+
+    /// Goals: validate, accept, run to the end, keep the result for its request. Returns whether
+    /// any goal came.
+    fn run_goals<R: Robot>(&mut self, robot: &mut R) -> Result<bool> {
         let mut busy = false;
-        // Goals: validate, accept, run to the end, keep the result for its request.
-        while let Some((request, sent)) = ends
+        while let Some((request, sent)) = self
+            .ends
             .trajectory
             .receive_goal()
             .map_err(|e| ros_error(&format!("reading {TRAJECTORY_ACTION} goals"), e))?
         {
             busy = true;
-            last_activity = Instant::now();
-            let stamp = ros2_client::builtin_interfaces::Time::now();
-            let command = command_from_goal(&sent.goal).and_then(|c| match c {
-                Command::Translate(_) | Command::Rotate(_) if !position_mode => {
-                    Err(Error::invalid(
-                        TRAJECTORY_ACTION,
-                        "base motions need position mode (call /switch_to_position_mode)",
-                    ))
-                }
-                c => Ok(c),
-            });
-            let accepted = command.is_ok();
-            ends.trajectory
-                .send_goal_response(request, SendGoalResponse { accepted, stamp })
-                .map_err(|e| {
-                    ros_error(
-                        &format!("answering a {TRAJECTORY_ACTION} goal"),
-                        format!("{e:?}"),
-                    )
-                })?;
-            let command = match command {
-                Ok(c) => c,
-                Err(e) => {
-                    report.rejected_goals += 1;
-                    report.log.push(format!("rejected: {e}"));
-                    continue;
-                }
-            };
-            report.motion_goals += 1;
-            let timeout = goal_timeout(&sent.goal).unwrap_or(settings.default_timeout);
-            let outcome = match &command {
-                Command::Joints(goals) => robot.move_joints(goals, timeout),
-                Command::Translate(d) => robot.translate_base(*d, timeout),
-                Command::Rotate(a) => robot.rotate_base(*a, timeout),
-            };
-            moved = true;
-            let (status, result) = match &outcome {
-                Ok(o) => (
-                    if *o == MoveOutcome::Reached {
-                        GoalStatusEnum::Succeeded
-                    } else {
-                        GoalStatusEnum::Aborted
-                    },
-                    result_msg(o),
-                ),
-                Err(e) => (
-                    GoalStatusEnum::Aborted,
-                    FollowJointTrajectoryResult {
-                        error_code: error_code::INVALID_GOAL,
-                        error_string: e.to_string(),
-                    },
-                ),
-            };
-            report.log.push(format!(
-                "{} -> {}",
-                command.describe(),
-                match &outcome {
-                    Ok(o) => format!("{o:?}"),
-                    Err(e) => format!("error: {e}"),
-                }
-            ));
-            // The state after the motion goes out before the result does.
-            publish_state(robot)?;
-            last_state = Instant::now();
-            statuses.retain(|s| s.goal_info.goal_id != sent.goal_id);
-            statuses.push(GoalStatus {
-                goal_info: GoalInfo {
-                    goal_id: sent.goal_id,
-                    stamp,
-                },
-                status,
-            });
-            let _ = ends.trajectory.send_goal_statuses(GoalStatusArray {
-                status_list: statuses.clone(),
-            });
-            results.push((sent.goal_id, status, result));
+            self.last_activity = Instant::now();
+            self.run_goal(robot, request, sent)?;
         }
-        while let Some((request, asked)) = ends
+        Ok(busy)
+    }
+
+    /// One goal: answered (accepted or refused), then, if accepted, run and its status sent.
+    fn run_goal<R: Robot>(
+        &mut self,
+        robot: &mut R,
+        request: RmwRequestId,
+        sent: SendGoalRequest<FollowJointTrajectoryGoal>,
+    ) -> Result<()> {
+        let stamp = ros2_client::builtin_interfaces::Time::now();
+        let position_mode = self.position_mode;
+        let command = command_from_goal(&sent.goal).and_then(|c| match c {
+            Command::Translate(_) | Command::Rotate(_) if !position_mode => Err(Error::invalid(
+                TRAJECTORY_ACTION,
+                "base motions need position mode (call /switch_to_position_mode)",
+            )),
+            c => Ok(c),
+        });
+        let accepted = command.is_ok();
+        self.ends
             .trajectory
-            .receive_result_request()
-            .map_err(|e| ros_error(&format!("reading {TRAJECTORY_ACTION} result requests"), e))?
+            .send_goal_response(request, SendGoalResponse { accepted, stamp })
+            .map_err(|e| {
+                ros_error(
+                    &format!("answering a {TRAJECTORY_ACTION} goal"),
+                    format!("{e:?}"),
+                )
+            })?;
+        let command = match command {
+            Ok(c) => c,
+            Err(e) => {
+                self.report.rejected_goals += 1;
+                self.report.log.push(format!("rejected: {e}"));
+                return Ok(());
+            }
+        };
+        self.report.motion_goals += 1;
+        let timeout = goal_timeout(&sent.goal).unwrap_or(self.settings.default_timeout);
+        let outcome = match &command {
+            Command::Joints(goals) => robot.move_joints(goals, timeout),
+            Command::Translate(d) => robot.translate_base(*d, timeout),
+            Command::Rotate(a) => robot.rotate_base(*a, timeout),
+        };
+        self.moved = true;
+        let (status, result) = match &outcome {
+            Ok(o) => (
+                if *o == MoveOutcome::Reached {
+                    GoalStatusEnum::Succeeded
+                } else {
+                    GoalStatusEnum::Aborted
+                },
+                result_msg(o),
+            ),
+            Err(e) => (
+                GoalStatusEnum::Aborted,
+                FollowJointTrajectoryResult {
+                    error_code: error_code::INVALID_GOAL,
+                    error_string: e.to_string(),
+                },
+            ),
+        };
+        self.report.log.push(format!(
+            "{} -> {}",
+            command.describe(),
+            match &outcome {
+                Ok(o) => format!("{o:?}"),
+                Err(e) => format!("error: {e}"),
+            }
+        ));
+        // The state after the motion goes out before the result does.
+        self.publish_state(robot)?;
+        self.last_state = Instant::now();
+        self.statuses
+            .retain(|s| s.goal_info.goal_id != sent.goal_id);
+        self.statuses.push(GoalStatus {
+            goal_info: GoalInfo {
+                goal_id: sent.goal_id,
+                stamp,
+            },
+            status,
+        });
+        let _ = self.ends.trajectory.send_goal_statuses(GoalStatusArray {
+            status_list: self.statuses.clone(),
+        });
+        self.results.push((sent.goal_id, status, result));
+        Ok(())
+    }
+
+    /// Result requests: each answered once its goal has finished. Returns whether any came.
+    fn answer_result_requests(&mut self) -> Result<bool> {
+        let mut busy = false;
+        while let Some((request, asked)) =
+            self.ends.trajectory.receive_result_request().map_err(|e| {
+                ros_error(&format!("reading {TRAJECTORY_ACTION} result requests"), e)
+            })?
         {
             busy = true;
-            waiting.push((request, asked.goal_id));
+            self.waiting.push((request, asked.goal_id));
         }
         let mut still = Vec::new();
-        for (request, goal_id) in waiting.drain(..) {
-            match results.iter().position(|(id, _, _)| *id == goal_id) {
+        for (request, goal_id) in self.waiting.drain(..) {
+            match self.results.iter().position(|(id, _, _)| *id == goal_id) {
                 Some(k) => {
-                    let (_, status, result) = results.remove(k);
-                    ends.trajectory
+                    let (_, status, result) = self.results.remove(k);
+                    self.ends
+                        .trajectory
                         .send_result(request, GetResultResponse { status, result })
                         .map_err(|e| {
                             ros_error(
@@ -316,31 +406,40 @@ pub fn serve<R: Robot>(
                 None => still.push((request, goal_id)),
             }
         }
-        waiting = still;
-        // Services.
-        for (service, server) in &ends.services {
+        self.waiting = still;
+        Ok(busy)
+    }
+
+    /// The `std_srvs/Trigger` services: modes, stop, home and stow. Returns whether any call came.
+    fn answer_services<R: Robot>(&mut self, robot: &mut R) -> Result<bool> {
+        let mut busy = false;
+        for (service, server) in &self.ends.services {
             while let Some((request, _)) = server
                 .receive_request()
                 .map_err(|e| ros_error(&format!("reading {service}"), e))?
             {
                 busy = true;
-                last_activity = Instant::now();
-                *report.service_calls.entry(service.to_string()).or_default() += 1;
+                self.last_activity = Instant::now();
+                *self
+                    .report
+                    .service_calls
+                    .entry(service.to_string())
+                    .or_default() += 1;
                 let answer = match *service {
                     STOP => robot.stop().map(|()| "stopped".to_string()),
                     POSITION_MODE => {
-                        position_mode = true;
+                        self.position_mode = true;
                         Ok("in position mode".into())
                     }
                     NAVIGATION_MODE => {
-                        position_mode = false;
+                        self.position_mode = false;
                         Ok("in navigation mode".into())
                     }
                     HOME => Ok("homed (the simulated robot is always calibrated)".into()),
                     _ => {
-                        moved = true;
+                        self.moved = true;
                         robot
-                            .move_joints(&stow_goals(), settings.default_timeout)
+                            .move_joints(&stow_goals(), self.settings.default_timeout)
                             .map(|o| format!("stowed: {o:?}"))
                     }
                 };
@@ -359,42 +458,40 @@ pub fn serve<R: Robot>(
                     .map_err(|e| ros_error(&format!("answering {service}"), format!("{e:?}")))?;
             }
         }
-        if last_state.elapsed() >= settings.state_period {
-            publish_state(robot)?;
-            last_state = Instant::now();
-        }
-        // A new frame when the robot has moved; otherwise the last one again now and then, for
-        // subscribers that joined after it went out (a stale one never follows a motion).
-        let due = last_frame.is_none_or(|t| t.elapsed() >= settings.camera_period);
-        if moved && due {
+        Ok(busy)
+    }
+
+    /// A new frame when the robot has moved; otherwise the last one again now and then, for
+    /// subscribers that joined after it went out (a stale one never follows a motion).
+    fn publish_camera<R: Robot>(&mut self, robot: &mut R) -> Result<()> {
+        let due = self
+            .last_frame
+            .is_none_or(|t| t.elapsed() >= self.settings.camera_period);
+        if self.moved && due {
             let frame = robot.camera_frame()?;
             let (color, depth) = image_msgs(&frame);
             let info = camera_info_msg(&frame.intrinsics, frame.stamp_s);
-            cached = Some((color, depth, info));
-            report.frames += 1;
-            moved = false;
+            self.cached = Some((color, depth, info));
+            self.report.frames += 1;
+            self.moved = false;
         }
-        if !moved && (due || last_frame.is_none()) {
-            if let Some((color, depth, info)) = &cached {
+        if !self.moved && (due || self.last_frame.is_none()) {
+            if let Some((color, depth, info)) = &self.cached {
                 let publish = |p: &Publisher<ImageMsg>, m: &ImageMsg, topic: &str| {
                     p.publish(m.clone())
                         .map_err(|e| ros_error(&format!("publishing {topic}"), format!("{e:?}")))
                 };
-                ends.color_info.publish(info.clone()).map_err(|e| {
+                self.ends.color_info.publish(info.clone()).map_err(|e| {
                     ros_error(&format!("publishing {COLOR_INFO}"), format!("{e:?}"))
                 })?;
-                ends.depth_info.publish(info.clone()).map_err(|e| {
+                self.ends.depth_info.publish(info.clone()).map_err(|e| {
                     ros_error(&format!("publishing {DEPTH_INFO}"), format!("{e:?}"))
                 })?;
-                publish(&ends.color, color, COLOR_IMAGE)?;
-                publish(&ends.depth, depth, DEPTH_IMAGE)?;
-                last_frame = Some(Instant::now());
+                publish(&self.ends.color, color, COLOR_IMAGE)?;
+                publish(&self.ends.depth, depth, DEPTH_IMAGE)?;
+                self.last_frame = Some(Instant::now());
             }
         }
-        if !busy {
-            std::thread::sleep(Duration::from_micros(500));
-        }
+        Ok(())
     }
-    report.wall_s = start.elapsed().as_secs_f64();
-    Ok(report)
 }

@@ -1,10 +1,11 @@
 //! The ROS 2 Humble messages ajar exchanges with `stretch_driver`, field for field in the order
 //! of their `.msg` files (CDR has no field names: order and types are the wire format).
 //!
-//! Only what the driver interface of DESIGN.md §2 needs: `sensor_msgs/JointState`, `Image`,
-//! `CameraInfo`; `nav_msgs/Odometry`; `std_msgs/String` (the robot description);
-//! `std_srvs/Trigger`; `control_msgs/FollowJointTrajectory` (Humble's control_msgs 4.x:
-//! component tolerances, no goal priority, no feedback index).
+//! Only what stretch_driver's interface (see ARCHITECTURE.md, 'The Stretch and its driver')
+//! needs: `sensor_msgs/JointState`, `Image`, `CameraInfo`; `nav_msgs/Odometry`;
+//! `std_msgs/String` (the robot description); `std_srvs/Trigger`;
+//! `control_msgs/FollowJointTrajectory` (Humble's control_msgs 4.x: component tolerances, no
+//! goal priority, no feedback index).
 
 use ros2_client::builtin_interfaces::Time;
 use ros2_client::Message;

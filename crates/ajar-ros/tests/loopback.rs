@@ -27,7 +27,7 @@ fn the_simulated_stretch_moves_senses_and_feels_contact_over_dds() {
     let stop = Arc::new(AtomicBool::new(false));
     let driver_stop = stop.clone();
     let driver = std::thread::spawn(move || {
-        let (mut robot, _) = ajar_sim::sim_robot::pushing_benchmark(0).unwrap();
+        let (mut robot, _) = ajar_sim::pushing_benchmark(0).unwrap();
         let settings = DriverSettings {
             domain_id: domain,
             max_duration: Some(Duration::from_secs(120)),

@@ -7,23 +7,50 @@
 //!
 //! What it is not: a general-purpose simulator or a renderer for people. Textures are procedural,
 //! shading is Lambert plus a highlight, and geometry is boxes, cylinders and spheres.
+//!
+//! The code lives in four folders, each described in its `mod.rs`, and everything public is
+//! re-exported here, so users write `ajar_sim::Scene`, `ajar_sim::sample_view`:
+//!
+//! * `scene/` — the scene format, validation and loading, procedural generation, URDF import,
+//!   and a scene's solids and ground truth at any joint values;
+//! * `render/` — the rasteriser, the D435 as a sensor, camera effects, labels, and one view of a
+//!   scene from the placed robot;
+//! * `physics/` — fronts on their joints, contacts, the grasp and the motor model, and the
+//!   simulated Stretch ([`SimRobot`]) that drives them;
+//! * `dataset/` — detector training views with their domain randomisation and distractors.
+//!
+//! Dependencies run one way: `scene` <- `render` <- `physics`, and `dataset` uses `scene` and
+//! `render`.
 
-pub mod camera;
-pub mod camera_effects;
-pub mod dataset;
-pub mod distractors;
-pub mod furnishings;
-pub mod furniture;
-pub mod generate;
-pub mod import;
-pub mod labels;
-pub mod mesh;
-pub mod physics;
-pub mod randomise;
-pub mod render;
-pub mod scene;
-pub mod shadow;
-pub mod sim_robot;
-pub mod texture;
-pub mod view;
-pub mod world;
+mod dataset;
+mod physics;
+mod render;
+mod scene;
+
+// The scene: format, generation, import, geometry and ground truth.
+pub use scene::{
+    articulation_kind, front_truths, generate, import_urdf_unit, initial_joints, planning_scene,
+    room_from_panel, room_from_unit, scene_with_urdf_object, solids, BarOrientation, Clutter,
+    ClutterShape, Countertop, Environment, FloorType, Front, FrontJoint, FrontKind, FrontTruth,
+    GenerateParams, Handle, HandleKind, Hinge, Light, Material, MaterialKind, Part, Recoil, Room,
+    Scene, Solid, Unit, UnitPose, SCHEMA_VERSION,
+};
+
+// The camera: rendering, the sensor, labels and views.
+pub use render::{
+    base_fits, capture, d435_intrinsics, depth_picture, handle_height_range, overlay, place_facing,
+    random_calibration_error, render, render_view, render_view_with, sample_view, sample_view_with,
+    travel_posture, AxisLabel, CameraEffects, Labels, ObjectLabel, Placement, RenderSettings,
+    Rendered, SensorNoise, View, ViewOptions, FOOTPRINT_RADIUS, MIN_VISIBLE_PIXELS, NO_SOLID,
+};
+
+// Physics and the simulated robot.
+pub use physics::{
+    pushing_benchmark, reaching_pose, FrontState, Grasp, JointLoads, Physics, PhysicsParams,
+    SimRobot, EFFORT_FULL_SCALE_A,
+};
+
+// Detector training data.
+pub use dataset::{
+    dataset_view, dataset_view_with, write_dataset, Aim, DatasetLook, EVALUATION_SEEDS_FROM,
+};

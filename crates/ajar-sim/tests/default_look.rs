@@ -2,8 +2,7 @@
 //! dataset's randomisation grows: scenes and views rendered with the defaults are pinned here by
 //! checksums computed before domain randomisation was added.
 
-use ajar_sim::generate::{generate, GenerateParams};
-use ajar_sim::view::sample_view;
+use ajar_sim::{generate, sample_view, GenerateParams};
 
 /// FNV-1a, 64 bit.
 fn fnv(bytes: &[u8]) -> u64 {
@@ -62,7 +61,7 @@ fn default_scenes_and_views_are_unchanged() {
 fn time_a_twenty_view_dataset() {
     let dir = std::env::temp_dir().join(format!("ajar-dataset-speed-{}", std::process::id()));
     let start = std::time::Instant::now();
-    let dataset = ajar_sim::dataset::write_dataset(20, 500, &dir, &|| {}).expect("a dataset");
+    let dataset = ajar_sim::write_dataset(20, 500, &dir, &|| {}).expect("a dataset");
     println!(
         "20 views in {:.2} s ({} annotations)",
         start.elapsed().as_secs_f64(),
@@ -70,8 +69,7 @@ fn time_a_twenty_view_dataset() {
     );
     let _ = std::fs::remove_dir_all(dir);
     // The views alone, one after another: without and with domain randomisation.
-    use ajar_sim::dataset::{dataset_view, dataset_view_with};
-    use ajar_sim::randomise::DatasetLook;
+    use ajar_sim::{dataset_view, dataset_view_with, DatasetLook};
     let start = std::time::Instant::now();
     for seed in 500..520 {
         dataset_view_with(seed, &DatasetLook::PLAIN).expect("a plain view");

@@ -3,8 +3,7 @@
 use std::path::PathBuf;
 
 use ajar_core::ArticulationKind;
-use ajar_sim::scene::{BarOrientation, FrontKind, Hinge, Scene};
-use ajar_sim::view::sample_view;
+use ajar_sim::{sample_view, BarOrientation, FrontKind, Hinge, Scene};
 
 fn cabinet() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/cabinet/cabinet.urdf")

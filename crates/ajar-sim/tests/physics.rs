@@ -5,10 +5,11 @@ use std::time::Duration;
 
 use ajar_core::BasePose;
 use ajar_robot::{Configuration, DriverJoint, JointGoal, MoveOutcome, Robot, StretchModel};
-use ajar_sim::camera::d435_intrinsics;
-use ajar_sim::scene::*;
-use ajar_sim::sim_robot::SimRobot;
-use ajar_sim::world::front_truths;
+use ajar_sim::{
+    d435_intrinsics, front_truths, BarOrientation, Environment, FloorType, Front, FrontJoint,
+    FrontKind, Handle, HandleKind, Hinge, Material, MaterialKind, Recoil, Room, Scene, SimRobot,
+    Unit, UnitPose, SCHEMA_VERSION,
+};
 use nalgebra::{Point3, Vector3};
 use rand::SeedableRng;
 

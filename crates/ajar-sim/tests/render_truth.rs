@@ -1,9 +1,9 @@
 //! End-to-end checks of rendered views against their own labels and intrinsics, and of
 //! determinism.
 
-use ajar_core::mask::decode_rle;
-use ajar_sim::generate::{generate, GenerateParams};
-use ajar_sim::view::sample_view;
+use ajar_core::decode_rle;
+use ajar_core::median;
+use ajar_sim::{generate, sample_view, GenerateParams};
 
 #[test]
 fn the_same_seed_gives_the_same_scene_and_pixels() {
@@ -80,19 +80,15 @@ fn labels_agree_with_depth_intrinsics_and_masks() {
             }
         }
         // Sensor depth stays near the clean depth where valid, with some holes.
-        let mut errors: Vec<f64> = view
+        let errors: Vec<f64> = view
             .depth_mm
             .iter()
             .zip(&view.rendered.depth_m)
             .filter(|(d, _)| **d > 0)
             .map(|(d, t)| (*d as f64 / 1000.0 - *t as f64).abs())
             .collect();
-        errors.sort_by(f64::total_cmp);
-        assert!(
-            errors[errors.len() / 2] < 0.01,
-            "median depth error {}",
-            errors[errors.len() / 2]
-        );
+        let median_error = median(&errors).unwrap_or(f64::NAN);
+        assert!(median_error < 0.01, "median depth error {median_error}");
         let holes = view.depth_mm.iter().filter(|&&d| d == 0).count() as f64 / (w * h) as f64;
         assert!(
             holes > 0.001 && holes < 0.3,

@@ -3,13 +3,13 @@
 use std::process::Command;
 
 /// Runs `ajar` with `args`: (success, stdout, stderr).
-pub fn ajar(args: &[&str]) -> (bool, String, String) {
+pub(crate) fn ajar(args: &[&str]) -> (bool, String, String) {
     ajar_with_env(args, &[])
 }
 
 /// Runs `ajar` with `args` and environment variables `env`: (success, stdout, stderr).
 #[allow(dead_code)] // Each test binary compiles this module; not all of them set variables.
-pub fn ajar_with_env(args: &[&str], env: &[(&str, &str)]) -> (bool, String, String) {
+pub(crate) fn ajar_with_env(args: &[&str], env: &[(&str, &str)]) -> (bool, String, String) {
     let out = Command::new(env!("CARGO_BIN_EXE_ajar"))
         .args(args)
         .envs(env.iter().copied())

@@ -1,0 +1,125 @@
+//! `ajar sim-driver`: the simulated Stretch of the demo's episode of a seed, served as
+//! stretch_driver on ROS 2 (for `ajar run` and any ROS 2 client), with a report of what the
+//! world's fronts did at the end.
+
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+use std::time::Duration;
+
+use anyhow::{Context, Result};
+use serde::Serialize;
+
+use ajar_core::ArticulationKind;
+use ajar_eval::{prepare, Condition, DemoEpisode, World};
+use ajar_robot::Robot;
+use ajar_ros::{DriverReport, DriverSettings, RosSettings};
+
+/// What `ajar sim-driver` was asked.
+#[derive(clap::Args)]
+pub(crate) struct SimDriverArgs {
+    /// Episode seed (as `ajar demo --seed`).
+    #[arg(long, default_value_t = 27)]
+    seed: u64,
+    /// ROS domain (default: $ROS_DOMAIN_ID, else 0).
+    #[arg(long)]
+    domain: Option<u16>,
+    /// Exit after this many seconds without a goal or a service call.
+    #[arg(long)]
+    idle_exit: Option<f64>,
+    /// Exit after this many seconds in all.
+    #[arg(long)]
+    max_seconds: Option<f64>,
+    /// Write the final report (driver counts, the world's fronts) to this JSON file too.
+    #[arg(long)]
+    report: Option<PathBuf>,
+}
+
+#[derive(Serialize)]
+struct FrontState {
+    id: String,
+    kind: ArticulationKind,
+    opening: f64,
+    opening_unit: &'static str,
+}
+
+#[derive(Serialize)]
+struct SimDriverOutput {
+    seed: u64,
+    aimed_target: String,
+    /// The world's account of the aimed front at the end.
+    target: FrontState,
+    /// Every front that moved.
+    moved: Vec<FrontState>,
+    driver: DriverReport,
+    limit_violations: Vec<String>,
+}
+
+/// Serves the simulated Stretch of the demo's episode `seed` as stretch_driver.
+pub(crate) fn run(args: SimDriverArgs) -> Result<String> {
+    let demo = DemoEpisode::of_seed(args.seed)?;
+    let World {
+        mut robot,
+        believed,
+        aimed,
+        ..
+    } = prepare(&demo.run(), &Condition::default())?;
+    let settings = DriverSettings {
+        domain_id: args
+            .domain
+            .unwrap_or_else(|| RosSettings::default().domain_id),
+        idle_exit: args.idle_exit.map(Duration::from_secs_f64),
+        max_duration: args.max_seconds.map(Duration::from_secs_f64),
+        // What an uncalibrated robot publishes: the nominal model (the simulated one is off it
+        // by the seed's calibration error).
+        robot_description: Some(ajar_robot::write_urdf(believed.tree())),
+        ..DriverSettings::default()
+    };
+    let stop = Arc::new(AtomicBool::new(false));
+    let flag = stop.clone();
+    let _ = ctrlc::set_handler(move || flag.store(true, Ordering::SeqCst));
+    eprintln!(
+        "ajar sim-driver: seed {}, facing {aimed}, serving stretch_driver's topics, action and services on ROS_DOMAIN_ID {}",
+        args.seed, settings.domain_id
+    );
+    let report = ajar_ros::serve(&mut robot, &settings, &stop)?;
+    robot.stop()?;
+    let fronts: Vec<FrontState> = robot
+        .scene()
+        .fronts()
+        .enumerate()
+        .map(|(k, (_, f))| {
+            let kind = ajar_sim::articulation_kind(f);
+            let q = robot.physics.state[k].q;
+            let door = kind != ArticulationKind::Drawer;
+            FrontState {
+                id: f.id.clone(),
+                kind,
+                opening: if door { q.to_degrees() } else { q },
+                opening_unit: if door { "deg" } else { "m" },
+            }
+        })
+        .collect();
+    let target = fronts
+        .iter()
+        .position(|f| f.id == aimed)
+        .context("the aimed front is missing")?;
+    let mut fronts = fronts;
+    let target = fronts.remove(target);
+    let output = SimDriverOutput {
+        seed: args.seed,
+        aimed_target: aimed,
+        moved: fronts
+            .into_iter()
+            .filter(|f| f.opening.abs() > 1e-3)
+            .collect(),
+        target,
+        driver: report,
+        limit_violations: robot.violations.clone(),
+    };
+    let json = serde_json::to_string_pretty(&output)? + "\n";
+    if let Some(path) = &args.report {
+        std::fs::write(path, &json).with_context(|| format!("writing {}", path.display()))?;
+    }
+    Ok(json)
+}

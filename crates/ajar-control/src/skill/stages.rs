@@ -1,0 +1,515 @@
+//! The stages of one attempt, in the order [`Skill::run`] runs them. Each takes what the stages
+//! before it produced, records what a report needs on the attempt, and starts its own step on
+//! the attempt's clock.
+//!
+//! Frames: the first look's target is in the base frame where the robot started; the stance is
+//! in that frame too. From the look again on, everything is in the base frame where the robot
+//! stood after navigating ("here"): the plan, the seen target, and the pre-grasp base pose.
+
+use std::time::Duration;
+
+use nalgebra::Point3;
+
+use ajar_core::{Articulation, BasePose};
+use ajar_planning::{plan, Plan, PlanSettings, WaypointResult};
+use ajar_robot::{Configuration, DriverJoint, JointGoal, MoveOutcome, Robot};
+
+use super::motion::{arm_goals, holding, increments, lerp, relative, scene_in};
+use super::{Skill, Stage, StageFailure};
+use crate::contact::{correct_by_touch, TouchMotion};
+use crate::look::{head_at, perceive, Sighting};
+use crate::navigate::navigate;
+use crate::timing::Step;
+
+type StageResult<T> = std::result::Result<T, StageFailure>;
+
+fn fail<T>(stage: Stage, reason: impl Into<String>) -> StageResult<T> {
+    Err(StageFailure::new(stage, reason))
+}
+
+/// Why a plan falls short: how many waypoints a robot could execute and the first failure.
+fn short_plan(plan: &Plan) -> String {
+    format!(
+        "only the first {} of {} waypoints reachable (first failure: {})",
+        plan.executable_count,
+        plan.waypoints.len(),
+        plan.waypoints
+            .iter()
+            .find_map(|w| w.reason.clone())
+            .unwrap_or_default()
+    )
+}
+
+/// What looking again produced: the target as seen from where the robot stands after
+/// navigating, and the plan's waypoints from there (both in that base frame).
+#[derive(Debug, Clone)]
+pub struct Approach {
+    /// The target as last seen.
+    pub seen: Articulation,
+    /// The plan's waypoints (at least the 7 of a successful plan).
+    pub waypoints: Vec<WaypointResult>,
+}
+
+/// Where the pre-grasp left the robot, and how touch is to close the last gap.
+#[derive(Debug, Clone, Copy)]
+pub struct PreGrasp {
+    /// The base pose of the first waypoint (frame where the robot stood after navigating).
+    pub base: BasePose,
+    /// The first waypoint's joint values.
+    pub q: Configuration,
+    /// How touch closes the gap: by the arm, or by a small base turn.
+    pub motion: TouchMotion,
+    /// Distance from the base's centre to the grasp centre (m, at least 0.1): the lever of a
+    /// base turn.
+    pub lever_m: f64,
+    /// The base turn that stands for the approach gap (rad).
+    pub gap_turn_rad: f64,
+    /// Where the arm was stopped short of the handle (m).
+    pub arm_short_m: f64,
+    /// The arm's upper limit (m).
+    pub arm_upper_m: f64,
+}
+
+impl<R: Robot> Skill<'_, R> {
+    fn timeout(&self) -> Duration {
+        Duration::from_secs_f64(self.settings.motion_timeout_s)
+    }
+
+    fn start_step(&mut self, step: Step) {
+        self.watch.next(self.robot, step, &mut self.attempt.timings);
+    }
+
+    /// Stage 1: perceive from where the robot stands; the target in the start base frame.
+    pub fn perceive(&mut self) -> StageResult<Articulation> {
+        let Sighting {
+            target,
+            frame,
+            id,
+            lifted,
+            chosen,
+        } = match perceive(
+            self.robot,
+            self.model,
+            self.detect,
+            None,
+            &self.settings.injected,
+        ) {
+            Ok(x) => x,
+            Err(e) => return fail(Stage::Perception, e.to_string()),
+        };
+        self.attempt
+            .frames
+            .push(("before navigation".into(), frame));
+        self.attempt.target_detection = id;
+        self.attempt.first_detections = lifted;
+        self.attempt.first_target = Some(chosen);
+        self.attempt.articulation = Some(target.clone());
+        Ok(target)
+    }
+
+    /// Stage 2: plan, to know where to stand; the stance in the start base frame.
+    pub fn choose_stance(&mut self, target: &Articulation) -> StageResult<BasePose> {
+        self.start_step(Step::Plan);
+        let scene = (self.scene)(self.robot)?;
+        match plan(self.model, target, &scene, &self.settings.planning) {
+            Ok(p) if p.success() => Ok(p.navigation_target),
+            Ok(p) => {
+                let why = short_plan(&p);
+                // Kept for the report: where it tried to stand and what fell short.
+                self.attempt.plan = Some(p);
+                fail(Stage::Planning, why)
+            }
+            Err(e) => fail(Stage::Planning, e.to_string()),
+        }
+    }
+
+    /// Stage 3: drive to the stance, arm in and gripper open.
+    pub fn navigate(&mut self, stance: &BasePose) -> StageResult<()> {
+        self.start_step(Step::Navigate);
+        let timeout = self.timeout();
+        self.robot.move_joints(
+            &[
+                JointGoal::to(DriverJoint::Arm, 0.0),
+                JointGoal::to(DriverJoint::Gripper, self.settings.gripper_open),
+            ],
+            timeout,
+        )?;
+        if let Err(e) = navigate(self.robot, stance, &self.settings.navigation) {
+            return fail(Stage::Navigation, e.to_string());
+        }
+        Ok(())
+    }
+
+    /// Stage 4: look again where the handle should be (the first sighting carried to the
+    /// stance) and replan from where the robot stands. When that plan still drives the base far
+    /// to its first waypoint (odometry drifts most over long drives), drive there and look once
+    /// more, at most `max_looks` times.
+    pub fn look_again(
+        &mut self,
+        target: &Articulation,
+        stance: &BasePose,
+    ) -> StageResult<Approach> {
+        self.start_step(Step::LookAgain);
+        let settings = self.settings;
+        let mut expected = target.transformed(&stance.world_from_base().inverse(), "base_link");
+        let mut looks = 0;
+        let (seen, plan_here) = loop {
+            looks += 1;
+            head_at(self.robot, self.model, &expected.handle_position)?;
+            let seen = if settings.max_looks == 0 {
+                // The authors' way: trust odometry and the first sighting.
+                let frame = self.robot.camera_frame()?;
+                self.attempt.frames.push(("after navigation".into(), frame));
+                expected.clone()
+            } else {
+                self.sight_expected(&expected, looks == 1)?
+            };
+            let plan_here = self.plan_from_here(&seen)?;
+            let first = plan_here.waypoints[0].q.base();
+            let far = first.x.hypot(first.y) > settings.look_again_beyond_m
+                || first.yaw.abs() > settings.look_again_beyond_rad;
+            if !far || looks >= settings.max_looks {
+                self.attempt.looks = looks.min(settings.max_looks);
+                break (seen, plan_here);
+            }
+            if let Err(e) = navigate(self.robot, &first, &settings.navigation) {
+                return fail(Stage::Navigation, format!("to the pre-grasp pose: {e}"));
+            }
+            expected = seen.transformed(&first.world_from_base().inverse(), "base_link");
+        };
+        let waypoints = plan_here.waypoints.clone();
+        self.attempt.plan = Some(plan_here);
+        self.attempt.planned_from = Some(seen.clone());
+        Ok(Approach { seen, waypoints })
+    }
+
+    /// One look of stage 4: the target most like `expected`; the first look's frame and shift
+    /// are recorded.
+    fn sight_expected(
+        &mut self,
+        expected: &Articulation,
+        first_look: bool,
+    ) -> StageResult<Articulation> {
+        let (seen, frame) = match perceive(
+            self.robot,
+            self.model,
+            self.detect,
+            Some(expected),
+            &self.settings.injected,
+        ) {
+            Ok(x) => (x.target, x.frame),
+            Err(e) => return fail(Stage::Perception, format!("after navigating: {e}")),
+        };
+        if first_look {
+            self.attempt.frames.push(("after navigation".into(), frame));
+            self.attempt.look_again_shift_m =
+                Some((seen.handle_position - expected.handle_position).norm());
+        }
+        Ok(seen)
+    }
+
+    /// The plan of stage 4: from where the robot stands, or, where that does not work (carpet,
+    /// a moved target), from a base pose searched anew.
+    fn plan_from_here(&mut self, seen: &Articulation) -> StageResult<Plan> {
+        let here = PlanSettings {
+            fixed_navigation: Some(BasePose::default()),
+            ..self.settings.planning
+        };
+        let scene = (self.scene)(self.robot)?;
+        let plan_here = match plan(self.model, seen, &scene, &here) {
+            Ok(p) => p,
+            Err(e) => return fail(Stage::Planning, format!("after navigating: {e}")),
+        };
+        if plan_here.success() {
+            return Ok(plan_here);
+        }
+        let scene = (self.scene)(self.robot)?;
+        let plan_here = match plan(self.model, seen, &scene, &self.settings.planning) {
+            Ok(p) => p,
+            Err(e) => return fail(Stage::Planning, format!("after navigating: {e}")),
+        };
+        if plan_here.success() {
+            return Ok(plan_here);
+        }
+        let why = format!(
+            "after navigating only the first {} waypoints reachable (first failure: {})",
+            plan_here.executable_count,
+            plan_here
+                .waypoints
+                .iter()
+                .find_map(|w| w.reason.clone())
+                .unwrap_or_default()
+        );
+        self.attempt.plan = Some(plan_here);
+        fail(Stage::Planning, why)
+    }
+
+    /// Stage 5: base to the first waypoint's pose, wrist set, arm a little short of the handle:
+    /// by the arm when it points at the front, by a small base turn when it runs along it.
+    pub fn pre_grasp(&mut self, waypoints: &[WaypointResult]) -> StageResult<PreGrasp> {
+        self.start_step(Step::PreGrasp);
+        let (settings, model, timeout) = (self.settings, self.model, self.timeout());
+        let Some(w0) = waypoints.first() else {
+            return fail(Stage::Planning, "the plan has no waypoints");
+        };
+        let start = BasePose::default();
+        if let Err(e) = navigate(
+            self.robot,
+            &relative(&start, &w0.q.base()),
+            &settings.navigation,
+        ) {
+            return fail(Stage::Navigation, format!("to the pre-grasp pose: {e}"));
+        }
+        let q0 = w0.q.configuration();
+        self.robot.move_joints(&arm_goals(&q0), timeout)?;
+        let arm_upper_m = model.joint(DriverJoint::Arm).limits.upper;
+        let motion = TouchMotion::for_approach(model, &q0);
+        self.attempt.touch_motion = Some(motion);
+        let lever_m = model
+            .grasp_center(&q0)
+            .translation
+            .vector
+            .xy()
+            .norm()
+            .max(0.1);
+        let gap_turn_rad = settings.approach_gap_m / lever_m;
+        let arm_short_m = match motion {
+            TouchMotion::Extend => (q0.arm - settings.approach_gap_m).max(0.0),
+            TouchMotion::Turn { sense } => {
+                self.robot.rotate_base(-sense * gap_turn_rad, timeout)?;
+                q0.arm
+            }
+        };
+        self.robot.move_joints(
+            &[JointGoal::to(DriverJoint::Arm, arm_short_m)
+                .guarded(settings.correction.contact_effort_pct)],
+            timeout,
+        )?;
+        let frame = self.robot.camera_frame()?;
+        self.attempt.frames.push(("pre-grasp".into(), frame));
+        Ok(PreGrasp {
+            base: w0.q.base(),
+            q: q0,
+            motion,
+            lever_m,
+            gap_turn_rad,
+            arm_short_m,
+            arm_upper_m,
+        })
+    }
+
+    /// Stage 6: the last centimetres by touch (or straight to the plan for the ablation).
+    pub fn touch(&mut self, pre: &PreGrasp) -> StageResult<()> {
+        self.start_step(Step::Touch);
+        let (settings, timeout) = (self.settings, self.timeout());
+        if settings.contact_correction {
+            match correct_by_touch(
+                self.robot,
+                pre.motion,
+                pre.arm_upper_m,
+                &settings.correction,
+            ) {
+                Ok(report) => {
+                    self.attempt.contact_extension_m = Some(report.extended_m);
+                    self.attempt.contact_turn_rad = Some(report.turned_rad);
+                }
+                Err(e) => return fail(Stage::Contact, e.to_string()),
+            }
+        } else {
+            match pre.motion {
+                TouchMotion::Extend => self
+                    .robot
+                    .move_joints(&[JointGoal::to(DriverJoint::Arm, pre.q.arm)], timeout)?,
+                TouchMotion::Turn { sense } => {
+                    self.robot.rotate_base(sense * pre.gap_turn_rad, timeout)?
+                }
+            };
+        }
+        Ok(())
+    }
+
+    /// Stage 7: ease off the panel (fingers pressed on it stall as they close), close, and if
+    /// the fingers met nothing, open, ease off a little more and try again (bounded by
+    /// `grasp_tries`).
+    pub fn grasp(&mut self, pre: &PreGrasp) -> StageResult<()> {
+        self.start_step(Step::Grasp);
+        let (settings, timeout) = (self.settings, self.timeout());
+        let robot = &mut *self.robot;
+        for try_ in 1..=settings.grasp_tries {
+            if settings.contact_correction || try_ > 1 {
+                let back = settings.back_off_m;
+                match pre.motion {
+                    TouchMotion::Extend => {
+                        let here = robot
+                            .joint_state()?
+                            .position_of(DriverJoint::Arm.name())
+                            .unwrap_or(pre.arm_short_m);
+                        robot.move_joints(
+                            &[JointGoal::to(DriverJoint::Arm, (here - back).max(0.0))],
+                            timeout,
+                        )?
+                    }
+                    TouchMotion::Turn { sense } => {
+                        robot.rotate_base(-sense * back / pre.lever_m, timeout)?
+                    }
+                };
+            }
+            robot.move_joints(
+                &[JointGoal::to(DriverJoint::Gripper, settings.gripper_closed)],
+                timeout,
+            )?;
+            if holding(robot, settings)? {
+                self.attempt.grasp_tries = try_;
+                self.attempt.waypoints_executed = 1;
+                return Ok(());
+            }
+            robot.move_joints(
+                &[JointGoal::to(DriverJoint::Gripper, settings.gripper_open)],
+                timeout,
+            )?;
+        }
+        self.attempt.grasp_tries = settings.grasp_tries;
+        fail(
+            Stage::Grasp,
+            format!(
+                "the gripper closed on nothing ({} tries)",
+                settings.grasp_tries
+            ),
+        )
+    }
+
+    /// Stage 8: replan from where the hand actually holds the handle (touch moved it by
+    /// centimetres): the handle is where the grasp centre is now, and the hinge moves with it.
+    /// A replan that fails or reaches fewer waypoints keeps the plan from before the touch.
+    pub fn replan_from_grasp(
+        &mut self,
+        approach: &Approach,
+        pre: &PreGrasp,
+    ) -> StageResult<Vec<WaypointResult>> {
+        self.start_step(Step::Pull);
+        let model = self.model;
+        let state = self.robot.joint_state()?;
+        let q_now = model.configuration_from_joint_state(&state, "joint state")?;
+        let held = pre.base.world_from_base()
+            * Point3::from(model.grasp_center(&q_now).translation.vector);
+        let shift = held - approach.seen.handle_position;
+        let mut measured = approach.seen.clone();
+        measured.handle_position = held;
+        if let Some(axis) = measured.hinge_axis.as_mut() {
+            axis.point += shift;
+        }
+        let from_here = PlanSettings {
+            fixed_navigation: Some(pre.base),
+            ..self.settings.planning
+        };
+        let before = self.attempt.plan.as_ref().map_or(0, |p| p.executable_count);
+        let scene = scene_in(self.robot, self.scene, &pre.base)?;
+        Ok(match plan(model, &measured, &scene, &from_here) {
+            Ok(replanned) if replanned.executable_count >= before => {
+                let w = replanned.waypoints.clone();
+                self.attempt.plan = Some(replanned);
+                w
+            }
+            _ => approach.waypoints.clone(),
+        })
+    }
+
+    /// Stage 9: pull through the waypoints after the first, starting with the base at `base`.
+    /// Between two waypoints the base (turn, drive straight) and the joints move together in
+    /// small increments, so the hand stays near the planned path instead of swinging out while
+    /// one joint moves after the other. The handle must stay held and the front must follow.
+    pub fn pull(&mut self, waypoints: &[WaypointResult], base: BasePose) -> StageResult<()> {
+        let (settings, model, timeout) = (self.settings, self.model, self.timeout());
+        let arm_upper = model.joint(DriverJoint::Arm).limits.upper;
+        let mut current = base;
+        let state = self.robot.joint_state()?;
+        let mut q_from = model.configuration_from_joint_state(&state, "joint state")?;
+        for (k, w) in waypoints.iter().enumerate().skip(1) {
+            if !w.reached {
+                return fail(
+                    Stage::Pull,
+                    format!("waypoint {k} was not reachable in the plan"),
+                );
+            }
+            let step = relative(&current, &w.q.base());
+            let mut q_to = w.q.configuration();
+            q_to.arm = q_to.arm.clamp(0.0, arm_upper);
+            q_to.gripper = q_from.gripper;
+            // The planner's base steps turn, then drive along the new heading; a step that is
+            // not one (the authors' solver pins x, y) needs the full rotate-drive-rotate.
+            let (sin, cos) = step.yaw.sin_cos();
+            let drive_m = step.x * cos + step.y * sin;
+            let straight = (step.y * cos - step.x * sin).abs() <= 0.01;
+            if !straight {
+                if let Err(e) = navigate(self.robot, &step, &settings.navigation) {
+                    return fail(Stage::Pull, format!("base motion to waypoint {k}: {e}"));
+                }
+            }
+            let n = increments(&step, &q_from, &q_to, settings.pull_increment_m);
+            let mut outcome = MoveOutcome::Reached;
+            for i in 1..=n {
+                if straight {
+                    self.drive_increment(k, (step.yaw, drive_m), n, timeout)?;
+                }
+                let q = lerp(&q_from, &q_to, i as f64 / n as f64);
+                let mut goals = arm_goals(&q);
+                goals.push(JointGoal::to(DriverJoint::Arm, q.arm));
+                outcome = self.robot.move_joints(&goals, timeout)?;
+                if !holding(self.robot, settings)? {
+                    return fail(
+                        Stage::Pull,
+                        format!("the handle slipped out at waypoint {k}"),
+                    );
+                }
+                if outcome == MoveOutcome::Timeout {
+                    break;
+                }
+            }
+            current = w.q.base();
+            q_from = q_to;
+            if outcome == MoveOutcome::Timeout {
+                return fail(
+                    Stage::Pull,
+                    format!("the front stopped following at waypoint {k}"),
+                );
+            }
+            self.attempt.waypoints_executed = k + 1;
+            if k == waypoints.len() / 2 {
+                let frame = self.robot.camera_frame()?;
+                self.attempt.frames.push(("during the pull".into(), frame));
+            }
+        }
+        let frame = self.robot.camera_frame()?;
+        self.attempt.frames.push(("after the pull".into(), frame));
+        Ok(())
+    }
+
+    /// One of `n` increments of a straight pull step's base motion toward waypoint `k`: a
+    /// share of the step's turn `yaw_rad`, then of its drive `drive_m` (each skipped when the
+    /// whole step's is negligible).
+    fn drive_increment(
+        &mut self,
+        k: usize,
+        (yaw_rad, drive_m): (f64, f64),
+        n: usize,
+        timeout: Duration,
+    ) -> StageResult<()> {
+        let robot = &mut *self.robot;
+        let drive = [
+            (yaw_rad.abs() > 1e-5).then(|| robot.rotate_base(yaw_rad / n as f64, timeout)),
+            (drive_m.abs() > 1e-4).then(|| robot.translate_base(drive_m / n as f64, timeout)),
+        ];
+        for moved in drive.into_iter().flatten() {
+            match moved? {
+                MoveOutcome::Reached => {}
+                other => {
+                    return fail(
+                        Stage::Pull,
+                        format!("base motion to waypoint {k}: the base stopped: {other:?}"),
+                    )
+                }
+            }
+        }
+        Ok(())
+    }
+}

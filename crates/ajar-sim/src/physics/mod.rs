@@ -1,0 +1,35 @@
+//! Physics of the world the robot acts on, and the simulated Stretch that acts in it.
+//!
+//! * `bodies.rs` — the bodies: fronts on their joints, the robot's arm and gripper as collision
+//!   spheres, the fixed geometry they touch, the grasp on a handle, and the motor model's efforts
+//!   ([`Physics`]).
+//! * `step.rs` — one integration step of that world, in named phases.
+//! * `sim_robot.rs` — [`SimRobot`]: ajar's `Robot` trait backed by the physics and the renderer,
+//!   with the believed model's limits checked on every command.
+//!
+//! Why not a general rigid-body engine: everything that moves here is either a 1-DoF front or a
+//! position-controlled robot joint, and the quantities the pipeline reads are efforts and grasp
+//! forces. So each front is integrated in its own joint coordinate (semi-implicit Euler with
+//! spring, viscous damping, Coulomb stiction/friction and inelastic limits), and contacts are
+//! penalty springs between spheres that cover the robot's arm and gripper and the boxes and
+//! cylinders of the scene. A contact force F at point p acts on a front as the generalised force
+//! `F . axis` (drawer) or `((p - a) x F) . axis` (door), and on the robot as `F . axis_lift` and
+//! `F . axis_arm`, which the motor model turns into stall and `effort_pct`. Nothing sleeps, every
+//! body is stepped every step, and the result is a pure function of the inputs.
+//!
+//! The grasp is a spring between a point fixed in the gripper and a point fixed on the handle,
+//! capped by what friction holds: `mu x squeeze x quality`, where quality falls for a shallow grasp
+//! (the bar near the fingertips) and near the bar's ends. Past the cap the bar slides in the
+//! fingers; once it slides out of them, the grasp is lost and a sprung front swings back.
+//!
+//! Not here: the scene's geometry ([`crate::scene`]) and the camera ([`crate::render`]), which
+//! the simulated robot only calls.
+
+mod bodies;
+mod sim_robot;
+mod step;
+
+pub use self::bodies::{
+    FrontState, Grasp, JointLoads, Physics, PhysicsParams, EFFORT_FULL_SCALE_A,
+};
+pub use self::sim_robot::{pushing_benchmark, reaching_pose, SimRobot};

@@ -1,0 +1,522 @@
+//! The simulated Stretch: a [`Robot`] backed by [`Physics`] and the renderer.
+//!
+//! Commands are checked against the *believed* model's limits (joint range, speed, effort
+//! thresholds) and a violation is an error and is logged in [`SimRobot::violations`], so tests can
+//! prove a skill never asks for the impossible. Motions run in simulated time at 1 kHz: joints
+//! move toward their goals at the commanded speed, the motor model slows them under load, and a
+//! guarded joint stops once its filtered effort has stayed past the threshold for 50 ms, like the
+//! firmware. The base drives open loop with floor-dependent error: on carpet, rotations fall
+//! short by 5-20% and translations slip a few per cent and drift.
+
+use std::time::Duration;
+
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+use ajar_core::{BasePose, CameraIntrinsics, Error, JointState, Result, RgbdFrame};
+use ajar_robot::BASE_LIMITS;
+use ajar_robot::{Configuration, DriverJoint, JointGoal, MoveOutcome, Robot, StretchModel};
+
+use super::bodies::{Physics, PhysicsParams};
+use crate::render::{base_fits, render_view, Labels, Placement, RenderSettings, SensorNoise};
+use crate::scene::{planning_scene, FloorType, Scene};
+
+/// How long a guarded joint's effort must stay past its threshold before it stops (s).
+const CONTACT_DWELL_S: f64 = 0.05;
+
+/// Gripper servo load reported while squeezing a handle (percent).
+const GRIPPER_HOLDING_LOAD_PCT: f64 = 35.0;
+
+/// Contact force on a finger at which the closing gripper servo stalls (N).
+const GRIPPER_STALL_N: f64 = 40.0;
+
+/// Width of a finger's pad (m): a closing finger catches grips within half the aperture less this.
+const FINGER_WIDTH_M: f64 = 0.015;
+
+/// Wrist-yaw servo torque that reads as 100 percent load (N m; the dex wrist's yaw servo stalls
+/// near 10 N m).
+const WRIST_YAW_FULL_SCALE_NM: f64 = 10.0;
+
+/// The simulated robot in its world.
+pub struct SimRobot {
+    /// The world.
+    pub physics: Physics,
+    scene: Scene,
+    believed: StretchModel,
+    intrinsics: CameraIntrinsics,
+    /// Sensor corruption for camera frames.
+    pub noise: SensorNoise,
+    /// Renderer settings for camera frames.
+    pub render_settings: RenderSettings,
+    rng: ChaCha8Rng,
+    frames: u64,
+    seed: u64,
+    filtered_effort: (f64, f64),
+    last_velocity: Configuration,
+    /// Every command that broke a limit, in order.
+    pub violations: Vec<String>,
+    /// Simulated time spent in motions (s).
+    pub motion_time_s: f64,
+    /// The base pose odometry reports: the start pose plus every commanded motion, without the
+    /// floor's error.
+    odometry: BasePose,
+}
+
+impl SimRobot {
+    /// A robot standing at `base` (room frame) holding `joints`, simulated with `true_model`
+    /// while the skill believes `believed`.
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(
+        scene: Scene,
+        true_model: StretchModel,
+        believed: StretchModel,
+        intrinsics: CameraIntrinsics,
+        base: BasePose,
+        joints: Configuration,
+        seed: u64,
+    ) -> SimRobot {
+        let physics = Physics::new(&scene, true_model, base, joints, PhysicsParams::default());
+        SimRobot {
+            physics,
+            scene,
+            believed,
+            intrinsics,
+            noise: SensorNoise::REALISTIC,
+            render_settings: RenderSettings::default(),
+            rng: ChaCha8Rng::seed_from_u64(seed ^ 0x726f_626f),
+            frames: 0,
+            seed,
+            filtered_effort: (0.0, 0.0),
+            last_velocity: Configuration::default(),
+            violations: Vec::new(),
+            motion_time_s: 0.0,
+            odometry: BasePose::default(),
+        }
+    }
+
+    /// The scene.
+    pub fn scene(&self) -> &Scene {
+        &self.scene
+    }
+
+    /// Ground-truth labels of what the head camera sees now (the "gt2d" detector).
+    pub fn current_labels(&self) -> Labels {
+        let placement = Placement {
+            base: self.physics.base,
+            joints: self.physics.joints,
+        };
+        render_view(
+            &self.scene,
+            &self.physics.front_positions(),
+            &placement,
+            &self.physics.model,
+            &self.intrinsics,
+            &SensorNoise::NONE,
+            &self.render_settings,
+            0,
+            None,
+        )
+        .labels
+    }
+
+    /// The planning scene near the robot in its current (true) base frame: the simulator's
+    /// geometry, as a map or a scan would give it.
+    pub fn planning_scene_in_base(&self, radius: f64) -> Vec<ajar_core::Primitive> {
+        let room_from_base = self.physics.base.world_from_base();
+        let centre = nalgebra::Point3::new(self.physics.base.x, self.physics.base.y, 0.5);
+        planning_scene(
+            &self.scene,
+            &self.physics.front_positions(),
+            &centre,
+            radius,
+        )
+        .into_iter()
+        .map(|p| ajar_core::Primitive {
+            frame_from_shape: room_from_base.inverse() * p.frame_from_shape,
+            ..p
+        })
+        .collect()
+    }
+
+    /// The true base pose in the room (ground truth; a real robot only has odometry).
+    pub fn true_base(&self) -> BasePose {
+        self.physics.base
+    }
+
+    fn reject(&mut self, what: String) -> Error {
+        self.violations.push(what.clone());
+        Error::invalid("robot command", what)
+    }
+
+    fn check_goal(&mut self, goal: &JointGoal) -> Result<()> {
+        let info = self.believed.joint(goal.joint).clone();
+        if !info.present {
+            return Err(self.reject(format!("{} does not exist on this robot", info.name)));
+        }
+        if !goal.position.is_finite() || !info.limits.contains(goal.position) {
+            return Err(self.reject(format!(
+                "{} goal {} is outside [{}, {}]",
+                info.name, goal.position, info.limits.lower, info.limits.upper
+            )));
+        }
+        if let Some(v) = goal.velocity {
+            if !v.is_finite() || v <= 0.0 || v > info.motion.max_velocity + 1e-9 {
+                return Err(self.reject(format!(
+                    "{} speed {v} is outside (0, {}]",
+                    info.name, info.motion.max_velocity
+                )));
+            }
+        }
+        if let Some((lo, hi)) = goal.contact_effort_pct {
+            let Some(limits) = info.motion.contact_effort_pct else {
+                return Err(self.reject(format!("{} has no guarded mode", info.name)));
+            };
+            let (max_lo, max_hi) = limits.max;
+            if !(lo.is_finite() && hi.is_finite())
+                || lo < max_lo - 1e-9
+                || hi > max_hi + 1e-9
+                || lo >= hi
+            {
+                return Err(self.reject(format!(
+                    "{} contact thresholds ({lo}, {hi}) exceed ({max_lo}, {max_hi})",
+                    info.name
+                )));
+            }
+        }
+        Ok(())
+    }
+
+    fn step(&mut self, velocity: &Configuration, base: (f64, f64)) {
+        let (lift_v, arm_v) = self.physics.step(velocity, base);
+        let (lift_e, arm_e) = self.physics.efforts_pct(lift_v, arm_v);
+        let alpha = (self.physics.params.dt / self.physics.params.effort_filter_s).min(1.0);
+        self.filtered_effort.0 += (lift_e - self.filtered_effort.0) * alpha;
+        self.filtered_effort.1 += (arm_e - self.filtered_effort.1) * alpha;
+        self.last_velocity = *velocity;
+        self.last_velocity.lift = lift_v;
+        self.last_velocity.arm = arm_v;
+        self.motion_time_s += self.physics.params.dt;
+    }
+
+    /// Filtered (lift, arm) efforts, effort_pct.
+    pub fn efforts_pct(&self) -> (f64, f64) {
+        self.filtered_effort
+    }
+
+    /// Drives the true base at (forward, turn) for `duration`; odometry integrates the commanded
+    /// `believed` (forward, turn) instead, as wheel encoders would on a slipping floor.
+    fn drive_base(
+        &mut self,
+        forward: f64,
+        turn: f64,
+        believed: (f64, f64),
+        duration: f64,
+        timeout: Duration,
+    ) -> Result<MoveOutcome> {
+        let steps = (duration / self.physics.params.dt).ceil() as usize;
+        let limit = (timeout.as_secs_f64() / self.physics.params.dt) as usize;
+        let still = Configuration::default();
+        for k in 0..steps {
+            if k >= limit {
+                return Ok(MoveOutcome::Timeout);
+            }
+            let before = self.physics.base;
+            self.step(&still, (forward, turn));
+            let dt = self.physics.params.dt;
+            let o = &mut self.odometry;
+            let yaw = o.yaw + 0.5 * believed.1 * dt;
+            o.x += believed.0 * yaw.cos() * dt;
+            o.y += believed.0 * yaw.sin() * dt;
+            o.yaw += believed.1 * dt;
+            if let Err(why) = base_fits(&self.scene, &self.physics.base) {
+                self.physics.base = before;
+                return Ok(MoveOutcome::Contact {
+                    joint: format!("base ({why})"),
+                    effort_pct: 100.0,
+                });
+            }
+        }
+        Ok(MoveOutcome::Reached)
+    }
+
+    fn floor_error(&mut self, rotation: bool) -> (f64, f64) {
+        let rng = &mut self.rng;
+        match (self.scene.room.floor, rotation) {
+            (FloorType::Carpet, true) => (1.0 - rng.random_range(0.05..0.2), 0.0),
+            (FloorType::Carpet, false) => (
+                1.0 - rng.random_range(0.01..0.05),
+                rng.random_range(-0.03..0.03),
+            ),
+            (FloorType::Wood, true) => (1.0 - rng.random_range(0.0..0.03), 0.0),
+            (FloorType::Wood, false) => (
+                1.0 - rng.random_range(0.0..0.02),
+                rng.random_range(-0.01..0.01),
+            ),
+            (FloorType::Tile, true) => (1.0 - rng.random_range(0.0..0.015), 0.0),
+            (FloorType::Tile, false) => (
+                1.0 - rng.random_range(0.0..0.01),
+                rng.random_range(-0.005..0.005),
+            ),
+        }
+    }
+}
+
+impl Robot for SimRobot {
+    fn joint_state(&mut self) -> Result<JointState> {
+        let q = self.physics.joints;
+        let v = self.last_velocity;
+        let mut state = JointState {
+            stamp_s: self.physics.time_s,
+            ..Default::default()
+        };
+        for joint in DriverJoint::ALL {
+            if !self.believed.joint(joint).present {
+                continue;
+            }
+            state.name.push(joint.name().to_string());
+            state.position.push(q.get(joint));
+            state.velocity.push(v.get(joint));
+            state.effort.push(match joint {
+                DriverJoint::Lift => self.filtered_effort.0,
+                DriverJoint::Arm => self.filtered_effort.1,
+                // The gripper servo's load (percent): squeezing a handle, or nothing.
+                DriverJoint::Gripper if self.physics.grasp.is_some() => GRIPPER_HOLDING_LOAD_PCT,
+                DriverJoint::WristYaw => {
+                    100.0 * self.physics.loads.wrist_yaw_nm / WRIST_YAW_FULL_SCALE_NM
+                }
+                _ => 0.0,
+            });
+        }
+        Ok(state)
+    }
+
+    fn camera_frame(&mut self) -> Result<RgbdFrame> {
+        let placement = Placement {
+            base: self.physics.base,
+            joints: self.physics.joints,
+        };
+        self.frames += 1;
+        let view = render_view(
+            &self.scene,
+            &self.physics.front_positions(),
+            &placement,
+            &self.physics.model,
+            &self.intrinsics,
+            &self.noise,
+            &self.render_settings,
+            self.seed.wrapping_mul(1_000_003).wrapping_add(self.frames),
+            None,
+        );
+        RgbdFrame::new(
+            view.rgb,
+            view.depth_mm,
+            self.intrinsics.clone(),
+            self.physics.time_s,
+        )
+    }
+
+    fn move_joints(&mut self, goals: &[JointGoal], timeout: Duration) -> Result<MoveOutcome> {
+        for goal in goals {
+            self.check_goal(goal)?;
+        }
+        let dt = self.physics.params.dt;
+        let limit = (timeout.as_secs_f64() / dt).ceil() as usize;
+        let closing = goals.iter().any(|g| {
+            g.joint == DriverJoint::Gripper && g.position < self.physics.joints.gripper - 1e-6
+        });
+        let opening = goals.iter().any(|g| {
+            g.joint == DriverJoint::Gripper && g.position > self.physics.joints.gripper + 1e-6
+        });
+        if opening {
+            self.physics.release();
+        }
+        // A closing finger sweeps across half the aperture it starts from, less its own width.
+        let capture_m = (self.physics.gripper_aperture() / 2.0 - FINGER_WIDTH_M).max(0.01);
+        let mut active: Vec<JointGoal> = goals.to_vec();
+        let mut dwell = vec![0.0f64; active.len()];
+        for _ in 0..limit {
+            let mut velocity = Configuration::default();
+            let mut all_there = true;
+            for goal in &active {
+                let info = self.believed.joint(goal.joint);
+                let speed = goal.velocity.unwrap_or(info.motion.default_velocity);
+                let error = goal.position - self.physics.joints.get(goal.joint);
+                if error.abs() > 1e-5 {
+                    all_there = false;
+                }
+                velocity.set(goal.joint, (error / dt).clamp(-speed, speed));
+            }
+            if all_there {
+                return Ok(MoveOutcome::Reached);
+            }
+            self.step(&velocity, (0.0, 0.0));
+            if closing && self.physics.grasp.is_none() {
+                if let Some((grasp, diameter)) = self.physics.grasp_candidate(capture_m) {
+                    if self.physics.gripper_aperture() <= diameter + 0.002 {
+                        // The fingers close on the grip and stop there.
+                        self.physics.grasp = Some(grasp);
+                        active.retain(|g| g.joint != DriverJoint::Gripper);
+                    }
+                }
+                // A finger pressing on a panel (or anything but the grip) stalls the servo.
+                if self.physics.grasp.is_none() && self.physics.loads.finger_n > GRIPPER_STALL_N {
+                    active.retain(|g| g.joint != DriverJoint::Gripper);
+                }
+            }
+            for (k, goal) in active.iter().enumerate() {
+                let Some((lo, hi)) = goal.contact_effort_pct else {
+                    continue;
+                };
+                let effort = match goal.joint {
+                    DriverJoint::Lift => self.filtered_effort.0,
+                    DriverJoint::Arm => self.filtered_effort.1,
+                    _ => continue,
+                };
+                dwell[k] = if effort < lo || effort > hi {
+                    dwell[k] + dt
+                } else {
+                    0.0
+                };
+                if dwell[k] >= CONTACT_DWELL_S {
+                    return Ok(MoveOutcome::Contact {
+                        joint: goal.joint.name().to_string(),
+                        effort_pct: effort,
+                    });
+                }
+            }
+        }
+        Ok(MoveOutcome::Timeout)
+    }
+
+    fn translate_base(&mut self, distance_m: f64, timeout: Duration) -> Result<MoveOutcome> {
+        if !distance_m.is_finite() || distance_m.abs() > 5.0 {
+            return Err(self.reject(format!("base translation {distance_m} m is not within 5 m")));
+        }
+        let speed = if self.physics.joints.arm > 0.05 {
+            BASE_LIMITS.max_speed_arm_out
+        } else {
+            BASE_LIMITS.navigation_speed.0
+        };
+        let (scale, drift_per_m) = self.floor_error(false);
+        let duration = distance_m.abs() / speed;
+        let forward = distance_m.signum() * speed * scale;
+        self.drive_base(
+            forward,
+            forward * drift_per_m,
+            (distance_m.signum() * speed, 0.0),
+            duration,
+            timeout,
+        )
+    }
+
+    fn rotate_base(&mut self, angle_rad: f64, timeout: Duration) -> Result<MoveOutcome> {
+        if !angle_rad.is_finite() || angle_rad.abs() > 2.0 * std::f64::consts::PI {
+            return Err(self.reject(format!("base rotation {angle_rad} rad is more than a turn")));
+        }
+        let rate = BASE_LIMITS.navigation_speed.1;
+        let (scale, _) = self.floor_error(true);
+        let duration = angle_rad.abs() / rate;
+        self.drive_base(
+            0.0,
+            angle_rad.signum() * rate * scale,
+            (0.0, angle_rad.signum() * rate),
+            duration,
+            timeout,
+        )
+    }
+
+    fn base_odometry(&mut self) -> Result<BasePose> {
+        Ok(self.odometry)
+    }
+
+    fn stop(&mut self) -> Result<()> {
+        self.last_velocity = Configuration::default();
+        Ok(())
+    }
+
+    fn clock_s(&mut self) -> Option<f64> {
+        Some(self.physics.time_s)
+    }
+}
+
+/// A base pose and lift height that put the grasp centre `gap` metres out along `normal` (a
+/// horizontal outward normal in the room) from `target`, with the arm pointing at it: the arm
+/// extends along base -y, so the base's yaw is `atan2(-n.x, n.y)`. `joints` gives the arm, wrist
+/// and gripper; its lift is replaced.
+pub fn reaching_pose(
+    model: &StretchModel,
+    joints: &Configuration,
+    target: &nalgebra::Point3<f64>,
+    normal: &nalgebra::Vector3<f64>,
+    gap: f64,
+) -> (BasePose, Configuration) {
+    let yaw = (-normal.x).atan2(normal.y);
+    let mut q = *joints;
+    q.lift = 0.0;
+    let offset = model.grasp_center(&q).translation.vector;
+    q.lift = target.z - offset.z;
+    let rotated = nalgebra::Rotation3::from_axis_angle(&nalgebra::Vector3::z_axis(), yaw) * offset;
+    let n = nalgebra::Vector3::new(normal.x, normal.y, 0.0).normalize();
+    let spot = target.coords + n * gap - rotated;
+    (BasePose::new(spot.x, spot.y, yaw), q)
+}
+
+/// The physics benchmark: a generated kitchen with at least 12 fronts and the robot's arm about
+/// to push the panel of a closed drawer. Returns the robot and the drawer's index.
+pub fn pushing_benchmark(seed: u64) -> Result<(SimRobot, usize)> {
+    use crate::render::d435_intrinsics;
+    use crate::scene::{front_truths, generate, Environment, FrontKind, GenerateParams};
+    for s in seed..seed + 50 {
+        let scene = generate(
+            s,
+            &GenerateParams {
+                environment: Some(Environment::Kitchen),
+                ..Default::default()
+            },
+        );
+        if scene.fronts().count() < 12 {
+            continue;
+        }
+        let truths = front_truths(&scene, &[]);
+        let Some((index, _)) = scene
+            .fronts()
+            .enumerate()
+            .find(|(_, (u, f))| f.kind == FrontKind::Drawer && u.elevation == 0.0)
+        else {
+            continue;
+        };
+        let truth = &truths[index];
+        // Aim at the panel beside the handle.
+        let side = nalgebra::Vector3::z().cross(&truth.normal_room).normalize();
+        let target = truth.room_from_panel.translation.vector + side * (truth.panel_size.y * 0.3);
+        let model = StretchModel::builtin();
+        let joints = Configuration {
+            arm: 0.2,
+            gripper: 0.3,
+            wrist_roll: std::f64::consts::FRAC_PI_2,
+            ..Default::default()
+        };
+        let (base, joints) = reaching_pose(
+            &model,
+            &joints,
+            &nalgebra::Point3::from(target),
+            &truth.normal_room,
+            0.03,
+        );
+        if base_fits(&scene, &base).is_err()
+            || !model.joint(DriverJoint::Lift).limits.contains(joints.lift)
+        {
+            continue;
+        }
+        let mut rng = ChaCha8Rng::seed_from_u64(s);
+        let intrinsics = d435_intrinsics(&mut rng);
+        return Ok((
+            SimRobot::new(scene, model.clone(), model, intrinsics, base, joints, s),
+            index,
+        ));
+    }
+    Err(Error::Infeasible {
+        what: "building the physics benchmark".into(),
+        why: format!("no kitchen with 12 fronts and a reachable drawer from seed {seed}"),
+    })
+}

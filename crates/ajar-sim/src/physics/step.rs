@@ -1,0 +1,327 @@
+//! One step of the physical world, in named phases: where the robot's body is, what geometry is
+//! near its arm, the contact forces, the grasp spring, the fronts' joint integration and the
+//! robot's motors. The order of the phases (and of every sum within them) is the model's.
+
+use nalgebra::{Isometry3, Point3, Vector3};
+
+use ajar_core::Shape;
+use ajar_robot::Configuration;
+
+use super::bodies::{JointLoads, Physics, EFFORT_FULL_SCALE_A};
+
+/// A shape near the arm: pose, bounding centre and radius, owning front (`None` for fixed
+/// geometry), whether it is a handle.
+type Candidate = (Shape, Isometry3<f64>, Point3<f64>, f64, Option<usize>, bool);
+
+/// Penetration of a sphere into a shape: (depth, outward normal, surface point), if touching.
+fn sphere_contact(
+    shape: &Shape,
+    world_from_shape: &Isometry3<f64>,
+    centre: &Point3<f64>,
+    radius: f64,
+) -> Option<(f64, Vector3<f64>, Point3<f64>)> {
+    let (distance, normal, surface) = ajar_core::distance_to_point(shape, world_from_shape, centre);
+    let depth = radius - distance;
+    (depth > 0.0).then_some((depth, normal, surface))
+}
+
+/// Where the robot's body is at the start of a step (room frame).
+struct BodyAtStep {
+    /// Direction a lift motion moves the grasp centre.
+    lift_axis: Vector3<f64>,
+    /// Direction an arm motion moves the grasp centre.
+    arm_axis: Vector3<f64>,
+    /// Every collision sphere's centre.
+    spheres: Vec<Point3<f64>>,
+    /// A point on the wrist-yaw axis and its direction.
+    wrist_point: Point3<f64>,
+    wrist_axis: Vector3<f64>,
+    room_from_grasp: Isometry3<f64>,
+    /// Across the fingers (the grasp frame's y).
+    across: Vector3<f64>,
+}
+
+/// What the contacts and the grasp do in one step.
+struct StepForces {
+    /// Generalised force on each front (scene order).
+    generalised: Vec<f64>,
+    /// Total force on the robot.
+    robot_force: Vector3<f64>,
+    /// Torque about the wrist-yaw axis.
+    wrist_torque: f64,
+    /// Largest force against a closing finger.
+    finger_force: f64,
+    /// Largest single contact force.
+    max_contact: f64,
+}
+
+impl Physics {
+    /// Advances the world by one step with the robot's joints and base moving at the given
+    /// velocities (the motor model may slow the lift and arm when something pushes back).
+    /// Returns the velocities actually applied to (lift, arm).
+    pub fn step(
+        &mut self,
+        joint_velocity: &Configuration,
+        base_velocity: (f64, f64),
+    ) -> (f64, f64) {
+        let mut body = self.body_at_step();
+        let front_poses: Vec<Isometry3<f64>> = (0..self.fronts.len())
+            .map(|i| self.room_from_panel_at(i, self.state[i].q))
+            .collect();
+        let candidates = self.geometry_near_arm(&body.spheres, &front_poses);
+        let mut forces = self.contact_forces(&body, &candidates);
+        self.pull_grasp_spring(&body, &front_poses, &mut forces);
+        self.previous_sphere_world = std::mem::take(&mut body.spheres);
+        self.integrate_fronts(&forces.generalised);
+        self.drive_robot(joint_velocity, base_velocity, &body, &forces)
+    }
+
+    /// Phase 1: the robot's body at the current joints and base.
+    fn body_at_step(&self) -> BodyAtStep {
+        let (_, jacobian) = self.model.grasp_center_whole_body(&self.base, &self.joints);
+        let lift_axis = Vector3::new(jacobian[(0, 2)], jacobian[(1, 2)], jacobian[(2, 2)]);
+        let arm_axis = Vector3::new(jacobian[(0, 3)], jacobian[(1, 3)], jacobian[(2, 3)]);
+        let poses = self.link_poses();
+        let spheres = self.sphere_world(&poses);
+        let (wrist_point, wrist_axis) = self.wrist_yaw_axis(&poses);
+        let room_from_grasp = self.room_from_grasp();
+        let across = room_from_grasp.rotation * Vector3::y();
+        BodyAtStep {
+            lift_axis,
+            arm_axis,
+            spheres,
+            wrist_point,
+            wrist_axis,
+            room_from_grasp,
+            across,
+        }
+    }
+
+    /// Phase 2: only geometry near the arm can touch it; gather it once per step, with poses.
+    fn geometry_near_arm(
+        &self,
+        spheres: &[Point3<f64>],
+        front_poses: &[Isometry3<f64>],
+    ) -> Vec<Candidate> {
+        let max_radius = self.spheres.iter().map(|s| s.radius).fold(0.0, f64::max);
+        let (lo, hi) = spheres.iter().fold(
+            (
+                Vector3::repeat(f64::INFINITY),
+                Vector3::repeat(f64::NEG_INFINITY),
+            ),
+            |(lo, hi), p| (lo.inf(&p.coords), hi.sup(&p.coords)),
+        );
+        let (lo, hi) = (lo.add_scalar(-max_radius), hi.add_scalar(max_radius));
+        let near_box = |centre: &Point3<f64>, radius: f64| {
+            let closest = centre.coords.sup(&lo).inf(&hi);
+            (closest - centre.coords).norm_squared() <= radius * radius
+        };
+        let mut candidates: Vec<Candidate> = Vec::new();
+        for (shape, pose, centre, radius) in &self.statics {
+            if near_box(centre, *radius) {
+                candidates.push((*shape, *pose, *centre, *radius, None, false));
+            }
+        }
+        for (i, body) in self.fronts.iter().enumerate() {
+            for (shape, panel_from_shape, handle) in &body.parts {
+                let pose = front_poses[i] * panel_from_shape;
+                let centre = Point3::from(pose.translation.vector);
+                let radius = shape.bounding_radius();
+                if near_box(&centre, radius) {
+                    candidates.push((*shape, pose, centre, radius, Some(i), *handle));
+                }
+            }
+        }
+        candidates
+    }
+
+    /// Phase 3: penalty contacts between the robot's spheres and the geometry near them.
+    fn contact_forces(&self, body: &BodyAtStep, candidates: &[Candidate]) -> StepForces {
+        let dt = self.params.dt;
+        let k = self.params.contact_stiffness;
+        let c = self.params.contact_damping;
+        let mut forces = StepForces {
+            generalised: vec![0.0; self.fronts.len()],
+            robot_force: Vector3::zeros(),
+            wrist_torque: 0.0,
+            finger_force: 0.0,
+            max_contact: 0.0,
+        };
+        for (s, (sphere, p)) in self.spheres.iter().zip(&body.spheres).enumerate() {
+            let v_sphere = (p - self.previous_sphere_world.get(s).copied().unwrap_or(*p)) / dt;
+            for (shape, pose, centre, radius, owner, handle) in candidates {
+                let reach = radius + sphere.radius;
+                if (centre - p).norm_squared() > reach * reach {
+                    continue;
+                }
+                // The fingers' hold on a grasped handle is the grasp spring's (friction-capped)
+                // alone; their spheres do not also hook the bar.
+                if *handle
+                    && self.on_finger[s]
+                    && self.grasp.is_some_and(|g| Some(g.front) == *owner)
+                {
+                    continue;
+                }
+                let Some((depth, normal, surface)) = sphere_contact(shape, pose, p, sphere.radius)
+                else {
+                    continue;
+                };
+                let v_rel = match owner {
+                    Some(i) => v_sphere - self.point_velocity(*i, &surface),
+                    None => v_sphere,
+                };
+                let f = (k * depth - c * v_rel.dot(&normal)).max(0.0);
+                forces.robot_force += normal * f;
+                if self.on_finger[s] && !handle {
+                    // Only the part of the force against the finger's closing motion (toward
+                    // the middle, across the gripper) loads the servo; along a panel it slides.
+                    let side =
+                        (p.coords - body.room_from_grasp.translation.vector).dot(&body.across);
+                    let closing = -body.across * side.signum();
+                    forces.finger_force = forces
+                        .finger_force
+                        .max((-normal.dot(&closing)).max(0.0) * f);
+                }
+                if self.beyond_wrist_yaw[s] {
+                    forces.wrist_torque += (p - body.wrist_point)
+                        .cross(&(normal * f))
+                        .dot(&body.wrist_axis);
+                }
+                forces.max_contact = forces.max_contact.max(f);
+                if let Some(i) = owner {
+                    forces.generalised[*i] -= self.generalised(*i, &surface, &(normal * f));
+                }
+            }
+        }
+        forces
+    }
+
+    /// Phase 4: the grasp spring. Across the fingers (grasp y, the closing direction) the squeeze
+    /// holds the bar rigidly; along the approach (x) and along the pads (z) friction caps the
+    /// force and the bar slides past it. A bar slid out of the fingers is no longer held.
+    fn pull_grasp_spring(
+        &mut self,
+        body: &BodyAtStep,
+        front_poses: &[Isometry3<f64>],
+        forces: &mut StepForces,
+    ) {
+        let Some(mut grasp) = self.grasp else {
+            return;
+        };
+        let room_from_grasp = body.room_from_grasp;
+        let held = front_poses[grasp.front] * Point3::from(grasp.in_panel);
+        let finger = room_from_grasp * Point3::from(grasp.in_gripper);
+        let stretch_local = room_from_grasp.inverse_transform_vector(&(finger - held));
+        let k = self.params.grasp_stiffness;
+        let mut sliding = Vector3::new(stretch_local.x, 0.0, stretch_local.z) * k;
+        if sliding.norm() > grasp.capacity_n {
+            // Friction gives: the handle slides in the fingers until the spring holds.
+            let excess = sliding.normalize() * (sliding.norm() - grasp.capacity_n) / k;
+            grasp.in_gripper -= excess;
+            grasp.slipped_m += excess.norm();
+            sliding = sliding.normalize() * grasp.capacity_n;
+        }
+        let force_local = Vector3::new(sliding.x, stretch_local.y * k, sliding.z);
+        let force = room_from_grasp.rotation * force_local;
+        forces.generalised[grasp.front] += self.generalised(grasp.front, &held, &force);
+        forces.robot_force -= force;
+        forces.wrist_torque -= (finger - body.wrist_point)
+            .cross(&force)
+            .dot(&body.wrist_axis);
+        // Out past the fingertips, or slid off the pads along them: the grasp is lost.
+        let out = grasp.in_gripper;
+        self.grasp = if out.x > 0.025 || out.z.abs() > grasp.along_margin_m {
+            None
+        } else {
+            Some(grasp)
+        };
+    }
+
+    /// Phase 5: every front's joint, semi-implicit Euler with spring, damping, Coulomb
+    /// stiction/friction and inelastic limits.
+    fn integrate_fronts(&mut self, generalised: &[f64]) {
+        let dt = self.params.dt;
+        for (i, body) in self.fronts.iter().enumerate() {
+            let st = &mut self.state[i];
+            let drive = generalised[i] - body.stiffness * (st.q - body.rest) - body.damping * st.qd;
+            if st.qd.abs() < 1e-4 && drive.abs() <= body.friction {
+                st.qd = 0.0;
+            } else {
+                let direction = if st.qd.abs() >= 1e-4 {
+                    st.qd.signum()
+                } else {
+                    drive.signum()
+                };
+                let new_qd = st.qd + (drive - body.friction * direction) / body.inertia * dt;
+                // Kinetic friction stops a front; it never reverses it within a step.
+                st.qd = if st.qd != 0.0 && new_qd.signum() != st.qd.signum() {
+                    0.0
+                } else {
+                    new_qd
+                };
+            }
+            st.q += st.qd * dt;
+            if st.q < body.lower {
+                st.q = body.lower;
+                st.qd = st.qd.max(0.0);
+            } else if st.q > body.upper {
+                st.q = body.upper;
+                st.qd = st.qd.min(0.0);
+            }
+        }
+    }
+
+    /// Phase 6: the robot. Position-controlled joints, slowed when the load nears the motor's
+    /// limit, and the base driven open loop. Returns the (lift, arm) velocities applied.
+    fn drive_robot(
+        &mut self,
+        joint_velocity: &Configuration,
+        base_velocity: (f64, f64),
+        body: &BodyAtStep,
+        forces: &StepForces,
+    ) -> (f64, f64) {
+        let dt = self.params.dt;
+        let lift_load = forces.robot_force.dot(&body.lift_axis);
+        let arm_load = forces.robot_force.dot(&body.arm_axis);
+        self.loads = JointLoads {
+            lift_n: lift_load,
+            arm_n: arm_load,
+            max_contact_n: forces.max_contact,
+            wrist_yaw_nm: forces.wrist_torque,
+            finger_n: forces.finger_force,
+        };
+        let stall = |velocity: f64, load: f64, full: f64| {
+            if velocity * load < 0.0 {
+                velocity * (1.0 - load.abs() / full).max(0.0)
+            } else {
+                velocity
+            }
+        };
+        let lift_v = stall(
+            joint_velocity.lift,
+            lift_load,
+            EFFORT_FULL_SCALE_A * self.params.lift_force_per_amp,
+        );
+        let arm_v = stall(
+            joint_velocity.arm,
+            arm_load,
+            EFFORT_FULL_SCALE_A * self.params.arm_force_per_amp,
+        );
+        let q = &mut self.joints;
+        q.lift += lift_v * dt;
+        q.arm += arm_v * dt;
+        q.wrist_yaw += joint_velocity.wrist_yaw * dt;
+        q.wrist_pitch += joint_velocity.wrist_pitch * dt;
+        q.wrist_roll += joint_velocity.wrist_roll * dt;
+        q.gripper += joint_velocity.gripper * dt;
+        q.head_pan += joint_velocity.head_pan * dt;
+        q.head_tilt += joint_velocity.head_tilt * dt;
+        let (forward, turn) = base_velocity;
+        let yaw = self.base.yaw + 0.5 * turn * dt;
+        self.base.x += forward * yaw.cos() * dt;
+        self.base.y += forward * yaw.sin() * dt;
+        self.base.yaw += turn * dt;
+        self.time_s += dt;
+        (lift_v, arm_v)
+    }
+}

@@ -1,0 +1,478 @@
+//! Importing articulated objects from URDF (PartNet-Mobility style cabinets, or your own).
+//!
+//! An object is read as a carcass plus fronts, the form the rest of the simulator works with:
+//!
+//! * every link that no revolute or prismatic joint moves is part of the carcass, whose bounding
+//!   box (at q = 0, in the object's root frame) becomes the unit's box;
+//! * every link moved by a revolute or prismatic joint (with the links fixed to it) is a front:
+//!   its largest shape is the panel, shapes standing proud of the panel are the handle;
+//! * the face the fronts sit on gives the unit's outward normal; a prismatic front is a drawer, a
+//!   revolute one a door hinged left, right, top or bottom depending on where its axis lies, and
+//!   joint limits are flipped where the file opens toward negative values.
+//!
+//! Geometry: boxes, cylinders and spheres are used as they are; meshes (OBJ or STL, relative to
+//! the URDF's folder) are reduced to their bounding boxes. Imported objects therefore render as
+//! boxes, which keeps sizes, positions, joints and dynamics but not the exact shape.
+
+use std::path::Path;
+
+use nalgebra::{Isometry3, Vector3};
+
+use ajar_core::{Error, Result};
+
+use super::format::{
+    BarOrientation, Environment, FloorType, Front, FrontJoint, FrontKind, Handle, HandleKind,
+    Hinge, Light, Material, MaterialKind, Room, Scene, Unit, UnitPose, SCHEMA_VERSION,
+};
+use super::urdf_boxes::{link_boxes, outer, Aabb};
+
+/// Reads a URDF object as a [`Unit`] standing at `pose` (its face's bottom centre on the floor
+/// plan, facing `pose.yaw`). `id` names the unit and prefixes its fronts.
+pub fn import_urdf_unit(path: &Path, id: &str, pose: UnitPose) -> Result<Unit> {
+    let object = UrdfObject::read(path)?;
+    let folder = path.parent().unwrap_or(Path::new("."));
+    let (carcass, parts) = carcass_and_moving_parts(&object, folder)?;
+    let frame = UnitFrame::new(&carcass, outward_face(&carcass, &parts));
+    let fronts = parts
+        .iter()
+        .enumerate()
+        .map(|(k, (j, boxes))| import_front(&object, &frame, id, k, *j, boxes))
+        .collect();
+    let unit = Unit {
+        id: id.to_string(),
+        pose,
+        width: frame.width,
+        depth: frame.depth,
+        height: frame.height,
+        elevation: frame.bottom_z.max(0.0),
+        carcass_material: Material {
+            kind: MaterialKind::Wood,
+            color: [0.55, 0.4, 0.28],
+        },
+        plinth: 0.0,
+        countertop: None,
+        fronts,
+    };
+    Ok(unit)
+}
+
+/// A URDF file read twice: as ajar's kinematic tree (link poses, which joints move) and as
+/// urdf-rs's model (geometry, dynamics, masses), with every link's pose at q = 0.
+struct UrdfObject {
+    /// The file, for errors.
+    source: String,
+    tree: ajar_robot::KinematicTree,
+    robot: urdf_rs::Robot,
+    /// Every link's pose in the object's root frame at q = 0 (tree order).
+    poses: Vec<Isometry3<f64>>,
+}
+
+impl UrdfObject {
+    fn read(path: &Path) -> Result<UrdfObject> {
+        let source = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        let tree = ajar_robot::parse_urdf(&text, &source)?;
+        let robot =
+            urdf_rs::read_from_string(&text).map_err(|e| Error::invalid(&source, e.to_string()))?;
+        let poses = tree.link_poses(&vec![0.0; tree.dof_count()])?;
+        Ok(UrdfObject {
+            source,
+            tree,
+            robot,
+            poses,
+        })
+    }
+}
+
+/// Per moving joint (its index in the tree), the boxes of the links it moves.
+type MovingParts = Vec<(usize, Vec<Aabb>)>;
+
+/// The carcass's bounding box (every link no moving joint moves) and, per moving joint, the boxes
+/// of the links it moves (joints in the order their first link appears; none without geometry).
+fn carcass_and_moving_parts(object: &UrdfObject, folder: &Path) -> Result<(Aabb, MovingParts)> {
+    let (tree, source) = (&object.tree, &object.source);
+    // Which moving joint (if any) each link hangs from.
+    let mut mover: Vec<Option<usize>> = vec![None; tree.links().len()];
+    for (l, _) in tree.links().iter().enumerate() {
+        for j in tree.path_to(l) {
+            if tree.joints()[j].kind.is_moving() {
+                mover[l] = Some(j);
+            }
+        }
+    }
+    let mut carcass = Aabb::empty();
+    let mut parts: MovingParts = Vec::new();
+    for (l, link) in tree.links().iter().enumerate() {
+        let Some(urdf_link) = object.robot.links.iter().find(|u| u.name == link.name) else {
+            continue;
+        };
+        let boxes = link_boxes(urdf_link, &object.poses[l], folder, source)?;
+        match mover[l] {
+            None => boxes.iter().for_each(|b| carcass.merge(b)),
+            Some(j) => match parts.iter_mut().find(|(joint, _)| *joint == j) {
+                Some((_, list)) => list.extend(boxes),
+                None => parts.push((j, boxes)),
+            },
+        }
+    }
+    if carcass.is_empty() {
+        return Err(Error::invalid(
+            source,
+            "no fixed link has geometry to form the carcass",
+        ));
+    }
+    parts.retain(|(_, boxes)| !boxes.is_empty());
+    if parts.is_empty() {
+        return Err(Error::invalid(
+            source,
+            "no revolute or prismatic joint moves a link with geometry",
+        ));
+    }
+    Ok((carcass, parts))
+}
+
+/// The face: the horizontal side of the carcass the moving parts stick out of most.
+fn outward_face(carcass: &Aabb, parts: &[(usize, Vec<Aabb>)]) -> Vector3<f64> {
+    let faces = [Vector3::x(), -Vector3::x(), Vector3::y(), -Vector3::y()];
+    faces
+        .iter()
+        .copied()
+        .max_by(|a, b| {
+            let score = |n: &Vector3<f64>| {
+                parts
+                    .iter()
+                    .map(|(_, boxes)| {
+                        boxes
+                            .iter()
+                            .map(|b| b.centre().dot(n))
+                            .fold(f64::MIN, f64::max)
+                    })
+                    .sum::<f64>()
+                    - carcass.centre().dot(n) * parts.len() as f64
+            };
+            score(a).total_cmp(&score(b))
+        })
+        .unwrap_or(Vector3::x())
+}
+
+/// The unit's frame and size in the object's root frame: x = outward, z = up, y = z x x (the
+/// right hand of a viewer facing the unit).
+struct UnitFrame {
+    outward: Vector3<f64>,
+    right: Vector3<f64>,
+    /// Where the carcass starts along `right`.
+    carcass_left: f64,
+    width: f64,
+    depth: f64,
+    height: f64,
+    /// The carcass's bottom (root-frame z).
+    bottom_z: f64,
+}
+
+impl UnitFrame {
+    fn new(carcass: &Aabb, outward: Vector3<f64>) -> UnitFrame {
+        let right = Vector3::z().cross(&outward);
+        let mut frame = UnitFrame {
+            outward,
+            right,
+            carcass_left: 0.0,
+            width: 0.0,
+            depth: (carcass.hi - carcass.lo).dot(&outward).abs(),
+            height: carcass.size().z,
+            bottom_z: carcass.lo.z,
+        };
+        let (carcass_left, carcass_right) = frame.width_extent(carcass);
+        frame.carcass_left = carcass_left;
+        frame.width = carcass_right - carcass_left;
+        frame
+    }
+
+    /// A box's extent along `right`: (from, to).
+    fn width_extent(&self, b: &Aabb) -> (f64, f64) {
+        let (a, c) = (b.lo.dot(&self.right), b.hi.dot(&self.right));
+        (a.min(c), a.max(c))
+    }
+}
+
+/// A front's panel (the moving box with the largest face area seen from the front) and its slot
+/// on the unit's face.
+struct PanelSlot {
+    panel: Aabb,
+    /// How far the panel's outer face reaches along the outward normal.
+    panel_outer: f64,
+    thickness: f64,
+    /// The panel's extent along the unit's `right`.
+    panel_left: f64,
+    panel_right: f64,
+    left: f64,
+    width: f64,
+    bottom: f64,
+    height: f64,
+}
+
+fn panel_slot(frame: &UnitFrame, boxes: &[Aabb]) -> PanelSlot {
+    let face_area = |b: &Aabb| {
+        let s = b.size();
+        (s.dot(&frame.right)).abs() * s.z
+    };
+    let panel = boxes
+        .iter()
+        .copied()
+        .max_by(|a, b| face_area(a).total_cmp(&face_area(b)))
+        .unwrap_or(boxes[0]);
+    let panel_outer = outer(&panel, &frame.outward);
+    let thickness = (panel.size().dot(&frame.outward)).abs().max(0.005);
+    let (p_left, p_right) = frame.width_extent(&panel);
+    let slot_left = (p_left - frame.carcass_left).max(0.0);
+    let slot_width = (p_right - p_left).min(frame.width - slot_left).max(0.02);
+    let slot_bottom = (panel.lo.z - frame.bottom_z).max(0.0);
+    let slot_height = panel.size().z.min(frame.height - slot_bottom).max(0.02);
+    PanelSlot {
+        panel,
+        panel_outer,
+        thickness,
+        panel_left: p_left,
+        panel_right: p_right,
+        left: slot_left,
+        width: slot_width,
+        bottom: slot_bottom,
+        height: slot_height,
+    }
+}
+
+/// The handle: the shapes standing proud of the panel's outer face, merged; a knob when about as
+/// tall as wide, else a bar along its longer side. `None` when nothing stands proud.
+fn proud_handle(frame: &UnitFrame, slot: &PanelSlot, boxes: &[Aabb]) -> Option<Handle> {
+    let (right, outward) = (&frame.right, &frame.outward);
+    let (panel, panel_outer) = (&slot.panel, slot.panel_outer);
+    let (p_left, p_right) = (slot.panel_left, slot.panel_right);
+    let proud: Vec<&Aabb> = boxes
+        .iter()
+        .filter(|b| outer(b, outward) > panel_outer + 0.005 && **b != *panel)
+        .collect();
+    let handle = proud.iter().fold(None::<Aabb>, |acc, b| {
+        let mut merged = acc.unwrap_or_else(Aabb::empty);
+        merged.merge(b);
+        Some(merged)
+    });
+    handle.map(|h| {
+        let across = (h.size().dot(right)).abs();
+        let up = h.size().z;
+        let proud_by = outer(&h, outward) - panel_outer;
+        let (kind, orientation, length, diameter) = if across.max(up) < 2.5 * across.min(up) {
+            (
+                HandleKind::Knob,
+                BarOrientation::Horizontal,
+                across.max(up),
+                across.min(up),
+            )
+        } else if up > across {
+            (
+                HandleKind::Bar,
+                BarOrientation::Vertical,
+                up,
+                across.min(proud_by).max(0.005),
+            )
+        } else {
+            (
+                HandleKind::Bar,
+                BarOrientation::Horizontal,
+                across,
+                up.min(proud_by).max(0.005),
+            )
+        };
+        let centre = h.centre();
+        Handle {
+            kind,
+            orientation,
+            length: length.max(0.01),
+            diameter: diameter.max(0.005),
+            standoff: (proud_by - diameter / 2.0).max(0.005),
+            u: ((centre.dot(right) - p_left) / (p_right - p_left).max(1e-6)).clamp(0.0, 1.0),
+            v: ((centre.z - panel.lo.z) / panel.size().z.max(1e-6)).clamp(0.0, 1.0),
+            material: Material {
+                kind: MaterialKind::Metal,
+                color: [0.7, 0.7, 0.72],
+            },
+        }
+    })
+}
+
+/// How a front opens, read from its joint.
+struct Opening {
+    kind: FrontKind,
+    hinge: Option<Hinge>,
+    drawer_depth: Option<f64>,
+    /// Opening limits on ajar's convention (positive opens outward).
+    lower: f64,
+    upper: f64,
+}
+
+/// A prismatic joint is a drawer, any other a door hinged by where its axis lies; the limits are
+/// flipped where a small positive motion would carry the panel inward.
+fn opening(
+    object: &UrdfObject,
+    frame: &UnitFrame,
+    joint: &ajar_robot::Joint,
+    panel: &Aabb,
+) -> Opening {
+    let (outward, right) = (&frame.outward, &frame.right);
+    // Which way opens: a small positive motion must carry the panel outward.
+    let root_from_parent = object.poses[joint.parent];
+    let axis_root = (root_from_parent * joint.origin).rotation * joint.axis.into_inner();
+    let axis_point = (root_from_parent * joint.origin).translation.vector;
+    let panel_centre = panel.centre();
+    let outward_motion = match joint.kind {
+        ajar_robot::JointKind::Prismatic => axis_root.dot(outward),
+        _ => axis_root.cross(&(panel_centre - axis_point)).dot(outward),
+    };
+    let flip = outward_motion < 0.0;
+    let limits = joint.limits.unwrap_or(ajar_robot::PositionLimits {
+        lower: 0.0,
+        upper: std::f64::consts::FRAC_PI_2,
+    });
+    let (lower, upper) = if flip {
+        (-limits.upper, -limits.lower)
+    } else {
+        (limits.lower, limits.upper)
+    };
+    let (lower, upper) = (lower.max(0.0), upper.max(0.0));
+    let (kind, hinge, drawer_depth, upper) = match joint.kind {
+        ajar_robot::JointKind::Prismatic => {
+            let d = (frame.depth - 0.02).max(0.05);
+            (FrontKind::Drawer, None, Some(d), upper.min(d))
+        }
+        _ => {
+            let hinge = if axis_root.z.abs() > 0.7 {
+                if (axis_point - panel_centre).dot(right) < 0.0 {
+                    Hinge::Left
+                } else {
+                    Hinge::Right
+                }
+            } else if axis_point.z > panel_centre.z {
+                Hinge::Top
+            } else {
+                Hinge::Bottom
+            };
+            (
+                FrontKind::Door,
+                Some(hinge),
+                None,
+                upper.min(std::f64::consts::PI),
+            )
+        }
+    };
+    Opening {
+        kind,
+        hinge,
+        drawer_depth,
+        lower,
+        upper,
+    }
+}
+
+/// Front `k` of unit `id`: the links moving joint `j` moves, as boxes.
+fn import_front(
+    object: &UrdfObject,
+    frame: &UnitFrame,
+    id: &str,
+    k: usize,
+    j: usize,
+    boxes: &[Aabb],
+) -> Front {
+    let (tree, robot) = (&object.tree, &object.robot);
+    let joint = &tree.joints()[j];
+    let urdf_joint = robot.joints.iter().find(|u| u.name == joint.name);
+    let slot = panel_slot(frame, boxes);
+    let handle = proud_handle(frame, &slot, boxes);
+    let opens = opening(object, frame, joint, &slot.panel);
+    let dynamics = urdf_joint.and_then(|u| u.dynamics.clone());
+    let mass = robot
+        .links
+        .iter()
+        .find(|u| u.name == tree.links()[joint.child].name)
+        .map(|u| u.inertial.mass.value)
+        .filter(|m| *m > 0.0)
+        .unwrap_or(2.0);
+    Front {
+        id: format!("{id}/{}_{k}", joint.name),
+        kind: opens.kind,
+        hinge: opens.hinge,
+        left: slot.left,
+        bottom: slot.bottom,
+        width: slot.width,
+        height: slot.height,
+        gap: 0.002,
+        thickness: slot.thickness,
+        material: Material {
+            kind: MaterialKind::Paint,
+            color: [0.8, 0.78, 0.72],
+        },
+        handle,
+        joint: FrontJoint {
+            lower: 0.0,
+            upper: opens.upper.max(opens.lower + 1e-3),
+            initial: 0.0,
+            damping: dynamics.as_ref().map_or(2.0, |d| d.damping.max(0.0)),
+            friction: dynamics.as_ref().map_or(0.5, |d| d.friction.max(0.0)),
+            recoil: None,
+            mass,
+        },
+        drawer_depth: opens.drawer_depth,
+    }
+}
+
+/// A scene holding one imported object against the wall y = 0 of a plain room.
+pub fn scene_with_urdf_object(path: &Path) -> Result<Scene> {
+    let id = path
+        .file_stem()
+        .and_then(|s| s.to_str())
+        .unwrap_or("object")
+        .to_string();
+    let mut unit = import_urdf_unit(
+        path,
+        &id,
+        UnitPose {
+            x: 2.0,
+            y: 0.0,
+            yaw: std::f64::consts::FRAC_PI_2,
+        },
+    )?;
+    unit.pose.y = unit.depth;
+    let width = unit.width.max(1.0);
+    let scene = Scene {
+        schema_version: SCHEMA_VERSION,
+        name: format!("imported {id}"),
+        environment: Environment::Custom,
+        room: Room {
+            size: [4.0 + width, 4.5, 2.7],
+            floor: FloorType::Tile,
+            floor_material: Material {
+                kind: MaterialKind::Tile,
+                color: [0.75, 0.73, 0.7],
+            },
+            wall_material: Material {
+                kind: MaterialKind::Plaster,
+                color: [0.9, 0.9, 0.88],
+            },
+        },
+        lights: vec![
+            Light {
+                position: [1.5, 2.0, 2.55],
+                intensity: 3.5,
+                color: [1.0, 0.97, 0.92],
+            },
+            Light {
+                position: [3.0, 3.0, 2.55],
+                intensity: 3.0,
+                color: [1.0, 0.97, 0.92],
+            },
+        ],
+        units: vec![unit],
+        clutter: vec![],
+    };
+    scene
+        .validate()
+        .map_err(|e| e.within(&format!("{} as a scene", path.display())))?;
+    Ok(scene)
+}

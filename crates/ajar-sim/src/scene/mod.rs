@@ -1,0 +1,41 @@
+//! The scene: what the simulated world is made of, and everything that makes one.
+//!
+//! * `format.rs` — the scene description itself (a room of cabinets, drawers and clutter,
+//!   versioned; JSON or TOML), with its frames documented; `validate.rs` checks every value and
+//!   names the field of a wrong one.
+//! * `generate.rs` — procedural rooms from a seed (kitchens, offices, bedrooms, lounges,
+//!   classrooms), byte for byte the same for the same seed.
+//! * `import.rs` — a URDF articulated object (PartNet-Mobility style) read as a unit of the
+//!   format, from its links' bounding boxes (`urdf_boxes.rs`); `load.rs` reads a scene file of
+//!   any of these kinds.
+//! * `geometry.rs` — a scene at given front joint values as solids (boxes, cylinders, spheres in
+//!   the room frame) and the ground truth of every front: what the renderer draws, the physics
+//!   touches and the planner avoids.
+//!
+//! Dependencies run one way: the format depends on nothing here; generation, import and
+//! geometry build on the format; loading builds on the format and the importer.
+//!
+//! Not here: how a scene looks on camera ([`crate::render`]), how it moves when pushed
+//! ([`crate::physics`]), and the distractors and restyling that only detector training views get
+//! ([`crate::dataset`]): those never change the scene itself.
+
+mod format;
+mod generate;
+mod geometry;
+mod import;
+mod load;
+mod urdf_boxes;
+mod validate;
+
+pub use self::format::{
+    BarOrientation, Clutter, ClutterShape, Countertop, Environment, FloorType, Front, FrontJoint,
+    FrontKind, Handle, HandleKind, Hinge, Light, Material, MaterialKind, Recoil, Room, Scene, Unit,
+    UnitPose, SCHEMA_VERSION,
+};
+pub use self::generate::{generate, GenerateParams};
+pub use self::geometry::{
+    articulation_kind, front_truths, initial_joints, planning_scene, room_from_panel,
+    room_from_unit, solids, FrontTruth, Part, Solid,
+};
+pub(crate) use self::geometry::{front_parts, handle_grip};
+pub use self::import::{import_urdf_unit, scene_with_urdf_object};

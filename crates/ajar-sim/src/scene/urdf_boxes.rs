@@ -1,0 +1,190 @@
+//! A URDF link's geometry as axis-aligned bounding boxes in the object's root frame, for the
+//! importer (`import.rs`): boxes, cylinders, capsules and spheres by their extents, meshes (OBJ
+//! or STL, relative to the URDF's folder) by their vertices.
+//!
+//! What it is not: a mesh loader. Only vertex positions are read, and only their bounds kept.
+
+use std::path::{Path, PathBuf};
+
+use nalgebra::{Isometry3, Point3, Vector3};
+
+use ajar_core::isometry_from_xyz_rpy;
+use ajar_core::{Error, Result};
+
+/// An axis-aligned box (in the object's root frame).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct Aabb {
+    pub(super) lo: Vector3<f64>,
+    pub(super) hi: Vector3<f64>,
+}
+
+impl Aabb {
+    pub(super) fn empty() -> Self {
+        Self {
+            lo: Vector3::repeat(f64::INFINITY),
+            hi: Vector3::repeat(f64::NEG_INFINITY),
+        }
+    }
+    pub(super) fn add(&mut self, p: &Vector3<f64>) {
+        self.lo = self.lo.inf(p);
+        self.hi = self.hi.sup(p);
+    }
+    pub(super) fn merge(&mut self, other: &Aabb) {
+        self.lo = self.lo.inf(&other.lo);
+        self.hi = self.hi.sup(&other.hi);
+    }
+    pub(super) fn is_empty(&self) -> bool {
+        self.lo.x > self.hi.x
+    }
+    pub(super) fn size(&self) -> Vector3<f64> {
+        self.hi - self.lo
+    }
+    pub(super) fn centre(&self) -> Vector3<f64> {
+        (self.lo + self.hi) / 2.0
+    }
+}
+
+/// How far a box reaches along the axis direction `n`.
+pub(super) fn outer(b: &Aabb, n: &Vector3<f64>) -> f64 {
+    b.lo.dot(n).max(b.hi.dot(n))
+}
+
+/// Bounding box of a mesh file's vertices (OBJ `v` lines, ASCII or binary STL).
+fn mesh_bounds(path: &Path, scale: Vector3<f64>) -> Result<Aabb> {
+    let name = path.display().to_string();
+    let bytes = std::fs::read(path)
+        .map_err(|e| Error::invalid(&name, format!("cannot read the mesh: {e}")))?;
+    let mut bounds = Aabb::empty();
+    let extension = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    match extension.as_deref() {
+        Some("obj") => {
+            let text = String::from_utf8_lossy(&bytes);
+            for line in text.lines() {
+                let mut words = line.split_whitespace();
+                if words.next() != Some("v") {
+                    continue;
+                }
+                let v: Vec<f64> = words.take(3).filter_map(|w| w.parse().ok()).collect();
+                if v.len() == 3 && v.iter().all(|x| x.is_finite()) {
+                    bounds.add(&Vector3::new(v[0], v[1], v[2]).component_mul(&scale));
+                }
+            }
+        }
+        Some("stl") => {
+            let ascii =
+                bytes.starts_with(b"solid") && String::from_utf8_lossy(&bytes).contains("vertex");
+            if ascii {
+                for line in String::from_utf8_lossy(&bytes).lines() {
+                    let mut words = line.split_whitespace();
+                    if words.next() != Some("vertex") {
+                        continue;
+                    }
+                    let v: Vec<f64> = words.take(3).filter_map(|w| w.parse().ok()).collect();
+                    if v.len() == 3 {
+                        bounds.add(&Vector3::new(v[0], v[1], v[2]).component_mul(&scale));
+                    }
+                }
+            } else {
+                if bytes.len() < 84 {
+                    return Err(Error::invalid(name, "binary STL shorter than its header"));
+                }
+                let count =
+                    u32::from_le_bytes([bytes[80], bytes[81], bytes[82], bytes[83]]) as usize;
+                if bytes.len() < 84 + count * 50 {
+                    return Err(Error::invalid(
+                        name,
+                        format!("binary STL says {count} triangles but is truncated"),
+                    ));
+                }
+                for t in 0..count {
+                    for k in 0..3 {
+                        let at = 84 + t * 50 + 12 + k * 12;
+                        let f = |o: usize| {
+                            f32::from_le_bytes([
+                                bytes[at + o],
+                                bytes[at + o + 1],
+                                bytes[at + o + 2],
+                                bytes[at + o + 3],
+                            ]) as f64
+                        };
+                        bounds.add(&Vector3::new(f(0), f(4), f(8)).component_mul(&scale));
+                    }
+                }
+            }
+        }
+        other => {
+            return Err(Error::invalid(
+                name,
+                format!("mesh type {other:?} is not supported; use OBJ or STL"),
+            ))
+        }
+    }
+    if bounds.is_empty() {
+        return Err(Error::invalid(name, "the mesh has no vertices"));
+    }
+    Ok(bounds)
+}
+
+/// Bounding boxes (object root frame) of one link's geometry, one per element.
+pub(super) fn link_boxes(
+    link: &urdf_rs::Link,
+    root_from_link: &Isometry3<f64>,
+    folder: &Path,
+    source: &str,
+) -> Result<Vec<Aabb>> {
+    let mut out = Vec::new();
+    // Collision geometry when present (what a robot touches), else the visuals.
+    let elements: Vec<(&urdf_rs::Pose, &urdf_rs::Geometry)> = if !link.collision.is_empty() {
+        link.collision
+            .iter()
+            .map(|c| (&c.origin, &c.geometry))
+            .collect()
+    } else {
+        link.visual
+            .iter()
+            .map(|v| (&v.origin, &v.geometry))
+            .collect()
+    };
+    for (origin, geometry) in elements {
+        let local = match geometry {
+            urdf_rs::Geometry::Box { size } => {
+                let h = Vector3::from(size.0) / 2.0;
+                Aabb { lo: -h, hi: h }
+            }
+            urdf_rs::Geometry::Cylinder { radius, length }
+            | urdf_rs::Geometry::Capsule { radius, length } => {
+                let h = Vector3::new(*radius, *radius, length / 2.0);
+                Aabb { lo: -h, hi: h }
+            }
+            urdf_rs::Geometry::Sphere { radius } => Aabb {
+                lo: Vector3::repeat(-radius),
+                hi: Vector3::repeat(*radius),
+            },
+            urdf_rs::Geometry::Mesh { filename, scale } => {
+                let file = filename.strip_prefix("package://").unwrap_or(filename);
+                let path: PathBuf = folder.join(file);
+                let scale = scale
+                    .as_ref()
+                    .map_or(Vector3::repeat(1.0), |s| Vector3::from(s.0));
+                mesh_bounds(&path, scale)
+                    .map_err(|e| e.within(&format!("{source}: link {:?}", link.name)))?
+            }
+        };
+        let frame = root_from_link * isometry_from_xyz_rpy(origin.xyz.0, origin.rpy.0);
+        let mut world = Aabb::empty();
+        for corner in 0..8 {
+            let pick = |bit: usize, lo: f64, hi: f64| if corner & bit == 0 { lo } else { hi };
+            let p = Point3::new(
+                pick(1, local.lo.x, local.hi.x),
+                pick(2, local.lo.y, local.hi.y),
+                pick(4, local.lo.z, local.hi.z),
+            );
+            world.add(&(frame * p).coords);
+        }
+        out.push(world);
+    }
+    Ok(out)
+}
