@@ -5,7 +5,7 @@ use ajar_control::{
 };
 use ajar_core::BasePose;
 use ajar_robot::{Configuration, DriverJoint, Robot, StretchModel};
-use ajar_sim::{generate, pushing_benchmark, FloorType, GenerateParams, SimRobot};
+use ajar_sim::{generate, pushing_benchmark, FloorType, GenerateParams, SimRobot, SimRobotSetup};
 use rand::SeedableRng;
 
 fn empty_room(floor: FloorType) -> SimRobot {
@@ -26,18 +26,18 @@ fn empty_room(floor: FloorType) -> SimRobot {
         scene.room.size[1] / 2.0 - 0.5,
         0.0,
     );
-    SimRobot::new(
+    SimRobot::new(SimRobotSetup {
         scene,
-        model.clone(),
-        model,
+        true_model: model.clone(),
+        believed_model: model,
         intrinsics,
-        start,
-        Configuration {
+        base_in_room: start,
+        joints: Configuration {
             lift: 0.4,
             ..Default::default()
         },
-        4,
-    )
+        seed: 4,
+    })
 }
 
 /// The true pose reached, relative to where the robot started.

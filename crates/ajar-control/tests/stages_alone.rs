@@ -7,7 +7,7 @@ use ajar_control::{
 use ajar_core::{Articulation, ArticulationKind, BasePose, Error, HandleOrientation, Primitive};
 use ajar_perception::Detection;
 use ajar_robot::{Configuration, DriverJoint, Robot, StretchModel};
-use ajar_sim::{generate, pushing_benchmark, GenerateParams, SimRobot};
+use ajar_sim::{generate, pushing_benchmark, GenerateParams, SimRobot, SimRobotSetup};
 use nalgebra::{Point3, Vector3};
 use rand::SeedableRng;
 
@@ -23,18 +23,18 @@ fn empty_room() -> SimRobot {
         scene.room.size[1] / 2.0 - 0.5,
         0.0,
     );
-    SimRobot::new(
+    SimRobot::new(SimRobotSetup {
         scene,
-        model.clone(),
-        model,
+        true_model: model.clone(),
+        believed_model: model,
         intrinsics,
-        start,
-        Configuration {
+        base_in_room: start,
+        joints: Configuration {
             lift: 0.4,
             ..Default::default()
         },
-        4,
-    )
+        seed: 4,
+    })
 }
 
 fn nothing_seen(_: &mut SimRobot, _: &ajar_core::RgbdFrame) -> ajar_core::Result<Vec<Detection>> {

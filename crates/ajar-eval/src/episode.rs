@@ -15,7 +15,7 @@ use ajar_perception::Detection;
 use ajar_robot::StretchModel;
 use ajar_sim::{
     front_truths, initial_joints, sample_view_with, FloorType, FrontTruth, SensorNoise, SimRobot,
-    ViewOptions,
+    SimRobotSetup, ViewOptions,
 };
 
 use crate::condition::{Condition, Injection, Perception};
@@ -339,15 +339,15 @@ pub fn prepare(run: &EpisodeRun, condition: &Condition) -> Result<World> {
     let believed = StretchModel::builtin();
     let true_model = believed.with_calibration(&calibration)?;
     let truths = front_truths(&scene, &initial_joints(&scene));
-    let mut robot = SimRobot::new(
+    let mut robot = SimRobot::new(SimRobotSetup {
         scene,
         true_model,
-        believed.clone(),
-        view.intrinsics.clone(),
-        view.placement.base,
-        view.placement.joints,
+        believed_model: believed.clone(),
+        intrinsics: view.intrinsics.clone(),
+        base_in_room: view.placement.base,
+        joints: view.placement.joints,
         seed,
-    );
+    });
     robot.noise = noise;
     Ok(World {
         robot,

@@ -21,7 +21,7 @@ use ajar_robot::{Configuration, StretchModel};
 use ajar_sim::{
     base_fits, d435_intrinsics, front_truths, generate, random_calibration_error, render_view,
     travel_posture, FloorType, GenerateParams, ObjectLabel, Placement, RenderSettings, Scene,
-    SensorNoise, View,
+    SensorNoise, View, ViewRequest,
 };
 
 /// The seed before the first view's.
@@ -113,17 +113,17 @@ fn sample_view(seed: u64, believed: &StretchModel) -> Result<Option<SampledView>
     let true_model = believed.with_calibration(&calibration)?;
     let intrinsics = d435_intrinsics(&mut rng);
     let placement = Placement { base, joints };
-    let view = render_view(
-        &scene,
-        &[],
-        &placement,
-        &true_model,
-        &intrinsics,
-        &SensorNoise::REALISTIC,
-        &RenderSettings::default(),
-        seed,
-        Some(target),
-    );
+    let view = render_view(ViewRequest {
+        scene: &scene,
+        front_joints: &[],
+        placement: &placement,
+        true_model: &true_model,
+        intrinsics: &intrinsics,
+        noise: &SensorNoise::REALISTIC,
+        settings: &RenderSettings::default(),
+        noise_seed: seed,
+        target_front: Some(target),
+    });
     let sampled = SampledView {
         view,
         intrinsics,

@@ -330,17 +330,35 @@ fn judge(
     (close && collision_free, collision_free, reason)
 }
 
+/// One waypoint as a solver left it, before it is judged.
+struct SolvedWaypoint<'a> {
+    /// The waypoint aimed at (start frame).
+    target: &'a EeTarget,
+    /// The base pose solved for (start frame).
+    base: &'a BasePose,
+    /// The joints solved for.
+    q: &'a Configuration,
+    /// Grasp-centre position error (m).
+    position_residual_m: f64,
+    /// Gripper yaw error (rad).
+    yaw_residual_rad: f64,
+    /// The closest robot-scene pair within the margin, if any.
+    clearance: &'a Option<Clearance>,
+    /// A joint the solution is pinned at a limit by, if any.
+    at_limit: Option<&'a str>,
+}
+
 /// Judges one solved waypoint and packs it for the report.
-#[allow(clippy::too_many_arguments)]
-fn waypoint_result(
-    target: &EeTarget,
-    base: &BasePose,
-    q: &Configuration,
-    position: f64,
-    yaw: f64,
-    clearance: &Option<Clearance>,
-    at_limit: Option<&str>,
-) -> WaypointResult {
+fn waypoint_result(solved: SolvedWaypoint<'_>) -> WaypointResult {
+    let SolvedWaypoint {
+        target,
+        base,
+        q,
+        position_residual_m: position,
+        yaw_residual_rad: yaw,
+        clearance,
+        at_limit,
+    } = solved;
     let (reached, collision_free, reason) = judge(position, yaw, clearance, at_limit);
     WaypointResult {
         target_base: [target.position.x, target.position.y, target.position.z],
@@ -396,15 +414,15 @@ fn solve_from(
             };
             let mut previous: Vars = problem.initial_guess(&targets[0]);
             let judged = |solution: &crate::seqik::Solution, target: &EeTarget| {
-                waypoint_result(
+                waypoint_result(SolvedWaypoint {
                     target,
-                    &solution.base,
-                    &solution.q,
-                    solution.position_residual,
-                    solution.yaw_residual,
-                    &solution.clearance,
-                    solution.at_limit,
-                )
+                    base: &solution.base,
+                    q: &solution.q,
+                    position_residual_m: solution.position_residual,
+                    yaw_residual_rad: solution.yaw_residual,
+                    clearance: &solution.clearance,
+                    at_limit: solution.at_limit,
+                })
             };
             for (k, target) in targets.iter().enumerate() {
                 let mut solution = problem.solve(target, &previous, &previous);
@@ -458,15 +476,15 @@ fn solve_from(
                     &q,
                     settings.seqik.margin,
                 );
-                out.push(waypoint_result(
+                out.push(waypoint_result(SolvedWaypoint {
                     target,
-                    &s.base,
-                    &s.q,
-                    s.position_residual,
-                    s.yaw_residual,
-                    &s.clearance,
-                    None,
-                ));
+                    base: &s.base,
+                    q: &s.q,
+                    position_residual_m: s.position_residual,
+                    yaw_residual_rad: s.yaw_residual,
+                    clearance: &s.clearance,
+                    at_limit: None,
+                }));
                 base = s.base;
                 q = s.q;
             }

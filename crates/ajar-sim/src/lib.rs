@@ -41,13 +41,14 @@ pub use render::{
     base_fits, capture, d435_intrinsics, depth_picture, handle_height_range, overlay, place_facing,
     random_calibration_error, render, render_view, render_view_with, sample_view, sample_view_with,
     travel_posture, AxisLabel, CameraEffects, Labels, ObjectLabel, Placement, RenderSettings,
-    Rendered, SensorNoise, View, ViewOptions, FOOTPRINT_RADIUS, MIN_VISIBLE_PIXELS, NO_SOLID,
+    Rendered, SensorNoise, View, ViewOptions, ViewRequest, FOOTPRINT_RADIUS, MIN_VISIBLE_PIXELS,
+    NO_SOLID,
 };
 
 // Physics and the simulated robot.
 pub use physics::{
     pushing_benchmark, reaching_pose, FrontState, Grasp, JointLoads, Physics, PhysicsParams,
-    SimRobot, EFFORT_FULL_SCALE_A,
+    SimRobot, SimRobotSetup, EFFORT_FULL_SCALE_A,
 };
 
 // Detector training data.

@@ -8,7 +8,7 @@ use ajar_robot::{Configuration, DriverJoint, JointGoal, MoveOutcome, Robot, Stre
 use ajar_sim::{
     d435_intrinsics, front_truths, BarOrientation, Environment, FloorType, Front, FrontJoint,
     FrontKind, Handle, HandleKind, Hinge, Material, MaterialKind, Recoil, Room, Scene, SimRobot,
-    Unit, UnitPose, SCHEMA_VERSION,
+    SimRobotSetup, Unit, UnitPose, SCHEMA_VERSION,
 };
 use nalgebra::{Point3, Vector3};
 use rand::SeedableRng;
@@ -139,7 +139,15 @@ fn robot_reaching(scene: Scene, target: Point3<f64>, gap: f64, arm: f64, roll: f
     );
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
     let intrinsics = d435_intrinsics(&mut rng);
-    SimRobot::new(scene, model.clone(), model, intrinsics, base, joints, 1)
+    SimRobot::new(SimRobotSetup {
+        scene,
+        true_model: model.clone(),
+        believed_model: model,
+        intrinsics,
+        base_in_room: base,
+        joints,
+        seed: 1,
+    })
 }
 
 fn handle_point(scene: &Scene, front: usize) -> Point3<f64> {

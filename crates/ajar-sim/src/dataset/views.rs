@@ -42,7 +42,7 @@ use super::distractors::{clear_around, distractors, Item};
 use super::randomise::{ajar_joints, front_panels, random_lights, restyle, Aim, DatasetLook};
 use crate::render::{
     base_fits, d435_intrinsics, handle_height_range, place_facing, random_calibration_error,
-    render_view_with, travel_posture, Placement, RenderSettings, SensorNoise, View,
+    render_view_with, travel_posture, Placement, RenderSettings, SensorNoise, View, ViewRequest,
     FOOTPRINT_RADIUS,
 };
 use crate::scene::{front_truths, generate, initial_joints, GenerateParams, Light, Scene};
@@ -131,18 +131,18 @@ pub fn dataset_view_with(seed: u64, look: &DatasetLook) -> Result<View> {
         };
         let mut extra = panels;
         extra.extend(items.into_iter().flat_map(|i| i.solids));
-        let mut view = render_view_with(
-            &scene,
-            &joints,
-            &placement,
-            &true_model,
-            &intrinsics,
-            &SensorNoise::REALISTIC,
-            &settings,
-            seed,
-            target,
-            extra,
-        );
+        let request = ViewRequest {
+            scene: &scene,
+            front_joints: &joints,
+            placement: &placement,
+            true_model: &true_model,
+            intrinsics: &intrinsics,
+            noise: &SensorNoise::REALISTIC,
+            settings: &settings,
+            noise_seed: seed,
+            target_front: target,
+        };
+        let mut view = render_view_with(request, extra);
         let (w, h) = (view.rendered.width, view.rendered.height);
         look.camera.apply(&mut view.rgb, w, h, seed ^ 0x6566_6663);
         return Ok(view);

@@ -32,4 +32,4 @@ mod step;
 pub use self::bodies::{
     FrontState, Grasp, JointLoads, Physics, PhysicsParams, EFFORT_FULL_SCALE_A,
 };
-pub use self::sim_robot::{pushing_benchmark, reaching_pose, SimRobot};
+pub use self::sim_robot::{pushing_benchmark, reaching_pose, SimRobot, SimRobotSetup};

@@ -18,7 +18,9 @@ use ajar_robot::BASE_LIMITS;
 use ajar_robot::{Configuration, DriverJoint, JointGoal, MoveOutcome, Robot, StretchModel};
 
 use super::bodies::{Physics, PhysicsParams};
-use crate::render::{base_fits, render_view, Labels, Placement, RenderSettings, SensorNoise};
+use crate::render::{
+    base_fits, render_view, Labels, Placement, RenderSettings, SensorNoise, ViewRequest,
+};
 use crate::scene::{planning_scene, FloorType, Scene};
 
 /// How long a guarded joint's effort must stay past its threshold before it stops (s).
@@ -62,19 +64,40 @@ pub struct SimRobot {
     odometry: BasePose,
 }
 
+/// Everything a [`SimRobot`] starts from: the world, the two robot models, the camera, where the
+/// robot stands and how it holds itself, and the seed of its randomness.
+#[derive(Debug, Clone)]
+pub struct SimRobotSetup {
+    /// The world the robot stands in (its fronts start at their initial joint values).
+    pub scene: Scene,
+    /// The model the simulation moves and renders with (the nominal model plus any calibration
+    /// error): what the robot really is.
+    pub true_model: StretchModel,
+    /// The model the skill plans with: commands are checked against its limits.
+    pub believed_model: StretchModel,
+    /// The head camera's intrinsics for every frame.
+    pub intrinsics: CameraIntrinsics,
+    /// Where the base starts (room frame).
+    pub base_in_room: BasePose,
+    /// The joints the robot starts holding.
+    pub joints: Configuration,
+    /// Seeds the floor's odometry error and each camera frame's sensor noise.
+    pub seed: u64,
+}
+
 impl SimRobot {
-    /// A robot standing at `base` (room frame) holding `joints`, simulated with `true_model`
-    /// while the skill believes `believed`.
-    #[allow(clippy::too_many_arguments)]
-    pub fn new(
-        scene: Scene,
-        true_model: StretchModel,
-        believed: StretchModel,
-        intrinsics: CameraIntrinsics,
-        base: BasePose,
-        joints: Configuration,
-        seed: u64,
-    ) -> SimRobot {
+    /// A robot standing at `setup.base_in_room` holding `setup.joints`, simulated with
+    /// `setup.true_model` while the skill believes `setup.believed_model`.
+    pub fn new(setup: SimRobotSetup) -> SimRobot {
+        let SimRobotSetup {
+            scene,
+            true_model,
+            believed_model: believed,
+            intrinsics,
+            base_in_room: base,
+            joints,
+            seed,
+        } = setup;
         let physics = Physics::new(&scene, true_model, base, joints, PhysicsParams::default());
         SimRobot {
             physics,
@@ -105,17 +128,17 @@ impl SimRobot {
             base: self.physics.base,
             joints: self.physics.joints,
         };
-        render_view(
-            &self.scene,
-            &self.physics.front_positions(),
-            &placement,
-            &self.physics.model,
-            &self.intrinsics,
-            &SensorNoise::NONE,
-            &self.render_settings,
-            0,
-            None,
-        )
+        render_view(ViewRequest {
+            scene: &self.scene,
+            front_joints: &self.physics.front_positions(),
+            placement: &placement,
+            true_model: &self.physics.model,
+            intrinsics: &self.intrinsics,
+            noise: &SensorNoise::NONE,
+            settings: &self.render_settings,
+            noise_seed: 0,
+            target_front: None,
+        })
         .labels
     }
 
@@ -296,17 +319,17 @@ impl Robot for SimRobot {
             joints: self.physics.joints,
         };
         self.frames += 1;
-        let view = render_view(
-            &self.scene,
-            &self.physics.front_positions(),
-            &placement,
-            &self.physics.model,
-            &self.intrinsics,
-            &self.noise,
-            &self.render_settings,
-            self.seed.wrapping_mul(1_000_003).wrapping_add(self.frames),
-            None,
-        );
+        let view = render_view(ViewRequest {
+            scene: &self.scene,
+            front_joints: &self.physics.front_positions(),
+            placement: &placement,
+            true_model: &self.physics.model,
+            intrinsics: &self.intrinsics,
+            noise: &self.noise,
+            settings: &self.render_settings,
+            noise_seed: self.seed.wrapping_mul(1_000_003).wrapping_add(self.frames),
+            target_front: None,
+        });
         RgbdFrame::new(
             view.rgb,
             view.depth_mm,
@@ -511,7 +534,15 @@ pub fn pushing_benchmark(seed: u64) -> Result<(SimRobot, usize)> {
         let mut rng = ChaCha8Rng::seed_from_u64(s);
         let intrinsics = d435_intrinsics(&mut rng);
         return Ok((
-            SimRobot::new(scene, model.clone(), model, intrinsics, base, joints, s),
+            SimRobot::new(SimRobotSetup {
+                scene,
+                true_model: model.clone(),
+                believed_model: model,
+                intrinsics,
+                base_in_room: base,
+                joints,
+                seed: s,
+            }),
             index,
         ));
     }

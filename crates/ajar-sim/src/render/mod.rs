@@ -33,5 +33,5 @@ pub use self::raster::{render, RenderSettings, Rendered, NO_SOLID};
 pub use self::view::{
     base_fits, depth_picture, handle_height_range, overlay, place_facing, random_calibration_error,
     render_view, render_view_with, sample_view, sample_view_with, travel_posture, Placement, View,
-    ViewOptions, FOOTPRINT_RADIUS,
+    ViewOptions, ViewRequest, FOOTPRINT_RADIUS,
 };

@@ -181,21 +181,40 @@ pub(super) fn robot_solids(model: &StretchModel, placement: &Placement) -> Vec<S
         .collect()
 }
 
-/// Renders the view of `scene` (fronts at `front_joints`) from the robot at `placement`, as the
-/// `true_model` robot sees it.
-#[allow(clippy::too_many_arguments)]
-pub fn render_view(
-    scene: &Scene,
-    front_joints: &[f64],
-    placement: &Placement,
-    true_model: &StretchModel,
-    intrinsics: &CameraIntrinsics,
-    noise: &SensorNoise,
-    settings: &RenderSettings,
-    seed: u64,
-    target: Option<usize>,
-) -> View {
-    render_view_with(
+/// What to render for one view: the world at some front joint values, the robot placed in it,
+/// the camera and its sensor, and which front the labels name as the target.
+#[derive(Debug, Clone, Copy)]
+pub struct ViewRequest<'a> {
+    /// The world.
+    pub scene: &'a Scene,
+    /// Each front's joint value (m for drawers, rad for doors) in the scene's front order;
+    /// missing ones are at their initial values.
+    pub front_joints: &'a [f64],
+    /// Where the robot stands (room frame) and how it holds itself.
+    pub placement: &'a Placement,
+    /// The model the image comes from (the nominal model plus any calibration error).
+    pub true_model: &'a StretchModel,
+    /// The head camera's intrinsics.
+    pub intrinsics: &'a CameraIntrinsics,
+    /// How the sensor corrupts the clean render.
+    pub noise: &'a SensorNoise,
+    /// Renderer settings (exposure, ambient light, shadows).
+    pub settings: &'a RenderSettings,
+    /// Seeds the sensor noise.
+    pub noise_seed: u64,
+    /// Index of the front (in [`front_truths`] order) the labels name as the target, if any.
+    pub target_front: Option<usize>,
+}
+
+/// Renders the view `request` describes, as its `true_model` robot sees it.
+pub fn render_view(request: ViewRequest<'_>) -> View {
+    render_view_with(request, Vec::new())
+}
+
+/// [`render_view`] with `extra` solids after the scene's and the robot's (dataset views'
+/// distractors and front panels; a [`Part::Front`] among them belongs to that front's label).
+pub fn render_view_with(request: ViewRequest<'_>, extra: Vec<Solid>) -> View {
+    let ViewRequest {
         scene,
         front_joints,
         placement,
@@ -203,27 +222,9 @@ pub fn render_view(
         intrinsics,
         noise,
         settings,
-        seed,
-        target,
-        Vec::new(),
-    )
-}
-
-/// [`render_view`] with `extra` solids after the scene's and the robot's (dataset views'
-/// distractors and front panels; a [`Part::Front`] among them belongs to that front's label).
-#[allow(clippy::too_many_arguments)]
-pub fn render_view_with(
-    scene: &Scene,
-    front_joints: &[f64],
-    placement: &Placement,
-    true_model: &StretchModel,
-    intrinsics: &CameraIntrinsics,
-    noise: &SensorNoise,
-    settings: &RenderSettings,
-    seed: u64,
-    target: Option<usize>,
-    extra: Vec<Solid>,
-) -> View {
+        noise_seed: seed,
+        target_front: target,
+    } = request;
     let mut all = solids(scene, front_joints);
     all.extend(robot_solids(true_model, placement));
     all.extend(extra);
@@ -417,17 +418,17 @@ pub fn sample_view_with(
                     exposure: rng.random_range(0.8..1.25),
                     ..RenderSettings::default()
                 };
-                let view = render_view(
+                let view = render_view(ViewRequest {
                     scene,
-                    &joints,
-                    &placement,
-                    &true_model,
-                    &intrinsics,
-                    &options.noise,
-                    &settings,
-                    seed,
-                    Some(target),
-                );
+                    front_joints: &joints,
+                    placement: &placement,
+                    true_model: &true_model,
+                    intrinsics: &intrinsics,
+                    noise: &options.noise,
+                    settings: &settings,
+                    noise_seed: seed,
+                    target_front: Some(target),
+                });
                 return Ok((view, calibration));
             }
             Err(e) => last_error = Some(e),

@@ -134,19 +134,36 @@ fn handle_material(rng: &mut ChaCha8Rng) -> Material {
     }
 }
 
-/// Builds a unit's fronts from rows of cells (bottom row first) on a face `width` wide, starting
-/// `first_bottom` above the unit's bottom.
-#[allow(clippy::too_many_arguments)]
-fn fronts_from_rows(
-    rng: &mut ChaCha8Rng,
-    unit_id: &str,
-    width: f64,
-    depth: f64,
-    first_bottom: f64,
-    rows: &[Row],
-    recoil_p: f64,
+/// One unit's face to fill with fronts: its size, its rows of cells and how its fronts behave.
+struct FrontRows<'a> {
+    /// The unit's id, the prefix of its fronts' ids.
+    unit_id: &'a str,
+    /// Width of the unit's face (m); the rows are centred on it.
+    face_width_m: f64,
+    /// Depth of the unit (m), which bounds its drawers' depth.
+    unit_depth_m: f64,
+    /// Height of the bottom row's lower edge above the unit's bottom (m).
+    first_bottom_m: f64,
+    /// Rows of (height m, cells of (width m, cell)), bottom row first.
+    rows: &'a [Row],
+    /// Probability that a front springs back (has a recoil).
+    recoil_probability: f64,
+    /// Whether the unit hangs on the wall (its door handles sit low).
     wall_unit: bool,
-) -> Vec<Front> {
+}
+
+/// Builds a unit's fronts from `face`'s rows of cells (bottom row first), drawing every random
+/// choice from `rng`.
+fn fronts_from_rows(rng: &mut ChaCha8Rng, face: &FrontRows<'_>) -> Vec<Front> {
+    let &FrontRows {
+        unit_id,
+        face_width_m: width,
+        unit_depth_m: depth,
+        first_bottom_m: first_bottom,
+        rows,
+        recoil_probability: recoil_p,
+        wall_unit,
+    } = face;
     let material = front_material(rng);
     let handle_style = match rng.random_range(0..10) {
         0..=6 => HandleKind::Bar,
@@ -711,13 +728,15 @@ fn build_unit(
     };
     let fronts = fronts_from_rows(
         rng,
-        id,
-        layout.width,
-        layout.depth,
-        layout.plinth + 0.005,
-        &layout.rows,
-        recoil_p,
-        wall_unit,
+        &FrontRows {
+            unit_id: id,
+            face_width_m: layout.width,
+            unit_depth_m: layout.depth,
+            first_bottom_m: layout.plinth + 0.005,
+            rows: &layout.rows,
+            recoil_probability: recoil_p,
+            wall_unit,
+        },
     );
     Unit {
         id: id.to_string(),
