@@ -9,8 +9,18 @@ use ajar_eval::{
     Condition, Detections, FloorChoice, FrameKeeping, Perception, RunOptions, Shard, Suite,
 };
 use ajar_planning::Solver;
+use ajar_sim::DriverBehaviour;
 
 use crate::common::{choice, load_detector, progress_bar};
+
+/// The simulated driver's goal semantics (`--driver`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum DriverChoice {
+    /// Goals end when every joint has arrived.
+    Ideal,
+    /// As stretch_driver ends them.
+    Stretch,
+}
 
 /// What `ajar eval` was asked: a run, or `merge`.
 #[derive(clap::Args)]
@@ -68,6 +78,11 @@ struct StudyArgs {
     /// Remove every front's recoil spring.
     #[arg(long)]
     no_recoil: bool,
+    /// How the simulated driver ends goals: `ideal` (every joint arrived, the caller's timeout)
+    /// or `stretch` (as stretch_driver: done within tolerance, a fixed 10 s, default contact
+    /// thresholds, the signed gripper load).
+    #[arg(long, default_value = "ideal", value_parser = choice::<DriverChoice>("driver"))]
+    driver: DriverChoice,
     /// Detections: `model` (the learned detector) or `gt2d` (the simulator's 2-D labels).
     #[arg(long, default_value = "model", value_parser = choice::<Perception>("source"))]
     perception: Perception,
@@ -126,6 +141,10 @@ fn study(args: &StudyArgs) -> Result<String> {
         look_again: !args.no_look_again,
         radius_error_m: parse_lengths("--radius-error", &args.radius_error)?,
         handle_error_m: parse_lengths("--handle-error", &args.handle_error)?,
+        driver: match args.driver {
+            DriverChoice::Ideal => DriverBehaviour::Ideal,
+            DriverChoice::Stretch => DriverBehaviour::StretchDriver,
+        },
     };
     condition.validate()?;
     let options = RunOptions {

@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 
 use ajar_control::{InjectedError, SkillSettings};
 use ajar_planning::Solver;
-use ajar_sim::{FloorType, MaterialKind, Scene};
+use ajar_sim::{DriverBehaviour, FloorType, MaterialKind, Scene};
 
 /// Where the 2-D detections come from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -86,6 +86,15 @@ pub struct Condition {
     /// Handle position errors injected (m, in a direction drawn from the episode's seed); each
     /// episode runs once per value.
     pub handle_error_m: Vec<f64>,
+    /// How the simulated driver ends goals: `ideal` (the study's default while the skill does
+    /// not yet cope with the real driver) or `stretch` (as stretch_driver does). Left out of
+    /// the records when ideal, so that earlier records still read and compare.
+    #[serde(default, skip_serializing_if = "is_ideal")]
+    pub driver: DriverBehaviour,
+}
+
+fn is_ideal(driver: &DriverBehaviour) -> bool {
+    *driver == DriverBehaviour::Ideal
 }
 
 impl Default for Condition {
@@ -104,6 +113,7 @@ impl Default for Condition {
             look_again: true,
             radius_error_m: vec![0.0],
             handle_error_m: vec![0.0],
+            driver: DriverBehaviour::Ideal,
         }
     }
 }
@@ -220,6 +230,9 @@ impl Condition {
         }
         if !self.recoil {
             parts.push("no recoil".into());
+        }
+        if self.driver == DriverBehaviour::StretchDriver {
+            parts.push("stretch_driver's goal semantics".into());
         }
         if self.planner != d.planner {
             parts.push("the authors' SeqIK".into());

@@ -349,6 +349,7 @@ pub fn prepare(run: &EpisodeRun, condition: &Condition) -> Result<World> {
         seed,
     });
     robot.noise = noise;
+    robot.driver = condition.driver;
     Ok(World {
         robot,
         believed,

@@ -94,6 +94,20 @@ pub trait Robot {
     /// Stops every motion now.
     fn stop(&mut self) -> Result<()>;
 
+    /// Gets the robot ready for a skill: the driver in position mode (joint goals are refused in
+    /// navigation mode, and the driver keeps its mode from an earlier session) and the robot
+    /// homed (an unhomed Stretch moves neither lift nor arm). An error says which, and why.
+    fn prepare(&mut self) -> Result<()> {
+        Ok(())
+    }
+
+    /// Lets `duration` pass: motions the driver already reported done may still be under way
+    /// (it reports success once every joint is within its tolerance), and go on meanwhile.
+    fn wait(&mut self, duration: Duration) -> Result<()> {
+        std::thread::sleep(duration);
+        Ok(())
+    }
+
     /// Seconds on the robot's own clock, for timing stages: simulated time in the simulator
     /// (which runs faster or slower than the wall), `None` where the backend has no clock of its
     /// own (then the wall clock is the robot's).

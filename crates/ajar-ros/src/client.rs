@@ -737,6 +737,23 @@ impl Robot for RosRobot {
         self.call_stop()
     }
 
+    fn prepare(&mut self) -> Result<()> {
+        // The driver keeps its mode across sessions and refuses joint goals in navigation mode
+        // (-100), so the first head look would fail: switch before anything moves.
+        self.check_interrupt()?;
+        if let Err(e) = Self::call_trigger(
+            &self.position_mode,
+            POSITION_MODE,
+            self.settings.answer_timeout,
+            true,
+            Some(&self.interrupted),
+        ) {
+            return self.fail(e);
+        }
+        self.in_position_mode = true;
+        Ok(())
+    }
+
     fn clock_s(&mut self) -> Option<f64> {
         let _ = self.pump();
         self.latest_joints

@@ -439,8 +439,13 @@ pub mod error_code {
     pub const INVALID_GOAL: i32 = -1;
     /// Unknown joints.
     pub const INVALID_JOINTS: i32 = -2;
+    /// The goal ran out of time: stretch_driver aborts every goal after its fixed 10 s with
+    /// this code (`joint_trajectory_server.py`), whatever `goal_time_tolerance` says.
+    pub const PATH_TOLERANCE_VIOLATED: i32 = -4;
     /// A joint stopped short (a limit, a timeout).
     pub const GOAL_TOLERANCE_VIOLATED: i32 = -5;
+    /// stretch_driver refuses joint goals in navigation mode with this code.
+    pub const WRONG_MODE: i32 = -100;
     /// stretch_driver: a contact stopped the motion.
     pub const CONTACT: i32 = 100;
 }

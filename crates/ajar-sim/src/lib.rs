@@ -47,8 +47,9 @@ pub use render::{
 
 // Physics and the simulated robot.
 pub use physics::{
-    pushing_benchmark, reaching_pose, FrontState, Grasp, JointLoads, Physics, PhysicsParams,
-    SimRobot, SimRobotSetup, EFFORT_FULL_SCALE_A,
+    default_contact_effort_pct, goal_tolerance, pushing_benchmark, reaching_pose, DriverBehaviour,
+    DriverMode, FrontState, Grasp, JointLoads, Physics, PhysicsParams, SimRobot, SimRobotSetup,
+    EFFORT_FULL_SCALE_A, FINGER_RANGE_RAD, GOAL_TIME_LIMIT_S,
 };
 
 // Detector training data.

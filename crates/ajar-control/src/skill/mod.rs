@@ -284,6 +284,9 @@ impl<'a, R: Robot> Skill<'a, R> {
 
     /// Every stage in order, each fed what the ones before produced.
     pub fn run(&mut self) -> std::result::Result<(), StageFailure> {
+        // Position mode before anything moves (a driver left in navigation mode refuses joint
+        // goals), and a homed robot.
+        self.robot.prepare()?;
         let target = self.perceive()?;
         let stance = self.choose_stance(&target)?;
         self.navigate(&stance)?;

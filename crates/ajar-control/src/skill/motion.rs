@@ -5,7 +5,7 @@
 use nalgebra::Point3;
 
 use ajar_core::{BasePose, Primitive, Result};
-use ajar_robot::{Configuration, DriverJoint, JointGoal, Robot};
+use ajar_robot::{Configuration, DriverJoint, JointGoal, Robot, StretchModel};
 
 use super::{SceneFn, SkillSettings};
 
@@ -16,9 +16,23 @@ pub(super) fn relative(from: &BasePose, to: &BasePose) -> BasePose {
     BasePose::new(p.x, p.y, to.yaw - from.yaw)
 }
 
+/// How far short of the closed command the fingers must have stopped for something to be between
+/// them (rad).
+const FINGERS_STOPPED_SHORT_RAD: f64 = 0.02;
+
+/// Whether the gripper holds something: the size of its servo's load past the holding
+/// threshold, with the fingers stopped short of where they were told to close.
 pub(super) fn holding<R: Robot>(robot: &mut R, settings: &SkillSettings) -> Result<bool> {
     let state = robot.joint_state()?;
-    Ok(state.effort_of(DriverJoint::Gripper.name()).unwrap_or(0.0) >= settings.holding_load_pct)
+    let gripper = DriverJoint::Gripper.name();
+    // The servo's load is signed (squeezing reads negative on a Stretch): its size counts.
+    let load = state.effort_of(gripper).unwrap_or(0.0).abs();
+    // Fingers that closed all the way hold nothing, whatever the load.
+    let fingers = state
+        .position_of(gripper)
+        .unwrap_or(settings.gripper_closed);
+    Ok(load >= settings.holding_load_pct
+        && fingers > settings.gripper_closed + FINGERS_STOPPED_SHORT_RAD)
 }
 
 /// Joint values a fraction `t` of the way from `a` to `b` (arm, lift and wrist).
@@ -55,13 +69,18 @@ pub(super) fn increments(
     ((travel / size_m.max(1e-3)).ceil() as usize).clamp(1, 12)
 }
 
-pub(super) fn arm_goals(q: &Configuration) -> Vec<JointGoal> {
-    vec![
+/// Goals for the lift and the wrist joints the robot has (an RE2 without the dex wrist refuses
+/// any goal naming pitch or roll with -2, INVALID_JOINTS).
+pub(super) fn arm_goals(model: &StretchModel, q: &Configuration) -> Vec<JointGoal> {
+    [
         JointGoal::to(DriverJoint::Lift, q.lift),
         JointGoal::to(DriverJoint::WristYaw, q.wrist_yaw),
         JointGoal::to(DriverJoint::WristPitch, q.wrist_pitch),
         JointGoal::to(DriverJoint::WristRoll, q.wrist_roll),
     ]
+    .into_iter()
+    .filter(|g| model.joint(g.joint).present)
+    .collect()
 }
 
 /// The planning scene in the frame where the robot stood after navigating, given that it now
@@ -79,4 +98,44 @@ pub(super) fn scene_in<R: Robot>(
             ..p
         })
         .collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn without_the_dex_wrist_no_goal_names_pitch_or_roll() {
+        let q = Configuration {
+            lift: 0.6,
+            wrist_pitch: -0.3,
+            wrist_roll: 0.2,
+            ..Default::default()
+        };
+        let dex = StretchModel::builtin();
+        let named = |goals: Vec<JointGoal>| goals.iter().map(|g| g.joint).collect::<Vec<_>>();
+        assert_eq!(
+            named(arm_goals(&dex, &q)),
+            [
+                DriverJoint::Lift,
+                DriverJoint::WristYaw,
+                DriverJoint::WristPitch,
+                DriverJoint::WristRoll
+            ]
+        );
+        // The official standard-gripper RE2 (read where it lies; skipped without ../shared).
+        let urdf = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(
+            "../../../shared/robots/stretch_urdf/RE2V0/stretch_description_RE2V0_tool_stretch_gripper.urdf",
+        );
+        if !urdf.exists() {
+            eprintln!("skipped: {} is absent", urdf.display());
+            return;
+        }
+        let standard = StretchModel::from_urdf_file(&urdf).unwrap();
+        assert!(!standard.has_dex_wrist());
+        assert_eq!(
+            named(arm_goals(&standard, &q)),
+            [DriverJoint::Lift, DriverJoint::WristYaw]
+        );
+    }
 }

@@ -261,7 +261,7 @@ impl<R: Robot> Skill<'_, R> {
             return fail(Stage::Navigation, format!("to the pre-grasp pose: {e}"));
         }
         let q0 = w0.q.configuration();
-        self.robot.move_joints(&arm_goals(&q0), timeout)?;
+        self.robot.move_joints(&arm_goals(model, &q0), timeout)?;
         let arm_upper_m = model.joint(DriverJoint::Arm).limits.upper;
         let motion = TouchMotion::for_approach(model, &q0);
         self.attempt.touch_motion = Some(motion);
@@ -452,7 +452,7 @@ impl<R: Robot> Skill<'_, R> {
                     self.drive_increment(k, (step.yaw, drive_m), n, timeout)?;
                 }
                 let q = lerp(&q_from, &q_to, i as f64 / n as f64);
-                let mut goals = arm_goals(&q);
+                let mut goals = arm_goals(model, &q);
                 goals.push(JointGoal::to(DriverJoint::Arm, q.arm));
                 outcome = self.robot.move_joints(&goals, timeout)?;
                 if !holding(self.robot, settings)? {

@@ -222,7 +222,8 @@ pub fn result_msg(outcome: &MoveOutcome) -> FollowJointTrajectoryResult {
             error_code::GOAL_TOLERANCE_VIOLATED,
             format!("limit: {joint}"),
         ),
-        MoveOutcome::Timeout => (error_code::GOAL_TOLERANCE_VIOLATED, "timeout".to_string()),
+        // As stretch_driver ends a goal that ran out of its 10 s.
+        MoveOutcome::Timeout => (error_code::PATH_TOLERANCE_VIOLATED, "timeout".to_string()),
     };
     FollowJointTrajectoryResult {
         error_code,
@@ -264,12 +265,22 @@ pub fn outcome_from_result(
             let effort_pct = last_effort(&joint);
             Ok(MoveOutcome::Contact { joint, effort_pct })
         }
+        // stretch_driver's fixed 10 s per goal ran out (a gripper closed on a handle always
+        // ends so): a timeout, not an error.
+        error_code::PATH_TOLERANCE_VIOLATED => Ok(MoveOutcome::Timeout),
         error_code::GOAL_TOLERANCE_VIOLATED if text == "timeout" => Ok(MoveOutcome::Timeout),
         error_code::GOAL_TOLERANCE_VIOLATED if text.starts_with("limit: ") => {
             Ok(MoveOutcome::Limit {
                 joint: text["limit: ".len()..].to_string(),
             })
         }
+        error_code::WRONG_MODE => Err(Error::Infeasible {
+            what: format!("{TRAJECTORY_ACTION}: {}", command.describe()),
+            why: format!(
+                "the driver is in navigation mode and refuses joint goals (-100: {text}); \
+                 switch it to position mode"
+            ),
+        }),
         code => Err(Error::Infeasible {
             what: format!("{TRAJECTORY_ACTION}: {}", command.describe()),
             why: format!("the driver answered error code {code}: {text}"),
@@ -280,6 +291,39 @@ pub fn outcome_from_result(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn result(code: i32, text: &str) -> FollowJointTrajectoryResult {
+        FollowJointTrajectoryResult {
+            error_code: code,
+            error_string: text.into(),
+        }
+    }
+
+    #[test]
+    fn the_drivers_ten_second_abort_is_a_timeout_and_navigation_mode_says_so() {
+        let close = Command::Joints(vec![JointGoal::to(DriverJoint::Gripper, -0.25)]);
+        // stretch_driver aborts a gripper closed on a handle after its fixed 10 s with -4.
+        let got = outcome_from_result(&result(-4, ""), &close, |_| 0.0).unwrap();
+        assert_eq!(got, MoveOutcome::Timeout);
+        let look = Command::Joints(vec![JointGoal::to(DriverJoint::HeadTilt, -0.5)]);
+        let e = outcome_from_result(&result(-100, "--"), &look, |_| 0.0)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("navigation mode"), "{e}");
+        // A contact reported without the joint's name is blamed on the guarded joint.
+        let pull = Command::Joints(vec![
+            JointGoal::to(DriverJoint::Lift, 0.6),
+            JointGoal::to(DriverJoint::Arm, 0.2).guarded(40.0),
+        ]);
+        let got = outcome_from_result(&result(100, "--"), &pull, |_| 61.0).unwrap();
+        assert_eq!(
+            got,
+            MoveOutcome::Contact {
+                joint: "joint_arm".into(),
+                effort_pct: 61.0
+            }
+        );
+    }
 
     #[test]
     fn commands_survive_the_trajectory_goal() {

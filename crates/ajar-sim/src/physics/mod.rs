@@ -4,6 +4,9 @@
 //!   spheres, the fixed geometry they touch, the grasp on a handle, and the motor model's efforts
 //!   ([`Physics`]).
 //! * `step.rs` — one integration step of that world, in named phases.
+//! * `driver.rs` — how stretch_driver ends goals (tolerances checked at once, a fixed 10 s,
+//!   default contact thresholds, modes, homing, the signed gripper load), which the simulated
+//!   Stretch follows by default.
 //! * `sim_robot.rs` — [`SimRobot`]: ajar's `Robot` trait backed by the physics and the renderer,
 //!   with the believed model's limits checked on every command.
 //!
@@ -26,10 +29,15 @@
 //! the simulated robot only calls.
 
 mod bodies;
+mod driver;
 mod sim_robot;
 mod step;
 
 pub use self::bodies::{
     FrontState, Grasp, JointLoads, Physics, PhysicsParams, EFFORT_FULL_SCALE_A,
+};
+pub use self::driver::{
+    default_contact_effort_pct, goal_tolerance, DriverBehaviour, DriverMode, FINGER_RANGE_RAD,
+    GOAL_TIME_LIMIT_S,
 };
 pub use self::sim_robot::{pushing_benchmark, reaching_pose, SimRobot, SimRobotSetup};

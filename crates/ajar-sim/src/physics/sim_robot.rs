@@ -18,22 +18,23 @@ use ajar_robot::BASE_LIMITS;
 use ajar_robot::{Configuration, DriverJoint, JointGoal, MoveOutcome, Robot, StretchModel};
 
 use super::bodies::{Physics, PhysicsParams};
+use super::driver::{DriverBehaviour, DriverMode};
 use crate::render::{
     base_fits, render_view, Labels, Placement, RenderSettings, SensorNoise, ViewRequest,
 };
 use crate::scene::{planning_scene, FloorType, Scene};
 
 /// How long a guarded joint's effort must stay past its threshold before it stops (s).
-const CONTACT_DWELL_S: f64 = 0.05;
+pub(super) const CONTACT_DWELL_S: f64 = 0.05;
 
 /// Gripper servo load reported while squeezing a handle (percent).
-const GRIPPER_HOLDING_LOAD_PCT: f64 = 35.0;
+pub(super) const GRIPPER_HOLDING_LOAD_PCT: f64 = 35.0;
 
 /// Contact force on a finger at which the closing gripper servo stalls (N).
-const GRIPPER_STALL_N: f64 = 40.0;
+pub(super) const GRIPPER_STALL_N: f64 = 40.0;
 
 /// Width of a finger's pad (m): a closing finger catches grips within half the aperture less this.
-const FINGER_WIDTH_M: f64 = 0.015;
+pub(super) const FINGER_WIDTH_M: f64 = 0.015;
 
 /// Wrist-yaw servo torque that reads as 100 percent load (N m; the dex wrist's yaw servo stalls
 /// near 10 N m).
@@ -43,8 +44,8 @@ const WRIST_YAW_FULL_SCALE_NM: f64 = 10.0;
 pub struct SimRobot {
     /// The world.
     pub physics: Physics,
-    scene: Scene,
-    believed: StretchModel,
+    pub(super) scene: Scene,
+    pub(super) believed: StretchModel,
     intrinsics: CameraIntrinsics,
     /// Sensor corruption for camera frames.
     pub noise: SensorNoise,
@@ -53,15 +54,40 @@ pub struct SimRobot {
     rng: ChaCha8Rng,
     frames: u64,
     seed: u64,
-    filtered_effort: (f64, f64),
-    last_velocity: Configuration,
+    pub(super) filtered_effort: (f64, f64),
+    pub(super) last_velocity: Configuration,
     /// Every command that broke a limit, in order.
     pub violations: Vec<String>,
     /// Simulated time spent in motions (s).
     pub motion_time_s: f64,
     /// The base pose odometry reports: the start pose plus every commanded motion, without the
     /// floor's error.
-    odometry: BasePose,
+    pub(super) odometry: BasePose,
+    /// How goals end: as stretch_driver ends them (the default), or idealised for comparison.
+    pub driver: DriverBehaviour,
+    /// The driver's mode; a real driver keeps it from an earlier session.
+    pub mode: DriverMode,
+    /// Whether the robot has been homed; an unhomed Stretch moves neither lift nor arm.
+    pub homed: bool,
+    /// Joint targets the motors still move to (the driver model: a goal reported done within
+    /// its tolerance leaves its joints moving on).
+    pub(super) targets: Vec<JointGoal>,
+    /// The fingers are stopped by something between or against them.
+    pub(super) gripper_blocked: bool,
+    /// How far a closing finger sweeps for a grip, set when a closing goal is accepted (m).
+    pub(super) capture_m: f64,
+    /// A base motion still under way after its goal was reported done.
+    pub(super) pending_base: Option<BaseDrive>,
+}
+
+/// A base motion in progress: true (forward, turn) speeds, the believed ones odometry
+/// integrates, and the steps left.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct BaseDrive {
+    pub(super) forward: f64,
+    pub(super) turn: f64,
+    pub(super) believed: (f64, f64),
+    pub(super) steps_left: usize,
 }
 
 /// Everything a [`SimRobot`] starts from: the world, the two robot models, the camera, where the
@@ -114,6 +140,13 @@ impl SimRobot {
             violations: Vec::new(),
             motion_time_s: 0.0,
             odometry: BasePose::default(),
+            driver: DriverBehaviour::default(),
+            mode: DriverMode::default(),
+            homed: true,
+            targets: Vec::new(),
+            gripper_blocked: false,
+            capture_m: 0.01,
+            pending_base: None,
         }
     }
 
@@ -166,12 +199,12 @@ impl SimRobot {
         self.physics.base
     }
 
-    fn reject(&mut self, what: String) -> Error {
+    pub(super) fn reject(&mut self, what: String) -> Error {
         self.violations.push(what.clone());
         Error::invalid("robot command", what)
     }
 
-    fn check_goal(&mut self, goal: &JointGoal) -> Result<()> {
+    pub(super) fn check_goal(&mut self, goal: &JointGoal) -> Result<()> {
         let info = self.believed.joint(goal.joint).clone();
         if !info.present {
             return Err(self.reject(format!("{} does not exist on this robot", info.name)));
@@ -209,7 +242,7 @@ impl SimRobot {
         Ok(())
     }
 
-    fn step(&mut self, velocity: &Configuration, base: (f64, f64)) {
+    pub(super) fn step(&mut self, velocity: &Configuration, base: (f64, f64)) {
         let (lift_v, arm_v) = self.physics.step(velocity, base);
         let (lift_e, arm_e) = self.physics.efforts_pct(lift_v, arm_v);
         let alpha = (self.physics.params.dt / self.physics.params.effort_filter_s).min(1.0);
@@ -221,6 +254,22 @@ impl SimRobot {
         self.motion_time_s += self.physics.params.dt;
     }
 
+    /// The gripper servo's load (percent). Idealised: +35 while a handle is held, else 0. As a
+    /// Stretch reports it: the Dynamixel's signed load, negative while squeezing (stretch_body
+    /// `StretchGripper`), whether on a handle or on a panel a finger is stalled against.
+    fn gripper_load_pct(&self) -> f64 {
+        match self.driver {
+            DriverBehaviour::Ideal if self.physics.grasp.is_some() => GRIPPER_HOLDING_LOAD_PCT,
+            DriverBehaviour::Ideal => 0.0,
+            DriverBehaviour::StretchDriver if self.physics.grasp.is_some() => {
+                -GRIPPER_HOLDING_LOAD_PCT
+            }
+            DriverBehaviour::StretchDriver => -(self.physics.loads.finger_n / GRIPPER_STALL_N
+                * GRIPPER_HOLDING_LOAD_PCT)
+                .min(100.0),
+        }
+    }
+
     /// Filtered (lift, arm) efforts, effort_pct.
     pub fn efforts_pct(&self) -> (f64, f64) {
         self.filtered_effort
@@ -229,6 +278,24 @@ impl SimRobot {
     /// Drives the true base at (forward, turn) for `duration`; odometry integrates the commanded
     /// `believed` (forward, turn) instead, as wheel encoders would on a slipping floor.
     fn drive_base(
+        &mut self,
+        forward: f64,
+        turn: f64,
+        believed: (f64, f64),
+        duration: f64,
+        timeout: Duration,
+    ) -> Result<MoveOutcome> {
+        match self.driver {
+            DriverBehaviour::StretchDriver => {
+                self.drive_base_as_driver(forward, turn, believed, duration, timeout)
+            }
+            DriverBehaviour::Ideal => {
+                self.drive_base_ideally(forward, turn, believed, duration, timeout)
+            }
+        }
+    }
+
+    fn drive_base_ideally(
         &mut self,
         forward: f64,
         turn: f64,
@@ -262,7 +329,7 @@ impl SimRobot {
         Ok(MoveOutcome::Reached)
     }
 
-    fn floor_error(&mut self, rotation: bool) -> (f64, f64) {
+    pub(super) fn floor_error(&mut self, rotation: bool) -> (f64, f64) {
         let rng = &mut self.rng;
         match (self.scene.room.floor, rotation) {
             (FloorType::Carpet, true) => (1.0 - rng.random_range(0.05..0.2), 0.0),
@@ -302,8 +369,7 @@ impl Robot for SimRobot {
             state.effort.push(match joint {
                 DriverJoint::Lift => self.filtered_effort.0,
                 DriverJoint::Arm => self.filtered_effort.1,
-                // The gripper servo's load (percent): squeezing a handle, or nothing.
-                DriverJoint::Gripper if self.physics.grasp.is_some() => GRIPPER_HOLDING_LOAD_PCT,
+                DriverJoint::Gripper => self.gripper_load_pct(),
                 DriverJoint::WristYaw => {
                     100.0 * self.physics.loads.wrist_yaw_nm / WRIST_YAW_FULL_SCALE_NM
                 }
@@ -339,6 +405,68 @@ impl Robot for SimRobot {
     }
 
     fn move_joints(&mut self, goals: &[JointGoal], timeout: Duration) -> Result<MoveOutcome> {
+        match self.driver {
+            DriverBehaviour::StretchDriver => self.move_joints_as_driver(goals, timeout),
+            DriverBehaviour::Ideal => self.move_joints_ideally(goals, timeout),
+        }
+    }
+
+    fn translate_base(&mut self, distance_m: f64, timeout: Duration) -> Result<MoveOutcome> {
+        self.translate(distance_m, timeout)
+    }
+
+    fn rotate_base(&mut self, angle_rad: f64, timeout: Duration) -> Result<MoveOutcome> {
+        self.rotate(angle_rad, timeout)
+    }
+
+    fn base_odometry(&mut self) -> Result<BasePose> {
+        Ok(self.odometry)
+    }
+
+    fn stop(&mut self) -> Result<()> {
+        // stretch_driver's /stop_the_robot halts the motors; the targets are gone with it.
+        self.last_velocity = Configuration::default();
+        self.targets.clear();
+        self.pending_base = None;
+        Ok(())
+    }
+
+    fn prepare(&mut self) -> Result<()> {
+        self.mode = DriverMode::Position;
+        if !self.homed {
+            return Err(Error::Infeasible {
+                what: "preparing the robot".into(),
+                why: "it is not homed (/is_homed is false): lift and arm would not move; home \
+                      it first (/home_the_robot)"
+                    .into(),
+            });
+        }
+        Ok(())
+    }
+
+    fn wait(&mut self, duration: Duration) -> Result<()> {
+        if !duration.as_secs_f64().is_finite() {
+            return Err(Error::invalid("wait", "not a finite duration"));
+        }
+        let steps = (duration.as_secs_f64() / self.physics.params.dt).round() as usize;
+        for _ in 0..steps {
+            self.advance();
+        }
+        Ok(())
+    }
+
+    fn clock_s(&mut self) -> Option<f64> {
+        Some(self.physics.time_s)
+    }
+}
+
+impl SimRobot {
+    fn move_joints_ideally(
+        &mut self,
+        goals: &[JointGoal],
+        timeout: Duration,
+    ) -> Result<MoveOutcome> {
+        self.targets.clear();
         for goal in goals {
             self.check_goal(goal)?;
         }
@@ -411,7 +539,7 @@ impl Robot for SimRobot {
         Ok(MoveOutcome::Timeout)
     }
 
-    fn translate_base(&mut self, distance_m: f64, timeout: Duration) -> Result<MoveOutcome> {
+    fn translate(&mut self, distance_m: f64, timeout: Duration) -> Result<MoveOutcome> {
         if !distance_m.is_finite() || distance_m.abs() > 5.0 {
             return Err(self.reject(format!("base translation {distance_m} m is not within 5 m")));
         }
@@ -432,7 +560,7 @@ impl Robot for SimRobot {
         )
     }
 
-    fn rotate_base(&mut self, angle_rad: f64, timeout: Duration) -> Result<MoveOutcome> {
+    fn rotate(&mut self, angle_rad: f64, timeout: Duration) -> Result<MoveOutcome> {
         if !angle_rad.is_finite() || angle_rad.abs() > 2.0 * std::f64::consts::PI {
             return Err(self.reject(format!("base rotation {angle_rad} rad is more than a turn")));
         }
@@ -446,19 +574,6 @@ impl Robot for SimRobot {
             duration,
             timeout,
         )
-    }
-
-    fn base_odometry(&mut self) -> Result<BasePose> {
-        Ok(self.odometry)
-    }
-
-    fn stop(&mut self) -> Result<()> {
-        self.last_velocity = Configuration::default();
-        Ok(())
-    }
-
-    fn clock_s(&mut self) -> Option<f64> {
-        Some(self.physics.time_s)
     }
 }
 
