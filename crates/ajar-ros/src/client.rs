@@ -512,6 +512,22 @@ impl RosRobot {
         )
     }
 
+    /// Calls `/switch_to_position_mode` (base goals and, on a driver left in navigation mode,
+    /// every joint goal need it).
+    fn switch_to_position_mode(&mut self) -> Result<()> {
+        if let Err(e) = Self::call_trigger(
+            &self.position_mode,
+            POSITION_MODE,
+            self.settings.answer_timeout,
+            true,
+            Some(&self.interrupted),
+        ) {
+            return self.fail(e);
+        }
+        self.in_position_mode = true;
+        Ok(())
+    }
+
     /// Sends one goal and waits for its outcome, at most `timeout` plus the answer timeout.
     fn run_command(&mut self, command: Command, timeout: Duration) -> Result<MoveOutcome> {
         self.check_interrupt()?;
@@ -523,16 +539,7 @@ impl RosRobot {
         }
         self.check_limits(&command)?;
         if matches!(command, Command::Translate(_) | Command::Rotate(_)) && !self.in_position_mode {
-            if let Err(e) = Self::call_trigger(
-                &self.position_mode,
-                POSITION_MODE,
-                self.settings.answer_timeout,
-                true,
-                Some(&self.interrupted),
-            ) {
-                return self.fail(e);
-            }
-            self.in_position_mode = true;
+            self.switch_to_position_mode()?;
         }
         let (request, goal_id) = match self.trajectory.send_goal(goal_msg(&command, timeout)) {
             Ok(x) => x,
@@ -741,17 +748,7 @@ impl Robot for RosRobot {
         // The driver keeps its mode across sessions and refuses joint goals in navigation mode
         // (-100), so the first head look would fail: switch before anything moves.
         self.check_interrupt()?;
-        if let Err(e) = Self::call_trigger(
-            &self.position_mode,
-            POSITION_MODE,
-            self.settings.answer_timeout,
-            true,
-            Some(&self.interrupted),
-        ) {
-            return self.fail(e);
-        }
-        self.in_position_mode = true;
-        Ok(())
+        self.switch_to_position_mode()
     }
 
     fn clock_s(&mut self) -> Option<f64> {

@@ -225,8 +225,13 @@ mod motion {
         }
 
         /// A guarded joint of `goals` whose filtered effort stayed past its thresholds for
-        /// 50 ms: it stops there (its target dropped) and the goal ends in a contact.
-        fn contact(&mut self, goals: &[JointGoal], dwell: &mut [f64]) -> Option<MoveOutcome> {
+        /// 50 ms (the firmware's guarded move): it stops there (its target dropped) and the
+        /// goal ends in a contact. `dwell` holds each goal's time past its thresholds so far.
+        pub(crate) fn contact(
+            &mut self,
+            goals: &[JointGoal],
+            dwell: &mut [f64],
+        ) -> Option<MoveOutcome> {
             let dt = self.physics.params.dt;
             for (k, goal) in goals.iter().enumerate() {
                 let Some((lo, hi)) = goal.contact_effort_pct else {
@@ -323,12 +328,7 @@ mod motion {
             let Some(mut drive) = self.pending_base else {
                 return;
             };
-            let dt = self.physics.params.dt;
-            let o = &mut self.odometry;
-            let yaw = o.yaw + 0.5 * drive.believed.1 * dt;
-            o.x += drive.believed.0 * yaw.cos() * dt;
-            o.y += drive.believed.0 * yaw.sin() * dt;
-            o.yaw += drive.believed.1 * dt;
+            self.integrate_odometry(drive.believed);
             if base_fits(&self.scene, &self.physics.base).is_err() {
                 self.physics.base = before;
                 self.pending_base = None;

@@ -295,6 +295,16 @@ impl SimRobot {
         }
     }
 
+    /// One step of wheel odometry at the believed (forward, turn) speeds (midpoint heading).
+    pub(super) fn integrate_odometry(&mut self, believed: (f64, f64)) {
+        let dt = self.physics.params.dt;
+        let o = &mut self.odometry;
+        let yaw = o.yaw + 0.5 * believed.1 * dt;
+        o.x += believed.0 * yaw.cos() * dt;
+        o.y += believed.0 * yaw.sin() * dt;
+        o.yaw += believed.1 * dt;
+    }
+
     fn drive_base_ideally(
         &mut self,
         forward: f64,
@@ -312,12 +322,7 @@ impl SimRobot {
             }
             let before = self.physics.base;
             self.step(&still, (forward, turn));
-            let dt = self.physics.params.dt;
-            let o = &mut self.odometry;
-            let yaw = o.yaw + 0.5 * believed.1 * dt;
-            o.x += believed.0 * yaw.cos() * dt;
-            o.y += believed.0 * yaw.sin() * dt;
-            o.yaw += believed.1 * dt;
+            self.integrate_odometry(believed);
             if let Err(why) = base_fits(&self.scene, &self.physics.base) {
                 self.physics.base = before;
                 return Ok(MoveOutcome::Contact {
@@ -514,26 +519,8 @@ impl SimRobot {
                     active.retain(|g| g.joint != DriverJoint::Gripper);
                 }
             }
-            for (k, goal) in active.iter().enumerate() {
-                let Some((lo, hi)) = goal.contact_effort_pct else {
-                    continue;
-                };
-                let effort = match goal.joint {
-                    DriverJoint::Lift => self.filtered_effort.0,
-                    DriverJoint::Arm => self.filtered_effort.1,
-                    _ => continue,
-                };
-                dwell[k] = if effort < lo || effort > hi {
-                    dwell[k] + dt
-                } else {
-                    0.0
-                };
-                if dwell[k] >= CONTACT_DWELL_S {
-                    return Ok(MoveOutcome::Contact {
-                        joint: goal.joint.name().to_string(),
-                        effort_pct: effort,
-                    });
-                }
+            if let Some(contact) = self.contact(&active, &mut dwell) {
+                return Ok(contact);
             }
         }
         Ok(MoveOutcome::Timeout)
