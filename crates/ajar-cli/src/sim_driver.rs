@@ -15,6 +15,8 @@ use ajar_eval::{prepare, Condition, DemoEpisode, World};
 use ajar_robot::Robot;
 use ajar_ros::{DriverReport, DriverSettings, RosSettings};
 
+use crate::common::choice;
+
 /// What `ajar sim-driver` was asked.
 #[derive(clap::Args)]
 pub(crate) struct SimDriverArgs {
@@ -33,6 +35,19 @@ pub(crate) struct SimDriverArgs {
     /// Write the final report (driver counts, the world's fronts) to this JSON file too.
     #[arg(long)]
     report: Option<PathBuf>,
+    /// The mode the driver starts in: `position`, or `navigation` as an earlier session may
+    /// have left it (joint goals then abort with -100 until `/switch_to_position_mode`).
+    #[arg(long, default_value = "position", value_parser = choice::<ModeChoice>("mode"))]
+    mode: ModeChoice,
+}
+
+/// The driver's mode at start (`--mode`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum ModeChoice {
+    /// Joint and incremental base goals.
+    Position,
+    /// Base velocity on `/stretch/cmd_vel`; joint goals refused.
+    Navigation,
 }
 
 #[derive(Serialize)]
@@ -73,6 +88,7 @@ pub(crate) fn run(args: SimDriverArgs) -> Result<String> {
         // What an uncalibrated robot publishes: the nominal model (the simulated one is off it
         // by the seed's calibration error).
         robot_description: Some(ajar_robot::write_urdf(believed.tree())),
+        start_in_position_mode: args.mode == ModeChoice::Position,
         ..DriverSettings::default()
     };
     let stop = Arc::new(AtomicBool::new(false));

@@ -51,6 +51,10 @@ pub struct DriverSettings {
     pub max_duration: Option<Duration>,
     /// Published latched on `/robot_description`.
     pub robot_description: Option<String>,
+    /// Start in position mode, as stretch_driver does unless told otherwise; off: in navigation
+    /// mode (a driver left so by an earlier session), where joint goals abort with -100 until
+    /// `/switch_to_position_mode`.
+    pub start_in_position_mode: bool,
 }
 
 impl Default for DriverSettings {
@@ -62,6 +66,7 @@ impl Default for DriverSettings {
             default_timeout: Duration::from_secs(30),
             idle_exit: None,
             max_duration: None,
+            start_in_position_mode: true,
             robot_description: None,
         }
     }
@@ -230,7 +235,7 @@ impl<'s> Serving<'s> {
             last_frame: None,
             moved: true,
             cached: None,
-            position_mode: false,
+            position_mode: settings.start_in_position_mode,
             results: Vec::new(),
             waiting: Vec::new(),
             statuses: Vec::new(),
@@ -328,6 +333,11 @@ impl<'s> Serving<'s> {
         self.report.motion_goals += 1;
         let timeout = goal_timeout(&sent.goal).unwrap_or(self.settings.default_timeout);
         let outcome = match &command {
+            // stretch_driver aborts joint goals in navigation mode (-100).
+            Command::Joints(_) if !self.position_mode => Err(Error::invalid(
+                TRAJECTORY_ACTION,
+                "in navigation mode, joint goals are refused (call /switch_to_position_mode)",
+            )),
             Command::Joints(goals) => robot.move_joints(goals, timeout),
             Command::Translate(d) => robot.translate_base(*d, timeout),
             Command::Rotate(a) => robot.rotate_base(*a, timeout),
@@ -345,7 +355,11 @@ impl<'s> Serving<'s> {
             Err(e) => (
                 GoalStatusEnum::Aborted,
                 FollowJointTrajectoryResult {
-                    error_code: error_code::INVALID_GOAL,
+                    error_code: if matches!(command, Command::Joints(_)) && !self.position_mode {
+                        error_code::WRONG_MODE
+                    } else {
+                        error_code::INVALID_GOAL
+                    },
                     error_string: e.to_string(),
                 },
             ),

@@ -272,3 +272,44 @@ fn a_frame_of_the_wrong_size_or_without_camera_info_is_refused_and_stops_the_rob
         &[COLOR_INFO, "camera_info"],
     );
 }
+
+#[test]
+fn a_driver_left_in_navigation_mode_refuses_joint_goals_until_prepare() {
+    let domain = 47;
+    let stop = Arc::new(AtomicBool::new(false));
+    let driver_stop = stop.clone();
+    let driver = std::thread::spawn(move || {
+        let (mut robot, _) = ajar_sim::pushing_benchmark(0).unwrap();
+        let settings = DriverSettings {
+            domain_id: domain,
+            max_duration: Some(Duration::from_secs(120)),
+            start_in_position_mode: false,
+            ..DriverSettings::default()
+        };
+        serve(&mut robot, &settings, &driver_stop).unwrap()
+    });
+    let mut robot = RosRobot::connect(settings(domain)).unwrap();
+    let tilt = robot
+        .joint_state()
+        .unwrap()
+        .position_of("joint_head_tilt")
+        .unwrap();
+    let look = [JointGoal::to(DriverJoint::HeadTilt, tilt - 0.1)];
+    let err = robot
+        .move_joints(&look, Duration::from_secs(10))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("navigation mode") && err.contains("-100"),
+        "{err}"
+    );
+    let mut robot = RosRobot::connect(settings(domain)).unwrap();
+    robot.prepare().unwrap();
+    assert_eq!(
+        robot.move_joints(&look, Duration::from_secs(10)).unwrap(),
+        MoveOutcome::Reached
+    );
+    stop.store(true, Ordering::SeqCst);
+    let report = driver.join().unwrap();
+    assert!(report.motion_goals >= 2, "{report:?}");
+}
