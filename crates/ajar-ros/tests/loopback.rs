@@ -21,9 +21,16 @@ fn settings(domain_id: u16) -> RosSettings {
     }
 }
 
-#[test]
-fn the_simulated_stretch_moves_senses_and_feels_contact_over_dds() {
-    let domain = 41;
+/// The pushing benchmark's simulated Stretch served as stretch_driver on `domain`, starting in
+/// position mode or not, until the returned flag is set; the thread returns the driver's report
+/// and the final joints.
+fn simulated_driver(
+    domain: u16,
+    start_in_position_mode: bool,
+) -> (
+    Arc<AtomicBool>,
+    std::thread::JoinHandle<(ajar_ros::DriverReport, ajar_robot::Configuration)>,
+) {
     let stop = Arc::new(AtomicBool::new(false));
     let driver_stop = stop.clone();
     let driver = std::thread::spawn(move || {
@@ -31,11 +38,19 @@ fn the_simulated_stretch_moves_senses_and_feels_contact_over_dds() {
         let settings = DriverSettings {
             domain_id: domain,
             max_duration: Some(Duration::from_secs(120)),
+            start_in_position_mode,
             ..DriverSettings::default()
         };
         let report = serve(&mut robot, &settings, &driver_stop).unwrap();
         (report, robot.physics.joints)
     });
+    (stop, driver)
+}
+
+#[test]
+fn the_simulated_stretch_moves_senses_and_feels_contact_over_dds() {
+    let domain = 41;
+    let (stop, driver) = simulated_driver(domain, true);
     let mut robot = RosRobot::connect(settings(domain)).unwrap();
     let state = robot.joint_state().unwrap();
     let lift = state.position_of("joint_lift").unwrap();
@@ -276,18 +291,7 @@ fn a_frame_of_the_wrong_size_or_without_camera_info_is_refused_and_stops_the_rob
 #[test]
 fn a_driver_left_in_navigation_mode_refuses_joint_goals_until_prepare() {
     let domain = 47;
-    let stop = Arc::new(AtomicBool::new(false));
-    let driver_stop = stop.clone();
-    let driver = std::thread::spawn(move || {
-        let (mut robot, _) = ajar_sim::pushing_benchmark(0).unwrap();
-        let settings = DriverSettings {
-            domain_id: domain,
-            max_duration: Some(Duration::from_secs(120)),
-            start_in_position_mode: false,
-            ..DriverSettings::default()
-        };
-        serve(&mut robot, &settings, &driver_stop).unwrap()
-    });
+    let (stop, driver) = simulated_driver(domain, false);
     let mut robot = RosRobot::connect(settings(domain)).unwrap();
     let tilt = robot
         .joint_state()
@@ -310,6 +314,6 @@ fn a_driver_left_in_navigation_mode_refuses_joint_goals_until_prepare() {
         MoveOutcome::Reached
     );
     stop.store(true, Ordering::SeqCst);
-    let report = driver.join().unwrap();
+    let (report, _) = driver.join().unwrap();
     assert!(report.motion_goals >= 2, "{report:?}");
 }
