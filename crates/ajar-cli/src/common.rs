@@ -157,3 +157,21 @@ mod tests {
         );
     }
 }
+
+/// The simulated driver's goal semantics (`--driver`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub(crate) enum DriverChoice {
+    /// Goals end when every joint has arrived.
+    Ideal,
+    /// As stretch_driver ends them.
+    Stretch,
+}
+
+impl From<DriverChoice> for ajar_sim::DriverBehaviour {
+    fn from(choice: DriverChoice) -> Self {
+        match choice {
+            DriverChoice::Ideal => ajar_sim::DriverBehaviour::Ideal,
+            DriverChoice::Stretch => ajar_sim::DriverBehaviour::StretchDriver,
+        }
+    }
+}

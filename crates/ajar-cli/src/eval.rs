@@ -9,18 +9,8 @@ use ajar_eval::{
     Condition, Detections, FloorChoice, FrameKeeping, Perception, RunOptions, Shard, Suite,
 };
 use ajar_planning::Solver;
-use ajar_sim::DriverBehaviour;
 
-use crate::common::{choice, load_detector, progress_bar};
-
-/// The simulated driver's goal semantics (`--driver`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-enum DriverChoice {
-    /// Goals end when every joint has arrived.
-    Ideal,
-    /// As stretch_driver ends them.
-    Stretch,
-}
+use crate::common::{choice, load_detector, progress_bar, DriverChoice};
 
 /// What `ajar eval` was asked: a run, or `merge`.
 #[derive(clap::Args)]
@@ -141,10 +131,7 @@ fn study(args: &StudyArgs) -> Result<String> {
         look_again: !args.no_look_again,
         radius_error_m: parse_lengths("--radius-error", &args.radius_error)?,
         handle_error_m: parse_lengths("--handle-error", &args.handle_error)?,
-        driver: match args.driver {
-            DriverChoice::Ideal => DriverBehaviour::Ideal,
-            DriverChoice::Stretch => DriverBehaviour::StretchDriver,
-        },
+        driver: args.driver.into(),
     };
     condition.validate()?;
     let options = RunOptions {

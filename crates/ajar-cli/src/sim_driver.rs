@@ -15,7 +15,7 @@ use ajar_eval::{prepare, Condition, DemoEpisode, World};
 use ajar_robot::Robot;
 use ajar_ros::{DriverReport, DriverSettings, RosSettings};
 
-use crate::common::choice;
+use crate::common::{choice, DriverChoice};
 
 /// What `ajar sim-driver` was asked.
 #[derive(clap::Args)]
@@ -39,6 +39,10 @@ pub(crate) struct SimDriverArgs {
     /// have left it (joint goals then abort with -100 until `/switch_to_position_mode`).
     #[arg(long, default_value = "position", value_parser = choice::<ModeChoice>("mode"))]
     mode: ModeChoice,
+    /// How the simulated robot ends goals: `ideal`, or `stretch` as stretch_driver does (done
+    /// within tolerance, a fixed 10 s, default contact thresholds, the signed gripper load).
+    #[arg(long, default_value = "ideal", value_parser = choice::<DriverChoice>("driver"))]
+    driver: DriverChoice,
 }
 
 /// The driver's mode at start (`--mode`).
@@ -79,6 +83,7 @@ pub(crate) fn run(args: SimDriverArgs) -> Result<String> {
         aimed,
         ..
     } = prepare(&demo.run(), &Condition::default())?;
+    robot.driver = args.driver.into();
     let settings = DriverSettings {
         domain_id: args
             .domain

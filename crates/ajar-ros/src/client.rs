@@ -626,9 +626,13 @@ impl RosRobot {
         }
         // A goal pre-empted or stopped by someone else (a runstop, another node) ends aborted
         // or cancelled with code 0: no motion of ajar's finished, whatever the code says. A
-        // contact also ends a goal aborted, with code 100.
-        let ended_by_contact = result.error_code == error_code::CONTACT;
-        if status != GoalStatusEnum::Succeeded && !ended_by_contact {
+        // contact also ends a goal aborted, with code 100, and the driver's fixed 10 s with -4
+        // (a timeout the skill judges, as when fingers close on a handle).
+        let ended_by_contact_or_time = matches!(
+            result.error_code,
+            error_code::CONTACT | error_code::PATH_TOLERANCE_VIOLATED
+        );
+        if status != GoalStatusEnum::Succeeded && !ended_by_contact_or_time {
             return self.fail(Error::Infeasible {
                 what: command.describe(),
                 why: format!(
