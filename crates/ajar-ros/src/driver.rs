@@ -332,9 +332,10 @@ impl<'s> Serving<'s> {
         };
         self.report.motion_goals += 1;
         let timeout = goal_timeout(&sent.goal).unwrap_or(self.settings.default_timeout);
+        // stretch_driver aborts joint goals in navigation mode (-100).
+        let refused_in_navigation = matches!(command, Command::Joints(_)) && !self.position_mode;
         let outcome = match &command {
-            // stretch_driver aborts joint goals in navigation mode (-100).
-            Command::Joints(_) if !self.position_mode => Err(Error::invalid(
+            Command::Joints(_) if refused_in_navigation => Err(Error::invalid(
                 TRAJECTORY_ACTION,
                 "in navigation mode, joint goals are refused (call /switch_to_position_mode)",
             )),
@@ -355,7 +356,7 @@ impl<'s> Serving<'s> {
             Err(e) => (
                 GoalStatusEnum::Aborted,
                 FollowJointTrajectoryResult {
-                    error_code: if matches!(command, Command::Joints(_)) && !self.position_mode {
+                    error_code: if refused_in_navigation {
                         error_code::WRONG_MODE
                     } else {
                         error_code::INVALID_GOAL

@@ -442,7 +442,7 @@ pub mod error_code {
     /// The goal ran out of time: stretch_driver aborts every goal after its fixed 10 s with
     /// this code (`joint_trajectory_server.py`), whatever `goal_time_tolerance` says.
     pub const PATH_TOLERANCE_VIOLATED: i32 = -4;
-    /// A joint stopped short (a limit, a timeout).
+    /// A joint stopped short at its limit (ajar's sim-driver says which in the text).
     pub const GOAL_TOLERANCE_VIOLATED: i32 = -5;
     /// stretch_driver refuses joint goals in navigation mode with this code.
     pub const WRONG_MODE: i32 = -100;

@@ -27,16 +27,21 @@ fn fail<T>(stage: Stage, reason: impl Into<String>) -> StageResult<T> {
     Err(StageFailure::new(stage, reason))
 }
 
+/// The first reason a waypoint of `plan` was not reached (empty when none says).
+fn first_failure(plan: &Plan) -> String {
+    plan.waypoints
+        .iter()
+        .find_map(|w| w.reason.clone())
+        .unwrap_or_default()
+}
+
 /// Why a plan falls short: how many waypoints a robot could execute and the first failure.
 fn short_plan(plan: &Plan) -> String {
     format!(
         "only the first {} of {} waypoints reachable (first failure: {})",
         plan.executable_count,
         plan.waypoints.len(),
-        plan.waypoints
-            .iter()
-            .find_map(|w| w.reason.clone())
-            .unwrap_or_default()
+        first_failure(plan)
     )
 }
 
@@ -234,11 +239,7 @@ impl<R: Robot> Skill<'_, R> {
         let why = format!(
             "after navigating only the first {} waypoints reachable (first failure: {})",
             plan_here.executable_count,
-            plan_here
-                .waypoints
-                .iter()
-                .find_map(|w| w.reason.clone())
-                .unwrap_or_default()
+            first_failure(&plan_here)
         );
         self.attempt.plan = Some(plan_here);
         fail(Stage::Planning, why)

@@ -268,7 +268,6 @@ pub fn outcome_from_result(
         // stretch_driver's fixed 10 s per goal ran out (a gripper closed on a handle always
         // ends so): a timeout, not an error.
         error_code::PATH_TOLERANCE_VIOLATED => Ok(MoveOutcome::Timeout),
-        error_code::GOAL_TOLERANCE_VIOLATED if text == "timeout" => Ok(MoveOutcome::Timeout),
         error_code::GOAL_TOLERANCE_VIOLATED if text.starts_with("limit: ") => {
             Ok(MoveOutcome::Limit {
                 joint: text["limit: ".len()..].to_string(),

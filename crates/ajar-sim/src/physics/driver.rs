@@ -89,7 +89,7 @@ pub fn goal_tolerance(joint: DriverJoint) -> f64 {
 }
 
 /// Whether the driver reports a goal done: every joint within its tolerance of its target.
-fn within_tolerance<'a>(errors: impl IntoIterator<Item = (DriverJoint, &'a f64)>) -> bool {
+fn within_tolerance(errors: impl IntoIterator<Item = (DriverJoint, f64)>) -> bool {
     errors
         .into_iter()
         .all(|(joint, error)| error.abs() <= goal_tolerance(joint))
@@ -107,11 +107,11 @@ mod tests {
     #[test]
     fn a_head_tilt_half_a_radian_away_already_counts_as_there() {
         assert!(within_tolerance([
-            (DriverJoint::HeadTilt, &0.5),
-            (DriverJoint::HeadPan, &0.1)
+            (DriverJoint::HeadTilt, 0.5),
+            (DriverJoint::HeadPan, 0.1)
         ]));
-        assert!(!within_tolerance([(DriverJoint::Arm, &0.01)]));
-        assert!(within_tolerance([(DriverJoint::Lift, &-0.014)]));
+        assert!(!within_tolerance([(DriverJoint::Arm, 0.01)]));
+        assert!(within_tolerance([(DriverJoint::Lift, -0.014)]));
     }
 
     #[test]
@@ -139,12 +139,12 @@ mod tests {
 mod motion {
     use std::time::Duration;
 
-    use ajar_core::{Error, Result};
+    use ajar_core::Result;
     use ajar_robot::{Configuration, DriverJoint, JointGoal, MoveOutcome};
 
     use super::{
-        clamp_finger, default_contact_effort_pct, within_tolerance, DriverMode,
-        BASE_ROTATION_TOLERANCE_RAD, BASE_TRANSLATION_TOLERANCE_M, GOAL_TIME_LIMIT_S,
+        clamp_finger, default_contact_effort_pct, within_tolerance, BASE_ROTATION_TOLERANCE_RAD,
+        BASE_TRANSLATION_TOLERANCE_M, GOAL_TIME_LIMIT_S,
     };
     use crate::physics::sim_robot::{
         BaseDrive, SimRobot, CONTACT_DWELL_S, FINGER_WIDTH_M, GRIPPER_STALL_N,
@@ -152,18 +152,12 @@ mod motion {
     use crate::render::base_fits;
 
     impl SimRobot {
-        /// One joint goal as stretch_driver runs it.
-        pub(crate) fn move_joints_as_driver(
+        /// One joint goal as stretch_driver runs it (the caller has checked the mode).
+        pub(in crate::physics) fn move_joints_as_driver(
             &mut self,
             goals: &[JointGoal],
             timeout: Duration,
         ) -> Result<MoveOutcome> {
-            if self.mode == DriverMode::Navigation {
-                return Err(Error::Infeasible {
-                    what: "a joint goal".into(),
-                    why: "the driver is in navigation mode and refuses joint goals (-100)".into(),
-                });
-            }
             for goal in goals {
                 self.check_goal(goal)?;
             }
@@ -205,11 +199,11 @@ mod motion {
         }
 
         fn goal_within_tolerance(&self, goals: &[JointGoal]) -> bool {
-            let errors: Vec<(DriverJoint, f64)> = goals
-                .iter()
-                .map(|g| (g.joint, g.position - self.physics.joints.get(g.joint)))
-                .collect();
-            within_tolerance(errors.iter().map(|(j, e)| (*j, e)))
+            within_tolerance(
+                goals
+                    .iter()
+                    .map(|g| (g.joint, g.position - self.physics.joints.get(g.joint))),
+            )
         }
 
         /// A closing gripper goal sets how far the fingers sweep; an opening one lets go.
@@ -227,7 +221,7 @@ mod motion {
         /// A guarded joint of `goals` whose filtered effort stayed past its thresholds for
         /// 50 ms (the firmware's guarded move): it stops there (its target dropped) and the
         /// goal ends in a contact. `dwell` holds each goal's time past its thresholds so far.
-        pub(crate) fn contact(
+        pub(in crate::physics) fn contact(
             &mut self,
             goals: &[JointGoal],
             dwell: &mut [f64],
@@ -260,25 +254,18 @@ mod motion {
 
         /// One base goal as stretch_driver runs it: done once within 5 mm or 6 degrees of the
         /// commanded motion (the rest goes on), 10 s at most.
-        pub(crate) fn drive_base_as_driver(
+        pub(in crate::physics) fn drive_base_as_driver(
             &mut self,
-            forward: f64,
-            turn: f64,
-            believed: (f64, f64),
-            duration: f64,
+            drive: BaseDrive,
             timeout: Duration,
         ) -> Result<MoveOutcome> {
             let dt = self.physics.params.dt;
-            self.pending_base = Some(BaseDrive {
-                forward,
-                turn,
-                believed,
-                steps_left: (duration / dt).ceil() as usize,
-            });
+            self.pending_base = Some(drive);
             let limit = (timeout.as_secs_f64().min(GOAL_TIME_LIMIT_S) / dt).ceil() as usize;
             for _ in 0..limit {
                 let Some(drive) = self.pending_base else {
-                    // Stopped by an obstacle in the last step.
+                    // Cleared in the last step: by an obstacle, since a motion that ran out of
+                    // steps was within its tolerance (and reported) a step before.
                     return Ok(MoveOutcome::Contact {
                         joint: "base (blocked)".into(),
                         effort_pct: 100.0,
@@ -300,7 +287,7 @@ mod motion {
         /// One physics step of everything the motors are doing: every joint toward its target
         /// at its speed (lift and arm only once homed; fingers stopped by what they press on),
         /// and the base motion under way.
-        pub(crate) fn advance(&mut self) {
+        pub(in crate::physics) fn advance(&mut self) {
             let dt = self.physics.params.dt;
             let mut velocity = Configuration::default();
             for goal in &self.targets {

@@ -65,7 +65,8 @@ pub struct SimRobot {
     pub(super) odometry: BasePose,
     /// How goals end: as stretch_driver ends them (the default), or idealised for comparison.
     pub driver: DriverBehaviour,
-    /// The driver's mode; a real driver keeps it from an earlier session.
+    /// The driver's mode; a real driver keeps it from an earlier session. Joint goals are
+    /// refused in navigation mode whichever `driver` behaviour is chosen.
     pub mode: DriverMode,
     /// Whether the robot has been homed; an unhomed Stretch moves neither lift nor arm.
     pub homed: bool,
@@ -275,23 +276,12 @@ impl SimRobot {
         self.filtered_effort
     }
 
-    /// Drives the true base at (forward, turn) for `duration`; odometry integrates the commanded
-    /// `believed` (forward, turn) instead, as wheel encoders would on a slipping floor.
-    fn drive_base(
-        &mut self,
-        forward: f64,
-        turn: f64,
-        believed: (f64, f64),
-        duration: f64,
-        timeout: Duration,
-    ) -> Result<MoveOutcome> {
+    /// Drives the true base at `drive`'s (forward, turn) for its steps; odometry integrates the
+    /// commanded `believed` (forward, turn) instead, as wheel encoders would on a slipping floor.
+    fn drive_base(&mut self, drive: BaseDrive, timeout: Duration) -> Result<MoveOutcome> {
         match self.driver {
-            DriverBehaviour::StretchDriver => {
-                self.drive_base_as_driver(forward, turn, believed, duration, timeout)
-            }
-            DriverBehaviour::Ideal => {
-                self.drive_base_ideally(forward, turn, believed, duration, timeout)
-            }
+            DriverBehaviour::StretchDriver => self.drive_base_as_driver(drive, timeout),
+            DriverBehaviour::Ideal => self.drive_base_ideally(drive, timeout),
         }
     }
 
@@ -305,15 +295,13 @@ impl SimRobot {
         o.yaw += believed.1 * dt;
     }
 
-    fn drive_base_ideally(
-        &mut self,
-        forward: f64,
-        turn: f64,
-        believed: (f64, f64),
-        duration: f64,
-        timeout: Duration,
-    ) -> Result<MoveOutcome> {
-        let steps = (duration / self.physics.params.dt).ceil() as usize;
+    fn drive_base_ideally(&mut self, drive: BaseDrive, timeout: Duration) -> Result<MoveOutcome> {
+        let BaseDrive {
+            forward,
+            turn,
+            believed,
+            steps_left: steps,
+        } = drive;
         let limit = (timeout.as_secs_f64() / self.physics.params.dt) as usize;
         let still = Configuration::default();
         for k in 0..steps {
@@ -410,6 +398,12 @@ impl Robot for SimRobot {
     }
 
     fn move_joints(&mut self, goals: &[JointGoal], timeout: Duration) -> Result<MoveOutcome> {
+        if self.mode == DriverMode::Navigation {
+            return Err(Error::Infeasible {
+                what: "a joint goal".into(),
+                why: "the driver is in navigation mode and refuses joint goals (-100)".into(),
+            });
+        }
         match self.driver {
             DriverBehaviour::StretchDriver => self.move_joints_as_driver(goals, timeout),
             DriverBehaviour::Ideal => self.move_joints_ideally(goals, timeout),
@@ -450,9 +444,6 @@ impl Robot for SimRobot {
     }
 
     fn wait(&mut self, duration: Duration) -> Result<()> {
-        if !duration.as_secs_f64().is_finite() {
-            return Err(Error::invalid("wait", "not a finite duration"));
-        }
         let steps = (duration.as_secs_f64() / self.physics.params.dt).round() as usize;
         for _ in 0..steps {
             self.advance();
@@ -538,13 +529,13 @@ impl SimRobot {
         let (scale, drift_per_m) = self.floor_error(false);
         let duration = distance_m.abs() / speed;
         let forward = distance_m.signum() * speed * scale;
-        self.drive_base(
+        let drive = BaseDrive {
             forward,
-            forward * drift_per_m,
-            (distance_m.signum() * speed, 0.0),
-            duration,
-            timeout,
-        )
+            turn: forward * drift_per_m,
+            believed: (distance_m.signum() * speed, 0.0),
+            steps_left: (duration / self.physics.params.dt).ceil() as usize,
+        };
+        self.drive_base(drive, timeout)
     }
 
     fn rotate(&mut self, angle_rad: f64, timeout: Duration) -> Result<MoveOutcome> {
@@ -554,13 +545,13 @@ impl SimRobot {
         let rate = BASE_LIMITS.navigation_speed.1;
         let (scale, _) = self.floor_error(true);
         let duration = angle_rad.abs() / rate;
-        self.drive_base(
-            0.0,
-            angle_rad.signum() * rate * scale,
-            (0.0, angle_rad.signum() * rate),
-            duration,
-            timeout,
-        )
+        let drive = BaseDrive {
+            forward: 0.0,
+            turn: angle_rad.signum() * rate * scale,
+            believed: (0.0, angle_rad.signum() * rate),
+            steps_left: (duration / self.physics.params.dt).ceil() as usize,
+        };
+        self.drive_base(drive, timeout)
     }
 }
 
