@@ -71,7 +71,7 @@ struct StudyArgs {
     /// How the simulated driver ends goals: `ideal` (every joint arrived, the caller's timeout)
     /// or `stretch` (as stretch_driver: done within tolerance, a fixed 10 s, default contact
     /// thresholds, the signed gripper load).
-    #[arg(long, default_value = "ideal", value_parser = choice::<DriverChoice>("driver"))]
+    #[arg(long, default_value = "stretch", value_parser = choice::<DriverChoice>("driver"))]
     driver: DriverChoice,
     /// Detections: `model` (the learned detector) or `gt2d` (the simulator's 2-D labels).
     #[arg(long, default_value = "model", value_parser = choice::<Perception>("source"))]

@@ -41,7 +41,7 @@ pub(crate) struct SimDriverArgs {
     mode: ModeChoice,
     /// How the simulated robot ends goals: `ideal`, or `stretch` as stretch_driver does (done
     /// within tolerance, a fixed 10 s, default contact thresholds, the signed gripper load).
-    #[arg(long, default_value = "ideal", value_parser = choice::<DriverChoice>("driver"))]
+    #[arg(long, default_value = "stretch", value_parser = choice::<DriverChoice>("driver"))]
     driver: DriverChoice,
 }
 

@@ -90,8 +90,12 @@ fn over_ros_the_demos_drawer_opens_as_in_the_demo() {
         world["target"]["opening"].as_f64().unwrap(),
         demo["opening"].as_f64().unwrap(),
     );
+    // Open past the paper's 15 cm both ways, and nearly as far: over ROS the simulated motors go
+    // on between goals by the wall clock (as a real driver's do), in the demo by the skill's
+    // polls, so the two pulls end a centimetre or so apart.
+    assert!(over_ros > 0.15, "{over_ros} m");
     assert!(
-        (over_ros - in_demo).abs() < 0.01,
+        (over_ros - in_demo).abs() < 0.03,
         "{over_ros} m vs {in_demo} m"
     );
     assert_eq!(world["limit_violations"].as_array().unwrap().len(), 0);

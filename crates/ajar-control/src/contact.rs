@@ -25,6 +25,8 @@ use nalgebra::Vector3;
 use ajar_core::{ArticulationKind, Error, Result};
 use ajar_robot::{Configuration, DriverJoint, JointGoal, MoveOutcome, Robot, StretchModel};
 
+use crate::settle::{move_joints_settled, rotate_base_settled, settle, SettleSettings};
+
 /// How the gripper closes the last gap to the front.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -91,6 +93,9 @@ pub struct CorrectionSettings {
     pub wrist_yaw_change_pct: f64,
     /// Timeout per motion (s).
     pub timeout_s: f64,
+    /// Waiting for the arm and base to stop between steps (a 1 degree turn is "done" at once
+    /// for a driver whose base tolerance is 6 degrees).
+    pub settle: SettleSettings,
 }
 
 impl Default for CorrectionSettings {
@@ -104,6 +109,7 @@ impl Default for CorrectionSettings {
             contact_effort_pct: 40.0,
             wrist_yaw_change_pct: 10.0,
             timeout_s: 10.0,
+            settle: SettleSettings::default(),
         }
     }
 }
@@ -140,10 +146,13 @@ fn guarded_arm(
     to: f64,
     settings: &CorrectionSettings,
 ) -> Result<MoveOutcome> {
-    robot.move_joints(
+    let outcome = robot.move_joints(
         &[JointGoal::to(DriverJoint::Arm, to).guarded(settings.contact_effort_pct)],
         Duration::from_secs_f64(settings.timeout_s),
-    )
+    )?;
+    // At rest, not merely arrived: the arm's effort settles too before the next step reads it.
+    settle(robot, &settings.settle)?;
+    Ok(outcome)
 }
 
 /// Moves until the gripper touches the front, within the settings' bounds.
@@ -190,8 +199,14 @@ pub fn correct_by_touch(
             for k in 1..=steps {
                 let here = arm_position(robot)?;
                 let back = (here - settings.retract_m).max(0.0);
-                robot.move_joints(&[JointGoal::to(DriverJoint::Arm, back)], timeout)?;
-                let turn = robot.rotate_base(sense * settings.turn_step_rad, timeout)?;
+                let retract = [JointGoal::to(DriverJoint::Arm, back)];
+                move_joints_settled(robot, &retract, timeout, &settings.settle)?;
+                let turn = rotate_base_settled(
+                    robot,
+                    sense * settings.turn_step_rad,
+                    timeout,
+                    &settings.settle,
+                )?;
                 let load_change = (wrist_yaw_load(robot)? - resting_load).abs();
                 let out = (back + settings.retract_m).min(arm_upper);
                 let extension = guarded_arm(robot, out, settings)?;

@@ -20,6 +20,7 @@ mod contact;
 mod inject;
 mod look;
 mod navigate;
+mod settle;
 mod skill;
 mod timing;
 
@@ -27,6 +28,10 @@ pub use contact::{correct_by_touch, CorrectionReport, CorrectionSettings, TouchM
 pub use inject::{InjectedError, MIN_RADIUS_M};
 pub use look::{head_at, perceive, Sighting};
 pub use navigate::{navigate, NavigationReport, NavigationSettings};
+pub use settle::{
+    arrive, move_joints_settled, rotate_base_settled, settle, translate_base_settled,
+    SettleSettings, Settled,
+};
 pub use skill::{
     open_front, Approach, Attempt, DetectFn, Outcome, PreGrasp, SceneFn, Skill, SkillSettings,
     Stage, StageFailure,

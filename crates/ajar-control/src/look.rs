@@ -15,6 +15,7 @@ use ajar_perception::{keypoint_inside, lift_plane_quad, Detection, LiftSettings,
 use ajar_robot::{DriverJoint, JointGoal, Robot, StretchModel};
 
 use crate::inject::InjectedError;
+use crate::settle::{settle, SettleSettings};
 
 /// What one look found.
 pub struct Sighting {
@@ -102,11 +103,14 @@ fn resemblance(expected: &Articulation, seen: &Articulation) -> f64 {
     handle + hinge + kind
 }
 
-/// Turns the head to look at a point of the base frame.
+/// Turns the head to look at a point of the base frame, and waits until it (and everything
+/// else) has stopped: the driver reports a head goal done within 0.52 rad of tilt, before the
+/// camera points where it should.
 pub fn head_at<R: Robot>(
     robot: &mut R,
     model: &StretchModel,
     target_base: &Point3<f64>,
+    rest: &SettleSettings,
 ) -> Result<()> {
     let (pan, tilt) = model.head_angles_to_look_at(target_base);
     robot.move_joints(
@@ -116,5 +120,8 @@ pub fn head_at<R: Robot>(
         ],
         Duration::from_secs(10),
     )?;
+    // At rest, not merely arrived: the frame and the joint state it is lifted with are read
+    // one after the other, and must see the same head.
+    settle(robot, rest)?;
     Ok(())
 }

@@ -86,15 +86,15 @@ pub struct Condition {
     /// Handle position errors injected (m, in a direction drawn from the episode's seed); each
     /// episode runs once per value.
     pub handle_error_m: Vec<f64>,
-    /// How the simulated driver ends goals: `ideal` (the study's default while the skill does
-    /// not yet cope with the real driver) or `stretch` (as stretch_driver does). Left out of
-    /// the records when ideal, so that earlier records still read and compare.
-    #[serde(default, skip_serializing_if = "is_ideal")]
+    /// How the simulated driver ends goals: as stretch_driver does (the default), or `ideal`
+    /// for comparison. Records written before the driver model lack it: they ran ideal.
+    #[serde(default = "records_before_the_driver_model")]
     pub driver: DriverBehaviour,
 }
 
-fn is_ideal(driver: &DriverBehaviour) -> bool {
-    *driver == DriverBehaviour::Ideal
+/// What a record without a driver ran under: the idealised driver, the only one there was.
+fn records_before_the_driver_model() -> DriverBehaviour {
+    DriverBehaviour::Ideal
 }
 
 impl Default for Condition {
@@ -113,7 +113,7 @@ impl Default for Condition {
             look_again: true,
             radius_error_m: vec![0.0],
             handle_error_m: vec![0.0],
-            driver: DriverBehaviour::Ideal,
+            driver: DriverBehaviour::StretchDriver,
         }
     }
 }
@@ -231,8 +231,8 @@ impl Condition {
         if !self.recoil {
             parts.push("no recoil".into());
         }
-        if self.driver == DriverBehaviour::StretchDriver {
-            parts.push("stretch_driver's goal semantics".into());
+        if self.driver == DriverBehaviour::Ideal {
+            parts.push("an idealised driver".into());
         }
         if self.planner != d.planner {
             parts.push("the authors' SeqIK".into());

@@ -179,10 +179,21 @@ pub fn serve<R: Robot>(
     }
     let start = Instant::now();
     let mut serving = Serving::new(ends, settings);
+    // Between goals the robot's time passes with the wall's: a goal reported done within its
+    // tolerance leaves the motors running (the driver model), and they go on while idle. The
+    // loop's own work (rendering, publishing) is not counted; time is handed over in pieces of
+    // at least 20 ms so that a simulated robot's steps are not rounded away.
+    let mut owed = Duration::ZERO;
+    let mut last_tick = Instant::now();
     loop {
         if let Some(ended) = serving.end_reason(stop, start) {
             serving.report.ended = ended.into();
             break;
+        }
+        owed += last_tick.elapsed();
+        if owed >= IDLE_TIME_PIECE {
+            robot.wait(owed)?;
+            owed = Duration::ZERO;
         }
         let mut busy = serving.run_goals(robot)?;
         busy |= serving.answer_result_requests()?;
@@ -192,6 +203,7 @@ pub fn serve<R: Robot>(
             serving.last_state = Instant::now();
         }
         serving.publish_camera(robot)?;
+        last_tick = Instant::now();
         if !busy {
             std::thread::sleep(Duration::from_micros(500));
         }
@@ -200,6 +212,9 @@ pub fn serve<R: Robot>(
     report.wall_s = start.elapsed().as_secs_f64();
     Ok(report)
 }
+
+/// The least time handed to the robot at once while idle.
+const IDLE_TIME_PIECE: Duration = Duration::from_millis(20);
 
 /// A goal that has ended: its id, final status and result.
 type FinishedGoal = (GoalId, GoalStatusEnum, FollowJointTrajectoryResult);
@@ -429,10 +444,20 @@ impl<'s> Serving<'s> {
     fn answer_services<R: Robot>(&mut self, robot: &mut R) -> Result<bool> {
         let mut busy = false;
         for (service, server) in &self.ends.services {
-            while let Some((request, _)) = server
-                .receive_request()
-                .map_err(|e| ros_error(&format!("reading {service}"), e))?
-            {
+            loop {
+                // A request that cannot be read (another middleware's service mapping, a
+                // truncated sample) is logged and dropped, as a ROS 2 server does; serving goes
+                // on. The rest of this service's queue waits for the next pass.
+                let request = match server.receive_request() {
+                    Ok(Some((request, _))) => request,
+                    Ok(None) => break,
+                    Err(e) => {
+                        self.report.log.push(format!(
+                            "{service}: dropped a request that could not be read: {e}"
+                        ));
+                        break;
+                    }
+                };
                 busy = true;
                 self.last_activity = Instant::now();
                 *self

@@ -69,11 +69,21 @@ fn the_simulated_stretch_moves_senses_and_feels_contact_over_dds() {
         )
         .unwrap();
     assert_eq!(outcome, MoveOutcome::Reached);
-    let after = robot
-        .joint_state()
-        .unwrap()
-        .position_of("joint_lift")
-        .unwrap();
+    let lift_now = |robot: &mut RosRobot| {
+        robot
+            .joint_state()
+            .unwrap()
+            .position_of("joint_lift")
+            .unwrap()
+    };
+    // As stretch_driver: done within the lift's 15 mm tolerance, and the lift goes on.
+    let done_at = lift_now(&mut robot);
+    assert!(
+        (done_at - (lift + 0.05)).abs() < 0.016,
+        "{lift} -> {done_at}"
+    );
+    robot.wait(Duration::from_secs(1)).unwrap();
+    let after = lift_now(&mut robot);
     assert!((after - (lift + 0.05)).abs() < 0.005, "{lift} -> {after}");
     // The arm pushes the drawer's panel: a guarded extension ends in contact (code 100).
     let arm = robot
@@ -103,6 +113,8 @@ fn the_simulated_stretch_moves_senses_and_feels_contact_over_dds() {
         robot.rotate_base(0.1, Duration::from_secs(10)).unwrap(),
         MoveOutcome::Reached
     );
+    // Done within 6 degrees at once; the turn itself takes a moment.
+    robot.wait(Duration::from_secs(2)).unwrap();
     let turned = robot.base_odometry().unwrap();
     assert!(
         (turned.yaw - before.yaw - 0.1).abs() < 0.02,

@@ -6,9 +6,9 @@ use std::time::Duration;
 use ajar_core::BasePose;
 use ajar_robot::{Configuration, DriverJoint, JointGoal, MoveOutcome, Robot, StretchModel};
 use ajar_sim::{
-    d435_intrinsics, front_truths, BarOrientation, Environment, FloorType, Front, FrontJoint,
-    FrontKind, Handle, HandleKind, Hinge, Material, MaterialKind, Recoil, Room, Scene, SimRobot,
-    SimRobotSetup, Unit, UnitPose, SCHEMA_VERSION,
+    d435_intrinsics, front_truths, BarOrientation, DriverBehaviour, Environment, FloorType, Front,
+    FrontJoint, FrontKind, Handle, HandleKind, Hinge, Material, MaterialKind, Recoil, Room, Scene,
+    SimRobot, SimRobotSetup, Unit, UnitPose, SCHEMA_VERSION,
 };
 use nalgebra::{Point3, Vector3};
 use rand::SeedableRng;
@@ -139,7 +139,7 @@ fn robot_reaching(scene: Scene, target: Point3<f64>, gap: f64, arm: f64, roll: f
     );
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
     let intrinsics = d435_intrinsics(&mut rng);
-    SimRobot::new(SimRobotSetup {
+    let mut robot = SimRobot::new(SimRobotSetup {
         scene,
         true_model: model.clone(),
         believed_model: model,
@@ -147,7 +147,11 @@ fn robot_reaching(scene: Scene, target: Point3<f64>, gap: f64, arm: f64, roll: f
         base_in_room: base,
         joints,
         seed: 1,
-    })
+    });
+    // These tests are of the physics, so each command runs to its end; how stretch_driver ends
+    // goals early or late has its own tests (driver_model.rs).
+    robot.driver = DriverBehaviour::Ideal;
+    robot
 }
 
 fn handle_point(scene: &Scene, front: usize) -> Point3<f64> {

@@ -20,6 +20,7 @@ use ajar_robot::{Robot, StretchModel};
 use crate::contact::{CorrectionSettings, TouchMotion};
 use crate::inject::InjectedError;
 use crate::navigate::NavigationSettings;
+use crate::settle::SettleSettings;
 use crate::timing::{Step, StepTime, Stopwatch};
 
 mod motion;
@@ -71,6 +72,8 @@ pub struct SkillSettings {
     pub holding_load_pct: f64,
     /// Timeout of a joint motion (s).
     pub motion_timeout_s: f64,
+    /// Waiting for the joints to stop before a frame or the next increment.
+    pub settle: SettleSettings,
     /// Looks (and replans) at most this often before the pre-grasp; 0 trusts odometry and the
     /// first sighting, as the authors did.
     pub max_looks: usize,
@@ -95,10 +98,12 @@ impl Default for SkillSettings {
             approach_gap_m: 0.03,
             back_off_m: 0.01,
             grasp_tries: 3,
-            gripper_open: 0.3,
+            // Inside the finger range stretch_driver clamps commands to (about -0.38..0.20).
+            gripper_open: 0.2,
             gripper_closed: -0.25,
             holding_load_pct: 10.0,
             motion_timeout_s: 20.0,
+            settle: SettleSettings::default(),
             pull_increment_m: 0.01,
             max_looks: 3,
             look_again_beyond_m: 0.05,

@@ -10,7 +10,7 @@ use std::time::Duration;
 
 use nalgebra::Point3;
 
-use ajar_core::{Articulation, BasePose};
+use ajar_core::{Articulation, BasePose, RgbdFrame};
 use ajar_planning::{plan, Plan, PlanSettings, WaypointResult};
 use ajar_robot::{Configuration, DriverJoint, JointGoal, MoveOutcome, Robot};
 
@@ -19,6 +19,7 @@ use super::{Skill, Stage, StageFailure};
 use crate::contact::{correct_by_touch, TouchMotion};
 use crate::look::{head_at, perceive, Sighting};
 use crate::navigate::navigate;
+use crate::settle::{move_joints_settled, rotate_base_settled, settle, translate_base_settled};
 use crate::timing::Step;
 
 type StageResult<T> = std::result::Result<T, StageFailure>;
@@ -80,6 +81,32 @@ impl<R: Robot> Skill<'_, R> {
         Duration::from_secs_f64(self.settings.motion_timeout_s)
     }
 
+    /// Moves joints and lets the robot come to rest: the driver may report the goal done while
+    /// the joints are still a tolerance away and moving.
+    fn move_settled(&mut self, goals: &[JointGoal]) -> StageResult<MoveOutcome> {
+        let outcome = self.robot.move_joints(goals, self.timeout())?;
+        settle(self.robot, &self.settings.settle)?;
+        Ok(outcome)
+    }
+
+    /// Moves joints and waits only until they are there (no wait when they already are): for
+    /// the pull's increments, where a sprung front tugs on the grip while the hand stands still.
+    fn move_arrived(&mut self, goals: &[JointGoal]) -> StageResult<MoveOutcome> {
+        let timeout = self.timeout();
+        Ok(move_joints_settled(
+            self.robot,
+            goals,
+            timeout,
+            &self.settings.settle,
+        )?)
+    }
+
+    /// A frame from the camera once the robot is at rest.
+    fn settled_frame(&mut self) -> StageResult<RgbdFrame> {
+        settle(self.robot, &self.settings.settle)?;
+        Ok(self.robot.camera_frame()?)
+    }
+
     fn start_step(&mut self, step: Step) {
         self.watch.next(self.robot, step, &mut self.attempt.timings);
     }
@@ -131,14 +158,10 @@ impl<R: Robot> Skill<'_, R> {
     /// Stage 3: drive to the stance, arm in and gripper open.
     pub fn navigate(&mut self, stance: &BasePose) -> StageResult<()> {
         self.start_step(Step::Navigate);
-        let timeout = self.timeout();
-        self.robot.move_joints(
-            &[
-                JointGoal::to(DriverJoint::Arm, 0.0),
-                JointGoal::to(DriverJoint::Gripper, self.settings.gripper_open),
-            ],
-            timeout,
-        )?;
+        self.move_settled(&[
+            JointGoal::to(DriverJoint::Arm, 0.0),
+            JointGoal::to(DriverJoint::Gripper, self.settings.gripper_open),
+        ])?;
         if let Err(e) = navigate(self.robot, stance, &self.settings.navigation) {
             return fail(Stage::Navigation, e.to_string());
         }
@@ -160,7 +183,12 @@ impl<R: Robot> Skill<'_, R> {
         let mut looks = 0;
         let (seen, plan_here) = loop {
             looks += 1;
-            head_at(self.robot, self.model, &expected.handle_position)?;
+            head_at(
+                self.robot,
+                self.model,
+                &expected.handle_position,
+                &settings.settle,
+            )?;
             let seen = if settings.max_looks == 0 {
                 // The authors' way: trust odometry and the first sighting.
                 let frame = self.robot.camera_frame()?;
@@ -262,7 +290,7 @@ impl<R: Robot> Skill<'_, R> {
             return fail(Stage::Navigation, format!("to the pre-grasp pose: {e}"));
         }
         let q0 = w0.q.configuration();
-        self.robot.move_joints(&arm_goals(model, &q0), timeout)?;
+        self.move_settled(&arm_goals(model, &q0))?;
         let arm_upper_m = model.joint(DriverJoint::Arm).limits.upper;
         let motion = TouchMotion::for_approach(model, &q0);
         self.attempt.touch_motion = Some(motion);
@@ -277,16 +305,13 @@ impl<R: Robot> Skill<'_, R> {
         let arm_short_m = match motion {
             TouchMotion::Extend => (q0.arm - settings.approach_gap_m).max(0.0),
             TouchMotion::Turn { sense } => {
-                self.robot.rotate_base(-sense * gap_turn_rad, timeout)?;
+                rotate_base_settled(self.robot, -sense * gap_turn_rad, timeout, &settings.settle)?;
                 q0.arm
             }
         };
-        self.robot.move_joints(
-            &[JointGoal::to(DriverJoint::Arm, arm_short_m)
-                .guarded(settings.correction.contact_effort_pct)],
-            timeout,
-        )?;
-        let frame = self.robot.camera_frame()?;
+        self.move_settled(&[JointGoal::to(DriverJoint::Arm, arm_short_m)
+            .guarded(settings.correction.contact_effort_pct)])?;
+        let frame = self.settled_frame()?;
         self.attempt.frames.push(("pre-grasp".into(), frame));
         Ok(PreGrasp {
             base: w0.q.base(),
@@ -318,12 +343,15 @@ impl<R: Robot> Skill<'_, R> {
             }
         } else {
             match pre.motion {
-                TouchMotion::Extend => self
-                    .robot
-                    .move_joints(&[JointGoal::to(DriverJoint::Arm, pre.q.arm)], timeout)?,
-                TouchMotion::Turn { sense } => {
-                    self.robot.rotate_base(sense * pre.gap_turn_rad, timeout)?
+                TouchMotion::Extend => {
+                    self.move_settled(&[JointGoal::to(DriverJoint::Arm, pre.q.arm)])?
                 }
+                TouchMotion::Turn { sense } => rotate_base_settled(
+                    self.robot,
+                    sense * pre.gap_turn_rad,
+                    timeout,
+                    &settings.settle,
+                )?,
             };
         }
         Ok(())
@@ -335,39 +363,39 @@ impl<R: Robot> Skill<'_, R> {
     pub fn grasp(&mut self, pre: &PreGrasp) -> StageResult<()> {
         self.start_step(Step::Grasp);
         let (settings, timeout) = (self.settings, self.timeout());
-        let robot = &mut *self.robot;
         for try_ in 1..=settings.grasp_tries {
             if settings.contact_correction || try_ > 1 {
                 let back = settings.back_off_m;
                 match pre.motion {
                     TouchMotion::Extend => {
-                        let here = robot
+                        let here = self
+                            .robot
                             .joint_state()?
                             .position_of(DriverJoint::Arm.name())
                             .unwrap_or(pre.arm_short_m);
-                        robot.move_joints(
-                            &[JointGoal::to(DriverJoint::Arm, (here - back).max(0.0))],
-                            timeout,
-                        )?
+                        self.move_settled(&[JointGoal::to(
+                            DriverJoint::Arm,
+                            (here - back).max(0.0),
+                        )])?
                     }
-                    TouchMotion::Turn { sense } => {
-                        robot.rotate_base(-sense * back / pre.lever_m, timeout)?
-                    }
+                    TouchMotion::Turn { sense } => rotate_base_settled(
+                        self.robot,
+                        -sense * back / pre.lever_m,
+                        timeout,
+                        &settings.settle,
+                    )?,
                 };
             }
-            robot.move_joints(
-                &[JointGoal::to(DriverJoint::Gripper, settings.gripper_closed)],
-                timeout,
-            )?;
-            if holding(robot, settings)? {
+            // Fingers stopped by a handle never reach the closed command, so on stretch_driver
+            // this goal ends after its fixed 10 s with -4 (a timeout): that is "closed" too.
+            // Whether something is held is judged from the servo's load and the fingers.
+            self.move_settled(&[JointGoal::to(DriverJoint::Gripper, settings.gripper_closed)])?;
+            if holding(self.robot, settings)? {
                 self.attempt.grasp_tries = try_;
                 self.attempt.waypoints_executed = 1;
                 return Ok(());
             }
-            robot.move_joints(
-                &[JointGoal::to(DriverJoint::Gripper, settings.gripper_open)],
-                timeout,
-            )?;
+            self.move_settled(&[JointGoal::to(DriverJoint::Gripper, settings.gripper_open)])?;
         }
         self.attempt.grasp_tries = settings.grasp_tries;
         fail(
@@ -455,7 +483,20 @@ impl<R: Robot> Skill<'_, R> {
                 let q = lerp(&q_from, &q_to, i as f64 / n as f64);
                 let mut goals = arm_goals(model, &q);
                 goals.push(JointGoal::to(DriverJoint::Arm, q.arm));
-                outcome = self.robot.move_joints(&goals, timeout)?;
+                // Each increment starts from where the last one ended, not from where the
+                // driver said "done" a tolerance short of it.
+                outcome = self.move_arrived(&goals)?;
+                // An unguarded goal still carries the driver's default contact thresholds: a
+                // contact is the arm or lift stopped by something, not a step done.
+                if let MoveOutcome::Contact { joint, effort_pct } = &outcome {
+                    return fail(
+                        Stage::Pull,
+                        format!(
+                            "{joint} met a contact ({effort_pct:.0}% effort) on the way to \
+                             waypoint {k}"
+                        ),
+                    );
+                }
                 if !holding(self.robot, settings)? {
                     return fail(
                         Stage::Pull,
@@ -476,11 +517,11 @@ impl<R: Robot> Skill<'_, R> {
             }
             self.attempt.waypoints_executed = k + 1;
             if k == waypoints.len() / 2 {
-                let frame = self.robot.camera_frame()?;
+                let frame = self.settled_frame()?;
                 self.attempt.frames.push(("during the pull".into(), frame));
             }
         }
-        let frame = self.robot.camera_frame()?;
+        let frame = self.settled_frame()?;
         self.attempt.frames.push(("after the pull".into(), frame));
         Ok(())
     }
@@ -495,22 +536,27 @@ impl<R: Robot> Skill<'_, R> {
         n: usize,
         timeout: Duration,
     ) -> StageResult<()> {
-        let robot = &mut *self.robot;
-        let drive = [
-            (yaw_rad.abs() > 1e-5).then(|| robot.rotate_base(yaw_rad / n as f64, timeout)),
-            (drive_m.abs() > 1e-4).then(|| robot.translate_base(drive_m / n as f64, timeout)),
-        ];
-        for moved in drive.into_iter().flatten() {
-            match moved? {
-                MoveOutcome::Reached => {}
-                other => {
-                    return fail(
-                        Stage::Pull,
-                        format!("base motion to waypoint {k}: the base stopped: {other:?}"),
-                    )
-                }
-            }
+        let rest = self.settings.settle;
+        if yaw_rad.abs() > 1e-5 {
+            let moved = rotate_base_settled(self.robot, yaw_rad / n as f64, timeout, &rest)?;
+            base_piece_done(k, moved)?;
+        }
+        if drive_m.abs() > 1e-4 {
+            let moved = translate_base_settled(self.robot, drive_m / n as f64, timeout, &rest)?;
+            base_piece_done(k, moved)?;
         }
         Ok(())
+    }
+}
+
+/// How a piece of base motion toward waypoint `k` ended (it was let finish: a new base goal
+/// replaces one still under way, and the driver calls a turn done within 6 degrees).
+fn base_piece_done(k: usize, moved: MoveOutcome) -> StageResult<()> {
+    match moved {
+        MoveOutcome::Reached => Ok(()),
+        other => fail(
+            Stage::Pull,
+            format!("base motion to waypoint {k}: the base stopped: {other:?}"),
+        ),
     }
 }

@@ -32,13 +32,11 @@ use ajar_robot::DriverJoint;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum DriverBehaviour {
-    /// As `stretch_driver` does.
+    /// As `stretch_driver` does: the default.
+    #[default]
     StretchDriver,
     /// Goals end when every joint has arrived and the caller's timeout holds: what no real
-    /// driver does. Still the default of the study while the skill learns to cope with the
-    /// real behaviour (issue 17: with the skill as it is, paper31 falls from 74% to the figure
-    /// the README gives for `--driver stretch`).
-    #[default]
+    /// driver does. Kept for comparison with the studies run before the driver model.
     Ideal,
 }
 

@@ -1,0 +1,272 @@
+//! The skill's answers to stretch_driver's behaviour, on the simulated Stretch with the driver
+//! model (`DriverBehaviour::StretchDriver`): each test shows the awkward behaviour with a bare
+//! command, then the skill coping with it.
+
+use std::time::Duration;
+
+use ajar_control::{
+    correct_by_touch, head_at, navigate, settle, CorrectionSettings, NavigationSettings, PreGrasp,
+    SettleSettings, Skill, SkillSettings, Stage, TouchMotion,
+};
+use ajar_core::{BasePose, HandleOrientation, Primitive, RgbdFrame};
+use ajar_perception::Detection;
+use ajar_planning::{WaypointResult, WholeBodyQ};
+use ajar_robot::{Configuration, DriverJoint, JointGoal, MoveOutcome, Robot, StretchModel};
+use ajar_sim::{
+    front_truths, generate, pushing_benchmark, reaching_pose, DriverBehaviour, Environment,
+    FloorType, FrontKind, GenerateParams, SimRobot, SimRobotSetup,
+};
+use nalgebra::Point3;
+use rand::SeedableRng;
+
+fn nothing_seen(_: &mut SimRobot, _: &RgbdFrame) -> ajar_core::Result<Vec<Detection>> {
+    Ok(Vec::new())
+}
+
+fn no_obstacles(_: &mut SimRobot) -> ajar_core::Result<Vec<Primitive>> {
+    Ok(Vec::new())
+}
+
+fn robot_at(scene: ajar_sim::Scene, base: BasePose, joints: Configuration, seed: u64) -> SimRobot {
+    let model = StretchModel::builtin();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let mut robot = SimRobot::new(SimRobotSetup {
+        scene,
+        true_model: model.clone(),
+        believed_model: model,
+        intrinsics: ajar_sim::d435_intrinsics(&mut rng),
+        base_in_room: base,
+        joints,
+        seed,
+    });
+    robot.driver = DriverBehaviour::StretchDriver;
+    robot
+}
+
+/// A robot on tile in the middle of an empty room.
+fn empty_room() -> SimRobot {
+    let mut scene = generate(
+        4,
+        &GenerateParams {
+            floor: Some(FloorType::Tile),
+            ..Default::default()
+        },
+    );
+    scene.units.clear();
+    scene.clutter.clear();
+    let start = BasePose::new(
+        scene.room.size[0] / 2.0 - 0.8,
+        scene.room.size[1] / 2.0,
+        0.0,
+    );
+    let joints = Configuration {
+        lift: 0.4,
+        ..Default::default()
+    };
+    robot_at(scene, start, joints, 4)
+}
+
+fn position(robot: &mut SimRobot, joint: DriverJoint) -> f64 {
+    robot
+        .joint_state()
+        .unwrap()
+        .position_of(joint.name())
+        .unwrap()
+}
+
+#[test]
+fn a_one_and_a_half_metre_drive_arrives_in_pieces_each_inside_ten_seconds() {
+    // One 1.5 m goal outlasts the driver's fixed 10 s at the base's speed.
+    let mut robot = empty_room();
+    let outcome = robot.translate_base(1.5, Duration::from_secs(60)).unwrap();
+    assert_eq!(outcome, MoveOutcome::Timeout);
+
+    let mut robot = empty_room();
+    let start = robot.true_base();
+    navigate(
+        &mut robot,
+        &BasePose::new(1.5, 0.0, 0.0),
+        &NavigationSettings::default(),
+    )
+    .expect("three pieces of 0.5 m");
+    let end = robot.true_base();
+    let driven = (end.x - start.x).hypot(end.y - start.y);
+    assert!((driven - 1.5).abs() < 0.03, "drove {driven} m");
+    assert!(robot.violations.is_empty(), "{:?}", robot.violations);
+}
+
+#[test]
+fn a_frame_after_a_head_look_is_taken_with_the_head_where_it_was_sent() {
+    let model = StretchModel::builtin();
+    let mut robot = empty_room();
+    let pan_before = position(&mut robot, DriverJoint::HeadPan);
+    // A point well to the side: the head must pan about a radian.
+    let target = Point3::new(0.6, 0.0, 1.0)
+        + nalgebra::Vector3::new((pan_before + 1.0).cos(), (pan_before + 1.0).sin(), 0.0) * 1.5;
+    let (pan, tilt) = model.head_angles_to_look_at(&target);
+    assert!((pan - pan_before).abs() > 0.5, "{pan} vs {pan_before}");
+
+    // A bare head goal is "done" within 0.15 rad of pan, before the head arrives.
+    robot
+        .move_joints(
+            &[
+                JointGoal::to(DriverJoint::HeadPan, pan),
+                JointGoal::to(DriverJoint::HeadTilt, tilt),
+            ],
+            Duration::from_secs(10),
+        )
+        .unwrap();
+    let early = position(&mut robot, DriverJoint::HeadPan);
+    assert!(
+        (early - pan).abs() > 0.05,
+        "the bare goal should end before the head arrives ({early} vs {pan})"
+    );
+
+    // The skill's look waits for the head (and all else) to stop.
+    let mut robot = empty_room();
+    head_at(&mut robot, &model, &target, &SettleSettings::default()).unwrap();
+    let pan_now = position(&mut robot, DriverJoint::HeadPan);
+    let tilt_now = position(&mut robot, DriverJoint::HeadTilt);
+    assert!((pan_now - pan).abs() < 0.01, "pan {pan_now} vs {pan}");
+    assert!((tilt_now - tilt).abs() < 0.01, "tilt {tilt_now} vs {tilt}");
+    // At rest: a second wait ends after its first polls.
+    let again = settle(&mut robot, &SettleSettings::default()).unwrap();
+    assert!(again.at_rest && again.waited_s <= 0.11, "{again:?}");
+}
+
+/// The gripper open around the handle of a floor drawer in a generated kitchen.
+fn around_a_handle() -> (SimRobot, Configuration) {
+    for seed in 3..60 {
+        let scene = generate(
+            seed,
+            &GenerateParams {
+                environment: Some(Environment::Kitchen),
+                ..Default::default()
+            },
+        );
+        let truths = front_truths(&scene, &[]);
+        let Some((index, _)) = scene.fronts().enumerate().find(|(i, (u, f))| {
+            f.kind == FrontKind::Drawer
+                && u.elevation == 0.0
+                && truths[*i].handle_orientation == Some(HandleOrientation::Horizontal)
+        }) else {
+            continue;
+        };
+        let truth = &truths[index];
+        let model = StretchModel::builtin();
+        let joints = Configuration {
+            arm: 0.25,
+            gripper: 0.2,
+            wrist_roll: std::f64::consts::FRAC_PI_2,
+            ..Default::default()
+        };
+        let (base, q) = reaching_pose(&model, &joints, &truth.handle_room, &truth.normal_room, 0.0);
+        if ajar_sim::base_fits(&scene, &base).is_err()
+            || !model.joint(DriverJoint::Lift).limits.contains(q.lift)
+        {
+            continue;
+        }
+        return (robot_at(scene, base, q, seed), q);
+    }
+    panic!("no kitchen with a reachable drawer handle");
+}
+
+fn pre_grasp_at(q: Configuration, model: &StretchModel) -> PreGrasp {
+    PreGrasp {
+        base: BasePose::default(),
+        q,
+        motion: TouchMotion::Extend,
+        lever_m: 0.5,
+        gap_turn_rad: 0.06,
+        arm_short_m: q.arm,
+        arm_upper_m: model.joint(DriverJoint::Arm).limits.upper,
+    }
+}
+
+#[test]
+fn fingers_closing_on_a_handle_never_finish_their_goal_and_the_grasp_holds() {
+    // A bare close: the fingers stop on the handle short of the command, the goal runs out its
+    // 10 s (-4, a timeout), and the servo reads a signed (negative) load.
+    let (mut robot, _) = around_a_handle();
+    let t0 = robot.clock_s().unwrap();
+    let outcome = robot
+        .move_joints(
+            &[JointGoal::to(DriverJoint::Gripper, -0.25)],
+            Duration::from_secs(20),
+        )
+        .unwrap();
+    assert_eq!(outcome, MoveOutcome::Timeout);
+    assert!((robot.clock_s().unwrap() - t0 - 10.0).abs() < 0.05);
+    let load = robot
+        .joint_state()
+        .unwrap()
+        .effort_of(DriverJoint::Gripper.name())
+        .unwrap();
+    assert!(load <= -10.0, "squeezing reads negative: {load}");
+
+    // The skill's grasp takes that timeout as closed and judges the hold by the load's size.
+    let (mut robot, q) = around_a_handle();
+    let model = robot.physics.model.clone();
+    let settings = SkillSettings::default();
+    let (mut detect, mut scene) = (nothing_seen, no_obstacles);
+    let mut skill = Skill::new(&mut robot, &model, &mut detect, &mut scene, &settings);
+    skill
+        .grasp(&pre_grasp_at(q, &model))
+        .expect("the handle is between the fingers");
+    assert_eq!(skill.attempt().grasp_tries, 1);
+    assert!(robot.physics.grasp.is_some());
+}
+
+#[test]
+fn an_unguarded_pull_step_stopped_by_a_panel_fails_the_pull_and_says_so() {
+    // The arm 3 cm from a closed drawer's panel; the "pull" drives it 10 cm into the panel.
+    let (mut robot, _) = pushing_benchmark(3).unwrap();
+    robot.driver = DriverBehaviour::StretchDriver;
+    let model = robot.physics.model.clone();
+    let waypoint = |q: &Configuration, arm: f64| WaypointResult {
+        target_base: [0.0; 3],
+        reached: true,
+        q: WholeBodyQ {
+            base_x: 0.0,
+            base_y: 0.0,
+            base_yaw: 0.0,
+            joint_lift: q.lift,
+            joint_arm: arm,
+            joint_wrist_yaw: q.wrist_yaw,
+            joint_wrist_pitch: q.wrist_pitch,
+            joint_wrist_roll: q.wrist_roll,
+        },
+        position_residual_m: 0.0,
+        yaw_residual_rad: 0.0,
+        collision_free: true,
+        clearance_m: None,
+        reason: None,
+        opening: 0.0,
+    };
+    // Touch the panel first: the pull's first increment then pushes on it.
+    let upper = model.joint(DriverJoint::Arm).limits.upper;
+    correct_by_touch(
+        &mut robot,
+        TouchMotion::Extend,
+        upper,
+        &CorrectionSettings::default(),
+    )
+    .expect("the panel is 3 cm away");
+    let q = model
+        .configuration_from_joint_state(&robot.joint_state().unwrap(), "joint state")
+        .unwrap();
+    let settings = SkillSettings::default();
+    let (mut detect, mut scene) = (nothing_seen, no_obstacles);
+    let mut skill = Skill::new(&mut robot, &model, &mut detect, &mut scene, &settings);
+    let failure = skill
+        .pull(
+            &[waypoint(&q, q.arm), waypoint(&q, q.arm + 0.10)],
+            BasePose::default(),
+        )
+        .unwrap_err();
+    assert_eq!(failure.stage, Stage::Pull, "{failure}");
+    assert!(
+        failure.reason.contains("joint_arm met a contact"),
+        "{failure}"
+    );
+}
