@@ -549,7 +549,14 @@ static int action(const Args& a) {
                      result.result().error_string().c_str());
         return 1;
     }
-    double now = joint_position(states, joint, deadline, 0.3);
+    // stretch_driver reports success once the joint is within its goal tolerance (head pan
+    // 0.15 rad), and the head goes on to its target: read the joint for up to 3 s until it is
+    // there.
+    double now = NAN;
+    auto settled_by = after_s(3.0);
+    while (Clock::now() < settled_by && !(std::fabs(now - target) < 0.02)) {
+        now = joint_position(states, joint, deadline, 0.1);
+    }
     if (!(std::fabs(now - target) < 0.02)) {
         std::fprintf(stderr, "Fast DDS: %s is at %.4f after the goal, not %.4f\n",
                      joint.c_str(), now, target);
