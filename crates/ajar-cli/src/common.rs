@@ -175,3 +175,40 @@ impl From<DriverChoice> for ajar_sim::DriverBehaviour {
         }
     }
 }
+
+/// The longest duration a flag takes (s): a day. Longer is a typo, and past about 1.8e19 s a
+/// `Duration` cannot hold it at all.
+const MAX_SECONDS: f64 = 86_400.0;
+
+/// The parser of a duration flag in seconds (`#[arg(value_parser = seconds)]`): a finite number
+/// above zero and at most a day.
+pub(crate) fn seconds(text: &str) -> std::result::Result<f64, String> {
+    let s: f64 = text
+        .trim()
+        .parse()
+        .map_err(|_| format!("{text:?} is not a number of seconds"))?;
+    if !s.is_finite() || s <= 0.0 || s > MAX_SECONDS {
+        return Err(format!(
+            "{text} s is not a duration ajar takes (above 0, at most {MAX_SECONDS} s)"
+        ));
+    }
+    Ok(s)
+}
+
+/// The highest ROS domain id: DDS computes its ports from the id, and above 232 they pass
+/// 65535 (the ROS 2 documentation on ROS_DOMAIN_ID).
+const MAX_ROS_DOMAIN: u16 = 232;
+
+/// The parser of a `--domain` flag: a ROS domain id, 0 to 232.
+pub(crate) fn ros_domain(text: &str) -> std::result::Result<u16, String> {
+    let d: u16 = text
+        .trim()
+        .parse()
+        .map_err(|_| format!("{text:?} is not a ROS domain id (0 to {MAX_ROS_DOMAIN})"))?;
+    if d > MAX_ROS_DOMAIN {
+        return Err(format!(
+            "{d} is not a ROS domain id: DDS has no ports for ids above {MAX_ROS_DOMAIN}"
+        ));
+    }
+    Ok(d)
+}

@@ -91,11 +91,12 @@ struct StudyArgs {
     /// Trust odometry after navigating instead of looking again (the authors' way).
     #[arg(long)]
     no_look_again: bool,
-    /// Radius error injected into doors (m); a list (0,0.05,0.1) runs every episode at each.
-    #[arg(long, default_value = "0")]
+    /// Radius error injected into doors (m, negative: the hinge believed nearer the handle); a
+    /// list (0,0.05,0.1) runs every episode at each.
+    #[arg(long, default_value = "0", allow_hyphen_values = true)]
     radius_error: String,
     /// Handle position error injected (m, seeded direction); a list sweeps it.
-    #[arg(long, default_value = "0")]
+    #[arg(long, default_value = "0", allow_hyphen_values = true)]
     handle_error: String,
     /// Run only shard i of n (episode k belongs to shard k % n); join with `ajar eval merge`.
     #[arg(long)]

@@ -10,8 +10,8 @@ use ajar_ros::{RosRobot, RosSettings};
 /// What `ajar joint-states` was asked.
 #[derive(clap::Args)]
 pub(crate) struct JointStatesArgs {
-    /// ROS domain (default: $ROS_DOMAIN_ID, else 0).
-    #[arg(long)]
+    /// ROS domain, 0 to 232 (default: $ROS_DOMAIN_ID, else 0).
+    #[arg(long, value_parser = crate::common::ros_domain)]
     domain: Option<u16>,
     /// How many.
     #[arg(long, default_value_t = 1)]

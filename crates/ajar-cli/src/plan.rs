@@ -40,6 +40,10 @@ fn scene_primitives(path: &Path) -> Result<Vec<Primitive>> {
         let text =
             std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
         if let Ok(list) = serde_json::from_str::<Vec<Primitive>>(&text) {
+            let input = path.display().to_string();
+            for p in &list {
+                p.validate(&input)?;
+            }
             return Ok(list);
         }
     }

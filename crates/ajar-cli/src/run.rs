@@ -63,8 +63,8 @@ pub(crate) struct RunArgs {
     /// Detector weights; default: the shipped model.
     #[arg(long)]
     model: Option<PathBuf>,
-    /// ROS domain (default: $ROS_DOMAIN_ID, else 0).
-    #[arg(long)]
+    /// ROS domain, 0 to 232 (default: $ROS_DOMAIN_ID, else 0).
+    #[arg(long, value_parser = crate::common::ros_domain)]
     domain: Option<u16>,
     /// Output folder.
     #[arg(long, default_value = "out/run")]

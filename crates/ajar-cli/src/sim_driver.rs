@@ -23,14 +23,14 @@ pub(crate) struct SimDriverArgs {
     /// Episode seed (as `ajar demo --seed`).
     #[arg(long, default_value_t = 27)]
     seed: u64,
-    /// ROS domain (default: $ROS_DOMAIN_ID, else 0).
-    #[arg(long)]
+    /// ROS domain, 0 to 232 (default: $ROS_DOMAIN_ID, else 0).
+    #[arg(long, value_parser = crate::common::ros_domain)]
     domain: Option<u16>,
     /// Exit after this many seconds without a goal or a service call.
-    #[arg(long)]
+    #[arg(long, value_parser = crate::common::seconds, allow_hyphen_values = true)]
     idle_exit: Option<f64>,
     /// Exit after this many seconds in all.
-    #[arg(long)]
+    #[arg(long, value_parser = crate::common::seconds, allow_hyphen_values = true)]
     max_seconds: Option<f64>,
     /// Write the final report (driver counts, the world's fronts) to this JSON file too.
     #[arg(long)]

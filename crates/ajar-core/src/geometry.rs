@@ -76,6 +76,35 @@ pub struct Primitive {
     pub frame_from_shape: Isometry3<f64>,
 }
 
+impl Primitive {
+    /// Checks what a file may get wrong: the shape's dimensions (finite, positive), a finite
+    /// position, and a rotation that is a unit quaternion (a file's zero or unnormalised
+    /// quaternion is refused, not dropped or silently renormalised).
+    pub fn validate(&self, input: &str) -> Result<()> {
+        let what = format!("{input}: primitive {:?}", self.name);
+        self.shape.validate(&what)?;
+        let t = self.frame_from_shape.translation.vector;
+        if t.iter().any(|v| !v.is_finite()) {
+            return Err(Error::invalid(
+                &what,
+                format!("its position must be finite, got {:?}", t.as_slice()),
+            ));
+        }
+        let q = self.frame_from_shape.rotation.coords;
+        if q.iter().any(|v| !v.is_finite()) || (q.norm() - 1.0).abs() > 1e-6 {
+            return Err(Error::invalid(
+                &what,
+                format!(
+                    "its rotation must be a unit quaternion, got {:?} (norm {})",
+                    q.as_slice(),
+                    q.norm()
+                ),
+            ));
+        }
+        Ok(())
+    }
+}
+
 /// Signed distance from `point` to the surface of `shape` placed by `frame_from_shape` (negative
 /// inside), with the outward unit normal at the closest surface point and that point, all in the
 /// enclosing frame. Exact for boxes, cylinders and spheres.
@@ -155,6 +184,31 @@ mod tests {
     use super::*;
     use nalgebra::Point3;
     use proptest::prelude::*;
+
+    #[test]
+    fn a_primitive_from_a_file_with_a_negative_size_or_a_zero_quaternion_is_refused() {
+        let parse = |text: &str| serde_json::from_str::<Primitive>(text).unwrap();
+        let good = parse(
+            r#"{"name": "wall", "shape": {"type": "box", "half_extents": [0.5, 0.1, 1.0]},
+                "frame_from_shape": {"rotation": [0, 0, 0, 1], "translation": [1, 0, 0]}}"#,
+        );
+        good.validate("scene.json").unwrap();
+        let negative = parse(
+            r#"{"name": "wall", "shape": {"type": "box", "half_extents": [-0.5, 0.1, 1.0]},
+                "frame_from_shape": {"rotation": [0, 0, 0, 1], "translation": [1, 0, 0]}}"#,
+        );
+        let err = negative.validate("scene.json").unwrap_err().to_string();
+        assert!(
+            err.contains("scene.json") && err.contains("finite and positive"),
+            "{err}"
+        );
+        let zero = parse(
+            r#"{"name": "wall", "shape": {"type": "box", "half_extents": [0.5, 0.1, 1.0]},
+                "frame_from_shape": {"rotation": [0, 0, 0, 0], "translation": [1, 0, 0]}}"#,
+        );
+        let err = zero.validate("scene.json").unwrap_err().to_string();
+        assert!(err.contains("unit quaternion"), "{err}");
+    }
 
     proptest! {
         #[test]

@@ -30,6 +30,10 @@ pub fn read_evaluation_set(data: &Path) -> Result<CocoDataset> {
     let dataset = ajar_detector::read_dataset(data)?;
     let source = data.join("annotations.json").display().to_string();
     ajar_core::validate_dataset(&dataset, &source)?;
+    // Figures over no image are no figures (a median time of NaN ms, an AP of nothing).
+    if dataset.images.is_empty() {
+        anyhow::bail!("{source}: the dataset has no images to evaluate on");
+    }
     Ok(dataset)
 }
 

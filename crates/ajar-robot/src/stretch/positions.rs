@@ -78,11 +78,23 @@ impl StretchModel {
     pub fn tree_positions_from_named(&self, named: &[(String, f64)]) -> Result<Vec<f64>> {
         let mut q = Configuration::default();
         let mut extra = Vec::new();
-        for (i, (name, value)) in named.iter().enumerate() {
-            if named[..i].iter().any(|(n, _)| n == name) {
+        // Linear in the number of names, whatever a caller passes.
+        let mut names = std::collections::HashSet::new();
+        let mut driven: Vec<(DriverJoint, &str)> = Vec::new();
+        for (name, value) in named {
+            if !names.insert(name.as_str()) {
                 return Err(Error::invalid(name.as_str(), "named twice"));
             }
             if let Some(joint) = DriverJoint::from_name(name) {
+                // Two names of one joint (wrist_extension and joint_arm): which would win is
+                // a guess, so neither does.
+                if let Some((_, earlier)) = driven.iter().find(|(j, _)| *j == joint) {
+                    return Err(Error::invalid(
+                        name.as_str(),
+                        format!("names the same joint as {earlier}; give one of them"),
+                    ));
+                }
+                driven.push((joint, name));
                 q.set(joint, *value);
                 continue;
             }
@@ -236,6 +248,10 @@ mod tests {
             (
                 named(&[("joint_lift", 0.1), ("joint_lift", 0.2)]),
                 "named twice",
+            ),
+            (
+                named(&[("wrist_extension", 0.1), ("joint_arm", 0.4)]),
+                "names the same joint as wrist_extension",
             ),
         ] {
             let err = model

@@ -1,0 +1,131 @@
+//! Hostile input to the binary (issue 20): each is a clean error that names the input and the
+//! fault, never a panic.
+
+mod common;
+
+use common::ajar;
+
+/// Runs `ajar args`, which must fail naming `says`, without a panic.
+fn refused(args: &[&str], says: &str) {
+    let (ok, _, stderr) = ajar(args);
+    assert!(!ok, "{args:?} was accepted");
+    assert!(!stderr.contains("panicked"), "{args:?} panicked: {stderr}");
+    assert!(stderr.contains(says), "{args:?}: {stderr}");
+}
+
+fn temp(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("ajar-hostile-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+#[test]
+fn durations_and_domains_out_of_range_are_refused_before_anything_runs() {
+    for bad in ["nan", "inf", "1e30", "-1", "0"] {
+        refused(&["sim-driver", "--idle-exit", bad], "--idle-exit");
+        refused(&["sim-driver", "--max-seconds", bad], "--max-seconds");
+    }
+    refused(
+        &["sim-driver", "--idle-exit", "soon"],
+        "not a number of seconds",
+    );
+    refused(&["sim-driver", "--domain", "65535"], "not a ROS domain id");
+    refused(&["sim-driver", "--domain", "233"], "above 232");
+    refused(&["joint-states", "--domain", "300"], "--domain");
+    refused(&["run", "--backend", "ros2", "--domain", "999"], "--domain");
+}
+
+#[test]
+fn a_negative_injected_error_is_a_value_not_a_flag() {
+    // Parsed as a value: the run then stops at the bad suite, not at "unexpected argument".
+    let out = temp("radius");
+    refused(
+        &[
+            "eval",
+            "--radius-error",
+            "-0.05",
+            "--suite",
+            "paper32",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        "unknown suite",
+    );
+    let _ = std::fs::remove_dir_all(out);
+}
+
+#[test]
+fn two_names_of_one_joint_are_refused() {
+    refused(
+        &["robot", "fk", "--q", "wrist_extension=0.1,joint_arm=0.4"],
+        "names the same joint as wrist_extension",
+    );
+}
+
+#[test]
+fn a_scene_primitive_with_a_negative_size_or_a_zero_rotation_is_named() {
+    let dir = temp("plan");
+    let articulation =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/examples/drawer.json");
+    for (name, shape, rotation, fault) in [
+        (
+            "negative",
+            "[-0.5, 0.1, 1.0]",
+            "[0, 0, 0, 1]",
+            "finite and positive",
+        ),
+        (
+            "zero_rotation",
+            "[0.5, 0.1, 1.0]",
+            "[0, 0, 0, 0]",
+            "unit quaternion",
+        ),
+    ] {
+        let scene = dir.join(format!("{name}.json"));
+        std::fs::write(
+            &scene,
+            format!(
+                r#"[{{"name": "wall", "shape": {{"type": "box", "half_extents": {shape}}},
+                    "frame_from_shape": {{"rotation": {rotation}, "translation": [1, 0, 0]}}}}]"#
+            ),
+        )
+        .unwrap();
+        refused(
+            &[
+                "plan",
+                "--articulation",
+                articulation.to_str().unwrap(),
+                "--scene",
+                scene.to_str().unwrap(),
+                "--out",
+                dir.join("out").to_str().unwrap(),
+            ],
+            fault,
+        );
+    }
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
+fn a_detector_evaluation_on_no_images_is_refused_not_reported_as_nan() {
+    let dir = temp("no-images");
+    let empty = ajar_core::CocoDataset {
+        info: ajar_core::CocoInfo {
+            version: ajar_core::DATASET_VERSION.into(),
+            description: "no images".into(),
+        },
+        images: Vec::new(),
+        annotations: Vec::new(),
+        categories: ajar_core::dataset_categories(),
+    };
+    std::fs::write(
+        dir.join("annotations.json"),
+        serde_json::to_string(&empty).unwrap(),
+    )
+    .unwrap();
+    refused(
+        &["detect-eval", "--data", dir.to_str().unwrap()],
+        "has no images to evaluate on",
+    );
+    let _ = std::fs::remove_dir_all(dir);
+}
