@@ -115,9 +115,16 @@ pub(crate) fn run(args: PerceiveArgs) -> Result<String> {
             skipped.push(serde_json::json!({"index": i, "reason": format!("handle keypoint {:?} lies outside the image", d.handle_px)}));
             continue;
         }
-        let l = lift_plane_quad(&[&depth_mm], &k, d, &settings)
-            .map_err(|e| e.within(&format!("{source}: objects[{i}]")))?;
-        lifted.push(l);
+        // As the robot path does: a detection that cannot be lifted (too few depth readings in
+        // a far-away front, a corner whose ray misses the plane) is reported and the rest of
+        // the frame is kept.
+        match lift_plane_quad(&[&depth_mm], &k, d, &settings) {
+            Ok(l) => lifted.push(l),
+            Err(e) => skipped.push(serde_json::json!({
+                "index": i,
+                "reason": e.within(&format!("{source}: objects[{i}]")).to_string(),
+            })),
+        }
     }
     let articulations: Vec<ArticulationOut> = lifted
         .iter()
@@ -134,7 +141,7 @@ pub(crate) fn run(args: PerceiveArgs) -> Result<String> {
             let picture = draw_lifted(&colour, w, h, &k, &lifted);
             picture.write_png(&dir.join("overlay.png"))?;
             Ok(format!(
-                "lifted {} detections ({} skipped: keypoint outside the image); wrote {}\n",
+                "lifted {} detections ({} skipped, each with its reason in articulations.json); wrote {}\n",
                 lifted.len(),
                 skipped.len(),
                 dir.display()

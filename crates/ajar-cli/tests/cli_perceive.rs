@@ -87,6 +87,7 @@ fn perceive_lifts_the_simulators_labels_close_to_the_truth() {
         })
         .collect();
     assert_eq!(lifted.len(), truth.len());
+    let truth_in_image = truth.len();
     assert_eq!(
         lifted.len() + skipped.len(),
         labels["objects"].as_array().unwrap().len()
@@ -137,6 +138,45 @@ fn perceive_lifts_the_simulators_labels_close_to_the_truth() {
         "{near_a_label} of {} model detections within 5 cm of a labelled front of their type",
         found.len()
     );
+    // A frame whose depth has no valid reading (0xFFFF, a driver's "no return"): every front
+    // is skipped with its reason, and the command still writes what it has.
+    let (dw, dh, mut depth) = ajar_image::read_png_gray16(&view.join("depth.png")).unwrap();
+    depth.iter_mut().for_each(|d| *d = u16::MAX);
+    let holed = view.join("depth_holed.png");
+    ajar_image::write_png_gray16(&holed, dw, dh, &depth).unwrap();
+    let holed_out = dir.join("holed_out");
+    let (ok, stdout, stderr) = ajar(&[
+        "perceive",
+        "--rgb",
+        &f("rgb.png"),
+        "--depth",
+        holed.to_str().unwrap(),
+        "--intrinsics",
+        &f("intrinsics.json"),
+        "--detections",
+        &f("labels.json"),
+        "--out",
+        holed_out.to_str().unwrap(),
+    ]);
+    assert!(ok, "{stderr}");
+    let holed_result: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(holed_out.join("articulations.json")).unwrap())
+            .unwrap();
+    let kept = holed_result["articulations"].as_array().unwrap().len();
+    let reasons: Vec<String> = holed_result["skipped"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s["reason"].as_str().unwrap().to_string())
+        .collect();
+    assert_eq!(kept, 0);
+    let for_depth = reasons
+        .iter()
+        .filter(|r| r.contains("objects[") && r.contains("depth"))
+        .count();
+    assert_eq!(for_depth, truth_in_image, "{reasons:?}");
+    assert_eq!(reasons.len(), labels["objects"].as_array().unwrap().len());
+    assert!(stdout.contains("skipped"), "{stdout}");
     // Images of different sizes are refused with both names.
     let (ok, _, stderr) = ajar(&[
         "perceive",

@@ -79,10 +79,16 @@ pub struct Lifted {
     pub hinge_side_corrected: bool,
 }
 
-/// Mean of the valid depths (m) at a pixel over the frames, `None` if none is valid.
+/// The farthest depth reading taken as a measurement (mm). A D435 reads reliably to about 10 m;
+/// past this a value is a sensor's "no return" code (0xFFFF on some drivers) or garbage, and a
+/// plane fitted to it puts a front tens of metres away.
+pub const MAX_VALID_DEPTH_MM: u16 = 16_000;
+
+/// Mean of the valid depths (m) at a pixel over the frames (0 and readings past
+/// [`MAX_VALID_DEPTH_MM`] are invalid), `None` if none is valid.
 fn depth_at(frames: &[&[u16]], i: usize) -> Option<f64> {
     let (sum, n) = frames.iter().fold((0u32, 0u32), |(s, n), f| {
-        if f[i] > 0 {
+        if f[i] > 0 && f[i] <= MAX_VALID_DEPTH_MM {
             (s + f[i] as u32, n + 1)
         } else {
             (s, n)

@@ -164,6 +164,15 @@ fn bad_input_is_named() {
         &s
     ))
     .contains("depth"));
+    // 0xFFFF everywhere (a driver's "no return") is no reading, not a front 65.5 m away.
+    let no_return = vec![u16::MAX; W * H];
+    assert!(err(lift_plane_quad(
+        &[&no_return],
+        &k,
+        &detection(ArticulationKind::Drawer, mask.clone(), px),
+        &s
+    ))
+    .contains("depth"));
     assert!(err(lift_plane_quad(
         &[&depth],
         &k,
