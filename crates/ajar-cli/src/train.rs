@@ -10,6 +10,9 @@ use ajar_detector::{Start, TrainData, TrainSettings};
 
 use crate::common::progress_bar;
 
+/// The largest `--batch`.
+const MAX_BATCH: usize = 64;
+
 /// What `ajar train` was asked.
 #[derive(clap::Args)]
 pub(crate) struct TrainArgs {
@@ -102,7 +105,11 @@ pub(crate) fn run(args: TrainArgs) -> Result<String> {
         settings.steps = steps;
     }
     if let Some(batch) = args.batch {
-        anyhow::ensure!(batch > 0, "--batch: must be at least 1");
+        // A batch is laid on one canvas in memory: past 64 images it asks for tens of GB.
+        anyhow::ensure!(
+            (1..=MAX_BATCH).contains(&batch),
+            "--batch: {batch} is not a batch ajar trains with (1 to {MAX_BATCH})"
+        );
         settings.batch = batch;
     }
     if let Some(seed) = args.seed {

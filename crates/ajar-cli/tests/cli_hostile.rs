@@ -129,3 +129,17 @@ fn a_detector_evaluation_on_no_images_is_refused_not_reported_as_nan() {
     );
     let _ = std::fs::remove_dir_all(dir);
 }
+
+#[test]
+fn a_batch_that_cannot_fit_in_memory_is_refused() {
+    refused(
+        &[
+            "train",
+            "--batch",
+            "100000000",
+            "--out",
+            "/tmp/never.safetensors",
+        ],
+        "--batch",
+    );
+}

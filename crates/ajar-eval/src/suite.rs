@@ -82,6 +82,9 @@ pub struct EpisodeSpec {
     pub placement: Option<(f64, f64, f64)>,
 }
 
+/// The most episodes one `large` run builds.
+pub(crate) const MAX_LARGE_EPISODES: usize = 10_000;
+
 /// A named list of episodes.
 #[derive(Debug, Clone)]
 pub struct Suite {
@@ -137,6 +140,14 @@ impl Suite {
                 let n = episodes.unwrap_or(300);
                 if n == 0 {
                     bail!("--episodes: must be at least 1");
+                }
+                // Every room is built before the run (about 300 kB each): a bound that keeps
+                // the largest run in a few GB; a bigger study runs in shards of seeds.
+                if n > MAX_LARGE_EPISODES {
+                    bail!(
+                        "--episodes: {n} is more than the {MAX_LARGE_EPISODES} one run holds; \
+                         run several with --seed (or --shard) and join them with ajar eval merge"
+                    );
                 }
                 let seed = seed.unwrap_or(LARGE_SEED);
                 if seed.checked_add(n as u64).is_none() {
@@ -461,6 +472,9 @@ mod tests {
         assert!(format!("{e:#}").contains("--episodes"), "{e:#}");
         let e = Suite::build("large", Some(2), Some(u64::MAX)).unwrap_err();
         assert!(format!("{e:#}").contains("--seed"), "{e:#}");
+        // Refused before a single room is built (10^8 rooms took 33.6 GB).
+        let e = Suite::build("large", Some(100_000_000), None).unwrap_err();
+        assert!(format!("{e:#}").contains("ajar eval merge"), "{e:#}");
     }
 
     #[test]
