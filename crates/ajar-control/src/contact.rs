@@ -25,7 +25,7 @@ use nalgebra::Vector3;
 use ajar_core::{ArticulationKind, Error, Result};
 use ajar_robot::{Configuration, DriverJoint, JointGoal, MoveOutcome, Robot, StretchModel};
 
-use crate::settle::{move_joints_settled, rotate_base_settled, settle, SettleSettings};
+use crate::settle::{move_joints_arrived, rotate_base_arrived, settle, SettleSettings};
 
 /// How the gripper closes the last gap to the front.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, serde::Deserialize)]
@@ -200,8 +200,8 @@ pub fn correct_by_touch(
                 let here = arm_position(robot)?;
                 let back = (here - settings.retract_m).max(0.0);
                 let retract = [JointGoal::to(DriverJoint::Arm, back)];
-                move_joints_settled(robot, &retract, timeout, &settings.settle)?;
-                let turn = rotate_base_settled(
+                move_joints_arrived(robot, &retract, timeout, &settings.settle)?;
+                let turn = rotate_base_arrived(
                     robot,
                     sense * settings.turn_step_rad,
                     timeout,

@@ -29,7 +29,7 @@ pub use inject::{InjectedError, MIN_RADIUS_M};
 pub use look::{head_at, perceive, Sighting};
 pub use navigate::{navigate, NavigationReport, NavigationSettings};
 pub use settle::{
-    arrive, move_joints_settled, rotate_base_settled, settle, translate_base_settled,
+    arrive, move_joints_arrived, rotate_base_arrived, settle, translate_base_arrived,
     SettleSettings, Settled,
 };
 pub use skill::{

@@ -64,7 +64,8 @@ pub struct NavigationReport {
     pub odometry_end: BasePose,
 }
 
-fn wrap(angle: f64) -> f64 {
+/// An angle in [-pi, pi).
+pub(crate) fn wrap(angle: f64) -> f64 {
     (angle + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI
 }
 

@@ -16,12 +16,14 @@
 //! - [`settle`] waits only for rest (before a camera frame).
 //!
 //! Both are bounded in time. A robot that never settles (a servo hunting) is not an error: the
-//! caller goes on after the bound, and the report says so.
+//! caller goes on after the bound; the returned [`Settled`] says whether it came to rest.
 
 use std::time::Duration;
 
 use ajar_core::{BasePose, JointState, Result};
 use ajar_robot::{DriverJoint, JointGoal, MoveOutcome, Robot};
+
+use crate::navigate::wrap;
 
 /// Bounds and thresholds of [`settle`] and [`arrive`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -92,10 +94,6 @@ fn moved(
     let drove = (base_1.x - base_0.x).hypot(base_1.y - base_0.y) > settings.base_speed_m_s * dt_s;
     let turned = wrap(base_1.yaw - base_0.yaw).abs() > settings.base_turn_rad_s * dt_s;
     joint_moved || drove || turned
-}
-
-fn wrap(angle: f64) -> f64 {
-    (angle + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI
 }
 
 /// Whether every target is met: each goal's joint within the arrival tolerance (a joint the
@@ -179,7 +177,7 @@ pub fn arrive(
 }
 
 /// Turns the base by `angle_rad` and waits until odometry says it has turned (or stopped).
-pub fn rotate_base_settled(
+pub fn rotate_base_arrived(
     robot: &mut impl Robot,
     angle_rad: f64,
     timeout: Duration,
@@ -194,7 +192,7 @@ pub fn rotate_base_settled(
 
 /// Drives the base `distance_m` along its heading and waits until odometry says it has
 /// arrived (or stopped).
-pub fn translate_base_settled(
+pub fn translate_base_arrived(
     robot: &mut impl Robot,
     distance_m: f64,
     timeout: Duration,
@@ -213,7 +211,7 @@ pub fn translate_base_settled(
 }
 
 /// Moves joints and waits until they are there (or stopped).
-pub fn move_joints_settled(
+pub fn move_joints_arrived(
     robot: &mut impl Robot,
     goals: &[JointGoal],
     timeout: Duration,

@@ -19,7 +19,7 @@ use super::{Skill, Stage, StageFailure};
 use crate::contact::{correct_by_touch, TouchMotion};
 use crate::look::{head_at, perceive, Sighting};
 use crate::navigate::navigate;
-use crate::settle::{move_joints_settled, rotate_base_settled, settle, translate_base_settled};
+use crate::settle::{move_joints_arrived, rotate_base_arrived, settle, translate_base_arrived};
 use crate::timing::Step;
 
 type StageResult<T> = std::result::Result<T, StageFailure>;
@@ -93,7 +93,7 @@ impl<R: Robot> Skill<'_, R> {
     /// the pull's increments, where a sprung front tugs on the grip while the hand stands still.
     fn move_arrived(&mut self, goals: &[JointGoal]) -> StageResult<MoveOutcome> {
         let timeout = self.timeout();
-        Ok(move_joints_settled(
+        Ok(move_joints_arrived(
             self.robot,
             goals,
             timeout,
@@ -305,7 +305,7 @@ impl<R: Robot> Skill<'_, R> {
         let arm_short_m = match motion {
             TouchMotion::Extend => (q0.arm - settings.approach_gap_m).max(0.0),
             TouchMotion::Turn { sense } => {
-                rotate_base_settled(self.robot, -sense * gap_turn_rad, timeout, &settings.settle)?;
+                rotate_base_arrived(self.robot, -sense * gap_turn_rad, timeout, &settings.settle)?;
                 q0.arm
             }
         };
@@ -346,7 +346,7 @@ impl<R: Robot> Skill<'_, R> {
                 TouchMotion::Extend => {
                     self.move_settled(&[JointGoal::to(DriverJoint::Arm, pre.q.arm)])?
                 }
-                TouchMotion::Turn { sense } => rotate_base_settled(
+                TouchMotion::Turn { sense } => rotate_base_arrived(
                     self.robot,
                     sense * pre.gap_turn_rad,
                     timeout,
@@ -378,7 +378,7 @@ impl<R: Robot> Skill<'_, R> {
                             (here - back).max(0.0),
                         )])?
                     }
-                    TouchMotion::Turn { sense } => rotate_base_settled(
+                    TouchMotion::Turn { sense } => rotate_base_arrived(
                         self.robot,
                         -sense * back / pre.lever_m,
                         timeout,
@@ -538,11 +538,11 @@ impl<R: Robot> Skill<'_, R> {
     ) -> StageResult<()> {
         let rest = self.settings.settle;
         if yaw_rad.abs() > 1e-5 {
-            let moved = rotate_base_settled(self.robot, yaw_rad / n as f64, timeout, &rest)?;
+            let moved = rotate_base_arrived(self.robot, yaw_rad / n as f64, timeout, &rest)?;
             base_piece_done(k, moved)?;
         }
         if drive_m.abs() > 1e-4 {
-            let moved = translate_base_settled(self.robot, drive_m / n as f64, timeout, &rest)?;
+            let moved = translate_base_arrived(self.robot, drive_m / n as f64, timeout, &rest)?;
             base_piece_done(k, moved)?;
         }
         Ok(())
