@@ -91,6 +91,9 @@ struct StudyArgs {
     /// Trust odometry after navigating instead of looking again (the authors' way).
     #[arg(long)]
     no_look_again: bool,
+    /// Pull as planned, without the wrist giving way to the load across the grip.
+    #[arg(long)]
+    no_wrist_compliance: bool,
     /// Radius error injected into doors (m, negative: the hinge believed nearer the handle); a
     /// list (0,0.05,0.1) runs every episode at each.
     #[arg(long, default_value = "0", allow_hyphen_values = true)]
@@ -130,6 +133,7 @@ fn study(args: &StudyArgs) -> Result<String> {
         contact_correction: !args.no_contact_correction,
         whole_body: !args.no_whole_body,
         look_again: !args.no_look_again,
+        wrist_compliance: !args.no_wrist_compliance,
         radius_error_m: parse_lengths("--radius-error", &args.radius_error)?,
         handle_error_m: parse_lengths("--handle-error", &args.handle_error)?,
         driver: args.driver.into(),

@@ -11,8 +11,11 @@ use anyhow::{Context, Result};
 use serde::Serialize;
 
 use ajar_core::ArticulationKind;
-use ajar_eval::{prepare, Condition, DemoEpisode, World};
-use ajar_robot::Robot;
+use ajar_eval::{prepare_with_model, Condition, DemoEpisode, World};
+use ajar_robot::{Robot, StretchModel};
+
+/// The largest URDF `--urdf` reads (the official ones are under 100 kB).
+const MAX_URDF_BYTES: u64 = 16 << 20;
 use ajar_ros::{DriverReport, DriverSettings, RosSettings};
 
 use crate::common::{choice, DriverChoice};
@@ -43,6 +46,11 @@ pub(crate) struct SimDriverArgs {
     /// within tolerance, a fixed 10 s, default contact thresholds, the signed gripper load).
     #[arg(long, default_value = "stretch", value_parser = choice::<DriverChoice>("driver"))]
     driver: DriverChoice,
+    /// The robot's URDF (e.g. a standard-gripper RE2 without the dex wrist): the simulated
+    /// Stretch is built from it (off by the seed's calibration error) and it is published, as
+    /// written, on `/robot_description`. Default: the built-in model.
+    #[arg(long)]
+    urdf: Option<PathBuf>,
 }
 
 /// The driver's mode at start (`--mode`).
@@ -74,15 +82,37 @@ struct SimDriverOutput {
     limit_violations: Vec<String>,
 }
 
+/// The text of `--urdf`: a regular file of at most [`MAX_URDF_BYTES`].
+fn read_urdf(path: &std::path::Path) -> Result<String> {
+    let what = || format!("--urdf {}", path.display());
+    let meta = std::fs::metadata(path).with_context(what)?;
+    if !meta.is_file() || meta.len() > MAX_URDF_BYTES {
+        anyhow::bail!(
+            "{}: not a regular file of at most {} MB",
+            what(),
+            MAX_URDF_BYTES >> 20
+        );
+    }
+    std::fs::read_to_string(path).with_context(what)
+}
+
 /// Serves the simulated Stretch of the demo's episode `seed` as stretch_driver.
 pub(crate) fn run(args: SimDriverArgs) -> Result<String> {
     let demo = DemoEpisode::of_seed(args.seed)?;
+    let (model, urdf_text) = match &args.urdf {
+        Some(path) => {
+            let text = read_urdf(path)?;
+            let model = StretchModel::from_urdf_str(&text, &path.display().to_string())?;
+            (model, Some(text))
+        }
+        None => (StretchModel::builtin(), None),
+    };
     let World {
         mut robot,
         believed,
         aimed,
         ..
-    } = prepare(&demo.run(), &Condition::default())?;
+    } = prepare_with_model(&demo.run(), &Condition::default(), model)?;
     robot.driver = args.driver.into();
     let settings = DriverSettings {
         domain_id: args
@@ -90,9 +120,11 @@ pub(crate) fn run(args: SimDriverArgs) -> Result<String> {
             .unwrap_or_else(|| RosSettings::default().domain_id),
         idle_exit: args.idle_exit.map(Duration::from_secs_f64),
         max_duration: args.max_seconds.map(Duration::from_secs_f64),
-        // What an uncalibrated robot publishes: the nominal model (the simulated one is off it
-        // by the seed's calibration error).
-        robot_description: Some(ajar_robot::write_urdf(believed.tree())),
+        // What an uncalibrated robot publishes: its nominal model (the simulated one is off it
+        // by the seed's calibration error); a given URDF as written.
+        robot_description: Some(
+            urdf_text.unwrap_or_else(|| ajar_robot::write_urdf(believed.tree())),
+        ),
         start_in_position_mode: args.mode == ModeChoice::Position,
         ..DriverSettings::default()
     };

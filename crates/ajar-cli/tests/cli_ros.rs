@@ -21,6 +21,11 @@ fn json(path: &Path) -> serde_json::Value {
 }
 
 fn sim_driver(seed: u64, domain: u16, report: &Path) -> Child {
+    sim_driver_with(seed, domain, report, &[])
+}
+
+/// `ajar sim-driver` for episode `seed` with `extra` arguments (`--mode`, `--urdf`).
+fn sim_driver_with(seed: u64, domain: u16, report: &Path, extra: &[&str]) -> Child {
     Command::new(env!("CARGO_BIN_EXE_ajar"))
         .args([
             "sim-driver",
@@ -35,6 +40,7 @@ fn sim_driver(seed: u64, domain: u16, report: &Path) -> Child {
             "--report",
             report.to_str().unwrap(),
         ])
+        .args(extra)
         .stdout(Stdio::null())
         .stderr(Stdio::piped())
         .spawn()
@@ -101,6 +107,95 @@ fn over_ros_the_demos_drawer_opens_as_in_the_demo() {
     assert_eq!(world["limit_violations"].as_array().unwrap().len(), 0);
     assert!(world["driver"]["motion_goals"].as_u64().unwrap() > 20);
     assert!(run.join("report.html").is_file() && run.join("frame_0.png").is_file());
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+/// Runs `ajar run --backend ros2` on `domain` against `driver`; returns the attempt and the
+/// simulator's final report.
+fn run_against(
+    driver: Child,
+    domain: u16,
+    dir: &Path,
+    report: &Path,
+) -> (String, serde_json::Value, serde_json::Value) {
+    let run = dir.join("run");
+    let domain = domain.to_string();
+    let (ok, stdout, stderr) = ajar(&[
+        "run",
+        "--backend",
+        "ros2",
+        "--domain",
+        &domain,
+        "--out",
+        run.to_str().unwrap(),
+    ]);
+    let driver_log = finish(driver);
+    assert!(ok, "{stderr}\n{driver_log}");
+    (stdout, json(&run.join("attempt.json")), json(report))
+}
+
+/// The official URDF of an RE2 with the standard gripper (no dex wrist), if `../shared` is there.
+fn standard_gripper_urdf() -> Option<std::path::PathBuf> {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(
+        "../../../shared/robots/stretch_urdf/RE2V0/stretch_description_RE2V0_tool_stretch_gripper.urdf",
+    );
+    path.is_file().then_some(path)
+}
+
+#[test]
+fn a_robot_without_the_dex_wrist_left_in_navigation_mode_opens_the_drawer_from_its_own_urdf() {
+    let Some(urdf) = standard_gripper_urdf() else {
+        eprintln!("skipped: ../shared/robots is not beside the checkout");
+        return;
+    };
+    let dir = temp("re2-gripper");
+    let report = dir.join("driver.json");
+    // Built from the standard-gripper URDF (no wrist pitch or roll: a goal naming them would be
+    // refused), published on /robot_description, and started in navigation mode (joint goals
+    // refused until the run switches to position mode).
+    let driver = sim_driver_with(
+        5,
+        63,
+        &report,
+        &["--urdf", urdf.to_str().unwrap(), "--mode", "navigation"],
+    );
+    let (stdout, attempt, world) = run_against(driver, 63, &dir, &report);
+    assert!(
+        stdout.starts_with("executed 10 of 10 waypoints"),
+        "{stdout}"
+    );
+    assert_eq!(attempt["stage"], serde_json::Value::Null, "{attempt}");
+    // Planned with the model the driver published, not the built-in one.
+    let page = std::fs::read_to_string(dir.join("run").join("report.html")).unwrap();
+    assert!(
+        page.contains("the robot's URDF from /robot_description"),
+        "{page}"
+    );
+    assert!(
+        world["target"]["opening"].as_f64().unwrap() > 0.15,
+        "{world}"
+    );
+    assert_eq!(world["driver"]["rejected_goals"], 0, "{world}");
+    assert_eq!(world["limit_violations"].as_array().unwrap().len(), 0);
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
+fn over_ros_the_demos_door_opens() {
+    let dir = temp("door");
+    let report = dir.join("driver.json");
+    // Seed 27: the demo's right-hinged kitchen door on carpet.
+    let driver = sim_driver(27, 64, &report);
+    let (_, attempt, world) = run_against(driver, 64, &dir, &report);
+    assert_eq!(attempt["stage"], serde_json::Value::Null, "{attempt}");
+    assert!(
+        attempt["waypoints_executed"].as_u64().unwrap() >= 8,
+        "{attempt}"
+    );
+    assert_eq!(world["target"]["kind"], "right_hinged");
+    let degrees = world["target"]["opening"].as_f64().unwrap();
+    assert!(degrees > 60.0, "{degrees} degrees");
+    assert_eq!(world["limit_violations"].as_array().unwrap().len(), 0);
     let _ = std::fs::remove_dir_all(dir);
 }
 

@@ -16,6 +16,7 @@
 //! Not here: detection (the caller passes a detector), maps, or judging success (only the world
 //! knows how far the front opened; the simulator's episode does that).
 
+mod comply;
 mod contact;
 mod inject;
 mod look;
@@ -24,6 +25,10 @@ mod settle;
 mod skill;
 mod timing;
 
+pub use comply::{
+    load_pct, ComplianceSettings, FreeLoads, GiveRecord, GiveSettings, JointCompliance,
+    PullCompliance,
+};
 pub use contact::{correct_by_touch, CorrectionReport, CorrectionSettings, TouchMotion};
 pub use inject::{InjectedError, MIN_RADIUS_M};
 pub use look::{head_at, perceive, Sighting};

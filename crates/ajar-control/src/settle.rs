@@ -176,6 +176,13 @@ pub fn arrive(
     })
 }
 
+/// A base motion has arrived when at most this share of it is left (or the tolerance of
+/// [`SettleSettings`], whichever is smaller): stretch_driver calls a base goal done within 5 mm
+/// or 6 degrees while the wheels go on, and a new base goal replaces the rest of the old one
+/// (`stretch_body` `Base.translate_by` / `rotate_by` set a new wheel target), so a 0.2 degree
+/// turn of a pull increment followed at once by a drive would never be turned at all.
+const MOTION_LEFT_FRACTION: f64 = 0.05;
+
 /// Turns the base by `angle_rad` and waits until odometry says it has turned (or stopped).
 pub fn rotate_base_arrived(
     robot: &mut impl Robot,
@@ -186,7 +193,15 @@ pub fn rotate_base_arrived(
     let start = robot.base_odometry()?;
     let target = BasePose::new(start.x, start.y, start.yaw + angle_rad);
     let outcome = robot.rotate_base(angle_rad, timeout)?;
-    arrive(robot, &[], Some(&target), settings)?;
+    // A turn smaller than the arrival tolerance must still be let run: the next base goal
+    // replaces what is left of this one.
+    let tight = SettleSettings {
+        base_arrived_rad: settings
+            .base_arrived_rad
+            .min(MOTION_LEFT_FRACTION * angle_rad.abs()),
+        ..*settings
+    };
+    arrive(robot, &[], Some(&target), &tight)?;
     Ok(outcome)
 }
 
@@ -206,7 +221,13 @@ pub fn translate_base_arrived(
         start.yaw,
     );
     let outcome = robot.translate_base(distance_m, timeout)?;
-    arrive(robot, &[], Some(&target), settings)?;
+    let tight = SettleSettings {
+        base_arrived_m: settings
+            .base_arrived_m
+            .min(MOTION_LEFT_FRACTION * distance_m.abs()),
+        ..*settings
+    };
+    arrive(robot, &[], Some(&target), &tight)?;
     Ok(outcome)
 }
 

@@ -5,8 +5,9 @@
 use std::time::Duration;
 
 use ajar_control::{
-    correct_by_touch, head_at, navigate, settle, CorrectionSettings, NavigationSettings, PreGrasp,
-    SettleSettings, Skill, SkillSettings, Stage, TouchMotion,
+    correct_by_touch, head_at, load_pct, navigate, rotate_base_arrived, settle,
+    translate_base_arrived, ComplianceSettings, CorrectionSettings, FreeLoads, NavigationSettings,
+    PreGrasp, PullCompliance, SettleSettings, Skill, SkillSettings, Stage, TouchMotion,
 };
 use ajar_core::{BasePose, HandleOrientation, Primitive, RgbdFrame};
 use ajar_perception::Detection;
@@ -180,6 +181,7 @@ fn pre_grasp_at(q: Configuration, model: &StretchModel) -> PreGrasp {
         gap_turn_rad: 0.06,
         arm_short_m: q.arm,
         arm_upper_m: model.joint(DriverJoint::Arm).limits.upper,
+        free_loads: Default::default(),
     }
 }
 
@@ -261,7 +263,7 @@ fn an_unguarded_pull_step_stopped_by_a_panel_fails_the_pull_and_says_so() {
     let failure = skill
         .pull(
             &[waypoint(&q, q.arm), waypoint(&q, q.arm + 0.10)],
-            BasePose::default(),
+            &pre_grasp_at(q, &model),
         )
         .unwrap_err();
     assert_eq!(failure.stage, Stage::Pull, "{failure}");
@@ -269,4 +271,172 @@ fn an_unguarded_pull_step_stopped_by_a_panel_fails_the_pull_and_says_so() {
         failure.reason.contains("joint_arm met a contact"),
         "{failure}"
     );
+}
+
+/// The arm touching a closed drawer's panel beside its handle, under the driver model.
+fn pressed_on_a_panel() -> (SimRobot, Configuration) {
+    let (mut robot, _) = pushing_benchmark(3).unwrap();
+    robot.driver = DriverBehaviour::StretchDriver;
+    let model = robot.physics.model.clone();
+    let upper = model.joint(DriverJoint::Arm).limits.upper;
+    correct_by_touch(
+        &mut robot,
+        TouchMotion::Extend,
+        upper,
+        &CorrectionSettings::default(),
+    )
+    .expect("the panel is 3 cm away");
+    let q = model
+        .configuration_from_joint_state(&robot.joint_state().unwrap(), "joint state")
+        .unwrap();
+    (robot, q)
+}
+
+#[test]
+fn fingers_stalled_on_a_panel_read_a_load_and_the_grasp_is_not_fooled_by_it() {
+    // Eased off too little to clear the touch's press, the closing fingers stall on the panel:
+    // their servo reads a load as if it held a handle, with the fingers stopped short.
+    let pressed = SkillSettings {
+        back_off_m: 0.005,
+        tug_m: 0.0,
+        grasp_tries: 1,
+        ..SkillSettings::default()
+    };
+    let (mut robot, q) = pressed_on_a_panel();
+    let model = robot.physics.model.clone();
+    let (mut detect, mut scene) = (nothing_seen, no_obstacles);
+    let mut skill = Skill::new(&mut robot, &model, &mut detect, &mut scene, &pressed);
+    skill
+        .grasp(&pre_grasp_at(q, &model))
+        .expect("without the tug, the stall passes for a hold");
+    assert!(robot.physics.grasp.is_none(), "nothing is held");
+
+    // With the tug the hand eases back 5 mm more after closing: the fingers come free, close
+    // on, and the grasp sees they hold nothing.
+    let tugging = SkillSettings {
+        tug_m: SkillSettings::default().tug_m,
+        ..pressed
+    };
+    let (mut robot, q) = pressed_on_a_panel();
+    let mut skill = Skill::new(&mut robot, &model, &mut detect, &mut scene, &tugging);
+    let failure = skill.grasp(&pre_grasp_at(q, &model)).unwrap_err();
+    assert_eq!(failure.stage, Stage::Grasp, "{failure}");
+    assert!(robot.physics.grasp.is_none());
+}
+
+/// The fingers closed on a floor door's vertical handle caught `off_m` from their middle
+/// (across the fingers), under the driver model.
+fn holding_a_door_handle_off_centre(off_m: f64) -> SimRobot {
+    for seed in 3..80 {
+        let scene = generate(
+            seed,
+            &GenerateParams {
+                environment: Some(Environment::Kitchen),
+                ..Default::default()
+            },
+        );
+        let truths = front_truths(&scene, &[]);
+        let Some((index, _)) = scene.fronts().enumerate().find(|(i, (u, f))| {
+            f.kind == FrontKind::Door
+                && u.elevation == 0.0
+                && truths[*i].handle_orientation == Some(HandleOrientation::Vertical)
+        }) else {
+            continue;
+        };
+        let truth = &truths[index];
+        let model = StretchModel::builtin();
+        let joints = Configuration {
+            arm: 0.25,
+            gripper: 0.2,
+            ..Default::default()
+        };
+        let side = nalgebra::Vector3::z().cross(&truth.normal_room).normalize();
+        let aim = truth.handle_room + side * off_m;
+        let (base, q) = reaching_pose(&model, &joints, &aim, &truth.normal_room, 0.0);
+        if ajar_sim::base_fits(&scene, &base).is_err()
+            || !model.joint(DriverJoint::Lift).limits.contains(q.lift)
+        {
+            continue;
+        }
+        let mut robot = robot_at(scene, base, q, seed);
+        robot
+            .move_joints(
+                &[JointGoal::to(DriverJoint::Gripper, -0.25)],
+                Duration::from_secs(20),
+            )
+            .unwrap();
+        if robot.physics.grasp.is_some() {
+            return robot;
+        }
+    }
+    panic!("no kitchen with a door handle to catch");
+}
+
+#[test]
+fn a_handle_caught_off_the_fingers_middle_loads_the_wrist_and_the_compliance_relieves_it() {
+    let mut robot = holding_a_door_handle_off_centre(0.03);
+    let model = robot.physics.model.clone();
+    let loaded = load_pct(&mut robot, DriverJoint::WristYaw).unwrap();
+    let settings = ComplianceSettings::default();
+    assert!(
+        loaded.abs() > 3.0 * settings.wrist_yaw.deadband_pct,
+        "the catch pushes the fingers sideways: {loaded}%"
+    );
+    let compliance = PullCompliance::calibrate(
+        &mut robot,
+        &model,
+        &FreeLoads::default(),
+        &settings,
+        Duration::from_secs(10),
+        &SettleSettings::default(),
+    )
+    .unwrap();
+    let record = &compliance.records()[0];
+    assert_eq!(record.joint, "joint_wrist_yaw");
+    assert!(
+        record.slope.abs() >= settings.wrist_yaw.min_slope,
+        "{record:?}"
+    );
+    let relieved = load_pct(&mut robot, DriverJoint::WristYaw).unwrap();
+    assert!(
+        relieved.abs() <= 2.0 * settings.wrist_yaw.deadband_pct
+            && relieved.abs() < loaded.abs() / 4.0,
+        "{loaded}% -> {relieved}%"
+    );
+    assert!(robot.physics.grasp.is_some(), "still held");
+
+    // Off, nothing moves and the load stays.
+    let mut robot = holding_a_door_handle_off_centre(0.03);
+    let off = ComplianceSettings {
+        enabled: false,
+        ..settings
+    };
+    let none = PullCompliance::calibrate(
+        &mut robot,
+        &model,
+        &FreeLoads::default(),
+        &off,
+        Duration::from_secs(10),
+        &SettleSettings::default(),
+    )
+    .unwrap();
+    assert!(none.records().is_empty());
+    let still = load_pct(&mut robot, DriverJoint::WristYaw).unwrap();
+    assert!((still - loaded).abs() < 1.0, "{loaded}% vs {still}%");
+}
+
+#[test]
+fn a_turn_inside_the_arrival_tolerance_is_let_run_before_the_next_base_goal() {
+    // A pull increment's turn of a fifth of a degree, then its drive: the driver calls the turn
+    // done at once (6 degrees), and a new base goal replaces what is left of it.
+    let settings = SettleSettings::default();
+    let turn = 0.4 * settings.base_arrived_rad;
+    let timeout = Duration::from_secs(10);
+    let mut robot = empty_room();
+    let start = robot.base_odometry().unwrap();
+    rotate_base_arrived(&mut robot, turn, timeout, &settings).unwrap();
+    translate_base_arrived(&mut robot, 0.01, timeout, &settings).unwrap();
+    settle(&mut robot, &settings).unwrap();
+    let turned = robot.base_odometry().unwrap().yaw - start.yaw;
+    assert!((turned - turn).abs() < 0.1 * turn, "{turned} of {turn} rad");
 }

@@ -81,6 +81,10 @@ pub struct Condition {
     pub whole_body: bool,
     /// Look again after navigating and replan from what is seen (off: trust odometry).
     pub look_again: bool,
+    /// Let the wrist give way to the load across the grip during the pull. Records written
+    /// before it existed lack it: they ran without.
+    #[serde(default)]
+    pub wrist_compliance: bool,
     /// Radius errors injected into doors (m); each episode runs once per value.
     pub radius_error_m: Vec<f64>,
     /// Handle position errors injected (m, in a direction drawn from the episode's seed); each
@@ -111,6 +115,7 @@ impl Default for Condition {
             contact_correction: true,
             whole_body: true,
             look_again: true,
+            wrist_compliance: true,
             radius_error_m: vec![0.0],
             handle_error_m: vec![0.0],
             driver: DriverBehaviour::StretchDriver,
@@ -185,6 +190,7 @@ impl Condition {
         if !self.look_again {
             settings.max_looks = 0;
         }
+        settings.compliance.enabled = self.wrist_compliance;
         settings
     }
 
@@ -245,6 +251,9 @@ impl Condition {
         }
         if !self.look_again {
             parts.push("no look again".into());
+        }
+        if !self.wrist_compliance {
+            parts.push("no wrist compliance".into());
         }
         if self.radius_error_m != d.radius_error_m {
             parts.push(format!("radius error {:?} m", self.radius_error_m));

@@ -305,6 +305,17 @@ pub struct World {
 /// Builds the world of `run` under `condition`: the scene with the condition applied, the
 /// robot placed (and its calibration error and sensor drawn) from the episode's seed.
 pub fn prepare(run: &EpisodeRun, condition: &Condition) -> Result<World> {
+    prepare_with_model(run, condition, StretchModel::builtin())
+}
+
+/// [`prepare`] with the robot built from `believed` (a robot's own URDF, say one without the
+/// dex wrist) instead of the built-in model: the true robot is `believed` off by the seed's
+/// calibration error.
+pub fn prepare_with_model(
+    run: &EpisodeRun,
+    condition: &Condition,
+    believed: StretchModel,
+) -> Result<World> {
     let spec = run.spec;
     let seed = spec.seed;
     let mut scene = spec.scene.clone();
@@ -336,7 +347,6 @@ pub fn prepare(run: &EpisodeRun, condition: &Condition) -> Result<World> {
         .target
         .clone()
         .with_context(|| format!("{}: the scene has no target", spec.id))?;
-    let believed = StretchModel::builtin();
     let true_model = believed.with_calibration(&calibration)?;
     let truths = front_truths(&scene, &initial_joints(&scene));
     let mut robot = SimRobot::new(SimRobotSetup {

@@ -38,7 +38,8 @@ pub use attempt_report::{
 pub use condition::{parse_lengths, Condition, FloorChoice, Injection, Perception};
 pub use detector_eval::{evaluate_detector, read_evaluation_set, DetectorEvaluation};
 pub use episode::{
-    prepare, run_episode, run_episode_with, Detections, Episode, EpisodeRecord, EpisodeRun, World,
+    prepare, prepare_with_model, run_episode, run_episode_with, Detections, Episode, EpisodeRecord,
+    EpisodeRun, World,
 };
 pub use frames::FrameKeeping;
 pub use lift_views::lift_benchmark;

@@ -17,6 +17,7 @@ use ajar_perception::{Detection, Lifted};
 use ajar_planning::{Plan, PlanSettings};
 use ajar_robot::{Robot, StretchModel};
 
+use crate::comply::{ComplianceSettings, GiveRecord};
 use crate::contact::{CorrectionSettings, TouchMotion};
 use crate::inject::InjectedError;
 use crate::navigate::NavigationSettings;
@@ -62,6 +63,9 @@ pub struct SkillSettings {
     pub approach_gap_m: f64,
     /// How far the hand eases back off the front after touching it, before closing (m).
     pub back_off_m: f64,
+    /// How far the hand eases back after a close that reads a load, to tell a held handle
+    /// (which follows) from a finger stalled on the panel (which comes free) (m).
+    pub tug_m: f64,
     /// Closes tried before the grasp fails.
     pub grasp_tries: usize,
     /// Gripper angle when open / closed (rad).
@@ -83,6 +87,8 @@ pub struct SkillSettings {
     pub look_again_beyond_rad: f64,
     /// How far the hand moves per increment of the pull (m).
     pub pull_increment_m: f64,
+    /// The wrist giving way to the load across the grip during the pull.
+    pub compliance: ComplianceSettings,
     /// Planning (solver, arm-only ablation); navigation is fixed by the skill where it replans.
     pub planning: PlanSettings,
     /// Added to every sighting of the target (zero but in studies of error tolerance).
@@ -97,6 +103,7 @@ impl Default for SkillSettings {
             contact_correction: true,
             approach_gap_m: 0.03,
             back_off_m: 0.01,
+            tug_m: 0.005,
             grasp_tries: 3,
             // Inside the finger range stretch_driver clamps commands to (about -0.38..0.20).
             gripper_open: 0.2,
@@ -105,6 +112,7 @@ impl Default for SkillSettings {
             motion_timeout_s: 20.0,
             settle: SettleSettings::default(),
             pull_increment_m: 0.01,
+            compliance: ComplianceSettings::default(),
             max_looks: 3,
             look_again_beyond_m: 0.05,
             look_again_beyond_rad: 0.1,
@@ -197,6 +205,10 @@ pub struct Attempt {
     pub grasp_tries: usize,
     /// How far the target had moved when seen again after navigating (m).
     pub look_again_shift_m: Option<f64>,
+    /// The joints that gave way to the loads across the grip during the pull: how each load
+    /// answered the probe and the largest offset from the plan it took (none: compliance off,
+    /// or no load answered).
+    pub compliance: Vec<GiveRecord>,
     /// Time spent in each step reached, in order.
     pub timings: Vec<StepTime>,
 }
@@ -219,6 +231,7 @@ impl Attempt {
             look_again_shift_m: None,
             looks: 0,
             grasp_tries: 0,
+            compliance: Vec::new(),
             timings: Vec::new(),
         }
     }
@@ -300,7 +313,7 @@ impl<'a, R: Robot> Skill<'a, R> {
         self.touch(&pre_grasp)?;
         self.grasp(&pre_grasp)?;
         let waypoints = self.replan_from_grasp(&approach, &pre_grasp)?;
-        self.pull(&waypoints, pre_grasp.base)
+        self.pull(&waypoints, &pre_grasp)
     }
 
     /// The record so far.

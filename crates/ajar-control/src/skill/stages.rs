@@ -16,6 +16,7 @@ use ajar_robot::{Configuration, DriverJoint, JointGoal, MoveOutcome, Robot};
 
 use super::motion::{arm_goals, holding, increments, lerp, relative, scene_in};
 use super::{Skill, Stage, StageFailure};
+use crate::comply::{FreeLoads, PullCompliance};
 use crate::contact::{correct_by_touch, TouchMotion};
 use crate::look::{head_at, perceive, Sighting};
 use crate::navigate::navigate;
@@ -74,6 +75,8 @@ pub struct PreGrasp {
     pub arm_short_m: f64,
     /// The arm's upper limit (m).
     pub arm_upper_m: f64,
+    /// The loads here, in free air before touching: what the pull's compliance aims back at.
+    pub free_loads: FreeLoads,
 }
 
 impl<R: Robot> Skill<'_, R> {
@@ -313,7 +316,9 @@ impl<R: Robot> Skill<'_, R> {
             .guarded(settings.correction.contact_effort_pct)])?;
         let frame = self.settled_frame()?;
         self.attempt.frames.push(("pre-grasp".into(), frame));
+        let free_loads = FreeLoads::read(self.robot)?;
         Ok(PreGrasp {
+            free_loads,
             base: w0.q.base(),
             q: q0,
             motion,
@@ -362,34 +367,22 @@ impl<R: Robot> Skill<'_, R> {
     /// `grasp_tries`).
     pub fn grasp(&mut self, pre: &PreGrasp) -> StageResult<()> {
         self.start_step(Step::Grasp);
-        let (settings, timeout) = (self.settings, self.timeout());
+        let settings = self.settings;
         for try_ in 1..=settings.grasp_tries {
             if settings.contact_correction || try_ > 1 {
-                let back = settings.back_off_m;
-                match pre.motion {
-                    TouchMotion::Extend => {
-                        let here = self
-                            .robot
-                            .joint_state()?
-                            .position_of(DriverJoint::Arm.name())
-                            .unwrap_or(pre.arm_short_m);
-                        self.move_settled(&[JointGoal::to(
-                            DriverJoint::Arm,
-                            (here - back).max(0.0),
-                        )])?
-                    }
-                    TouchMotion::Turn { sense } => rotate_base_arrived(
-                        self.robot,
-                        -sense * back / pre.lever_m,
-                        timeout,
-                        &settings.settle,
-                    )?,
-                };
+                self.ease_back(pre, settings.back_off_m)?;
             }
             // Fingers stopped by a handle never reach the closed command, so on stretch_driver
             // this goal ends after its fixed 10 s with -4 (a timeout): that is "closed" too.
             // Whether something is held is judged from the servo's load and the fingers.
             self.move_settled(&[JointGoal::to(DriverJoint::Gripper, settings.gripper_closed)])?;
+            // A finger stalled on the panel loads the servo as a held handle does (a real one
+            // reads its torque, whatever stops it). Eased back a little, a held handle comes
+            // along and keeps the load; a stalled finger comes free and closes on, onto the
+            // handle or onto nothing.
+            if holding(self.robot, settings)? {
+                self.ease_back(pre, settings.tug_m)?;
+            }
             if holding(self.robot, settings)? {
                 self.attempt.grasp_tries = try_;
                 self.attempt.waypoints_executed = 1;
@@ -405,6 +398,32 @@ impl<R: Robot> Skill<'_, R> {
                 settings.grasp_tries
             ),
         )
+    }
+
+    /// Moves the hand `back_m` back along its approach (the arm in, or the base turned back) and
+    /// lets the robot come to rest.
+    fn ease_back(&mut self, pre: &PreGrasp, back_m: f64) -> StageResult<()> {
+        let (settings, timeout) = (self.settings, self.timeout());
+        match pre.motion {
+            TouchMotion::Extend => {
+                let here = self
+                    .robot
+                    .joint_state()?
+                    .position_of(DriverJoint::Arm.name())
+                    .unwrap_or(pre.arm_short_m);
+                self.move_settled(&[JointGoal::to(DriverJoint::Arm, (here - back_m).max(0.0))])?;
+            }
+            TouchMotion::Turn { sense } => {
+                rotate_base_arrived(
+                    self.robot,
+                    -sense * back_m / pre.lever_m,
+                    timeout,
+                    &settings.settle,
+                )?;
+                settle(self.robot, &settings.settle)?;
+            }
+        }
+        Ok(())
     }
 
     /// Stage 8: replan from where the hand actually holds the handle (touch moved it by
@@ -443,16 +462,29 @@ impl<R: Robot> Skill<'_, R> {
         })
     }
 
-    /// Stage 9: pull through the waypoints after the first, starting with the base at `base`.
-    /// Between two waypoints the base (turn, drive straight) and the joints move together in
-    /// small increments, so the hand stays near the planned path instead of swinging out while
-    /// one joint moves after the other. The handle must stay held and the front must follow.
-    pub fn pull(&mut self, waypoints: &[WaypointResult], base: BasePose) -> StageResult<()> {
+    /// Stage 9: pull through the waypoints after the first, starting with the base at the
+    /// pre-grasp's. Between two waypoints the base (turn, drive straight) and the joints move
+    /// together in small increments, so the hand stays near the planned path instead of
+    /// swinging out while one joint moves after the other. The handle must stay held and the
+    /// front must follow. The wrist gives way to the load across the grip
+    /// ([`PullCompliance`]), measured against the pre-grasp's free loads.
+    pub fn pull(&mut self, waypoints: &[WaypointResult], pre: &PreGrasp) -> StageResult<()> {
         let (settings, model, timeout) = (self.settings, self.model, self.timeout());
         let arm_upper = model.joint(DriverJoint::Arm).limits.upper;
-        let mut current = base;
+        let mut current = pre.base;
+        let mut compliance = PullCompliance::calibrate(
+            self.robot,
+            model,
+            &pre.free_loads,
+            &settings.compliance,
+            timeout,
+            &settings.settle,
+        )?;
+        self.attempt.compliance = compliance.records().to_vec();
         let state = self.robot.joint_state()?;
-        let mut q_from = model.configuration_from_joint_state(&state, "joint state")?;
+        // Where the plan has the joints now (without the probes' offsets).
+        let mut q_from =
+            compliance.remove(&model.configuration_from_joint_state(&state, "joint state")?);
         for (k, w) in waypoints.iter().enumerate().skip(1) {
             if !w.reached {
                 return fail(
@@ -480,7 +512,7 @@ impl<R: Robot> Skill<'_, R> {
                 if straight {
                     self.drive_increment(k, (step.yaw, drive_m), n, timeout)?;
                 }
-                let q = lerp(&q_from, &q_to, i as f64 / n as f64);
+                let q = compliance.apply(&lerp(&q_from, &q_to, i as f64 / n as f64), model);
                 let mut goals = arm_goals(model, &q);
                 goals.push(JointGoal::to(DriverJoint::Arm, q.arm));
                 // Each increment starts from where the last one ended, not from where the
@@ -506,6 +538,8 @@ impl<R: Robot> Skill<'_, R> {
                 if outcome == MoveOutcome::Timeout {
                     break;
                 }
+                compliance.update(self.robot)?;
+                self.attempt.compliance = compliance.records().to_vec();
             }
             current = w.q.base();
             q_from = q_to;

@@ -424,6 +424,12 @@ impl Physics {
             let shallow = ((local.x - 0.005).max(0.0) / 0.015).min(1.0);
             let depth_quality = 1.0 - shallow;
             let end_distance = (t.min(1.0 - t) * ab.norm()).max(0.0);
+            // A catch the hold would lose at once (past the pads' margin along the grip, as
+            // the grasp spring judges it) is no catch: else the fingers catch and lose it at
+            // every step.
+            if local.z.abs() > end_distance.max(0.02) {
+                continue;
+            }
             let along_quality = if ab.norm() < 0.05 {
                 1.0
             } else {
@@ -436,13 +442,18 @@ impl Physics {
                 * depth_quality
                 * along_quality
                 * across_quality;
+            // The closing fingers push the bar toward their middle with at most the servo's
+            // squeeze; the rest of an off-centre catch stays where it was caught (the bar on a
+            // finger's curve, `across_quality`), not a spring preload no gripper could apply.
+            let pushed_m = self.params.squeeze_force / self.params.grasp_stiffness.max(1e-9);
+            let held_y = local.y - local.y.clamp(-pushed_m, pushed_m);
             let score = local.coords.norm();
             if best.as_ref().is_none_or(|(s, _, _)| score < *s) {
                 best = Some((
                     score,
                     Grasp {
                         front: i,
-                        in_gripper: Vector3::new(local.x, 0.0, local.z),
+                        in_gripper: Vector3::new(local.x, held_y, local.z),
                         in_panel: room_from_panel.inverse_transform_point(&on_axis).coords,
                         capacity_n: capacity,
                         slipped_m: 0.0,
