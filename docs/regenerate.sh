@@ -13,6 +13,8 @@ study paper31
 study carpet --floor carpet --frames none
 study tile --floor tile --frames none
 study no_touch --no-contact-correction --frames none
+study no_compliance --no-wrist-compliance --frames none
+study ideal_driver --driver ideal --frames none
 study baseline --planner baseline --frames none
 study gt2d --perception gt2d --frames none
 study radius --radius-error 0,0.025,0.05,0.075,0.1,0.125,0.15 --frames none
