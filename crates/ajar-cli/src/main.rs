@@ -65,7 +65,9 @@ enum Command {
     /// the accept score these images suggest; overlays of the worst images.
     DetectEval(detect_eval::DetectEvalArgs),
     /// Run the demo's pipeline on a robot: over ROS 2, a Stretch behind stretch_driver (or
-    /// `ajar sim-driver`); report.html, attempt.json and frames go to --out.
+    /// `ajar sim-driver`); report.html, attempt.json and frames go to --out. Exits 0 when every
+    /// stage ran through the pull, 3 when a stage failed, 4 on a robot or driver fault, 130
+    /// after Ctrl-C, 2 when it could not run.
     Run(run::RunArgs),
     /// Serve the simulated Stretch (the demo's episode of --seed) as stretch_driver on ROS 2:
     /// joint states, odometry, camera, FollowJointTrajectory, the mode/stop/home/stow services.
@@ -95,9 +97,16 @@ fn main() -> ExitCode {
     };
     match result.and_then(|text| common::write_stdout(&text)) {
         Ok(()) => ExitCode::SUCCESS,
-        Err(error) => {
-            eprintln!("error: {error:#}");
-            ExitCode::from(2)
-        }
+        Err(error) => match error.downcast_ref::<run::RunFailure>() {
+            // `ajar run`: the attempt ran and failed; its line goes where success's would.
+            Some(failure) => {
+                let _ = common::write_stdout(&failure.line);
+                ExitCode::from(failure.code)
+            }
+            None => {
+                eprintln!("error: {error:#}");
+                ExitCode::from(2)
+            }
+        },
     }
 }

@@ -7,7 +7,7 @@ use std::time::Duration;
 
 use anyhow::{Context, Result};
 
-use ajar_control::{open_front, InjectedError, SkillSettings};
+use ajar_control::{open_front, InjectedError, SkillSettings, Stage};
 use ajar_core::{ArticulationKind, RgbdFrame};
 use ajar_eval::{write_dry_run, write_robot_report};
 use ajar_perception::Detection;
@@ -126,12 +126,56 @@ pub(crate) fn run(args: RunArgs) -> Result<String> {
         &SkillSettings::default(),
     );
     let outcome = write_robot_report(&args.out, &attempt, &perception, robot.goals_sent)?;
-    Ok(format!(
+    let line = format!(
         "{outcome}; {} goals; report {}\n",
         robot.goals_sent,
         args.out.join("report.html").display()
-    ))
+    );
+    let interrupted = robot.interrupt_flag().load(Ordering::SeqCst);
+    match attempt.failure() {
+        None => Ok(line),
+        Some(failure) => Err(RunFailure {
+            code: if interrupted {
+                RunFailure::INTERRUPTED
+            } else if failure.stage == Stage::Robot {
+                RunFailure::ROBOT_FAULT
+            } else {
+                RunFailure::NOT_OPENED
+            },
+            line,
+        }
+        .into()),
+    }
 }
+
+/// An attempt that ran and ended in a failed stage: its report is written, and the process
+/// exits with a code a script can tell apart from a completed pull (0) and from "did not run"
+/// (2: bad input, no driver).
+#[derive(Debug)]
+pub(crate) struct RunFailure {
+    /// The exit code.
+    pub(crate) code: u8,
+    /// The outcome line (as printed on success).
+    pub(crate) line: String,
+}
+
+impl RunFailure {
+    /// A stage failed: not found, not planned, not reached, not grasped, not pulled.
+    pub(crate) const NOT_OPENED: u8 = 3;
+    /// The robot or its driver failed (an aborted or refused goal, stale joint states or
+    /// frames, a lost driver).
+    pub(crate) const ROBOT_FAULT: u8 = 4;
+    /// Ctrl-C stopped the robot (the shell's code for SIGINT).
+    pub(crate) const INTERRUPTED: u8 = 130;
+}
+
+impl std::fmt::Display for RunFailure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}", self.line.trim_end())
+    }
+}
+
+impl std::error::Error for RunFailure {}
 
 /// Connects to the driver (moving only without `--dry-run`); Ctrl-C stops the robot at the
 /// next check, a second one stops it from a node of its own (the first may be stuck in a wait)

@@ -7,7 +7,7 @@ mod common;
 use std::path::Path;
 use std::process::{Child, Command, Stdio};
 
-use common::ajar;
+use common::{ajar, ajar_code};
 
 fn temp(name: &str) -> std::path::PathBuf {
     let dir = std::env::temp_dir().join(format!("ajar-ros-{name}-{}", std::process::id()));
@@ -87,7 +87,7 @@ fn over_ros_the_demos_drawer_opens_as_in_the_demo() {
         "{stdout}"
     );
     let attempt = json(&run.join("attempt.json"));
-    assert_eq!(attempt["stage"], serde_json::Value::Null, "{attempt}");
+    assert_eq!(attempt["outcome"], "completed", "{attempt}");
     assert_eq!(attempt["waypoints_executed"], demo["waypoints_executed"]);
     // The simulator's own account: the same drawer, open as far as in the demo.
     let world = json(&report);
@@ -110,17 +110,17 @@ fn over_ros_the_demos_drawer_opens_as_in_the_demo() {
     let _ = std::fs::remove_dir_all(dir);
 }
 
-/// Runs `ajar run --backend ros2` on `domain` against `driver`; returns the attempt and the
-/// simulator's final report.
+/// Runs `ajar run --backend ros2` on `domain` against `driver`; returns the exit code (0
+/// every stage ran, 3 a stage failed, 4 a robot fault), the attempt and the simulator's final report.
 fn run_against(
     driver: Child,
     domain: u16,
     dir: &Path,
     report: &Path,
-) -> (String, serde_json::Value, serde_json::Value) {
+) -> (i32, serde_json::Value, serde_json::Value) {
     let run = dir.join("run");
     let domain = domain.to_string();
-    let (ok, stdout, stderr) = ajar(&[
+    let (code, stdout, stderr) = ajar_code(&[
         "run",
         "--backend",
         "ros2",
@@ -130,8 +130,15 @@ fn run_against(
         run.to_str().unwrap(),
     ]);
     let driver_log = finish(driver);
-    assert!(ok, "{stderr}\n{driver_log}");
-    (stdout, json(&run.join("attempt.json")), json(report))
+    let code = code.expect("ajar run exits");
+    assert!(
+        code == 0 || code == 3,
+        "exit {code}: {stdout}\n{stderr}\n{driver_log}"
+    );
+    let attempt = json(&run.join("attempt.json"));
+    // The exit code says what attempt.json says.
+    assert_eq!(code == 0, attempt["outcome"] == "completed", "{attempt}");
+    (code, attempt, json(report))
 }
 
 /// The official URDF of an RE2 with the standard gripper (no dex wrist), if `../shared` is there.
@@ -232,6 +239,57 @@ fn a_dry_run_perceives_and_plans_and_sends_no_motion() {
     assert_eq!(world["driver"]["rejected_goals"], 0);
     assert!(world["moved"].as_array().unwrap().is_empty());
     assert!(out.join("plan.json").is_file() && out.join("frame_0.png").is_file());
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
+fn a_driver_that_dies_during_the_attempt_ends_the_run_with_a_failure_code_and_the_reason() {
+    let dir = temp("dies");
+    let report = dir.join("driver.json");
+    // The driver serves for 8 s in all: the run connects, perceives and starts to drive, then
+    // joint states stop.
+    let driver = Command::new(env!("CARGO_BIN_EXE_ajar"))
+        .args([
+            "sim-driver",
+            "--seed",
+            "5",
+            "--domain",
+            "65",
+            "--max-seconds",
+            "8",
+        ])
+        .args(["--report", report.to_str().unwrap()])
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("ajar sim-driver starts");
+    let run = dir.join("run");
+    let started = std::time::Instant::now();
+    let (code, stdout, stderr) =
+        ajar_code(&["run", "--domain", "65", "--out", run.to_str().unwrap()]);
+    let _ = finish(driver);
+    // A failed attempt, not success: 4 when the fault surfaced as the robot's, 3 when the
+    // stage under way reported it (navigation wraps the driver's errors as its own: a driver
+    // error is not yet a type of its own).
+    assert!(
+        matches!(code, Some(3) | Some(4)),
+        "{code:?}: {stdout}\n{stderr}"
+    );
+    assert!(stdout.starts_with("failed at"), "{stdout}");
+    let attempt = json(&run.join("attempt.json"));
+    let reason = attempt["outcome"]["failed"]["reason"]
+        .as_str()
+        .unwrap_or("");
+    assert!(
+        reason.contains("driver") || reason.contains("joint state"),
+        "{attempt}"
+    );
+    // Ended soon after the driver went, not after a goal's full timeout.
+    assert!(
+        started.elapsed().as_secs_f64() < 30.0,
+        "{:?}",
+        started.elapsed()
+    );
     let _ = std::fs::remove_dir_all(dir);
 }
 
