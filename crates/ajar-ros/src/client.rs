@@ -697,17 +697,24 @@ impl Robot for RosRobot {
                 let (color_s, depth_s) = (time_s(&c.header.stamp), time_s(&d.header.stamp));
                 let same_moment = (color_s - depth_s).abs() <= 0.1;
                 if newer(tc, color_s) && newer(td, depth_s) && same_moment {
-                    let Some((info, _)) = &self.latest_info.message else {
-                        return self.fail(Error::invalid(
-                            COLOR_INFO,
-                            "images arrive but no camera_info: ajar needs the intrinsics",
-                        ));
-                    };
-                    let frame = frame_from_msgs(c, d, info);
-                    return match frame {
-                        Ok(f) => Ok(f),
-                        Err(e) => self.fail(e),
-                    };
+                    match &self.latest_info.message {
+                        Some((info, _)) => {
+                            let frame = frame_from_msgs(c, d, info);
+                            return match frame {
+                                Ok(f) => Ok(f),
+                                Err(e) => self.fail(e),
+                            };
+                        }
+                        // camera_info's publisher may be found after the images' (DDS
+                        // discovery has no order): wait for it until the deadline.
+                        None if Instant::now() > deadline => {
+                            return self.fail(Error::invalid(
+                                COLOR_INFO,
+                                "images arrive but no camera_info: ajar needs the intrinsics",
+                            ));
+                        }
+                        None => {}
+                    }
                 }
             }
             if Instant::now() > deadline {
