@@ -260,7 +260,7 @@ fn a_dry_run_perceives_and_plans_and_sends_no_motion() {
 }
 
 #[test]
-fn a_driver_that_dies_during_the_attempt_ends_the_run_with_a_failure_code_and_the_reason() {
+fn a_driver_that_dies_during_the_attempt_ends_the_run_with_the_robot_fault_code() {
     let _one = serial();
     let dir = temp("dies");
     let report = dir.join("driver.json");
@@ -286,14 +286,9 @@ fn a_driver_that_dies_during_the_attempt_ends_the_run_with_a_failure_code_and_th
     let (code, stdout, stderr) =
         ajar_code(&["run", "--domain", "65", "--out", run.to_str().unwrap()]);
     let _ = finish(driver);
-    // A failed attempt, not success: 4 when the fault surfaced as the robot's, 3 when the
-    // stage under way reported it (navigation wraps the driver's errors as its own: a driver
-    // error is not yet a type of its own).
-    assert!(
-        matches!(code, Some(3) | Some(4)),
-        "{code:?}: {stdout}\n{stderr}"
-    );
-    assert!(stdout.starts_with("failed at"), "{stdout}");
+    // A robot fault, whatever stage was under way (the navigation's drive, most likely).
+    assert_eq!(code, Some(4), "{stdout}\n{stderr}");
+    assert!(stdout.starts_with("failed at Robot"), "{stdout}");
     let attempt = json(&run.join("attempt.json"));
     let reason = attempt["outcome"]["failed"]["reason"]
         .as_str()

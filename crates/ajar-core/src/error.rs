@@ -33,6 +33,11 @@ pub enum Error {
         /// Why it cannot be done.
         why: String,
     },
+    /// The robot or its driver failed while being driven (a goal refused or aborted, a topic
+    /// gone quiet, an interruption); the robot was told to stop. Not the task's fault: a stage
+    /// that meets it reports the robot, not itself.
+    #[error("{0}")]
+    Robot(Box<Error>),
 }
 
 impl Error {
@@ -52,6 +57,19 @@ impl Error {
         }
     }
 
+    /// Marks `self` as the robot's or driver's fault ([`Error::Robot`]).
+    pub fn of_robot(self) -> Self {
+        match self {
+            robot @ Error::Robot(_) => robot,
+            other => Error::Robot(Box::new(other)),
+        }
+    }
+
+    /// Whether this is the robot's or driver's fault.
+    pub fn is_robot(&self) -> bool {
+        matches!(self, Error::Robot(_))
+    }
+
     /// Prefixes the input name with `context` (e.g. a file name around a field name).
     pub fn within(self, context: &str) -> Self {
         match self {
@@ -63,6 +81,7 @@ impl Error {
                 what: format!("{context}: {what}"),
                 why,
             },
+            Error::Robot(inner) => Error::Robot(Box::new(inner.within(context))),
             other => other,
         }
     }

@@ -400,7 +400,7 @@ impl RosRobot {
     /// Stops the robot, then returns `error`.
     fn fail<T>(&mut self, error: Error) -> Result<T> {
         let _ = self.call_stop();
-        Err(error)
+        Err(error.of_robot())
     }
 
     fn check_interrupt(&mut self) -> Result<()> {

@@ -10,7 +10,7 @@ use std::time::Duration;
 
 use nalgebra::Point3;
 
-use ajar_core::{Articulation, BasePose, RgbdFrame};
+use ajar_core::{Articulation, BasePose, Error, RgbdFrame};
 use ajar_planning::{plan, Plan, PlanSettings, WaypointResult};
 use ajar_robot::{Configuration, DriverJoint, JointGoal, MoveOutcome, Robot};
 
@@ -27,6 +27,12 @@ type StageResult<T> = std::result::Result<T, StageFailure>;
 
 fn fail<T>(stage: Stage, reason: impl Into<String>) -> StageResult<T> {
     Err(StageFailure::new(stage, reason))
+}
+
+/// A failure of `stage` for `reason`, the error `e` had; the robot's when the robot or its
+/// driver failed (a lost driver mid-drive is not a navigation failure).
+fn fail_by<T>(e: &Error, stage: Stage, reason: impl Into<String>) -> StageResult<T> {
+    fail(if e.is_robot() { Stage::Robot } else { stage }, reason)
 }
 
 /// The first reason a waypoint of `plan` was not reached (empty when none says).
@@ -130,7 +136,7 @@ impl<R: Robot> Skill<'_, R> {
             &self.settings.injected,
         ) {
             Ok(x) => x,
-            Err(e) => return fail(Stage::Perception, e.to_string()),
+            Err(e) => return fail_by(&e, Stage::Perception, e.to_string()),
         };
         self.attempt
             .frames
@@ -166,7 +172,7 @@ impl<R: Robot> Skill<'_, R> {
             JointGoal::to(DriverJoint::Gripper, self.settings.gripper_open),
         ])?;
         if let Err(e) = navigate(self.robot, stance, &self.settings.navigation) {
-            return fail(Stage::Navigation, e.to_string());
+            return fail_by(&e, Stage::Navigation, e.to_string());
         }
         Ok(())
     }
@@ -209,7 +215,7 @@ impl<R: Robot> Skill<'_, R> {
                 break (seen, plan_here);
             }
             if let Err(e) = navigate(self.robot, &first, &settings.navigation) {
-                return fail(Stage::Navigation, format!("to the pre-grasp pose: {e}"));
+                return fail_by(&e, Stage::Navigation, format!("to the pre-grasp pose: {e}"));
             }
             expected = seen.transformed(&first.world_from_base().inverse(), "base_link");
         };
@@ -234,7 +240,7 @@ impl<R: Robot> Skill<'_, R> {
             &self.settings.injected,
         ) {
             Ok(x) => (x.target, x.frame),
-            Err(e) => return fail(Stage::Perception, format!("after navigating: {e}")),
+            Err(e) => return fail_by(&e, Stage::Perception, format!("after navigating: {e}")),
         };
         if first_look {
             self.attempt.frames.push(("after navigation".into(), frame));
@@ -290,7 +296,7 @@ impl<R: Robot> Skill<'_, R> {
             &relative(&start, &w0.q.base()),
             &settings.navigation,
         ) {
-            return fail(Stage::Navigation, format!("to the pre-grasp pose: {e}"));
+            return fail_by(&e, Stage::Navigation, format!("to the pre-grasp pose: {e}"));
         }
         let q0 = w0.q.configuration();
         self.move_settled(&arm_goals(model, &q0))?;
@@ -344,7 +350,7 @@ impl<R: Robot> Skill<'_, R> {
                     self.attempt.contact_extension_m = Some(report.extended_m);
                     self.attempt.contact_turn_rad = Some(report.turned_rad);
                 }
-                Err(e) => return fail(Stage::Contact, e.to_string()),
+                Err(e) => return fail_by(&e, Stage::Contact, e.to_string()),
             }
         } else {
             match pre.motion {
@@ -503,7 +509,7 @@ impl<R: Robot> Skill<'_, R> {
             let straight = (step.y * cos - step.x * sin).abs() <= 0.01;
             if !straight {
                 if let Err(e) = navigate(self.robot, &step, &settings.navigation) {
-                    return fail(Stage::Pull, format!("base motion to waypoint {k}: {e}"));
+                    return fail_by(&e, Stage::Pull, format!("base motion to waypoint {k}: {e}"));
                 }
             }
             let n = increments(&step, &q_from, &q_to, settings.pull_increment_m);
