@@ -85,15 +85,8 @@ struct SimDriverOutput {
 /// The text of `--urdf`: a regular file of at most [`MAX_URDF_BYTES`].
 fn read_urdf(path: &std::path::Path) -> Result<String> {
     let what = || format!("--urdf {}", path.display());
-    let meta = std::fs::metadata(path).with_context(what)?;
-    if !meta.is_file() || meta.len() > MAX_URDF_BYTES {
-        anyhow::bail!(
-            "{}: not a regular file of at most {} MB",
-            what(),
-            MAX_URDF_BYTES >> 20
-        );
-    }
-    std::fs::read_to_string(path).with_context(what)
+    let bytes = ajar_core::read_bounded(path, MAX_URDF_BYTES).with_context(what)?;
+    String::from_utf8(bytes).with_context(|| format!("{}: not UTF-8 text", what()))
 }
 
 /// Serves the simulated Stretch of the demo's episode `seed` as stretch_driver.

@@ -34,8 +34,19 @@ fn sim_driver(seed: u64, domain: u16, report: &Path) -> Child {
     sim_driver_with(seed, domain, report, &[])
 }
 
-/// `ajar sim-driver` for episode `seed` with `extra` arguments (`--mode`, `--urdf`).
+/// `ajar sim-driver` for episode `seed` on `domain`, reporting to `report`, with `extra`
+/// arguments (`--mode`, `--urdf`) and an idle exit after 4 s.
 fn sim_driver_with(seed: u64, domain: u16, report: &Path, extra: &[&str]) -> Child {
+    spawn_sim_driver(
+        seed,
+        domain,
+        report,
+        &[&["--idle-exit", "4", "--max-seconds", "600"], extra].concat(),
+    )
+}
+
+/// `ajar sim-driver` for episode `seed` on `domain`, reporting to `report`, with `args`.
+fn spawn_sim_driver(seed: u64, domain: u16, report: &Path, args: &[&str]) -> Child {
     Command::new(env!("CARGO_BIN_EXE_ajar"))
         .args([
             "sim-driver",
@@ -43,14 +54,10 @@ fn sim_driver_with(seed: u64, domain: u16, report: &Path, extra: &[&str]) -> Chi
             &seed.to_string(),
             "--domain",
             &domain.to_string(),
-            "--idle-exit",
-            "4",
-            "--max-seconds",
-            "600",
             "--report",
             report.to_str().unwrap(),
         ])
-        .args(extra)
+        .args(args)
         .stdout(Stdio::null())
         .stderr(Stdio::piped())
         .spawn()
@@ -266,21 +273,7 @@ fn a_driver_that_dies_during_the_attempt_ends_the_run_with_the_robot_fault_code(
     let report = dir.join("driver.json");
     // The driver serves for 8 s in all: the run connects, perceives and starts to drive, then
     // joint states stop.
-    let driver = Command::new(env!("CARGO_BIN_EXE_ajar"))
-        .args([
-            "sim-driver",
-            "--seed",
-            "5",
-            "--domain",
-            "65",
-            "--max-seconds",
-            "8",
-        ])
-        .args(["--report", report.to_str().unwrap()])
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("ajar sim-driver starts");
+    let driver = spawn_sim_driver(5, 65, &report, &["--max-seconds", "8"]);
     let run = dir.join("run");
     let started = std::time::Instant::now();
     let (code, stdout, stderr) =

@@ -97,6 +97,8 @@ pub struct JointCompliance {
     slope: f64,
     /// The offset added to the plan now (rad or m).
     offset: f64,
+    /// The largest offset so far (rad or m, its size).
+    max_offset: f64,
     settings: GiveSettings,
 }
 
@@ -150,6 +152,7 @@ impl JointCompliance {
             free_pct,
             slope,
             offset: probe,
+            max_offset: probe.abs(),
             settings: *settings,
         };
         // Before pulling, give way to what the grasp itself loaded the joint with (a handle
@@ -166,19 +169,9 @@ impl JointCompliance {
         Ok(Some(compliance))
     }
 
-    /// The joint that gives.
-    pub fn joint(&self) -> DriverJoint {
-        self.joint
-    }
-
     /// The offset to add to the plan's value of the joint now (rad or m).
     pub fn offset(&self) -> f64 {
         self.offset
-    }
-
-    /// The load's measured answer to the joint's motion (percent per rad or m).
-    pub fn slope(&self) -> f64 {
-        self.slope
     }
 
     /// Takes the load read after an increment and returns the new offset: a step that would
@@ -189,25 +182,9 @@ impl JointCompliance {
         if error.is_finite() && error.abs() > s.deadband_pct {
             let step = (-s.gain * error / self.slope).clamp(-s.max_step, s.max_step);
             self.offset = (self.offset + step).clamp(-s.max_offset, s.max_offset);
+            self.max_offset = self.max_offset.max(self.offset.abs());
         }
         self.offset
-    }
-}
-
-/// The loads of the joints that give, read in free air (before the hand touches anything):
-/// what they carry holding nothing (a wrist its cable's drag, a servo its offset).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct FreeLoads {
-    /// The wrist yaw's load (percent).
-    pub wrist_yaw_pct: f64,
-}
-
-impl FreeLoads {
-    /// Reads them from the joint states now.
-    pub fn read(robot: &mut impl Robot) -> Result<Self> {
-        Ok(Self {
-            wrist_yaw_pct: load_pct(robot, DriverJoint::WristYaw)?,
-        })
     }
 }
 
@@ -222,54 +199,45 @@ pub struct GiveRecord {
     pub max_offset: f64,
 }
 
-/// The joints that give during a pull (those whose load answered the probe).
+/// The joints that give during a pull: the wrist yaw, when its load answered the probe. (The
+/// lift was tried too, against the climb of a retracting arm on a tilted mast: on paper31 it
+/// changed nothing, so only the wrist gives.)
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct PullCompliance {
-    joints: Vec<JointCompliance>,
-    records: Vec<GiveRecord>,
+    wrist_yaw: Option<JointCompliance>,
 }
 
 impl PullCompliance {
-    /// Probes the grip with the wrist yaw (see [`JointCompliance::calibrate`]); none when
-    /// `settings` say off.
+    /// Probes the grip with the wrist yaw (see [`JointCompliance::calibrate`]), whose load in
+    /// free air before touching was `free_wrist_load_pct`; none when `settings` say off.
     pub fn calibrate(
         robot: &mut impl Robot,
         model: &StretchModel,
-        free: &FreeLoads,
+        free_wrist_load_pct: f64,
         settings: &ComplianceSettings,
         timeout: std::time::Duration,
         settle: &SettleSettings,
     ) -> Result<Self> {
-        let mut out = Self::default();
         if !settings.enabled {
-            return Ok(out);
+            return Ok(Self::default());
         }
-        // The lift was tried too (against the climb of a retracting arm on a tilted mast): on
-        // paper31 it changed nothing, so only the wrist gives.
-        let joint = DriverJoint::WristYaw;
-        if let Some(c) = JointCompliance::calibrate(
-            robot,
-            model,
-            joint,
-            free.wrist_yaw_pct,
-            &settings.wrist_yaw,
-            timeout,
-            settle,
-        )? {
-            out.records.push(GiveRecord {
-                joint: joint.name().to_string(),
-                slope: c.slope(),
-                max_offset: c.offset().abs(),
-            });
-            out.joints.push(c);
-        }
-        Ok(out)
+        Ok(Self {
+            wrist_yaw: JointCompliance::calibrate(
+                robot,
+                model,
+                DriverJoint::WristYaw,
+                free_wrist_load_pct,
+                &settings.wrist_yaw,
+                timeout,
+                settle,
+            )?,
+        })
     }
 
-    /// `q` (the plan's) with every offset added, inside the joints' limits.
+    /// `q` (the plan's) with the offset added, inside the joint's limits.
     pub fn apply(&self, q: &Configuration, model: &StretchModel) -> Configuration {
         let mut q = *q;
-        for c in &self.joints {
+        if let Some(c) = &self.wrist_yaw {
             let limits = model.joint(c.joint).limits;
             q.set(
                 c.joint,
@@ -279,28 +247,33 @@ impl PullCompliance {
         q
     }
 
-    /// `q` (measured) with every offset taken away: where the plan has it.
+    /// `q` (measured) with the offset taken away: where the plan has it.
     pub fn remove(&self, q: &Configuration) -> Configuration {
         let mut q = *q;
-        for c in &self.joints {
+        if let Some(c) = &self.wrist_yaw {
             q.set(c.joint, q.get(c.joint) - c.offset());
         }
         q
     }
 
-    /// Reads the loads after an increment and updates every offset.
+    /// Reads the load after an increment and updates the offset.
     pub fn update(&mut self, robot: &mut impl Robot) -> Result<()> {
-        let state = robot.joint_state()?;
-        for (c, record) in self.joints.iter_mut().zip(&mut self.records) {
-            let load = state.effort_of(c.joint.name()).unwrap_or(0.0);
-            record.max_offset = record.max_offset.max(c.update(load).abs());
+        if let Some(c) = self.wrist_yaw.as_mut() {
+            c.update(load_pct(robot, c.joint)?);
         }
         Ok(())
     }
 
     /// What each joint did so far.
-    pub fn records(&self) -> &[GiveRecord] {
-        &self.records
+    pub fn records(&self) -> Vec<GiveRecord> {
+        self.wrist_yaw
+            .iter()
+            .map(|c| GiveRecord {
+                joint: c.joint.name().to_string(),
+                slope: c.slope,
+                max_offset: c.max_offset,
+            })
+            .collect()
     }
 }
 
@@ -314,6 +287,7 @@ mod tests {
             free_pct: 5.0,
             slope,
             offset: 0.0,
+            max_offset: 0.0,
             settings: ComplianceSettings::default().wrist_yaw,
         }
     }

@@ -26,8 +26,7 @@ mod skill;
 mod timing;
 
 pub use comply::{
-    load_pct, ComplianceSettings, FreeLoads, GiveRecord, GiveSettings, JointCompliance,
-    PullCompliance,
+    load_pct, ComplianceSettings, GiveRecord, GiveSettings, JointCompliance, PullCompliance,
 };
 pub use contact::{correct_by_touch, CorrectionReport, CorrectionSettings, TouchMotion};
 pub use inject::{InjectedError, MIN_RADIUS_M};

@@ -257,7 +257,7 @@ fn touch_finds_the_panel_and_grasp_fails_in_its_own_stage_beside_the_handle() {
         gap_turn_rad: settings.approach_gap_m / 0.5,
         arm_short_m: q.arm,
         arm_upper_m: model.joint(DriverJoint::Arm).limits.upper,
-        free_loads: Default::default(),
+        free_wrist_load_pct: 0.0,
     };
     let (mut detect, mut scene) = (nothing_seen, no_obstacles);
     let mut skill = Skill::new(&mut robot, &model, &mut detect, &mut scene, &settings);

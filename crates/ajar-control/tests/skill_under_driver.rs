@@ -6,8 +6,8 @@ use std::time::Duration;
 
 use ajar_control::{
     correct_by_touch, head_at, load_pct, navigate, rotate_base_arrived, settle,
-    translate_base_arrived, ComplianceSettings, CorrectionSettings, FreeLoads, NavigationSettings,
-    PreGrasp, PullCompliance, SettleSettings, Skill, SkillSettings, Stage, TouchMotion,
+    translate_base_arrived, ComplianceSettings, CorrectionSettings, NavigationSettings, PreGrasp,
+    PullCompliance, SettleSettings, Skill, SkillSettings, Stage, TouchMotion,
 };
 use ajar_core::{BasePose, HandleOrientation, Primitive, RgbdFrame};
 use ajar_perception::Detection;
@@ -135,9 +135,18 @@ fn a_frame_after_a_head_look_is_taken_with_the_head_where_it_was_sent() {
     assert!(again.at_rest && again.waited_s <= 0.11, "{again:?}");
 }
 
-/// The gripper open around the handle of a floor drawer in a generated kitchen.
-fn around_a_handle() -> (SimRobot, Configuration) {
-    for seed in 3..60 {
+/// The first generated kitchen (seeds `seeds`) with a floor front of `kind` whose handle runs
+/// `orientation`, the open gripper (rolled by `wrist_roll`) placed at the handle moved `off_m`
+/// along the panel, where `accept` takes the robot there.
+fn at_a_floor_handle(
+    kind: FrontKind,
+    orientation: HandleOrientation,
+    wrist_roll: f64,
+    off_m: f64,
+    seeds: std::ops::Range<u64>,
+    accept: impl Fn(&mut SimRobot) -> bool,
+) -> Option<(SimRobot, Configuration)> {
+    for seed in seeds {
         let scene = generate(
             seed,
             &GenerateParams {
@@ -147,9 +156,9 @@ fn around_a_handle() -> (SimRobot, Configuration) {
         );
         let truths = front_truths(&scene, &[]);
         let Some((index, _)) = scene.fronts().enumerate().find(|(i, (u, f))| {
-            f.kind == FrontKind::Drawer
+            f.kind == kind
                 && u.elevation == 0.0
-                && truths[*i].handle_orientation == Some(HandleOrientation::Horizontal)
+                && truths[*i].handle_orientation == Some(orientation)
         }) else {
             continue;
         };
@@ -158,18 +167,36 @@ fn around_a_handle() -> (SimRobot, Configuration) {
         let joints = Configuration {
             arm: 0.25,
             gripper: 0.2,
-            wrist_roll: std::f64::consts::FRAC_PI_2,
+            wrist_roll,
             ..Default::default()
         };
-        let (base, q) = reaching_pose(&model, &joints, &truth.handle_room, &truth.normal_room, 0.0);
+        let side = nalgebra::Vector3::z().cross(&truth.normal_room).normalize();
+        let aim = truth.handle_room + side * off_m;
+        let (base, q) = reaching_pose(&model, &joints, &aim, &truth.normal_room, 0.0);
         if ajar_sim::base_fits(&scene, &base).is_err()
             || !model.joint(DriverJoint::Lift).limits.contains(q.lift)
         {
             continue;
         }
-        return (robot_at(scene, base, q, seed), q);
+        let mut robot = robot_at(scene, base, q, seed);
+        if accept(&mut robot) {
+            return Some((robot, q));
+        }
     }
-    panic!("no kitchen with a reachable drawer handle");
+    None
+}
+
+/// The gripper open around the handle of a floor drawer in a generated kitchen.
+fn around_a_handle() -> (SimRobot, Configuration) {
+    at_a_floor_handle(
+        FrontKind::Drawer,
+        HandleOrientation::Horizontal,
+        std::f64::consts::FRAC_PI_2,
+        0.0,
+        3..60,
+        |_| true,
+    )
+    .expect("no kitchen with a reachable drawer handle")
 }
 
 fn pre_grasp_at(q: Configuration, model: &StretchModel) -> PreGrasp {
@@ -181,7 +208,7 @@ fn pre_grasp_at(q: Configuration, model: &StretchModel) -> PreGrasp {
         gap_turn_rad: 0.06,
         arm_short_m: q.arm,
         arm_upper_m: model.joint(DriverJoint::Arm).limits.upper,
-        free_loads: Default::default(),
+        free_wrist_load_pct: 0.0,
     }
 }
 
@@ -327,49 +354,25 @@ fn fingers_stalled_on_a_panel_read_a_load_and_the_grasp_is_not_fooled_by_it() {
 /// The fingers closed on a floor door's vertical handle caught `off_m` from their middle
 /// (across the fingers), under the driver model.
 fn holding_a_door_handle_off_centre(off_m: f64) -> SimRobot {
-    for seed in 3..80 {
-        let scene = generate(
-            seed,
-            &GenerateParams {
-                environment: Some(Environment::Kitchen),
-                ..Default::default()
-            },
-        );
-        let truths = front_truths(&scene, &[]);
-        let Some((index, _)) = scene.fronts().enumerate().find(|(i, (u, f))| {
-            f.kind == FrontKind::Door
-                && u.elevation == 0.0
-                && truths[*i].handle_orientation == Some(HandleOrientation::Vertical)
-        }) else {
-            continue;
-        };
-        let truth = &truths[index];
-        let model = StretchModel::builtin();
-        let joints = Configuration {
-            arm: 0.25,
-            gripper: 0.2,
-            ..Default::default()
-        };
-        let side = nalgebra::Vector3::z().cross(&truth.normal_room).normalize();
-        let aim = truth.handle_room + side * off_m;
-        let (base, q) = reaching_pose(&model, &joints, &aim, &truth.normal_room, 0.0);
-        if ajar_sim::base_fits(&scene, &base).is_err()
-            || !model.joint(DriverJoint::Lift).limits.contains(q.lift)
-        {
-            continue;
-        }
-        let mut robot = robot_at(scene, base, q, seed);
+    let close_on_it = |robot: &mut SimRobot| {
         robot
             .move_joints(
                 &[JointGoal::to(DriverJoint::Gripper, -0.25)],
                 Duration::from_secs(20),
             )
             .unwrap();
-        if robot.physics.grasp.is_some() {
-            return robot;
-        }
-    }
-    panic!("no kitchen with a door handle to catch");
+        robot.physics.grasp.is_some()
+    };
+    at_a_floor_handle(
+        FrontKind::Door,
+        HandleOrientation::Vertical,
+        0.0,
+        off_m,
+        3..80,
+        close_on_it,
+    )
+    .expect("no kitchen with a door handle to catch")
+    .0
 }
 
 #[test]
@@ -385,7 +388,7 @@ fn a_handle_caught_off_the_fingers_middle_loads_the_wrist_and_the_compliance_rel
     let compliance = PullCompliance::calibrate(
         &mut robot,
         &model,
-        &FreeLoads::default(),
+        0.0,
         &settings,
         Duration::from_secs(10),
         &SettleSettings::default(),
@@ -414,7 +417,7 @@ fn a_handle_caught_off_the_fingers_middle_loads_the_wrist_and_the_compliance_rel
     let none = PullCompliance::calibrate(
         &mut robot,
         &model,
-        &FreeLoads::default(),
+        0.0,
         &off,
         Duration::from_secs(10),
         &SettleSettings::default(),

@@ -17,6 +17,7 @@ mod articulation;
 mod camera;
 mod coco;
 mod error;
+mod files;
 mod geometry;
 mod joint_state;
 mod mask;
@@ -32,6 +33,7 @@ pub use coco::{
     FRONT_OF_UNKNOWN_TYPE_NAME, NOT_A_FRONT, NOT_A_FRONT_NAME, READABLE_VERSIONS,
 };
 pub use error::{ensure_finite, Error, Result};
+pub use files::read_bounded;
 pub use geometry::{distance_to_point, Primitive, Shape};
 pub use joint_state::JointState;
 pub use mask::{decode_rle, encode_rle, CocoRle, RleCounts};

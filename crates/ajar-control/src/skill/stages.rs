@@ -16,7 +16,7 @@ use ajar_robot::{Configuration, DriverJoint, JointGoal, MoveOutcome, Robot};
 
 use super::motion::{arm_goals, holding, increments, lerp, relative, scene_in};
 use super::{Skill, Stage, StageFailure};
-use crate::comply::{FreeLoads, PullCompliance};
+use crate::comply::{load_pct, PullCompliance};
 use crate::contact::{correct_by_touch, TouchMotion};
 use crate::look::{head_at, perceive, Sighting};
 use crate::navigate::navigate;
@@ -81,8 +81,9 @@ pub struct PreGrasp {
     pub arm_short_m: f64,
     /// The arm's upper limit (m).
     pub arm_upper_m: f64,
-    /// The loads here, in free air before touching: what the pull's compliance aims back at.
-    pub free_loads: FreeLoads,
+    /// The wrist yaw's load here, in free air before touching (percent): what the pull's
+    /// compliance aims back at.
+    pub free_wrist_load_pct: f64,
 }
 
 impl<R: Robot> Skill<'_, R> {
@@ -322,9 +323,9 @@ impl<R: Robot> Skill<'_, R> {
             .guarded(settings.correction.contact_effort_pct)])?;
         let frame = self.settled_frame()?;
         self.attempt.frames.push(("pre-grasp".into(), frame));
-        let free_loads = FreeLoads::read(self.robot)?;
+        let free_wrist_load_pct = load_pct(self.robot, DriverJoint::WristYaw)?;
         Ok(PreGrasp {
-            free_loads,
+            free_wrist_load_pct,
             base: w0.q.base(),
             q: q0,
             motion,
@@ -473,7 +474,7 @@ impl<R: Robot> Skill<'_, R> {
     /// together in small increments, so the hand stays near the planned path instead of
     /// swinging out while one joint moves after the other. The handle must stay held and the
     /// front must follow. The wrist gives way to the load across the grip
-    /// ([`PullCompliance`]), measured against the pre-grasp's free loads.
+    /// ([`PullCompliance`]), measured against the pre-grasp's free load.
     pub fn pull(&mut self, waypoints: &[WaypointResult], pre: &PreGrasp) -> StageResult<()> {
         let (settings, model, timeout) = (self.settings, self.model, self.timeout());
         let arm_upper = model.joint(DriverJoint::Arm).limits.upper;
@@ -481,12 +482,12 @@ impl<R: Robot> Skill<'_, R> {
         let mut compliance = PullCompliance::calibrate(
             self.robot,
             model,
-            &pre.free_loads,
+            pre.free_wrist_load_pct,
             &settings.compliance,
             timeout,
             &settings.settle,
         )?;
-        self.attempt.compliance = compliance.records().to_vec();
+        self.attempt.compliance = compliance.records();
         let state = self.robot.joint_state()?;
         // Where the plan has the joints now (without the probes' offsets).
         let mut q_from =
@@ -545,7 +546,7 @@ impl<R: Robot> Skill<'_, R> {
                     break;
                 }
                 compliance.update(self.robot)?;
-                self.attempt.compliance = compliance.records().to_vec();
+                self.attempt.compliance = compliance.records();
             }
             current = w.q.base();
             q_from = q_to;

@@ -52,36 +52,10 @@ pub(super) fn outer(b: &Aabb, n: &Vector3<f64>) -> f64 {
 /// The largest mesh file read (bytes): a detailed scanned cabinet is tens of MB.
 const MAX_MESH_BYTES: u64 = 256 << 20;
 
-/// A regular file's bytes, refusing anything else (a device such as `/dev/zero`, a pipe) and
-/// anything longer than `limit` before reading it.
-fn read_bounded(path: &Path, limit: u64) -> std::io::Result<Vec<u8>> {
-    use std::io::Read;
-    let file = std::fs::File::open(path)?;
-    let meta = file.metadata()?;
-    if !meta.is_file() {
-        return Err(std::io::Error::other("not a regular file"));
-    }
-    if meta.len() > limit {
-        return Err(std::io::Error::other(format!(
-            "{} bytes, over the limit of {limit}",
-            meta.len()
-        )));
-    }
-    let mut bytes = Vec::with_capacity(meta.len() as usize);
-    // Bounded again while reading: a file may grow under us.
-    file.take(limit + 1).read_to_end(&mut bytes)?;
-    if bytes.len() as u64 > limit {
-        return Err(std::io::Error::other(format!(
-            "over the limit of {limit} bytes"
-        )));
-    }
-    Ok(bytes)
-}
-
 /// Bounding box of a mesh file's vertices (OBJ `v` lines, ASCII or binary STL).
 fn mesh_bounds(path: &Path, scale: Vector3<f64>) -> Result<Aabb> {
     let name = path.display().to_string();
-    let bytes = read_bounded(path, MAX_MESH_BYTES)
+    let bytes = ajar_core::read_bounded(path, MAX_MESH_BYTES)
         .map_err(|e| Error::invalid(&name, format!("cannot read the mesh: {e}")))?;
     let mut bounds = Aabb::empty();
     let extension = path
@@ -230,9 +204,9 @@ mod tests {
         std::fs::create_dir_all(&dir).unwrap();
         let big = dir.join("big.obj");
         std::fs::write(&big, vec![b' '; 2048]).unwrap();
-        let err = read_bounded(&big, 1024).unwrap_err();
+        let err = ajar_core::read_bounded(&big, 1024).unwrap_err();
         assert!(err.to_string().contains("over the limit"), "{err}");
-        assert_eq!(read_bounded(&big, 4096).unwrap().len(), 2048);
+        assert_eq!(ajar_core::read_bounded(&big, 4096).unwrap().len(), 2048);
         let _ = std::fs::remove_dir_all(dir);
     }
 }

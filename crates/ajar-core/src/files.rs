@@ -1,0 +1,49 @@
+//! Reading files whose size the caller bounds: a path from a user (a URDF's mesh, a `--urdf`
+//! flag) may name a device such as `/dev/zero`, a pipe, or a file too large to hold.
+
+use std::path::Path;
+
+/// A regular file's bytes, refusing anything else (a device, a pipe) and anything longer than
+/// `limit` before reading it.
+pub fn read_bounded(path: &Path, limit: u64) -> std::io::Result<Vec<u8>> {
+    use std::io::Read;
+    let file = std::fs::File::open(path)?;
+    let meta = file.metadata()?;
+    if !meta.is_file() {
+        return Err(std::io::Error::other("not a regular file"));
+    }
+    if meta.len() > limit {
+        return Err(std::io::Error::other(format!(
+            "{} bytes, over the limit of {limit}",
+            meta.len()
+        )));
+    }
+    let mut bytes = Vec::with_capacity(meta.len() as usize);
+    // Bounded again while reading: a file may grow under us.
+    file.take(limit + 1).read_to_end(&mut bytes)?;
+    if bytes.len() as u64 > limit {
+        return Err(std::io::Error::other(format!(
+            "over the limit of {limit} bytes"
+        )));
+    }
+    Ok(bytes)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_device_or_a_file_past_the_limit_is_refused_before_reading() {
+        let err = read_bounded(Path::new("/dev/zero"), 1024).unwrap_err();
+        assert!(err.to_string().contains("not a regular file"), "{err}");
+        let dir = std::env::temp_dir().join(format!("ajar-bounded-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let big = dir.join("big.obj");
+        std::fs::write(&big, vec![b' '; 2048]).unwrap();
+        let err = read_bounded(&big, 1024).unwrap_err();
+        assert!(err.to_string().contains("over the limit"), "{err}");
+        assert_eq!(read_bounded(&big, 4096).unwrap().len(), 2048);
+        let _ = std::fs::remove_dir_all(dir);
+    }
+}
