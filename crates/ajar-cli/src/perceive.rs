@@ -89,8 +89,7 @@ pub(crate) fn run(args: PerceiveArgs) -> Result<String> {
     let k = read_intrinsics(&args.intrinsics, w, h)?;
     let (dets, source) = match &args.detections {
         Some(path) => {
-            let text = std::fs::read_to_string(path)
-                .with_context(|| format!("reading {}", path.display()))?;
+            let text = ajar_core::read_text(path, ajar_core::MAX_TEXT_BYTES)?;
             let source = path.display().to_string();
             (read_detections(&text, w, h, &source)?, source)
         }
@@ -167,8 +166,7 @@ fn read_images(rgb: &Path, depth: &Path) -> Result<(usize, usize, Vec<u8>, Vec<u
 
 /// The intrinsics file, checked against the images' size `w` x `h`.
 fn read_intrinsics(intrinsics: &Path, w: usize, h: usize) -> Result<CameraIntrinsics> {
-    let text = std::fs::read_to_string(intrinsics)
-        .with_context(|| format!("reading {}", intrinsics.display()))?;
+    let text = ajar_core::read_text(intrinsics, ajar_core::MAX_TEXT_BYTES)?;
     let k: CameraIntrinsics =
         serde_json::from_str(&text).with_context(|| format!("{}", intrinsics.display()))?;
     k.validate(&intrinsics.display().to_string())?;
@@ -186,8 +184,7 @@ fn read_intrinsics(intrinsics: &Path, w: usize, h: usize) -> Result<CameraIntrin
 /// The camera's pose in base_link at the head angles of the joint state file `path`.
 fn base_from_camera(path: &Path) -> Result<nalgebra::Isometry3<f64>> {
     let model = StretchModel::builtin();
-    let text =
-        std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+    let text = ajar_core::read_text(path, ajar_core::MAX_TEXT_BYTES)?;
     let state: JointState =
         serde_json::from_str(&text).with_context(|| format!("{}", path.display()))?;
     let q = model.configuration_from_joint_state(&state, &path.display().to_string())?;

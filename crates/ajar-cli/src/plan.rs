@@ -37,8 +37,7 @@ pub(crate) struct PlanArgs {
 fn scene_primitives(path: &Path) -> Result<Vec<Primitive>> {
     if path.extension().is_some_and(|e| e == "json") {
         // A plain list of primitives is accepted too.
-        let text =
-            std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+        let text = ajar_core::read_text(path, ajar_core::MAX_TEXT_BYTES)?;
         if let Ok(list) = serde_json::from_str::<Vec<Primitive>>(&text) {
             let input = path.display().to_string();
             for p in &list {
@@ -67,8 +66,7 @@ pub(crate) fn run(args: PlanArgs) -> Result<String> {
     } = args;
     let (articulation, out) = (articulation.as_path(), out.as_path());
     let model = load_robot_model(urdf.as_deref())?;
-    let text = std::fs::read_to_string(articulation)
-        .with_context(|| format!("reading {}", articulation.display()))?;
+    let text = ajar_core::read_text(articulation, ajar_core::MAX_TEXT_BYTES)?;
     let art = ArticulationFile::from_json(&text, &articulation.display().to_string())?;
     let primitives = match scene.as_deref() {
         Some(path) => scene_primitives(path)?,

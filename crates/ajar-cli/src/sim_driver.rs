@@ -84,9 +84,7 @@ struct SimDriverOutput {
 
 /// The text of `--urdf`: a regular file of at most [`MAX_URDF_BYTES`].
 fn read_urdf(path: &std::path::Path) -> Result<String> {
-    let what = || format!("--urdf {}", path.display());
-    let bytes = ajar_core::read_bounded(path, MAX_URDF_BYTES).with_context(what)?;
-    String::from_utf8(bytes).with_context(|| format!("{}: not UTF-8 text", what()))
+    ajar_core::read_text(path, MAX_URDF_BYTES).with_context(|| "--urdf")
 }
 
 /// Serves the simulated Stretch of the demo's episode `seed` as stretch_driver.

@@ -10,9 +10,6 @@ use ajar_detector::{Start, TrainData, TrainSettings};
 
 use crate::common::progress_bar;
 
-/// The largest `--batch`.
-const MAX_BATCH: usize = 64;
-
 /// What `ajar train` was asked.
 #[derive(clap::Args)]
 pub(crate) struct TrainArgs {
@@ -87,16 +84,14 @@ pub(crate) fn run(args: TrainArgs) -> Result<String> {
         .collect::<Result<Vec<_>>>()?;
     let config = match &args.config {
         Some(path) => {
-            let text = std::fs::read_to_string(path)
-                .with_context(|| format!("reading {}", path.display()))?;
+            let text = ajar_core::read_text(path, ajar_core::MAX_TEXT_BYTES)?;
             DetectorConfig::parse(&text, &path.display().to_string())?
         }
         None => DetectorConfig::default(),
     };
     let mut settings = match &args.settings {
         Some(path) => {
-            let text = std::fs::read_to_string(path)
-                .with_context(|| format!("reading {}", path.display()))?;
+            let text = ajar_core::read_text(path, ajar_core::MAX_TEXT_BYTES)?;
             toml::from_str(&text).with_context(|| format!("{}", path.display()))?
         }
         None => TrainSettings::default(),
@@ -107,8 +102,9 @@ pub(crate) fn run(args: TrainArgs) -> Result<String> {
     if let Some(batch) = args.batch {
         // A batch is laid on one canvas in memory: past 64 images it asks for tens of GB.
         anyhow::ensure!(
-            (1..=MAX_BATCH).contains(&batch),
-            "--batch: {batch} is not a batch ajar trains with (1 to {MAX_BATCH})"
+            (1..=ajar_detector::MAX_BATCH).contains(&batch),
+            "--batch: {batch} is not a batch ajar trains with (1 to {})",
+            ajar_detector::MAX_BATCH
         );
         settings.batch = batch;
     }

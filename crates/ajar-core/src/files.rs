@@ -3,6 +3,31 @@
 
 use std::path::Path;
 
+use crate::{Error, Result};
+
+/// The most bytes a text input may have: a scene, a URDF, labels or detections, intrinsics, an
+/// articulation, settings. The largest real ones are a few MB (a scene at its 10,000-front cap
+/// is about 10 MB).
+pub const MAX_TEXT_BYTES: u64 = 64 << 20;
+/// The most bytes a dataset's annotation file may have (about 70,000 simulated views, or a
+/// COCO export of that order); parsed, it takes a few times this in memory.
+pub const MAX_ANNOTATION_BYTES: u64 = 512 << 20;
+
+/// A regular file's text, at most `limit` bytes ([`read_bounded`]); the error names the path
+/// and the fault (too long, not a file, not UTF-8).
+pub fn read_text(path: &Path, limit: u64) -> Result<String> {
+    let bytes = read_bounded(path, limit).map_err(|e| Error::io(path, e))?;
+    String::from_utf8(bytes).map_err(|e| {
+        Error::invalid(
+            path.display().to_string(),
+            format!(
+                "is not UTF-8 text (at byte {})",
+                e.utf8_error().valid_up_to()
+            ),
+        )
+    })
+}
+
 /// A regular file's bytes, refusing anything else (a device, a pipe) and anything longer than
 /// `limit` before reading it.
 pub fn read_bounded(path: &Path, limit: u64) -> std::io::Result<Vec<u8>> {
@@ -44,6 +69,11 @@ mod tests {
         let err = read_bounded(&big, 1024).unwrap_err();
         assert!(err.to_string().contains("over the limit"), "{err}");
         assert_eq!(read_bounded(&big, 4096).unwrap().len(), 2048);
+        let err = read_text(&big, 1024).unwrap_err().to_string();
+        assert!(
+            err.contains(&big.display().to_string()) && err.contains("limit"),
+            "{err}"
+        );
         let _ = std::fs::remove_dir_all(dir);
     }
 }

@@ -33,7 +33,7 @@ pub use coco::{
     FRONT_OF_UNKNOWN_TYPE_NAME, NOT_A_FRONT, NOT_A_FRONT_NAME, READABLE_VERSIONS,
 };
 pub use error::{ensure_finite, Error, Result};
-pub use files::read_bounded;
+pub use files::{read_bounded, read_text, MAX_ANNOTATION_BYTES, MAX_TEXT_BYTES};
 pub use geometry::{distance_to_point, Primitive, Shape};
 pub use joint_state::JointState;
 pub use mask::{decode_rle, encode_rle, CocoRle, RleCounts};

@@ -10,6 +10,16 @@ use serde::{Deserialize, Serialize};
 
 use ajar_core::{Error, Result};
 
+/// The widest layer a config may ask for (channels or features); the shipped models use at
+/// most 1,280.
+pub const MAX_WIDTH: usize = 4096;
+/// The most blocks in a stage, or convolutions in the mask head.
+pub const MAX_DEPTH: usize = 64;
+/// The most proposals, RoIs or detections per image.
+pub const MAX_ROIS: usize = 10_000;
+/// The most anchor ratios per location.
+pub const MAX_ANCHOR_RATIOS: usize = 16;
+
 /// The trunk under the feature pyramid.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -175,7 +185,8 @@ impl DetectorConfig {
         Self::parse_over(text, source, &base)
     }
 
-    /// Checks that the numbers make a network; `source` names the config in errors.
+    /// Checks that the numbers make a network of a size this machine can hold; `source` names
+    /// the config in errors.
     pub fn validate(&self, source: &str) -> Result<()> {
         let fault = |what: String| Err(Error::invalid(source, what));
         if !(64..=2048).contains(&self.input_long_side) {
@@ -192,6 +203,34 @@ impl DetectorConfig {
         }
         if self.blocks.contains(&0) {
             return fault("every stage needs at least one block".into());
+        }
+        // Upper bounds, checked before anything is built: a config asking for widths of 10^8
+        // would otherwise allocate hundreds of GB before a tensor shape is compared.
+        for (name, value, max) in [
+            (
+                "widths",
+                self.widths.iter().copied().max().unwrap_or(0),
+                MAX_WIDTH,
+            ),
+            ("fpn_channels", self.fpn_channels, MAX_WIDTH),
+            ("box_head_width", self.box_head_width, MAX_WIDTH),
+            ("mask_head_channels", self.mask_head_channels, MAX_WIDTH),
+            ("mask_head_convs", self.mask_head_convs, MAX_DEPTH),
+            (
+                "blocks",
+                self.blocks.iter().copied().max().unwrap_or(0),
+                MAX_DEPTH,
+            ),
+            ("test_proposals", self.test_proposals, MAX_ROIS),
+            ("train_proposals", self.train_proposals, MAX_ROIS),
+            ("rois_per_image", self.rois_per_image, MAX_ROIS),
+            ("mask_rois_per_image", self.mask_rois_per_image, MAX_ROIS),
+            ("max_detections", self.max_detections, MAX_ROIS),
+            ("anchor_ratios", self.anchor_ratios.len(), MAX_ANCHOR_RATIOS),
+        ] {
+            if value > max {
+                return fault(format!("{name}: {value} is more than the {max} allowed"));
+            }
         }
         if !(2..=3).contains(&self.fpn_lowest_level) {
             return fault(format!(

@@ -14,7 +14,7 @@ use ajar_image::{read_image_rgb8, read_png_gray16};
 /// Reads `dir/annotations.json`.
 pub fn read_dataset(dir: &Path) -> Result<CocoDataset> {
     let path = dir.join("annotations.json");
-    let text = std::fs::read_to_string(&path).map_err(|e| Error::io(&path, e))?;
+    let text = ajar_core::read_text(&path, ajar_core::MAX_ANNOTATION_BYTES)?;
     serde_json::from_str(&text)
         .map_err(|e| Error::invalid(path.display().to_string(), e.to_string()))
 }

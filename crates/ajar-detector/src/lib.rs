@@ -37,7 +37,7 @@ mod train;
 mod weights;
 
 pub use coco_import::{import_coco, write_dataset, CategoryMap, ImportSummary};
-pub use config::{Backbone, DetectorConfig};
+pub use config::{Backbone, DetectorConfig, MAX_ANCHOR_RATIOS, MAX_DEPTH, MAX_ROIS, MAX_WIDTH};
 pub use dataset::{check_dataset, read_dataset};
 pub use detections::{accept, detect_raw_frame, kind_of, orientation_of};
 pub use loss_plot::plot_losses;
@@ -45,7 +45,9 @@ pub use mobilenet::{MobileNetV2, MobileNetV2Classifier};
 pub use model::{Detector, RawDetection};
 pub use network::Network;
 pub use roi::roi_align_levels;
-pub use train::{dataset_samples, train, Start, StepLog, TrainData, TrainLog, TrainSettings};
+pub use train::{
+    dataset_samples, train, Start, StepLog, TrainData, TrainLog, TrainSettings, MAX_BATCH,
+};
 pub use weights::{
     load as load_weights, load_bytes as load_weights_bytes, load_mobilenet_v2,
     read_header as read_weights_header, save as save_weights, set_accept_score,

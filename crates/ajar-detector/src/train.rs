@@ -55,6 +55,8 @@ pub struct TrainSettings {
     pub seed: u64,
     /// Write a checkpoint every this many steps.
     pub checkpoint_every: usize,
+    /// ... and at least this often (minutes of wall time), so an interrupted run loses little.
+    pub checkpoint_minutes: f64,
     /// Augment (off for the tiny-batch tests).
     pub augment: bool,
     /// The published MobileNetV2 weights (`pretrained/mobilenetv2/mobilenetv2_1.0_224_imagenet.safetensors`)
@@ -73,6 +75,7 @@ impl Default for TrainSettings {
             clip_norm: 10.0,
             seed: 0,
             checkpoint_every: 250,
+            checkpoint_minutes: 5.0,
             augment: true,
             backbone_weights: None,
         }
@@ -328,6 +331,8 @@ pub fn train(
     if data.is_empty() {
         return Err(Error::invalid("training data", "no dataset given"));
     }
+    settings.validate()?;
+    check_output(out)?;
     let mut sets = Vec::with_capacity(data.len());
     for d in data {
         if !(d.weight.is_finite() && d.weight > 0.0) {
@@ -411,6 +416,7 @@ pub fn train(
         .with_grad_clipping(Some(GradientClippingConfig::Norm(settings.clip_norm)))
         .init();
     let start = log.steps.len();
+    let mut last_saved = std::time::Instant::now();
     for step in start + 1..=settings.steps {
         let began = std::time::Instant::now();
         // Each step draws from its own seed, so a resumed run sees what an unbroken one would.
@@ -455,14 +461,76 @@ pub fn train(
         };
         log.steps.push(entry);
         on_step(&entry);
-        if step % settings.checkpoint_every.max(1) == 0 || step == settings.steps {
+        let due_by_time = last_saved.elapsed().as_secs_f64() >= settings.checkpoint_minutes * 60.0;
+        if step % settings.checkpoint_every.max(1) == 0 || step == settings.steps || due_by_time {
             save_checkpoint(&detector, out, &log)?;
+            last_saved = std::time::Instant::now();
         }
     }
     if start >= settings.steps {
         save_checkpoint(&detector, out, &log)?;
     }
     Ok(log)
+}
+
+impl TrainSettings {
+    /// Checks every number before a step is taken; the error names the setting.
+    pub fn validate(&self) -> Result<()> {
+        let fault = |what: String| Err(Error::invalid("training settings", what));
+        if !(1..=MAX_BATCH).contains(&self.batch) {
+            return fault(format!("batch {} is outside 1..={MAX_BATCH}", self.batch));
+        }
+        if self.steps == 0 {
+            return fault("steps must be at least 1".into());
+        }
+        if !(self.learning_rate.is_finite()
+            && self.learning_rate > 0.0
+            && self.learning_rate <= 1.0)
+        {
+            return fault(format!(
+                "learning_rate {} must be positive, finite and at most 1",
+                self.learning_rate
+            ));
+        }
+        if !(self.weight_decay.is_finite() && self.weight_decay >= 0.0) {
+            return fault(format!(
+                "weight_decay {} must be finite and not negative",
+                self.weight_decay
+            ));
+        }
+        if !(self.clip_norm.is_finite() && self.clip_norm > 0.0) {
+            return fault(format!(
+                "clip_norm {} must be positive and finite",
+                self.clip_norm
+            ));
+        }
+        if !(self.checkpoint_minutes.is_finite() && self.checkpoint_minutes > 0.0) {
+            return fault(format!(
+                "checkpoint_minutes {} must be positive and finite",
+                self.checkpoint_minutes
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// The most images in one step: a batch is laid on one canvas in memory, and past this it asks
+/// for tens of GB.
+pub const MAX_BATCH: usize = 64;
+
+/// `out` must be a file path whose folder exists (it is created) and that is not a folder
+/// itself, checked before the first step rather than at the first checkpoint.
+fn check_output(out: &Path) -> Result<()> {
+    if out.is_dir() {
+        return Err(Error::invalid(
+            out.display().to_string(),
+            "is a folder; --out names the weights file to write",
+        ));
+    }
+    if let Some(parent) = out.parent().filter(|p| !p.as_os_str().is_empty()) {
+        std::fs::create_dir_all(parent).map_err(|e| Error::io(parent, e))?;
+    }
+    Ok(())
 }
 
 fn save_checkpoint(detector: &Detector, out: &Path, log: &TrainLog) -> Result<()> {

@@ -38,9 +38,22 @@ pub fn save(detector: &Detector, path: &Path, metadata: &BTreeMap<String, String
     let bytes = store
         .get_bytes()
         .map_err(|e| fault(format!("cannot serialise the weights: {e}")))?;
+    if let Some(name) = first_non_finite(&detector.network) {
+        return Err(fault(format!(
+            "not written: tensor {name} holds NaN or infinite values (the model diverged); \
+             an earlier file there is kept"
+        )));
+    }
+    // Written beside, then renamed: a failure leaves an earlier file exactly as it was, and no
+    // half-written sibling behind.
     let tmp = path.with_extension("safetensors.partial");
-    std::fs::write(&tmp, bytes).map_err(|e| Error::io(&tmp, e))?;
-    std::fs::rename(&tmp, path).map_err(|e| Error::io(path, e))
+    let written = std::fs::write(&tmp, bytes)
+        .map_err(|e| Error::io(&tmp, e))
+        .and_then(|()| std::fs::rename(&tmp, path).map_err(|e| Error::io(path, e)));
+    if written.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    written
 }
 
 /// The header of a safetensors file: tensors by name (dtype, shape, data offsets) and metadata.
@@ -164,7 +177,26 @@ pub fn load_bytes(bytes: Vec<u8>, source: &str, device: &Device) -> Result<Detec
     if !result.errors.is_empty() || !result.missing.is_empty() {
         return Err(fault(format!("cannot apply the weights: {result}")));
     }
+    if let Some(name) = first_non_finite(&network) {
+        return Err(fault(format!(
+            "tensor {name} holds NaN or infinite values: a diverged model, refused"
+        )));
+    }
     Ok(Detector { config, network })
+}
+
+/// The first tensor of `network` holding a NaN or an infinity, if any: such a model detects
+/// nothing (or everything) without any other sign of being broken.
+pub(crate) fn first_non_finite(network: &Network) -> Option<String> {
+    network
+        .collect(None, None, false)
+        .into_iter()
+        .find_map(|tensor| {
+            let name = tensor.name.clone();
+            let data = burn::store::bridge::into_data(tensor).ok()?;
+            let bad = data.iter::<f32>().any(|v: f32| !v.is_finite());
+            bad.then_some(name)
+        })
 }
 
 /// Tensors of the published MobileNetV2 trunk (stem and blocks 0-16, weights and biases).

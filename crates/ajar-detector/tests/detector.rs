@@ -239,9 +239,109 @@ fn bad_weights_files_are_refused_with_the_fault_named() {
     changed.extend_from_slice(&bytes[8 + header_len..]);
     let e = refuse(changed);
     assert!(e.contains("not an ajar detector"), "{e}");
+    // A config asking for layers of 10^8 channels: refused before anything is built.
+    let huge = header.replace("\\\"fpn_channels\\\":16", "\\\"fpn_channels\\\":100000000");
+    assert_ne!(huge, header);
+    let mut changed = Vec::new();
+    changed.extend_from_slice(&(huge.len() as u64).to_le_bytes());
+    changed.extend_from_slice(huge.as_bytes());
+    changed.extend_from_slice(&bytes[8 + header_len..]);
+    let e = refuse(changed);
+    assert!(e.contains("fpn_channels") && e.contains("more than"), "{e}");
+    // NaN in the data of a tensor: a diverged model, refused by name.
+    let mut poisoned = bytes.clone();
+    poisoned[8 + header_len..8 + header_len + 4].copy_from_slice(&f32::NAN.to_le_bytes());
+    let e = refuse(poisoned);
+    assert!(e.contains("NaN") && e.contains("tensor"), "{e}");
     let e = ajar_detector::load_weights(&dir.join("missing.safetensors"), &device)
         .unwrap_err()
         .to_string();
     assert!(e.contains("missing.safetensors"), "{e}");
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn training_refuses_bad_settings_and_outputs_before_a_step_and_keeps_an_earlier_model() {
+    let dir = temp_dir("train-guards");
+    let (good, _, _) = saved_tiny(&dir);
+    let before = std::fs::read(&good).unwrap();
+    let data = rendered_dataset("train-guards-data", 1, 42);
+    let train = |settings: &ajar_detector::TrainSettings, out: &Path| {
+        ajar_detector::train(
+            &[ajar_detector::TrainData {
+                dir: data.clone(),
+                weight: 1.0,
+            }],
+            out,
+            tiny(),
+            settings,
+            ajar_detector::Start::Fresh,
+            |_| {},
+        )
+        .unwrap_err()
+        .to_string()
+    };
+    let base = ajar_detector::TrainSettings {
+        steps: 1,
+        batch: 1,
+        augment: false,
+        ..Default::default()
+    };
+    for (bad, says) in [
+        (
+            ajar_detector::TrainSettings {
+                learning_rate: f64::NAN,
+                ..base.clone()
+            },
+            "learning_rate",
+        ),
+        (
+            ajar_detector::TrainSettings {
+                batch: 100_000_000,
+                ..base.clone()
+            },
+            "batch",
+        ),
+        (
+            ajar_detector::TrainSettings {
+                checkpoint_minutes: 0.0,
+                ..base.clone()
+            },
+            "checkpoint_minutes",
+        ),
+    ] {
+        let e = train(&bad, &good);
+        assert!(e.contains(says), "{e}");
+        assert_eq!(
+            std::fs::read(&good).unwrap(),
+            before,
+            "the earlier model is kept"
+        );
+    }
+    // A folder as --out: refused up front, and nothing (no .partial) left beside it.
+    let e = train(&base, &dir);
+    assert!(e.contains("is a folder"), "{e}");
+    let stray: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_name().to_string_lossy().ends_with(".partial"))
+        .collect();
+    assert!(stray.is_empty(), "{stray:?}");
+    // An output in a folder that does not exist yet: created, and the run writes its model.
+    let nested = dir.join("new").join("model.safetensors");
+    ajar_detector::train(
+        &[ajar_detector::TrainData {
+            dir: data.clone(),
+            weight: 1.0,
+        }],
+        &nested,
+        tiny(),
+        &base,
+        ajar_detector::Start::Fresh,
+        |_| {},
+    )
+    .unwrap();
+    assert!(nested.is_file());
+    let _ = std::fs::remove_dir_all(&dir);
+    let _ = std::fs::remove_dir_all(&data);
 }

@@ -16,7 +16,7 @@ use crate::tree::{Joint, JointKind, KinematicTree, Link, LinkShape, PositionLimi
 
 /// Reads and validates a URDF file.
 pub fn read_urdf_file(path: &Path) -> Result<KinematicTree> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    let text = ajar_core::read_text(path, ajar_core::MAX_TEXT_BYTES)?;
     parse_urdf(&text, &path.display().to_string())
 }
 

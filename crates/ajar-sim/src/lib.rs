@@ -33,7 +33,8 @@ pub use scene::{
     room_from_panel, room_from_unit, scene_with_urdf_object, solids, BarOrientation, Clutter,
     ClutterShape, Countertop, Environment, FloorType, Front, FrontJoint, FrontKind, FrontTruth,
     GenerateParams, Handle, HandleKind, Hinge, Light, Material, MaterialKind, Part, Recoil, Room,
-    Scene, Solid, Unit, UnitPose, SCHEMA_VERSION,
+    Scene, Solid, Unit, UnitPose, MAX_CLUTTER, MAX_FRONTS, MAX_LIGHTS, MAX_ROOM_SIDE_M, MAX_UNITS,
+    SCHEMA_VERSION,
 };
 
 // The camera: rendering, the sensor, labels and views.

@@ -641,7 +641,7 @@ pub fn import_coco(
 ) -> Result<(CocoDataset, ImportSummary)> {
     let source = coco.display().to_string();
     let bad = |what: String| Error::invalid(&source, what);
-    let text = std::fs::read_to_string(coco).map_err(|e| Error::io(coco, e))?;
+    let text = ajar_core::read_text(coco, ajar_core::MAX_ANNOTATION_BYTES)?;
     let file: InFile =
         serde_json::from_str(&text).map_err(|e| bad(format!("not COCO instances JSON: {e}")))?;
     if file.categories.is_empty() {

@@ -70,7 +70,7 @@ struct UrdfObject {
 impl UrdfObject {
     fn read(path: &Path) -> Result<UrdfObject> {
         let source = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        let text = ajar_core::read_text(path, ajar_core::MAX_TEXT_BYTES)?;
         let tree = ajar_robot::parse_urdf(&text, &source)?;
         let robot =
             urdf_rs::read_from_string(&text).map_err(|e| Error::invalid(&source, e.to_string()))?;

@@ -15,7 +15,7 @@ impl Scene {
     /// Reads a scene from a `.json` or `.toml` file and validates it; a `.urdf` file is imported
     /// as one articulated object in a plain room (see [`scene_with_urdf_object`]).
     pub fn load(path: &Path) -> Result<Scene> {
-        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        let text = ajar_core::read_text(path, ajar_core::MAX_TEXT_BYTES)?;
         let source = path.display().to_string();
         match path.extension().and_then(|e| e.to_str()) {
             Some("json") => Scene::from_json_str(&text, &source),

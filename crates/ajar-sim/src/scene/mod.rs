@@ -39,3 +39,4 @@ pub use self::geometry::{
 };
 pub(crate) use self::geometry::{front_parts, handle_grip};
 pub use self::import::{import_urdf_unit, scene_with_urdf_object};
+pub use self::validate::{MAX_CLUTTER, MAX_FRONTS, MAX_LIGHTS, MAX_ROOM_SIDE_M, MAX_UNITS};

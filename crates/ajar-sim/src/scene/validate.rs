@@ -4,9 +4,23 @@
 //! What it is for: refusing impossible scenes when they are read or generated. What it is not: a
 //! check of whether a scene is sensible for the robot (reachability, clutter in the way).
 
+use std::collections::HashSet;
+
 use ajar_core::{Error, Result};
 
 use super::format::{Front, FrontKind, Scene, Unit, SCHEMA_VERSION};
+
+/// The longest side a room may have (m): far beyond any room a Stretch works in, and small
+/// enough that the renderer's and planner's grids stay bounded.
+pub const MAX_ROOM_SIDE_M: f64 = 100.0;
+/// The most point lights a scene may have: each costs a shadow map and a term per pixel.
+pub const MAX_LIGHTS: usize = 64;
+/// The most units, fronts (over all units) and clutter items a scene may have.
+pub const MAX_UNITS: usize = 1_000;
+/// See [`MAX_UNITS`].
+pub const MAX_FRONTS: usize = 10_000;
+/// See [`MAX_UNITS`].
+pub const MAX_CLUTTER: usize = 10_000;
 
 impl Scene {
     /// Checks every value; the error names the field.
@@ -22,6 +36,26 @@ impl Scene {
         }
         let room = &self.room;
         positive_all("room.size", &room.size)?;
+        if let Some(side) = room.size.iter().find(|&&side| side > MAX_ROOM_SIDE_M) {
+            return Err(Error::invalid(
+                "room.size",
+                format!("a side of {side} m is longer than the {MAX_ROOM_SIDE_M} m allowed"),
+            ));
+        }
+        let fronts: usize = self.units.iter().map(|u| u.fronts.len()).sum();
+        for (field, count, max) in [
+            ("lights", self.lights.len(), MAX_LIGHTS),
+            ("units", self.units.len(), MAX_UNITS),
+            ("units[].fronts", fronts, MAX_FRONTS),
+            ("clutter", self.clutter.len(), MAX_CLUTTER),
+        ] {
+            if count > max {
+                return Err(Error::invalid(
+                    field,
+                    format!("{count} entries, more than the {max} a scene may have"),
+                ));
+            }
+        }
         color("room.floor_material.color", &room.floor_material.color)?;
         color("room.wall_material.color", &room.wall_material.color)?;
         for (i, light) in self.lights.iter().enumerate() {
@@ -29,7 +63,7 @@ impl Scene {
             non_negative(&format!("lights[{i}].intensity"), light.intensity)?;
             color(&format!("lights[{i}].color"), &light.color)?;
         }
-        let mut ids: Vec<&str> = Vec::new();
+        let mut ids: HashSet<&str> = HashSet::new();
         for (i, unit) in self.units.iter().enumerate() {
             let at = format!("units[{i}]");
             unique(&mut ids, &unit.id, &format!("{at}.id"))?;
@@ -250,14 +284,13 @@ fn color(field: &str, rgb: &[f64; 3]) -> Result<()> {
     Ok(())
 }
 
-fn unique<'a>(seen: &mut Vec<&'a str>, id: &'a str, field: &str) -> Result<()> {
+fn unique<'a>(seen: &mut HashSet<&'a str>, id: &'a str, field: &str) -> Result<()> {
     if id.is_empty() {
         return Err(Error::invalid(field, "is empty"));
     }
-    if seen.contains(&id) {
+    if !seen.insert(id) {
         return Err(Error::invalid(field, format!("{id:?} is used twice")));
     }
-    seen.push(id);
     Ok(())
 }
 
@@ -268,6 +301,52 @@ mod tests {
 
     fn sample() -> Scene {
         generate(5, &GenerateParams::default())
+    }
+
+    #[test]
+    fn a_scene_past_the_size_caps_is_refused_in_linear_time() {
+        let mut huge_room = sample();
+        huge_room.room.size[0] = 1e9;
+        let err = huge_room.validate().unwrap_err().to_string();
+        assert!(
+            err.contains("room.size") && err.contains("1000000000"),
+            "{err}"
+        );
+
+        let mut lights = sample();
+        lights.lights = vec![lights.lights[0]; MAX_LIGHTS + 1];
+        let err = lights.validate().unwrap_err().to_string();
+        assert!(
+            err.contains("lights") && err.contains("65 entries"),
+            "{err}"
+        );
+
+        // 10^6 fronts: the id check is a set, the cap refuses the count before any front is looked at.
+        let mut fronts = sample();
+        let front = fronts.units[0].fronts[0].clone();
+        fronts.units[0].fronts = (0..1_000_000)
+            .map(|i| Front {
+                id: format!("f{i}"),
+                ..front.clone()
+            })
+            .collect();
+        let err = fronts.validate().unwrap_err().to_string();
+        assert!(
+            err.contains("units[].fronts") && err.contains("more than the 10000"),
+            "{err}"
+        );
+
+        // Under the cap, ids are checked in one pass: a duplicate among many is found.
+        let mut duplicate = sample();
+        let n = MAX_FRONTS - 100;
+        duplicate.units[0].fronts = (0..n)
+            .map(|i| Front {
+                id: format!("f{}", i.min(n - 2)),
+                ..front.clone()
+            })
+            .collect();
+        let err = duplicate.validate().unwrap_err().to_string();
+        assert!(err.contains("is used twice"), "{err}");
     }
 
     #[test]
