@@ -110,6 +110,10 @@ struct StudyArgs {
     /// Output folder.
     #[arg(long, default_value = "out/eval")]
     out: PathBuf,
+    /// Continue the interrupted run in --out (same suite, condition and shard): episodes its
+    /// journal holds are kept, the rest run.
+    #[arg(long)]
+    resume: bool,
 }
 
 /// Runs the study the arguments describe.
@@ -142,6 +146,7 @@ fn study(args: &StudyArgs) -> Result<String> {
     let options = RunOptions {
         shard: args.shard.as_deref().map(Shard::parse).transpose()?,
         frames: args.frames,
+        resume: args.resume,
     };
     let suite = Suite::build(&args.suite, args.episodes, args.seed)?;
     let loaded = match perception {

@@ -222,9 +222,35 @@ fn merging_the_shards_of_a_two_way_split_equals_the_whole_run_whatever_the_threa
         &format!("{}/.", shards[1].display()),
     ]);
     assert!(
-        !ok && stderr.contains("is one of the shard folders"),
+        !ok && stderr.contains("is inside the shard folder"),
         "{stderr}"
     );
+    let (ok, _, stderr) = ajar(&[
+        "eval",
+        "merge",
+        shards[0].to_str().unwrap(),
+        shards[1].to_str().unwrap(),
+        "--out",
+        shards[0].join("merged").to_str().unwrap(),
+    ]);
+    assert!(
+        !ok && stderr.contains("is inside the shard folder"),
+        "{stderr}"
+    );
+    // A failing merge into an earlier merge's folder leaves it exactly as it was.
+    let before = std::fs::read(merged.join("summary.json")).unwrap();
+    let strip = merged.join("episodes/seed-31-r10cm-h0cm/strip.png");
+    let strip_before = std::fs::read(&strip).unwrap();
+    let (ok, _, _) = ajar(&[
+        "eval",
+        "merge",
+        shards[0].to_str().unwrap(),
+        "--out",
+        merged.to_str().unwrap(),
+    ]);
+    assert!(!ok);
+    assert_eq!(std::fs::read(merged.join("summary.json")).unwrap(), before);
+    assert_eq!(std::fs::read(&strip).unwrap(), strip_before);
     assert!(shards[1]
         .join("episodes/seed-31-r10cm-h0cm/strip.png")
         .metadata()
@@ -308,5 +334,79 @@ fn eval_refuses_what_it_cannot_run() {
     refuse(&["--radius-error", "0,ten"], "--radius-error");
     refuse(&["--shard", "2/2"], "--shard");
     refuse(&["--depth-noise=-1"], "--depth-noise");
+    let _ = std::fs::remove_dir_all(out);
+}
+
+#[test]
+fn an_interrupted_run_resumes_from_its_journal_and_only_the_same_run_resumes() {
+    let out = temp("resume");
+    let args = |extra: &[&str]| {
+        let mut a = vec![
+            "eval",
+            "--suite",
+            "large",
+            "--episodes",
+            "2",
+            "--seed",
+            "40",
+            "--perception",
+            "gt2d",
+            "--frames",
+            "none",
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        a.extend_from_slice(extra);
+        a.into_iter().map(String::from).collect::<Vec<_>>()
+    };
+    let call = |a: Vec<String>| ajar(&a.iter().map(String::as_str).collect::<Vec<_>>());
+    let (ok, _, stderr) = call(args(&[]));
+    assert!(ok, "{stderr}");
+    assert!(
+        !out.join("journal.jsonl").exists(),
+        "a finished run leaves no journal"
+    );
+    let whole = lines(&out.join("episodes.jsonl"));
+    let summary = json(&out.join("summary.json"));
+    // As an interruption after the first episode leaves it: the journal's header and one
+    // record (marked, to tell a kept record from a re-run one), no summary.
+    let header = serde_json::json!({
+        "suite": summary["suite"],
+        "condition": summary["condition"],
+        "shard": null,
+    });
+    let mut kept = whole[0].clone();
+    kept["wall_s"] = serde_json::json!(12345.0);
+    std::fs::write(
+        out.join("journal.jsonl"),
+        format!("{header}\n{kept}\n{{\"index\": 1, \"id\": \"cut sh"),
+    )
+    .unwrap();
+    std::fs::remove_file(out.join("summary.json")).unwrap();
+    let (ok, _, stderr) = call(args(&["--resume"]));
+    assert!(ok, "{stderr}");
+    let resumed = lines(&out.join("episodes.jsonl"));
+    assert_eq!(
+        resumed[0]["wall_s"], 12345.0,
+        "the journal's record is kept, not run again"
+    );
+    assert_eq!(
+        resumed.iter().map(without_wall_times).collect::<Vec<_>>(),
+        whole.iter().map(without_wall_times).collect::<Vec<_>>()
+    );
+    assert_eq!(
+        without_wall_times(&json(&out.join("summary.json"))),
+        without_wall_times(&summary)
+    );
+    // Another condition does not resume this run's journal; nothing to resume is said so.
+    std::fs::write(out.join("journal.jsonl"), format!("{header}\n")).unwrap();
+    let (ok, _, stderr) = call(args(&["--resume", "--no-recoil"]));
+    assert!(
+        !ok && stderr.contains("another suite, condition or shard"),
+        "{stderr}"
+    );
+    std::fs::remove_file(out.join("journal.jsonl")).unwrap();
+    let (ok, _, stderr) = call(args(&["--resume"]));
+    assert!(!ok && stderr.contains("no interrupted run"), "{stderr}");
     let _ = std::fs::remove_dir_all(out);
 }

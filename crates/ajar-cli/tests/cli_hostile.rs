@@ -143,3 +143,148 @@ fn a_batch_that_cannot_fit_in_memory_is_refused() {
         "--batch",
     );
 }
+
+#[test]
+fn a_plan_for_a_handle_out_of_reach_or_an_impossible_radius_is_refused() {
+    let dir = temp("reach");
+    let door = std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/examples/left_door.json"),
+    )
+    .unwrap();
+    for (name, from, to, fault) in [
+        (
+            "huge_radius",
+            "\"radius\": 0.4",
+            "\"radius\": 1e6",
+            "outside",
+        ),
+        (
+            "tiny_radius",
+            "\"radius\": 0.4",
+            "\"radius\": 1e-12",
+            "outside",
+        ),
+        (
+            "far",
+            "[1.3, 0.1, 0.8]",
+            "[1000.0, 0.1, 0.8]",
+            "1000.00 m away",
+        ),
+        (
+            "high",
+            "[1.3, 0.1, 0.8]",
+            "[1.3, 0.1, 30.0]",
+            "above the floor",
+        ),
+    ] {
+        let changed = door.replace(from, to);
+        assert_ne!(changed, door, "{name}");
+        let file = dir.join(format!("{name}.json"));
+        std::fs::write(&file, changed).unwrap();
+        refused(
+            &[
+                "plan",
+                "--articulation",
+                file.to_str().unwrap(),
+                "--out",
+                dir.join("out").to_str().unwrap(),
+            ],
+            fault,
+        );
+    }
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
+fn intrinsics_no_lens_could_have_are_blamed_on_the_intrinsics_file() {
+    let dir = temp("intrinsics");
+    let scene = dir.join("scene");
+    let (ok, _, stderr) = ajar(&[
+        "scene",
+        "render",
+        "--seed",
+        "3",
+        "--out",
+        scene.to_str().unwrap(),
+    ]);
+    assert!(ok, "{stderr}");
+    let text = std::fs::read_to_string(scene.join("intrinsics.json")).unwrap();
+    let mut k: serde_json::Value = serde_json::from_str(&text).unwrap();
+    k["fx"] = serde_json::json!(1e300);
+    let bad = dir.join("fx.json");
+    std::fs::write(&bad, k.to_string()).unwrap();
+    refused(
+        &[
+            "perceive",
+            "--rgb",
+            scene.join("rgb.png").to_str().unwrap(),
+            "--depth",
+            scene.join("depth.png").to_str().unwrap(),
+            "--intrinsics",
+            bad.to_str().unwrap(),
+            "--detections",
+            scene.join("labels.json").to_str().unwrap(),
+        ],
+        "fx.json",
+    );
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
+fn labels_and_annotations_that_would_fill_memory_are_refused_by_count_and_size() {
+    let dir = temp("memory");
+    let scene = dir.join("scene");
+    let (ok, _, stderr) = ajar(&[
+        "scene",
+        "render",
+        "--seed",
+        "3",
+        "--out",
+        scene.to_str().unwrap(),
+    ]);
+    assert!(ok, "{stderr}");
+    // 1,001 full-frame detections (20,000 took 6 GB before the cap).
+    let text = std::fs::read_to_string(scene.join("labels.json")).unwrap();
+    let mut labels: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let first = labels["objects"][0].clone();
+    labels["objects"] = serde_json::Value::Array(vec![first; 1001]);
+    let many = dir.join("many.json");
+    std::fs::write(&many, labels.to_string()).unwrap();
+    refused(
+        &[
+            "perceive",
+            "--rgb",
+            scene.join("rgb.png").to_str().unwrap(),
+            "--depth",
+            scene.join("depth.png").to_str().unwrap(),
+            "--intrinsics",
+            scene.join("intrinsics.json").to_str().unwrap(),
+            "--detections",
+            many.to_str().unwrap(),
+        ],
+        "1001 objects",
+    );
+    // A dataset whose image claims 100000x100000 px (10 GB of masks before the cap).
+    let data = dir.join("data");
+    let (ok, _, stderr) = ajar(&[
+        "dataset",
+        "--n",
+        "1",
+        "--seed",
+        "5",
+        "--out",
+        data.to_str().unwrap(),
+    ]);
+    assert!(ok, "{stderr}");
+    let path = data.join("annotations.json");
+    let mut annotations: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    annotations["images"][0]["width"] = serde_json::json!(100000);
+    annotations["images"][0]["height"] = serde_json::json!(100000);
+    std::fs::write(&path, annotations.to_string()).unwrap();
+    refused(
+        &["dataset", "check", data.to_str().unwrap()],
+        "over the limit of 8192",
+    );
+    let _ = std::fs::remove_dir_all(dir);
+}

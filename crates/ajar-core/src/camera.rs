@@ -86,6 +86,20 @@ impl CameraIntrinsics {
                 ),
             ));
         }
+        // A camera sees between half a degree and 175 degrees across: focal lengths outside
+        // that (fx = 1e300) are a broken file, not a lens.
+        for (name, focal, side) in [("fx", self.fx, self.width), ("fy", self.fy, self.height)] {
+            let fov_deg = 2.0 * (side as f64 / (2.0 * focal)).atan().to_degrees();
+            if !(0.5..=175.0).contains(&fov_deg) {
+                return Err(Error::invalid(
+                    input,
+                    format!(
+                        "{name} = {focal} px gives a field of view of {fov_deg:.3e} degrees over \
+                         {side} px; a camera's lies within 0.5-175"
+                    ),
+                ));
+            }
+        }
         if !(0.0..=self.width as f64).contains(&self.cx)
             || !(0.0..=self.height as f64).contains(&self.cy)
         {
@@ -207,6 +221,15 @@ mod tests {
             .unwrap_err()
             .to_string()
             .contains("intrinsics.json"));
+        for fx in [1e300, 1e-3] {
+            let mut k = d435();
+            k.fx = fx;
+            let err = k.validate("intrinsics.json").unwrap_err().to_string();
+            assert!(
+                err.contains("intrinsics.json") && err.contains("field of view"),
+                "{err}"
+            );
+        }
         let mut k = d435();
         k.cx = 900.0;
         assert!(k

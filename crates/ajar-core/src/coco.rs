@@ -246,6 +246,10 @@ pub struct DatasetSummary {
     pub per_category: Vec<(String, usize)>,
 }
 
+/// The most annotations one image may have: each decodes to a full-image mask when it is
+/// checked or trained on, and a photo holds tens of fronts and handles.
+pub const MAX_ANNOTATIONS_PER_IMAGE: usize = 1_000;
+
 /// Checks a dataset's structure; `source` names it in errors.
 pub fn validate_dataset(dataset: &CocoDataset, source: &str) -> Result<DatasetSummary> {
     let bad = |what: String| Error::invalid(source, what);
@@ -281,6 +285,15 @@ pub fn validate_dataset(dataset: &CocoDataset, source: &str) -> Result<DatasetSu
         if image.width == 0 || image.height == 0 {
             return Err(bad(format!("images[{k}] (id {}) has no pixels", image.id)));
         }
+        if image.width > crate::MAX_IMAGE_SIDE || image.height > crate::MAX_IMAGE_SIDE {
+            return Err(bad(format!(
+                "images[{k}] (id {}) is {}x{}, over the limit of {} px on a side",
+                image.id,
+                image.width,
+                image.height,
+                crate::MAX_IMAGE_SIDE
+            )));
+        }
         if images.insert(image.id, image).is_some() {
             return Err(bad(format!("image id {} appears twice", image.id)));
         }
@@ -290,6 +303,7 @@ pub fn validate_dataset(dataset: &CocoDataset, source: &str) -> Result<DatasetSu
     }
     let mut ids = BTreeSet::new();
     let mut per_category = vec![0usize; dataset.categories.len()];
+    let mut per_image = std::collections::HashMap::new();
     for (k, a) in dataset.annotations.iter().enumerate() {
         let at = |what: String| bad(format!("annotations[{k}] (id {}): {what}", a.id));
         if !ids.insert(a.id) {
@@ -298,6 +312,14 @@ pub fn validate_dataset(dataset: &CocoDataset, source: &str) -> Result<DatasetSu
         let image = images
             .get(&a.image_id)
             .ok_or_else(|| at(format!("image_id {} is not an image", a.image_id)))?;
+        let count = per_image.entry(a.image_id).or_insert(0usize);
+        *count += 1;
+        if *count > MAX_ANNOTATIONS_PER_IMAGE {
+            return Err(at(format!(
+                "image {} has more than the {MAX_ANNOTATIONS_PER_IMAGE} annotations an image may have",
+                a.image_id
+            )));
+        }
         let category = dataset
             .categories
             .iter()

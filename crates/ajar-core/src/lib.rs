@@ -30,13 +30,14 @@ pub use coco::{
     category_id, category_name, dataset_categories, expected_category_name, extra_categories,
     validate_dataset, CocoAnnotation, CocoCategory, CocoDataset, CocoImage, CocoInfo, CocoTruth,
     DatasetSummary, DATASET_VERSION, FRONT_CATEGORIES, FRONT_OF_UNKNOWN_TYPE,
-    FRONT_OF_UNKNOWN_TYPE_NAME, NOT_A_FRONT, NOT_A_FRONT_NAME, READABLE_VERSIONS,
+    FRONT_OF_UNKNOWN_TYPE_NAME, MAX_ANNOTATIONS_PER_IMAGE, NOT_A_FRONT, NOT_A_FRONT_NAME,
+    READABLE_VERSIONS,
 };
 pub use error::{ensure_finite, Error, Result};
 pub use files::{read_bounded, read_text, MAX_ANNOTATION_BYTES, MAX_TEXT_BYTES};
 pub use geometry::{distance_to_point, Primitive, Shape};
 pub use joint_state::JointState;
-pub use mask::{decode_rle, encode_rle, CocoRle, RleCounts};
+pub use mask::{decode_rle, encode_rle, CocoRle, RleCounts, MAX_IMAGE_SIDE};
 pub use pose::{
     isometry_from_xyz_rpy, rotation_angle_between, rotation_from_rpy, rpy_from_rotation, BasePose,
     PoseJson,

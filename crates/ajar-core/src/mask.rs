@@ -96,9 +96,21 @@ fn decompress(text: &str, input: &str) -> Result<Vec<u32>> {
     Ok(counts)
 }
 
+/// The largest image (and so mask) side ajar reads, in pixels: a 8192x8192 RGB image is 200 MB
+/// decoded; a header claiming more is refused before anything is allocated.
+pub const MAX_IMAGE_SIDE: usize = 8192;
+
 /// Decodes to a row-major mask, checking that the runs fill the image exactly.
 pub fn decode_rle(rle: &CocoRle, input: &str) -> Result<Vec<bool>> {
     let [height, width] = rle.size;
+    if width > MAX_IMAGE_SIDE || height > MAX_IMAGE_SIDE {
+        return Err(Error::invalid(
+            input,
+            format!(
+                "the mask is {width}x{height}, over the limit of {MAX_IMAGE_SIDE} px on a side"
+            ),
+        ));
+    }
     let counts = match &rle.counts {
         RleCounts::Runs(runs) => runs.clone(),
         RleCounts::Compressed(text) => decompress(text, input)?,
@@ -130,6 +142,16 @@ pub fn decode_rle(rle: &CocoRle, input: &str) -> Result<Vec<bool>> {
 mod tests {
     use super::*;
     use proptest::prelude::*;
+
+    #[test]
+    fn a_mask_past_the_side_limit_is_refused_before_it_is_allocated() {
+        let rle = CocoRle {
+            size: [100_000, 100_000],
+            counts: RleCounts::Runs(vec![4_000_000_000, 4_000_000_000, 2_000_000_000]),
+        };
+        let err = decode_rle(&rle, "labels.json").unwrap_err().to_string();
+        assert!(err.contains("labels.json") && err.contains("8192"), "{err}");
+    }
 
     #[test]
     fn known_encoding_is_column_major_starting_with_zeros() {

@@ -65,6 +65,65 @@ pub struct RunOptions {
     pub shard: Option<Shard>,
     /// What of the camera to keep.
     pub frames: FrameKeeping,
+    /// Continue an interrupted run in the same folder: episodes its journal holds are kept,
+    /// only the others run.
+    pub resume: bool,
+}
+
+/// The journal of a run in progress: a header line (what is being run), then one record per
+/// finished episode, flushed as each finishes. It is removed once the run's files are written,
+/// so its presence means an interrupted run (`--resume` continues it).
+const JOURNAL: &str = "journal.jsonl";
+
+/// The journal's first line: a resumed run must be the same run.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+struct JournalHeader {
+    suite: crate::suite::SuiteInfo,
+    condition: Condition,
+    shard: Option<String>,
+}
+
+/// The records an interrupted run in `out` finished, after checking it ran `header`.
+fn read_journal(out: &Path, header: &JournalHeader) -> Result<Vec<EpisodeRecord>> {
+    let path = out.join(JOURNAL);
+    let text = ajar_core::read_text(&path, 1 << 30)
+        .with_context(|| format!("--resume: no interrupted run in {}", out.display()))?;
+    let mut lines = text.lines().enumerate();
+    let first: JournalHeader = lines
+        .next()
+        .map(|(_, l)| serde_json::from_str(l))
+        .transpose()
+        .with_context(|| format!("{} line 1: not a journal header", path.display()))?
+        .with_context(|| format!("{}: empty", path.display()))?;
+    if &first != header {
+        bail!(
+            "--resume: {} is a run of another suite, condition or shard than this one",
+            path.display()
+        );
+    }
+    let mut records = Vec::new();
+    let last = text.lines().count();
+    for (k, line) in lines {
+        // The last line may be cut short by the interruption: it is run again.
+        match serde_json::from_str::<EpisodeRecord>(line) {
+            Ok(r) => records.push(r),
+            Err(_) if k + 1 == last => {}
+            Err(e) => bail!(
+                "{} line {}: not an episode record: {e}",
+                path.display(),
+                k + 1
+            ),
+        }
+    }
+    Ok(records)
+}
+
+/// Writes `text` to `path` through a temporary sibling and a rename: a reader (or a failure)
+/// never sees half a file, and an earlier file stays until the new one is complete.
+fn write_atomic(path: &Path, text: &str) -> Result<()> {
+    let tmp = path.with_extension("partial");
+    std::fs::write(&tmp, text).with_context(|| format!("writing {}", tmp.display()))?;
+    std::fs::rename(&tmp, path).with_context(|| format!("writing {}", path.display()))
 }
 
 /// Every run of an episode under `condition`, in index order.
@@ -91,26 +150,25 @@ fn write_outputs(
     records: &[EpisodeRecord],
     frames: FrameKeeping,
 ) -> Result<()> {
-    let path = out.join("episodes.jsonl");
-    let mut file = std::io::BufWriter::new(
-        std::fs::File::create(&path).with_context(|| format!("creating {}", path.display()))?,
-    );
+    let mut lines = String::new();
     for r in records {
-        writeln!(file, "{}", serde_json::to_string(r)?)?;
+        lines += &serde_json::to_string(r)?;
+        lines.push('\n');
     }
-    file.flush()?;
-    std::fs::write(
-        out.join("summary.json"),
-        serde_json::to_string_pretty(summary)? + "\n",
-    )?;
-    std::fs::write(
-        out.join("report.html"),
-        report(
+    write_atomic(&out.join("episodes.jsonl"), &lines)?;
+    write_atomic(
+        &out.join("report.html"),
+        &report(
             summary,
             records,
             frames != FrameKeeping::None,
             frames == FrameKeeping::All,
         ),
+    )?;
+    // The summary last: a folder with a summary holds a finished run.
+    write_atomic(
+        &out.join("summary.json"),
+        &(serde_json::to_string_pretty(summary)? + "\n"),
     )?;
     Ok(())
 }
@@ -126,11 +184,44 @@ pub fn run(
 ) -> Result<Summary> {
     condition.validate()?;
     let start = Instant::now();
+    let header = JournalHeader {
+        suite: suite.info(),
+        condition: condition.clone(),
+        shard: options.shard.map(|s| format!("{}/{}", s.index, s.count)),
+    };
+    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    let done = if options.resume {
+        read_journal(out, &header)?
+    } else {
+        Vec::new()
+    };
+    // An earlier run's summary must not stand beside this run's frames, finished or not.
+    for stale in ["summary.json", "episodes.jsonl", "report.html"] {
+        match std::fs::remove_file(out.join(stale)) {
+            Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+                return Err(e).with_context(|| format!("removing {}", out.join(stale).display()))
+            }
+            _ => {}
+        }
+    }
+    let done_indices: std::collections::BTreeSet<usize> = done.iter().map(|r| r.index).collect();
     let runs: Vec<EpisodeRun> = episode_runs(suite, condition)
         .into_iter()
         .filter(|r| options.shard.is_none_or(|s| s.holds(r.index)))
+        .filter(|r| !done_indices.contains(&r.index))
         .collect();
-    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    let journal = {
+        let mut text = serde_json::to_string(&header)? + "\n";
+        for r in &done {
+            text += &(serde_json::to_string(r)? + "\n");
+        }
+        write_atomic(&out.join(JOURNAL), &text)?;
+        let file = std::fs::OpenOptions::new()
+            .append(true)
+            .open(out.join(JOURNAL))
+            .with_context(|| format!("opening {}", out.join(JOURNAL).display()))?;
+        std::sync::Mutex::new(file)
+    };
     let results: Vec<Result<EpisodeRecord>> = runs
         .par_iter()
         .map(|run| {
@@ -153,11 +244,24 @@ pub fn run(
                     options.frames,
                 )?;
             }
+            {
+                // One line per record, written whole and flushed: an interruption loses at
+                // most the episodes still running.
+                let line = serde_json::to_string(&episode.record)? + "\n";
+                let mut file = journal
+                    .lock()
+                    .map_err(|_| anyhow::anyhow!("the journal's lock was poisoned"))?;
+                file.write_all(line.as_bytes())
+                    .and_then(|()| file.flush())
+                    .with_context(|| format!("writing {}", out.join(JOURNAL).display()))?;
+            }
             progress(&episode.record);
             Ok(episode.record)
         })
         .collect();
-    let records = results.into_iter().collect::<Result<Vec<_>>>()?;
+    let mut records = results.into_iter().collect::<Result<Vec<_>>>()?;
+    records.extend(done);
+    records.sort_by_key(|r| r.index);
     let summary = summarise(
         &suite.info(),
         condition,
@@ -166,6 +270,8 @@ pub fn run(
         start.elapsed().as_secs_f64(),
     );
     write_outputs(out, &summary, &records, options.frames)?;
+    std::fs::remove_file(out.join(JOURNAL))
+        .with_context(|| format!("removing {}", out.join(JOURNAL).display()))?;
     Ok(summary)
 }
 
@@ -206,6 +312,25 @@ fn copy_dir(from: &Path, to: &Path) -> Result<()> {
     Ok(())
 }
 
+/// `path` made absolute with its symbolic links resolved, whether or not it exists yet (the
+/// nearest existing ancestor is resolved and the rest appended).
+fn resolved(path: &Path) -> Result<PathBuf> {
+    let absolute =
+        std::path::absolute(path).with_context(|| format!("resolving {}", path.display()))?;
+    let mut existing = absolute.as_path();
+    let mut rest = Vec::new();
+    while !existing.exists() {
+        let (Some(parent), Some(name)) = (existing.parent(), existing.file_name()) else {
+            break;
+        };
+        rest.push(name.to_os_string());
+        existing = parent;
+    }
+    let mut out = std::fs::canonicalize(existing).unwrap_or_else(|_| existing.to_path_buf());
+    out.extend(rest.iter().rev());
+    Ok(out)
+}
+
 /// Whether `id` is one folder name (letters, digits, `-`, `_`, `.`; no leading dot), so that a
 /// shard's records cannot send their frames elsewhere.
 fn is_plain_name(id: &str) -> bool {
@@ -223,19 +348,24 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Summary> {
     let Some(first_dir) = dirs.first() else {
         bail!("ajar eval merge: name the shard folders to merge");
     };
-    let out_resolved = std::fs::canonicalize(out).ok();
+    let out_resolved = resolved(out)?;
     let mut first: Option<Summary> = None;
+    // Frames to copy once every shard has been read and checked: a merge that fails leaves
+    // `out` as it was.
+    let mut copies: Vec<(PathBuf, PathBuf)> = Vec::new();
     let mut seen: BTreeMap<usize, String> = BTreeMap::new();
     let mut records: Vec<EpisodeRecord> = Vec::new();
     let mut wall_s = 0.0;
     let mut strips = false;
     let mut pages = false;
     for dir in dirs {
-        // Frames copied onto themselves would be truncated (`--out` naming a shard).
-        if out_resolved.is_some() && std::fs::canonicalize(dir).ok() == out_resolved {
+        // Frames copied onto themselves would be truncated (`--out` naming a shard, or a
+        // folder inside one).
+        if out_resolved.starts_with(resolved(dir)?) {
             bail!(
-                "--out {} is one of the shard folders: merge into a new folder",
-                out.display()
+                "--out {} is inside the shard folder {}: merge into a new folder",
+                out.display(),
+                dir.display()
             );
         }
         let (summary, mut shard_records) = read_run(dir)?;
@@ -269,7 +399,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Summary> {
             if frames.is_dir() {
                 strips |= frames.join("strip.png").is_file();
                 pages |= frames.join("index.html").is_file();
-                copy_dir(&frames, &out.join("episodes").join(&r.id))?;
+                copies.push((frames, out.join("episodes").join(&r.id)));
             }
         }
         records.append(&mut shard_records);
@@ -293,6 +423,13 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Summary> {
     }
     records.sort_by_key(|r| r.index);
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    // An earlier merge's summary must not describe frames this merge is about to replace.
+    for stale in ["summary.json", "episodes.jsonl", "report.html"] {
+        let _ = std::fs::remove_file(out.join(stale));
+    }
+    for (from, to) in &copies {
+        copy_dir(from, to)?;
+    }
     let summary = summarise(&first.suite, &first.condition, None, &records, wall_s);
     let frames = match (strips, pages) {
         (_, true) => FrameKeeping::All,

@@ -19,7 +19,7 @@ use zune_jpeg::zune_core::options::DecoderOptions;
 use zune_jpeg::JpegDecoder;
 
 /// The largest width or height [`read_image_rgb8`] decodes (px).
-pub const MAX_SIDE: usize = 8192;
+pub const MAX_SIDE: usize = ajar_core::MAX_IMAGE_SIDE;
 
 const PNG_MAGIC: [u8; 8] = [0x89, b'P', b'N', b'G', b'\r', b'\n', 0x1a, b'\n'];
 const JPEG_MAGIC: [u8; 3] = [0xff, 0xd8, 0xff];

@@ -50,6 +50,9 @@ pub fn keypoint_inside(detection: &Detection, width: usize, height: usize) -> bo
     u >= 0.0 && v >= 0.0 && u <= width as f64 - 1.0 && v <= height as f64 - 1.0
 }
 
+/// The most detections a labels or detections file may hold for one frame.
+pub const MAX_DETECTIONS: usize = 1_000;
+
 /// Reads detections for a `width` x `height` image; `source` names the file in errors. A
 /// keypoint outside the image is kept (see [`keypoint_inside`]); a mask of the wrong size, a
 /// broken RLE or a score outside [0, 1] is an error.
@@ -61,6 +64,17 @@ pub fn read_detections(
 ) -> Result<Vec<Detection>> {
     let file: File =
         serde_json::from_str(text).map_err(|e| Error::invalid(source, e.to_string()))?;
+    // Each detection decodes to a full-frame mask (300 KB at 640x480): 20,000 of them would
+    // take 6 GB. A frame holds tens of fronts; past this cap a file is broken.
+    if file.objects.len() > MAX_DETECTIONS {
+        return Err(Error::invalid(
+            source,
+            format!(
+                "{} objects, more than the {MAX_DETECTIONS} a frame's detections may have",
+                file.objects.len()
+            ),
+        ));
+    }
     let mut out = Vec::with_capacity(file.objects.len());
     for (i, entry) in file.objects.into_iter().enumerate() {
         let at = format!("{source}: objects[{i}]");

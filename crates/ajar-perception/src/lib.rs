@@ -20,5 +20,5 @@ mod plane;
 mod quad;
 
 pub use bench::{BenchView, LiftBench, TruthInCamera};
-pub use detection::{keypoint_inside, read_detections, Detection};
+pub use detection::{keypoint_inside, read_detections, Detection, MAX_DETECTIONS};
 pub use lift::{lift_paper_recipe, lift_plane_quad, LiftSettings, Lifted, MAX_VALID_DEPTH_MM};

@@ -31,7 +31,8 @@ pub use collision::{Clearance, CollisionModel};
 pub use navigation::{authors_table_offset, base_pose_at};
 pub use plan::{
     plan, ArticulationFile, AxisFile, Plan, PlanSettings, Solver, WaypointResult, WholeBodyQ,
-    POSITION_TOLERANCE_M, YAW_TOLERANCE_RAD,
+    DOOR_RADIUS_RANGE_M, MAX_HANDLE_DISTANCE_M, MAX_HANDLE_HEIGHT_M, POSITION_TOLERANCE_M,
+    YAW_TOLERANCE_RAD,
 };
 pub use seqik::SeqIkSettings;
 pub use trajectory::{end_effector_targets, EeTarget, TrajectorySettings};

@@ -502,6 +502,57 @@ fn handle_in_view(model: &StretchModel, nav: &BasePose, handle: &Point3<f64>) ->
     p.z > 0.2 && (p.x / p.z).abs() < 0.05 && (p.y / p.z).abs() < 0.05
 }
 
+/// The farthest handle a plan is made for (m, horizontally from where the robot stands): the
+/// head camera perceives fronts up to about 4 m, and navigation drives at most 3 m.
+pub const MAX_HANDLE_DISTANCE_M: f64 = 4.0;
+/// The highest handle a plan is made for (m above the floor): the lift tops out near 1.1 m
+/// and the gripper reaches a little above it; anything higher is a misread.
+pub const MAX_HANDLE_HEIGHT_M: f64 = 2.0;
+/// The range of hinge radii (handle to axis, m) a plan is made for: from a knob beside its
+/// hinge to a wardrobe's full-height door.
+pub const DOOR_RADIUS_RANGE_M: std::ops::RangeInclusive<f64> = 0.03..=1.5;
+
+/// Refuses an articulation a Stretch cannot be asked to open from here: a handle beyond
+/// perception's range or above any reach, a hinge radius no cabinet has. Such values come from a
+/// misread or a broken file, and a plan for them (a 999 m drive) would only look like one.
+fn check_within_reach(articulation: &Articulation) -> Result<()> {
+    let handle = articulation.handle_position;
+    let distance = handle.coords.xy().norm();
+    if distance > MAX_HANDLE_DISTANCE_M {
+        return Err(Error::invalid(
+            "articulation.handle_position",
+            format!(
+                "the handle is {distance:.2} m away, beyond the {MAX_HANDLE_DISTANCE_M} m a plan is made for"
+            ),
+        ));
+    }
+    if !(-0.1..=MAX_HANDLE_HEIGHT_M).contains(&handle.z) {
+        return Err(Error::invalid(
+            "articulation.handle_position",
+            format!(
+                "the handle is {:.2} m above the floor, outside -0.1 to {MAX_HANDLE_HEIGHT_M} m",
+                handle.z
+            ),
+        ));
+    }
+    if let Some(radius) = articulation
+        .radius
+        .filter(|_| articulation.kind.is_hinged())
+    {
+        if !DOOR_RADIUS_RANGE_M.contains(&radius) {
+            return Err(Error::invalid(
+                "articulation.radius",
+                format!(
+                    "{radius} m lies outside the {:.2}-{:.1} m of a cabinet door",
+                    DOOR_RADIUS_RANGE_M.start(),
+                    DOOR_RADIUS_RANGE_M.end()
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// Plans the opening of `articulation` (start frame) among `scene` (start frame).
 pub fn plan(
     model: &StretchModel,
@@ -511,6 +562,7 @@ pub fn plan(
 ) -> Result<Plan> {
     let start = Instant::now();
     articulation.validate("articulation")?;
+    check_within_reach(articulation)?;
     let targets = end_effector_targets(articulation, &settings.trajectory)?;
     let collision = CollisionModel::new(model, scene, articulation);
     let table = match settings.fixed_navigation {

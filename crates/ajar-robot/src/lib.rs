@@ -36,5 +36,5 @@ pub use stretch::{
     CollisionSphere, Configuration, DriverJoint, DriverJointInfo, StretchModel, WholeBodyJacobian,
     WHOLE_BODY_DOFS,
 };
-pub use tree::{Joint, JointKind, KinematicTree, Link, LinkShape, PositionLimits};
+pub use tree::{Joint, JointKind, KinematicTree, Link, LinkShape, PositionLimits, MAX_LINKS};
 pub use urdf::{parse_urdf, read_urdf_file, write_urdf};

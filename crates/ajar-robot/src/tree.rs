@@ -111,7 +111,13 @@ pub struct KinematicTree {
     /// For every joint, its index among the moving joints (`None` for fixed joints).
     dof_index: Vec<Option<usize>>,
     dof_count: usize,
+    /// For every link, the joint whose child it is (`None` for the root).
+    parent_joint: Vec<Option<usize>>,
 }
+
+/// The most links (and joints) a tree may have: a Stretch has about 40, a cabinet model tens;
+/// far past this a file is broken or hostile, and is refused before the tree is built.
+pub const MAX_LINKS: usize = 10_000;
 
 impl KinematicTree {
     /// Builds and validates a tree. `source` names the input (a file path) in errors.
@@ -119,6 +125,16 @@ impl KinematicTree {
     /// Fails on duplicate names, a joint naming an unknown link, a link with two parents, a cycle,
     /// more than one root, a non-finite number, a zero axis or inverted limits.
     pub fn new(name: &str, links: Vec<Link>, joints: Vec<Joint>, source: &str) -> Result<Self> {
+        if links.len() > MAX_LINKS || joints.len() > MAX_LINKS {
+            return Err(Error::invalid(
+                source,
+                format!(
+                    "{} links and {} joints, more than the {MAX_LINKS} a model may have",
+                    links.len(),
+                    joints.len()
+                ),
+            ));
+        }
         check_links(&links, source)?;
         let parent_joint = check_joints(&links, &joints, source)?;
         let root = find_root(&links, &parent_joint, source)?;
@@ -132,6 +148,7 @@ impl KinematicTree {
             order,
             dof_index,
             dof_count,
+            parent_joint,
         })
     }
 
@@ -186,7 +203,7 @@ impl KinematicTree {
         let mut current = link;
         while current != self.root {
             // Validation guarantees every non-root link has exactly one parent joint.
-            let Some(j) = self.joints.iter().position(|j| j.child == current) else {
+            let Some(j) = self.parent_joint[current] else {
                 break;
             };
             path.push(j);
@@ -227,8 +244,9 @@ fn check_isometry(pose: &Isometry3<f64>, source: &str, what: &str) -> Result<()>
 
 /// Checks the links: unique names, valid collision shapes with finite origins.
 fn check_links(links: &[Link], source: &str) -> Result<()> {
-    for (i, link) in links.iter().enumerate() {
-        if links[..i].iter().any(|l| l.name == link.name) {
+    let mut names = std::collections::HashSet::with_capacity(links.len());
+    for link in links {
+        if !names.insert(link.name.as_str()) {
             return Err(Error::invalid(
                 source,
                 format!("link {:?} is defined twice", link.name),
@@ -252,8 +270,9 @@ fn check_links(links: &[Link], source: &str) -> Result<()> {
 /// origins, unit axes, ordered limits) and returns, for every link, the joint whose child it is.
 fn check_joints(links: &[Link], joints: &[Joint], source: &str) -> Result<Vec<Option<usize>>> {
     let mut parent_joint: Vec<Option<usize>> = vec![None; links.len()];
+    let mut names = std::collections::HashSet::with_capacity(joints.len());
     for (j, joint) in joints.iter().enumerate() {
-        if joints[..j].iter().any(|o| o.name == joint.name) {
+        if !names.insert(joint.name.as_str()) {
             return Err(Error::invalid(
                 source,
                 format!("joint {:?} is defined twice", joint.name),

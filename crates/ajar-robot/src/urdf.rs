@@ -32,8 +32,24 @@ pub fn parse_urdf(text: &str, source: &str) -> Result<KinematicTree> {
         .iter()
         .map(|link| convert_link(link, source))
         .collect::<Result<_>>()?;
+    if robot.links.len() > crate::tree::MAX_LINKS || robot.joints.len() > crate::tree::MAX_LINKS {
+        return Err(Error::invalid(
+            source,
+            format!(
+                "{} links and {} joints, more than the {} a model may have",
+                robot.links.len(),
+                robot.joints.len(),
+                crate::tree::MAX_LINKS
+            ),
+        ));
+    }
+    let by_name: std::collections::HashMap<&str, usize> = links
+        .iter()
+        .enumerate()
+        .map(|(i, l)| (l.name.as_str(), i))
+        .collect();
     let link_index = |name: &str, joint: &str, role: &str| -> Result<usize> {
-        links.iter().position(|l| l.name == name).ok_or_else(|| {
+        by_name.get(name).copied().ok_or_else(|| {
             Error::invalid(
                 source,
                 format!("joint {joint:?} names {role} link {name:?}, which is not defined"),

@@ -84,5 +84,40 @@ fn broken_urdf_objects_name_the_problem() {
         err.contains("static.urdf") && err.contains("revolute or prismatic"),
         "{err}"
     );
+    // A revolute joint without <limit> (urdf-rs reads [0, 0]): a door that cannot open is
+    // refused by name, not imported as one opening 0.001 rad.
+    for name in ["handle.obj", "cabinet.urdf"] {
+        std::fs::copy(cabinet().with_file_name(name), dir.join(name)).unwrap();
+    }
+    let no_limit = dir.join("no_limit.urdf");
+    let without = text.replace(
+        r#"<limit lower="-1.8" upper="0" effort="10" velocity="1"/>"#,
+        "",
+    );
+    assert_ne!(without, text);
+    std::fs::write(&no_limit, without).unwrap();
+    let err = Scene::load(&no_limit).unwrap_err().to_string();
+    assert!(
+        err.contains("no_limit.urdf") && err.contains("door_hinge") && err.contains("<limit>"),
+        "{err}"
+    );
+    // A chain of 20,000 links: refused at once by count, not walked in quadratic time.
+    let links: String = (0..20_000)
+        .map(|i| format!(r#"<link name="l{i}"/>"#))
+        .collect();
+    let joints: String = (1..20_000)
+        .map(|i| format!(r#"<joint name="j{i}" type="fixed"><parent link="l{}"/><child link="l{i}"/></joint>"#, i - 1))
+        .collect();
+    let chain = dir.join("chain.urdf");
+    std::fs::write(
+        &chain,
+        format!(r#"<robot name="c">{links}{joints}</robot>"#),
+    )
+    .unwrap();
+    let err = Scene::load(&chain).unwrap_err().to_string();
+    assert!(
+        err.contains("chain.urdf") && err.contains("20000 links"),
+        "{err}"
+    );
     let _ = std::fs::remove_dir_all(dir);
 }

@@ -37,7 +37,7 @@ pub fn import_urdf_unit(path: &Path, id: &str, pose: UnitPose) -> Result<Unit> {
         .iter()
         .enumerate()
         .map(|(k, (j, boxes))| import_front(&object, &frame, id, k, *j, boxes))
-        .collect();
+        .collect::<Result<Vec<_>>>()?;
     let unit = Unit {
         id: id.to_string(),
         pose,
@@ -303,8 +303,7 @@ struct Opening {
     kind: FrontKind,
     hinge: Option<Hinge>,
     drawer_depth: Option<f64>,
-    /// Opening limits on ajar's convention (positive opens outward).
-    lower: f64,
+    /// How far it opens on ajar's convention (positive opens outward, from the closed pose).
     upper: f64,
 }
 
@@ -331,12 +330,9 @@ fn opening(
         lower: 0.0,
         upper: std::f64::consts::FRAC_PI_2,
     });
-    let (lower, upper) = if flip {
-        (-limits.upper, -limits.lower)
-    } else {
-        (limits.lower, limits.upper)
-    };
-    let (lower, upper) = (lower.max(0.0), upper.max(0.0));
+    let upper = if flip { -limits.lower } else { limits.upper };
+    // The imported front opens from 0 (closed) to `upper`; motion past closed is dropped.
+    let upper = upper.max(0.0);
     let (kind, hinge, drawer_depth, upper) = match joint.kind {
         ajar_robot::JointKind::Prismatic => {
             let d = (frame.depth - 0.02).max(0.05);
@@ -366,10 +362,14 @@ fn opening(
         kind,
         hinge,
         drawer_depth,
-        lower,
         upper,
     }
 }
+
+/// The least a front must open to be imported: 3 degrees for a door, 1 cm for a drawer.
+const MIN_DOOR_OPENING_RAD: f64 = 0.05;
+/// See [`MIN_DOOR_OPENING_RAD`].
+const MIN_DRAWER_TRAVEL_M: f64 = 0.01;
 
 /// Front `k` of unit `id`: the links moving joint `j` moves, as boxes.
 fn import_front(
@@ -379,13 +379,32 @@ fn import_front(
     k: usize,
     j: usize,
     boxes: &[Aabb],
-) -> Front {
+) -> Result<Front> {
     let (tree, robot) = (&object.tree, &object.robot);
     let joint = &tree.joints()[j];
     let urdf_joint = robot.joints.iter().find(|u| u.name == joint.name);
     let slot = panel_slot(frame, boxes);
     let handle = proud_handle(frame, &slot, boxes);
     let opens = opening(object, frame, joint, &slot.panel);
+    // A front that cannot open is a broken file, not a front: urdf-rs reads a revolute or
+    // prismatic joint without <limit> as [0, 0], which would import as a door that opens 0 rad.
+    let (least, unit) = match opens.kind {
+        FrontKind::Drawer => (MIN_DRAWER_TRAVEL_M, "m"),
+        FrontKind::Door => (MIN_DOOR_OPENING_RAD, "rad"),
+    };
+    if opens.upper < least {
+        let file_limits = joint.limits.map_or("none".to_string(), |l| {
+            format!("[{}, {}]", l.lower, l.upper)
+        });
+        return Err(Error::invalid(
+            &object.source,
+            format!(
+                "joint {:?} opens {:.3} {unit} outward, less than the {least} {unit} a front must \
+                 (its limits {file_limits}; a joint without <limit> reads as [0, 0])",
+                joint.name, opens.upper
+            ),
+        ));
+    }
     let dynamics = urdf_joint.and_then(|u| u.dynamics.clone());
     let mass = robot
         .links
@@ -394,7 +413,7 @@ fn import_front(
         .map(|u| u.inertial.mass.value)
         .filter(|m| *m > 0.0)
         .unwrap_or(2.0);
-    Front {
+    Ok(Front {
         id: format!("{id}/{}_{k}", joint.name),
         kind: opens.kind,
         hinge: opens.hinge,
@@ -411,7 +430,7 @@ fn import_front(
         handle,
         joint: FrontJoint {
             lower: 0.0,
-            upper: opens.upper.max(opens.lower + 1e-3),
+            upper: opens.upper,
             initial: 0.0,
             damping: dynamics.as_ref().map_or(2.0, |d| d.damping.max(0.0)),
             friction: dynamics.as_ref().map_or(0.5, |d| d.friction.max(0.0)),
@@ -419,7 +438,7 @@ fn import_front(
             mass,
         },
         drawer_depth: opens.drawer_depth,
-    }
+    })
 }
 
 /// A scene holding one imported object against the wall y = 0 of a plain room.
