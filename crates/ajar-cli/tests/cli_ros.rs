@@ -294,6 +294,12 @@ fn a_driver_that_dies_during_the_attempt_ends_the_run_with_the_robot_fault_code(
         reason.contains("driver") || reason.contains(" old ") || reason.contains("joint state"),
         "{attempt}"
     );
+    // The report says whether the driver confirmed the stop: a driver that has gone cannot.
+    assert!(reason.contains("the stop was NOT confirmed"), "{attempt}");
+    eprintln!(
+        "the run ended {:.1} s after it started (the driver served 8 s)",
+        started.elapsed().as_secs_f64()
+    );
     // Ended soon after the driver went, not after a goal's full timeout.
     assert!(
         started.elapsed().as_secs_f64() < 30.0,

@@ -127,12 +127,19 @@ pub struct RosRobot {
     builtin: StretchModel,
     /// Goals sent, for the record.
     pub goals_sent: usize,
+    /// A fault has stopped the robot since the last goal: a second stop (the skill's, as it
+    /// ends the attempt) would only wait again on a driver that may be gone.
+    stopped_by_fault: bool,
 }
 
 /// The longest base translation one command may ask for (m).
 pub(crate) const MAX_TRANSLATION_M: f64 = 2.0;
 /// The largest base rotation one command may ask for (rad).
 pub(crate) const MAX_ROTATION_RAD: f64 = std::f64::consts::PI;
+
+/// How long a fault waits for the driver to confirm the stop before the attempt ends anyway:
+/// a live driver answers in milliseconds; a dead one never does.
+const FAULT_STOP_WAIT: Duration = Duration::from_millis(500);
 
 impl RosRobot {
     /// Joins the ROS graph as node `/ajar` and subscribes to the driver. Fails when the
@@ -226,6 +233,7 @@ impl RosRobot {
             model: StretchModel::builtin(),
             builtin: StretchModel::builtin(),
             goals_sent: 0,
+            stopped_by_fault: false,
         };
         let deadline = Instant::now() + settings.connect_timeout;
         while robot.latest_joints.message.is_none() {
@@ -398,16 +406,30 @@ impl RosRobot {
     }
 
     /// Stops the robot, then returns `error`.
+    /// Stops the robot and returns `error` as the robot's fault, saying whether the driver
+    /// confirmed the stop. The stop is waited for at most [`FAULT_STOP_WAIT`]: a driver that
+    /// has gone (its joint states stopped) will not answer, and the attempt must end now.
     fn fail<T>(&mut self, error: Error) -> Result<T> {
-        let _ = self.call_stop();
-        Err(error.of_robot())
+        if error.is_robot() {
+            return Err(error);
+        }
+        self.stopped_by_fault = true;
+        let stop = match Self::call_trigger(&self.stop_service, STOP, FAULT_STOP_WAIT, true, None) {
+            Ok(()) => "the driver confirmed the stop".to_string(),
+            Err(e) => format!("the stop was NOT confirmed ({e})"),
+        };
+        Err(Error::Infeasible {
+            what: error.to_string(),
+            why: stop,
+        }
+        .of_robot())
     }
 
     fn check_interrupt(&mut self) -> Result<()> {
         if self.interrupted.load(Ordering::SeqCst) {
             return self.fail(Error::Infeasible {
                 what: "the attempt".into(),
-                why: "interrupted (Ctrl-C): the robot was stopped".into(),
+                why: "interrupted (Ctrl-C)".into(),
             });
         }
         Ok(())
@@ -439,7 +461,7 @@ impl RosRobot {
             Some(t) if t.elapsed() > limit => self.fail(Error::invalid(
                 topic,
                 format!(
-                    "the last message is {:.2} s old (limit {:.2} s): the robot was stopped",
+                    "the last message is {:.2} s old (limit {:.2} s)",
                     t.elapsed().as_secs_f64(),
                     limit.as_secs_f64()
                 ),
@@ -551,6 +573,7 @@ impl RosRobot {
             }
         };
         self.goals_sent += 1;
+        self.stopped_by_fault = false;
         let answer = Instant::now() + self.settings.answer_timeout;
         loop {
             match self.trajectory.receive_goal_response(request) {
@@ -619,7 +642,7 @@ impl RosRobot {
             if Instant::now() > deadline {
                 return self.fail(Error::invalid(
                     JOINT_STATES,
-                    "no joint state after the motion ended: the robot was stopped",
+                    "no joint state after the motion ended",
                 ));
             }
             std::thread::sleep(Duration::from_micros(200));
@@ -752,6 +775,9 @@ impl Robot for RosRobot {
     }
 
     fn stop(&mut self) -> Result<()> {
+        if self.stopped_by_fault {
+            return Ok(());
+        }
         self.call_stop()
     }
 
