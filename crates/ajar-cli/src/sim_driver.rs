@@ -51,6 +51,10 @@ pub(crate) struct SimDriverArgs {
     /// written, on `/robot_description`. Default: the built-in model.
     #[arg(long)]
     urdf: Option<PathBuf>,
+    /// Start unhomed, as a Stretch is after power-up: `/is_homed` is false and lift and arm
+    /// goals are accepted but never move, until `/home_the_robot` is called.
+    #[arg(long)]
+    not_homed: bool,
 }
 
 /// The driver's mode at start (`--mode`).
@@ -105,6 +109,7 @@ pub(crate) fn run(args: SimDriverArgs) -> Result<String> {
         ..
     } = prepare_with_model(&demo.run(), &Condition::default(), model)?;
     robot.driver = args.driver.into();
+    robot.homed = !args.not_homed;
     let settings = DriverSettings {
         domain_id: args
             .domain

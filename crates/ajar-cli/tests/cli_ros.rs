@@ -310,6 +310,26 @@ fn a_driver_that_dies_during_the_attempt_ends_the_run_with_the_robot_fault_code(
 }
 
 #[test]
+fn an_unhomed_robot_is_named_before_anything_moves() {
+    let _one = serial();
+    let dir = temp("unhomed");
+    let report = dir.join("driver.json");
+    let driver = sim_driver_with(5, 66, &report, &["--not-homed"]);
+    let (code, attempt, world) = run_against(driver, 66, &dir, &report);
+    // Every lift or arm goal would be accepted and time out: the run ends at once instead.
+    assert_eq!(code, 4, "{attempt}");
+    let reason = attempt["outcome"]["failed"]["reason"]
+        .as_str()
+        .unwrap_or("");
+    assert!(
+        reason.contains("not homed") && reason.contains("/is_homed"),
+        "{attempt}"
+    );
+    assert_eq!(world["driver"]["motion_goals"], 0, "{world}");
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
 fn run_refuses_what_it_cannot_do() {
     let (ok, _, stderr) = ajar(&["run", "--backend", "ros1", "--out", "/tmp/ajar-run-bad"]);
     assert!(!ok && stderr.contains("unknown backend"), "{stderr}");

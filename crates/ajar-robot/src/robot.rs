@@ -101,6 +101,18 @@ pub trait Robot {
         Ok(())
     }
 
+    /// Whether the robot is homed (stretch_driver's `/is_homed`), where the backend knows:
+    /// an unhomed Stretch moves neither lift nor arm, and every goal for them times out.
+    fn is_homed(&mut self) -> Option<bool> {
+        None
+    }
+
+    /// Homes the robot (stretch_driver's `/home_the_robot`: lift, arm and gripper find their
+    /// ends, the joints move).
+    fn home(&mut self) -> Result<()> {
+        Ok(())
+    }
+
     /// Lets `duration` pass: motions the driver already reported done may still be under way
     /// (it reports success once every joint is within its tolerance), and go on meanwhile.
     fn wait(&mut self, duration: Duration) -> Result<()> {

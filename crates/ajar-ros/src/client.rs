@@ -20,14 +20,14 @@ use ajar_robot::{JointGoal, MoveOutcome, Robot, StretchModel};
 use crate::interface::{
     base_pose_from_msg, frame_from_msgs, goal_msg, join, joint_state_from_msg, name,
     outcome_from_result, ros_error, service_mapping, trajectory_action_type, trigger_client,
-    Command, ACTION_CLIENT_QOS, CAMERA_QOS, COLOR_IMAGE, COLOR_INFO, DEPTH_IMAGE, HOME,
+    Command, ACTION_CLIENT_QOS, CAMERA_QOS, COLOR_IMAGE, COLOR_INFO, DEPTH_IMAGE, HOME, IS_HOMED,
     JOINT_STATES, JOINT_STATE_QOS, LATCHED_QOS, ODOMETRY, POSITION_MODE, ROBOT_DESCRIPTION, STOP,
     STOW, TRAJECTORY_ACTION,
 };
 use crate::msgs::{
-    error_code, time_s, CameraInfoMsg, FollowJointTrajectoryFeedback, FollowJointTrajectoryGoal,
-    FollowJointTrajectoryResult, ImageMsg, JointStateMsg, OdometryMsg, StringMsg, TriggerRequest,
-    TriggerResponse,
+    error_code, time_s, BoolMsg, CameraInfoMsg, FollowJointTrajectoryFeedback,
+    FollowJointTrajectoryGoal, FollowJointTrajectoryResult, ImageMsg, JointStateMsg, OdometryMsg,
+    StringMsg, TriggerRequest, TriggerResponse,
 };
 
 /// The trajectory action's client.
@@ -103,6 +103,7 @@ pub struct RosRobot {
     depth: Subscription<ImageMsg>,
     color_info: Subscription<CameraInfoMsg>,
     description: Subscription<StringMsg>,
+    homed: Subscription<BoolMsg>,
     trajectory: TrajectoryClient,
     stop_service: Client<TriggerRequest, TriggerResponse>,
     position_mode: Client<TriggerRequest, TriggerResponse>,
@@ -114,6 +115,7 @@ pub struct RosRobot {
     latest_depth: Latest<ImageMsg>,
     latest_info: Latest<CameraInfoMsg>,
     latest_description: Latest<StringMsg>,
+    latest_homed: Latest<BoolMsg>,
     in_position_mode: bool,
     /// When the last motion ended (wall): frames must be newer.
     last_motion_end: Option<Instant>,
@@ -130,6 +132,8 @@ pub struct RosRobot {
     /// A fault has stopped the robot since the last goal: a second stop (the skill's, as it
     /// ends the attempt) would only wait again on a driver that may be gone.
     stopped_by_fault: bool,
+    /// When a stop was last asked for: the driver may reject a goal sent within 0.2 s of it.
+    last_stop: Option<Instant>,
 }
 
 /// The longest base translation one command may ask for (m).
@@ -140,6 +144,13 @@ pub(crate) const MAX_ROTATION_RAD: f64 = std::f64::consts::PI;
 /// How long a fault waits for the driver to confirm the stop before the attempt ends anyway:
 /// a live driver answers in milliseconds; a dead one never does.
 const FAULT_STOP_WAIT: Duration = Duration::from_millis(500);
+
+/// How long after a stop the next goal waits: stretch_driver may reject one within 0.2 s.
+const AFTER_STOP_WAIT: Duration = Duration::from_millis(250);
+
+/// How long `prepare` waits for the first `/is_homed` (the driver publishes it with the joint
+/// states, at 15-30 Hz).
+const HOMED_WAIT: Duration = Duration::from_millis(500);
 
 impl RosRobot {
     /// Joins the ROS graph as node `/ajar` and subscribes to the driver. Fails when the
@@ -180,6 +191,7 @@ impl RosRobot {
             "String",
             &LATCHED_QOS,
         )?;
+        let homed_topic = topic(&mut node, IS_HOMED, "std_msgs", "Bool", &JOINT_STATE_QOS)?;
         macro_rules! subscribe {
             ($topic:expr, $full:expr) => {
                 node.create_subscription(&$topic, None)
@@ -192,6 +204,7 @@ impl RosRobot {
         let depth = subscribe!(depth_topic, DEPTH_IMAGE);
         let color_info = subscribe!(info_topic, COLOR_INFO);
         let description = subscribe!(description_topic, ROBOT_DESCRIPTION);
+        let homed = subscribe!(homed_topic, IS_HOMED);
         let trajectory = node
             .create_action_client(
                 service_mapping(),
@@ -215,6 +228,7 @@ impl RosRobot {
             depth,
             color_info,
             description,
+            homed,
             trajectory,
             stop_service,
             position_mode,
@@ -226,6 +240,7 @@ impl RosRobot {
             latest_depth: Latest::new(),
             latest_info: Latest::new(),
             latest_description: Latest::new(),
+            latest_homed: Latest::new(),
             in_position_mode: false,
             last_motion_end: None,
             last_motion_end_stamp_s: None,
@@ -234,6 +249,7 @@ impl RosRobot {
             builtin: StretchModel::builtin(),
             goals_sent: 0,
             stopped_by_fault: false,
+            last_stop: None,
         };
         let deadline = Instant::now() + settings.connect_timeout;
         while robot.latest_joints.message.is_none() {
@@ -385,6 +401,7 @@ impl RosRobot {
         self.latest_color.drain(&self.color, COLOR_IMAGE)?;
         self.latest_depth.drain(&self.depth, DEPTH_IMAGE)?;
         self.latest_info.drain(&self.color_info, COLOR_INFO)?;
+        self.latest_homed.drain(&self.homed, IS_HOMED)?;
         self.latest_description
             .drain(&self.description, ROBOT_DESCRIPTION)
     }
@@ -405,7 +422,6 @@ impl RosRobot {
         }
     }
 
-    /// Stops the robot, then returns `error`.
     /// Stops the robot and returns `error` as the robot's fault, saying whether the driver
     /// confirmed the stop. The stop is waited for at most [`FAULT_STOP_WAIT`]: a driver that
     /// has gone (its joint states stopped) will not answer, and the attempt must end now.
@@ -414,6 +430,7 @@ impl RosRobot {
             return Err(error);
         }
         self.stopped_by_fault = true;
+        self.last_stop = Some(Instant::now());
         let stop = match Self::call_trigger(&self.stop_service, STOP, FAULT_STOP_WAIT, true, None) {
             Ok(()) => "the driver confirmed the stop".to_string(),
             Err(e) => format!("the stop was NOT confirmed ({e})"),
@@ -525,6 +542,7 @@ impl RosRobot {
     }
 
     fn call_stop(&mut self) -> Result<()> {
+        self.last_stop = Some(Instant::now());
         Self::call_trigger(
             &self.stop_service,
             STOP,
@@ -562,6 +580,13 @@ impl RosRobot {
         self.check_limits(&command)?;
         if matches!(command, Command::Translate(_) | Command::Rotate(_)) && !self.in_position_mode {
             self.switch_to_position_mode()?;
+        }
+        // A goal sent within 0.2 s of a stop may be rejected: let that time pass first.
+        if let Some(wait) = self
+            .last_stop
+            .and_then(|t| AFTER_STOP_WAIT.checked_sub(t.elapsed()))
+        {
+            std::thread::sleep(wait);
         }
         let (request, goal_id) = match self.trajectory.send_goal(goal_msg(&command, timeout)) {
             Ok(x) => x,
@@ -785,7 +810,41 @@ impl Robot for RosRobot {
         // The driver keeps its mode across sessions and refuses joint goals in navigation mode
         // (-100), so the first head look would fail: switch before anything moves.
         self.check_interrupt()?;
-        self.switch_to_position_mode()
+        self.switch_to_position_mode()?;
+        // An unhomed Stretch accepts lift and arm goals and never moves them: each would time
+        // out. stretch_driver says so on /is_homed; a driver that does not publish it is
+        // trusted.
+        if self.is_homed() == Some(false) {
+            return self.fail(Error::Infeasible {
+                what: "preparing the robot".into(),
+                why: format!(
+                    "it is not homed ({IS_HOMED} is false): lift and arm would not move; home it \
+                     first (/home_the_robot, or stretch_robot_home.py)"
+                ),
+            });
+        }
+        Ok(())
+    }
+
+    fn is_homed(&mut self) -> Option<bool> {
+        // Published with the joint states: wait a few of their periods for the first one.
+        let deadline = Instant::now() + HOMED_WAIT;
+        loop {
+            if self.pump().is_err() {
+                return None;
+            }
+            if let Some((m, _)) = &self.latest_homed.message {
+                return Some(m.data);
+            }
+            if Instant::now() > deadline {
+                return None;
+            }
+            std::thread::sleep(Duration::from_millis(5));
+        }
+    }
+
+    fn home(&mut self) -> Result<()> {
+        RosRobot::home(self)
     }
 
     fn clock_s(&mut self) -> Option<f64> {

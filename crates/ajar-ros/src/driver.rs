@@ -25,11 +25,12 @@ use crate::interface::{
     camera_info_msg, command_from_goal, driver_joint_state, goal_timeout, image_msgs, join,
     joint_state_msg, name, odometry_msg, result_msg, ros_error, service_mapping,
     trajectory_action_type, trigger_server, Command, ACTION_SERVER_QOS, CAMERA_QOS, COLOR_IMAGE,
-    COLOR_INFO, DEPTH_IMAGE, DEPTH_INFO, HOME, JOINT_STATES, JOINT_STATE_QOS, LATCHED_QOS,
-    NAVIGATION_MODE, ODOMETRY, POSITION_MODE, ROBOT_DESCRIPTION, STOP, STOW, TRAJECTORY_ACTION,
+    COLOR_INFO, DEPTH_IMAGE, DEPTH_INFO, HOME, IS_HOMED, JOINT_STATES, JOINT_STATE_QOS,
+    LATCHED_QOS, NAVIGATION_MODE, ODOMETRY, POSITION_MODE, ROBOT_DESCRIPTION, STOP, STOW,
+    TRAJECTORY_ACTION,
 };
 use crate::msgs::{
-    error_code, CameraInfoMsg, FollowJointTrajectoryFeedback, FollowJointTrajectoryGoal,
+    error_code, BoolMsg, CameraInfoMsg, FollowJointTrajectoryFeedback, FollowJointTrajectoryGoal,
     FollowJointTrajectoryResult, ImageMsg, JointStateMsg, OdometryMsg, StringMsg, TriggerRequest,
     TriggerResponse,
 };
@@ -101,6 +102,7 @@ struct Endpoints {
     color_info: Publisher<CameraInfoMsg>,
     depth_info: Publisher<CameraInfoMsg>,
     description: Publisher<StringMsg>,
+    is_homed: Publisher<BoolMsg>,
     trajectory: ActionServer<
         FollowJointTrajectoryGoal,
         FollowJointTrajectoryResult,
@@ -128,6 +130,7 @@ fn endpoints(node: &mut Node) -> Result<Endpoints> {
     let color_info = publisher!(COLOR_INFO, "sensor_msgs", "CameraInfo", &CAMERA_QOS);
     let depth_info = publisher!(DEPTH_INFO, "sensor_msgs", "CameraInfo", &CAMERA_QOS);
     let description = publisher!(ROBOT_DESCRIPTION, "std_msgs", "String", &LATCHED_QOS);
+    let is_homed = publisher!(IS_HOMED, "std_msgs", "Bool", &JOINT_STATE_QOS);
     let trajectory = node
         .create_action_server(
             service_mapping(),
@@ -148,6 +151,7 @@ fn endpoints(node: &mut Node) -> Result<Endpoints> {
         color_info,
         depth_info,
         description,
+        is_homed,
         trajectory,
         services,
     })
@@ -213,6 +217,9 @@ pub fn serve<R: Robot>(
     Ok(report)
 }
 
+/// How long after `/stop_the_robot` goals are rejected.
+const REJECT_AFTER_STOP: Duration = Duration::from_millis(200);
+
 /// The least time handed to the robot at once while idle.
 const IDLE_TIME_PIECE: Duration = Duration::from_millis(20);
 
@@ -225,6 +232,8 @@ struct Serving<'s> {
     settings: &'s DriverSettings,
     report: DriverReport,
     last_activity: Instant,
+    /// When `/stop_the_robot` was last called: a goal soon after it is rejected.
+    last_stop: Option<Instant>,
     last_state: Instant,
     last_frame: Option<Instant>,
     /// Whether the robot may have moved since the last rendered frame.
@@ -246,6 +255,7 @@ impl<'s> Serving<'s> {
             settings,
             report: DriverReport::default(),
             last_activity: Instant::now(),
+            last_stop: None,
             last_state: Instant::now() - settings.state_period,
             last_frame: None,
             moved: true,
@@ -291,6 +301,12 @@ impl<'s> Serving<'s> {
             .odometry
             .publish(odometry_msg(&pose, state.stamp_s))
             .map_err(|e| ros_error(&format!("publishing {ODOMETRY}"), format!("{e:?}")))?;
+        // stretch_driver publishes /is_homed at its state rate; a robot that cannot say is homed.
+        let homed = robot.is_homed().unwrap_or(true);
+        self.ends
+            .is_homed
+            .publish(BoolMsg { data: homed })
+            .map_err(|e| ros_error(&format!("publishing {IS_HOMED}"), format!("{e:?}")))?;
         Ok(())
     }
 
@@ -320,7 +336,16 @@ impl<'s> Serving<'s> {
     ) -> Result<()> {
         let stamp = ros2_client::builtin_interfaces::Time::now();
         let position_mode = self.position_mode;
+        let just_stopped = self
+            .last_stop
+            .is_some_and(|t| t.elapsed() < REJECT_AFTER_STOP);
         let command = command_from_goal(&sent.goal).and_then(|c| match c {
+            // stretch_driver's trajectory server may refuse a goal that comes within 0.2 s of
+            // /stop_the_robot (issue 17's reading of stretch_core); a client must wait.
+            _ if just_stopped => Err(Error::invalid(
+                TRAJECTORY_ACTION,
+                "a goal within 0.2 s of /stop_the_robot is rejected",
+            )),
             Command::Translate(_) | Command::Rotate(_) if !position_mode => Err(Error::invalid(
                 TRAJECTORY_ACTION,
                 "base motions need position mode (call /switch_to_position_mode)",
@@ -466,7 +491,10 @@ impl<'s> Serving<'s> {
                     .entry(service.to_string())
                     .or_default() += 1;
                 let answer = match *service {
-                    STOP => robot.stop().map(|()| "stopped".to_string()),
+                    STOP => {
+                        self.last_stop = Some(Instant::now());
+                        robot.stop().map(|()| "stopped".to_string())
+                    }
                     POSITION_MODE => {
                         self.position_mode = true;
                         Ok("in position mode".into())
@@ -475,7 +503,7 @@ impl<'s> Serving<'s> {
                         self.position_mode = false;
                         Ok("in navigation mode".into())
                     }
-                    HOME => Ok("homed (the simulated robot is always calibrated)".into()),
+                    HOME => robot.home().map(|()| "homed".to_string()),
                     _ => {
                         self.moved = true;
                         robot

@@ -272,6 +272,14 @@ pub struct StringMsg {
 }
 impl Message for StringMsg {}
 
+/// `std_msgs/Bool`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct BoolMsg {
+    /// The value.
+    pub data: bool,
+}
+impl Message for BoolMsg {}
+
 /// `std_srvs/Trigger` request (an empty message carries one dummy byte in ROS 2).
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct TriggerRequest {

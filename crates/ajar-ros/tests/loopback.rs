@@ -329,3 +329,32 @@ fn a_driver_left_in_navigation_mode_refuses_joint_goals_until_prepare() {
     let (report, _) = driver.join().unwrap();
     assert!(report.motion_goals >= 2, "{report:?}");
 }
+
+#[test]
+fn a_goal_right_after_a_stop_waits_out_the_drivers_refusal() {
+    let domain = 48;
+    let (stop, driver) = simulated_driver(domain, true);
+    let mut robot = RosRobot::connect(settings(domain)).unwrap();
+    robot.prepare().unwrap();
+    assert_eq!(
+        robot.is_homed(),
+        Some(true),
+        "the driver publishes /is_homed"
+    );
+    let tilt = robot
+        .joint_state()
+        .unwrap()
+        .position_of("joint_head_tilt")
+        .unwrap();
+    // The driver rejects a goal within 0.2 s of /stop_the_robot; the client lets that pass.
+    robot.stop().unwrap();
+    let look = [JointGoal::to(DriverJoint::HeadTilt, tilt - 0.1)];
+    assert_eq!(
+        robot.move_joints(&look, Duration::from_secs(10)).unwrap(),
+        MoveOutcome::Reached
+    );
+    stop.store(true, Ordering::SeqCst);
+    let (report, _) = driver.join().unwrap();
+    assert_eq!(report.rejected_goals, 0, "{report:?}");
+    assert_eq!(report.service_calls.get(STOP), Some(&1), "{report:?}");
+}

@@ -14,6 +14,8 @@ pub const DEPTH_IMAGE: &str = "/camera/aligned_depth_to_color/image_raw";
 pub const DEPTH_INFO: &str = "/camera/aligned_depth_to_color/camera_info";
 /// The robot's URDF (`std_msgs/String`, latched), its calibrated model on a real robot.
 pub const ROBOT_DESCRIPTION: &str = "/robot_description";
+/// Whether the robot is homed (std_msgs/Bool, published with the joint states).
+pub const IS_HOMED: &str = "/is_homed";
 /// `control_msgs/action/FollowJointTrajectory`.
 pub const TRAJECTORY_ACTION: &str = "/stretch_controller/follow_joint_trajectory";
 /// `std_srvs/Trigger` services.

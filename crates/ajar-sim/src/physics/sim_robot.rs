@@ -430,6 +430,16 @@ impl Robot for SimRobot {
         Ok(())
     }
 
+    fn is_homed(&mut self) -> Option<bool> {
+        Some(self.homed)
+    }
+
+    fn home(&mut self) -> Result<()> {
+        // The simulated encoders need no search for their ends: homing only marks them found.
+        self.homed = true;
+        Ok(())
+    }
+
     fn prepare(&mut self) -> Result<()> {
         self.mode = DriverMode::Position;
         if !self.homed {
