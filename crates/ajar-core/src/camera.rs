@@ -86,16 +86,16 @@ impl CameraIntrinsics {
                 ),
             ));
         }
-        // A camera sees between half a degree and 175 degrees across: focal lengths outside
+        // A camera (or a crop of one) sees between 0.01 and 179 degrees across: focal lengths outside
         // that (fx = 1e300) are a broken file, not a lens.
         for (name, focal, side) in [("fx", self.fx, self.width), ("fy", self.fy, self.height)] {
             let fov_deg = 2.0 * (side as f64 / (2.0 * focal)).atan().to_degrees();
-            if !(0.5..=175.0).contains(&fov_deg) {
+            if !(0.01..=179.0).contains(&fov_deg) {
                 return Err(Error::invalid(
                     input,
                     format!(
                         "{name} = {focal} px gives a field of view of {fov_deg:.3e} degrees over \
-                         {side} px; a camera's lies within 0.5-175"
+                         {side} px; a camera's lies within 0.01-179"
                     ),
                 ));
             }

@@ -320,6 +320,16 @@ pub fn validate_dataset(dataset: &CocoDataset, source: &str) -> Result<DatasetSu
                 a.image_id
             )));
         }
+        // Training decodes every mask of an image at once.
+        if count.saturating_mul(image.width * image.height) > crate::MAX_MASK_PIXELS {
+            return Err(at(format!(
+                "image {} has {count} annotations of {}x{} px: more than the {} mask pixels an image may decode to",
+                a.image_id,
+                image.width,
+                image.height,
+                crate::MAX_MASK_PIXELS
+            )));
+        }
         let category = dataset
             .categories
             .iter()

@@ -100,6 +100,10 @@ fn decompress(text: &str, input: &str) -> Result<Vec<u32>> {
 /// decoded; a header claiming more is refused before anything is allocated.
 pub const MAX_IMAGE_SIDE: usize = 8192;
 
+/// The most mask pixels one file may decode to at once (its masks times their size): 1 GB of
+/// masks. 1,000 detections on a 640x480 frame are 0.3 G; on an 8192x8192 one, 16 fit.
+pub const MAX_MASK_PIXELS: usize = 1 << 30;
+
 /// Decodes to a row-major mask, checking that the runs fill the image exactly.
 pub fn decode_rle(rle: &CocoRle, input: &str) -> Result<Vec<bool>> {
     let [height, width] = rle.size;

@@ -75,6 +75,16 @@ pub fn read_detections(
             ),
         ));
     }
+    if file.objects.len().saturating_mul(width * height) > ajar_core::MAX_MASK_PIXELS {
+        return Err(Error::invalid(
+            source,
+            format!(
+                "{} full-frame masks of {width}x{height} px, more than the {} mask pixels a file may decode to",
+                file.objects.len(),
+                ajar_core::MAX_MASK_PIXELS
+            ),
+        ));
+    }
     let mut out = Vec::with_capacity(file.objects.len());
     for (i, entry) in file.objects.into_iter().enumerate() {
         let at = format!("{source}: objects[{i}]");
@@ -112,4 +122,42 @@ pub fn read_detections(
         });
     }
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn masks_that_would_decode_past_the_memory_budget_are_refused_before_decoding() {
+        let side = ajar_core::MAX_IMAGE_SIDE;
+        let entry = format!(
+            r#"{{"kind": "drawer", "handle_px": [1, 1], "handle_orientation": "horizontal",
+                "mask_rle": {{"size": [{side}, {side}], "counts": [{}]}}}}"#,
+            side * side
+        );
+        let objects = vec![entry; 17].join(",");
+        let text = format!(r#"{{"objects": [{objects}]}}"#);
+        let err = read_detections(&text, side, side, "big.json")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("big.json") && err.contains("mask pixels"),
+            "{err}"
+        );
+        // Under the budget they decode (smaller frames, to keep the test quick).
+        let text = format!(r#"{{"objects": [{}]}}"#, vec![entry_of(256); 17].join(","));
+        assert_eq!(
+            read_detections(&text, 256, 256, "ok.json").unwrap().len(),
+            17
+        );
+    }
+
+    fn entry_of(side: usize) -> String {
+        format!(
+            r#"{{"kind": "drawer", "handle_px": [1, 1], "handle_orientation": "horizontal",
+                "mask_rle": {{"size": [{side}, {side}], "counts": [{}, 1]}}}}"#,
+            side * side - 1
+        )
+    }
 }
