@@ -25,6 +25,9 @@ use crate::scene::{FrontKind, FrontTruth, Light, Material, MaterialKind, Part, S
 pub enum Aim {
     /// Near a front with a handle, 0.8-2.5 m away (as the study's first look).
     Front,
+    /// Close to a front with a handle, 0.45-0.9 m away, the head aimed at the handle: the look
+    /// again after navigating, where the front fills the frame.
+    Close,
     /// At a front from anywhere in the room, 0.8-4 m away, the head aimed loosely.
     Room,
     /// At a distractor or a bare wall: views with no front, or fronts only at the edge.
@@ -87,7 +90,8 @@ impl DatasetLook {
         DatasetLook {
             seed,
             aim: match rng.random_range(0..20) {
-                0..=11 => Aim::Front,
+                0..=9 => Aim::Front,
+                10..=11 => Aim::Close,
                 12..=17 => Aim::Room,
                 _ => Aim::Away,
             },
@@ -417,7 +421,7 @@ mod tests {
     fn looks_are_deterministic_and_varied() {
         assert_eq!(DatasetLook::draw(7), DatasetLook::draw(7));
         let looks: Vec<DatasetLook> = (0..200).map(DatasetLook::draw).collect();
-        for aim in [Aim::Front, Aim::Room, Aim::Away] {
+        for aim in [Aim::Front, Aim::Close, Aim::Room, Aim::Away] {
             assert!(
                 looks.iter().filter(|l| l.aim == aim).count() >= 10,
                 "{aim:?}"

@@ -14,9 +14,10 @@
 //! vignetting, blur, noise, JPEG blocks: [`crate::render::CameraEffects`]); depth is never touched by
 //! it. Where the robot stands: 0.8-2.5 m from a front with a handle, facing it straight or
 //! turned up to 35 degrees, the head aimed near (not at) the handle so fronts are also cut by the
-//! image border; or (one view in four) 0.8-4 m away with the head aimed loosely; or (one in ten)
-//! anywhere in the room looking at a distractor or a bare wall, so some views hold no front and
-//! are written with no annotations. One view in ten is plain ([`DatasetLook::PLAIN`]: no
+//! image border; or (one view in ten) 0.45-0.9 m away with the head on the handle, as the look
+//! again after navigating sees it; or (one in four) 0.8-4 m away with the head aimed loosely; or
+//! (one in ten) anywhere in the room looking at a distractor or a bare wall, so some views hold no
+//! front and are written with no annotations. One view in ten is plain ([`DatasetLook::PLAIN`]: no
 //! randomisation). Seeds of 1,000,000 and above are reserved for evaluation; [`write_dataset`]
 //! refuses to mix the two ranges.
 //!
@@ -102,15 +103,22 @@ pub fn dataset_view_with(seed: u64, look: &DatasetLook) -> Result<View> {
             let Some(&target) = candidates.get(rng.random_range(0..candidates.len().max(1))) else {
                 break;
             };
-            let room = look.aim == Aim::Room;
-            let distance = rng.random_range(0.8..if room { 4.0 } else { 2.5 });
+            let distance = match look.aim {
+                Aim::Room => rng.random_range(0.8..4.0),
+                Aim::Close => rng.random_range(0.45..0.9),
+                _ => rng.random_range(0.8..2.5),
+            };
             let yaw = rng.random_range(-0.6..0.6);
             let lateral = rng.random_range(-0.3..0.3);
             match place_facing(&scene, &truths, target, distance, yaw, lateral, &believed) {
                 Ok(mut placement) => {
                     // Aim near the handle, not at it: fronts cut by the border, the target off
                     // centre (from further away, more loosely).
-                    let (pan, tilt) = if room { (0.45, 0.25) } else { (0.25, 0.15) };
+                    let (pan, tilt) = match look.aim {
+                        Aim::Room => (0.45, 0.25),
+                        Aim::Close => (0.1, 0.08),
+                        _ => (0.25, 0.15),
+                    };
                     placement.joints.head_pan += rng.random_range(-pan..pan);
                     placement.joints.head_tilt += rng.random_range(-tilt..tilt);
                     (placement, Some(target))
@@ -416,6 +424,25 @@ mod tests {
             seen * 20 > pixels,
             "distractors cover {seen} of {pixels} pixels"
         );
+    }
+
+    #[test]
+    fn close_views_see_their_target_from_under_a_metre_as_after_navigating() {
+        let seeds: Vec<u64> = (0..200u64)
+            .filter(|&s| DatasetLook::draw(s).aim == Aim::Close)
+            .take(4)
+            .collect();
+        assert_eq!(seeds.len(), 4, "close views are drawn");
+        for seed in seeds {
+            let view = dataset_view(seed).unwrap();
+            let nearest = view
+                .labels
+                .objects
+                .iter()
+                .map(|o| o.handle_camera[2])
+                .fold(f64::INFINITY, f64::min);
+            assert!(nearest < 1.1, "seed {seed}: nearest handle {nearest} m");
+        }
     }
 
     #[test]
