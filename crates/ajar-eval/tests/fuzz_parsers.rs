@@ -140,6 +140,8 @@ struct Samples {
     coco: Vec<u8>,
     weights_header: Vec<u8>,
     object_urdf: Vec<u8>,
+    shard_summary: Vec<u8>,
+    shard_episodes: Vec<u8>,
 }
 
 fn samples() -> &'static Samples {
@@ -176,6 +178,9 @@ fn samples() -> &'static Samples {
                 root.join("crates/ajar-sim/tests/data/cabinet/cabinet.urdf"),
             )
             .unwrap(),
+            // A committed run (the study's paper31): one shard holding the whole run.
+            shard_summary: std::fs::read(root.join("docs/study/paper31/summary.json")).unwrap(),
+            shard_episodes: std::fs::read(root.join("docs/study/paper31/episodes.jsonl")).unwrap(),
         }
     })
 }
@@ -248,6 +253,23 @@ proptest! {
         let images = temp().join("sample-dataset");
         let map = ajar_detector::CategoryMap::default();
         let _ = ajar_detector::import_coco(&file("fuzz-coco.json", &bytes), &images, &map);
+    }
+
+    #[test]
+    fn shard_folders_merged(e in edits(), which in 0..3u8) {
+        let s = samples();
+        let dir = temp().join(format!("{:?}-shard", std::thread::current().id()));
+        let out = temp().join(format!("{:?}-merged", std::thread::current().id()));
+        let _ = std::fs::remove_dir_all(&out);
+        std::fs::create_dir_all(&dir).unwrap();
+        let (summary, episodes) = match which {
+            0 => (damaged(&s.shard_summary, &e), s.shard_episodes.clone()),
+            1 => (s.shard_summary.clone(), damaged(&s.shard_episodes, &e)),
+            _ => (damaged(&s.shard_summary, &e), damaged(&s.shard_episodes, &e)),
+        };
+        std::fs::write(dir.join("summary.json"), summary).unwrap();
+        std::fs::write(dir.join("episodes.jsonl"), episodes).unwrap();
+        let _ = ajar_eval::merge(std::slice::from_ref(&dir), &out);
     }
 
     #[test]
