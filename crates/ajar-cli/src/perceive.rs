@@ -135,8 +135,7 @@ pub(crate) fn run(args: PerceiveArgs) -> Result<String> {
     match &args.out {
         Some(dir) => {
             std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
-            std::fs::write(dir.join("articulations.json"), &json)
-                .with_context(|| format!("writing {}", dir.display()))?;
+            ajar_core::write_atomic(&dir.join("articulations.json"), &json)?;
             let picture = draw_lifted(&colour, w, h, &k, &lifted);
             picture.write_png(&dir.join("overlay.png"))?;
             Ok(format!(

@@ -78,11 +78,10 @@ pub(crate) fn run(args: PlanArgs) -> Result<String> {
     };
     let result = plan(&model, &art, &primitives, &settings)?;
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
-    std::fs::write(
-        out.join("plan.json"),
+    ajar_core::write_atomic(
+        &out.join("plan.json"),
         serde_json::to_string_pretty(&result)? + "\n",
-    )
-    .with_context(|| format!("writing {}", out.display()))?;
+    )?;
     let picture = draw_plan(&model, &result, &primitives);
     picture.write_png(&out.join("plan.png"))?;
     Ok(format!(

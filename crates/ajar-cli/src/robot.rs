@@ -222,7 +222,7 @@ fn export(urdf: Option<&Path>, out: Option<&Path>) -> Result<String> {
     let text = ajar_robot::write_urdf(model.tree());
     match out {
         Some(path) => {
-            std::fs::write(path, text).with_context(|| format!("writing {}", path.display()))?;
+            ajar_core::write_atomic(path, &text)?;
             Ok(format!("wrote {}\n", path.display()))
         }
         None => Ok(text),

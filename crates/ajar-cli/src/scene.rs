@@ -63,7 +63,7 @@ struct ViewFile {
 
 fn write_json(path: &Path, value: &impl Serialize) -> Result<()> {
     let text = serde_json::to_string_pretty(value)? + "\n";
-    std::fs::write(path, text).with_context(|| format!("writing {}", path.display()))
+    Ok(ajar_core::write_atomic(path, text)?)
 }
 
 /// Writes every file of a view into `out`.
@@ -75,8 +75,7 @@ fn write_view(
     out: &Path,
 ) -> Result<String> {
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
-    std::fs::write(out.join("scene.json"), scene.to_json())
-        .with_context(|| format!("writing {}", out.display()))?;
+    ajar_core::write_atomic(&out.join("scene.json"), scene.to_json())?;
     let (w, h) = (view.rendered.width, view.rendered.height);
     write_png_rgb8(&out.join("rgb.png"), w, h, &view.rgb)?;
     write_png_gray16(&out.join("depth.png"), w, h, &view.depth_mm)?;

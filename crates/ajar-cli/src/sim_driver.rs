@@ -168,7 +168,7 @@ pub(crate) fn run(args: SimDriverArgs) -> Result<String> {
     };
     let json = serde_json::to_string_pretty(&output)? + "\n";
     if let Some(path) = &args.report {
-        std::fs::write(path, &json).with_context(|| format!("writing {}", path.display()))?;
+        ajar_core::write_atomic(path, &json)?;
     }
     Ok(json)
 }

@@ -142,8 +142,7 @@ pub(crate) fn run(args: TrainArgs) -> Result<String> {
     .with_context(|| format!("training on {}", args.data.join(", ")))?;
     bar.finish_and_clear();
     let log_path = beside(&args.out, ".train.json");
-    std::fs::write(&log_path, serde_json::to_string_pretty(&log)?)
-        .with_context(|| format!("writing {}", log_path.display()))?;
+    ajar_core::write_atomic(&log_path, serde_json::to_string_pretty(&log)?)?;
     let png = beside(&args.out, ".loss.png");
     ajar_detector::plot_losses(&log).write_png(&png)?;
     let last = log.steps.last().map(|s| s.loss.total()).unwrap_or(f32::NAN);

@@ -13,6 +13,22 @@ pub const MAX_TEXT_BYTES: u64 = 64 << 20;
 /// COCO export of that order); parsed, it takes a few times this in memory.
 pub const MAX_ANNOTATION_BYTES: u64 = 512 << 20;
 
+/// Writes `bytes` to `path` through a temporary sibling (`NAME.partial`) and a rename: a reader
+/// never sees half a file, and a failure leaves an earlier file at `path` exactly as it was (and
+/// no sibling behind).
+pub fn write_atomic(path: &Path, bytes: impl AsRef<[u8]>) -> Result<()> {
+    let mut name = path.file_name().unwrap_or_default().to_os_string();
+    name.push(".partial");
+    let tmp = path.with_file_name(name);
+    let written = std::fs::write(&tmp, bytes)
+        .map_err(|e| Error::io(&tmp, e))
+        .and_then(|()| std::fs::rename(&tmp, path).map_err(|e| Error::io(path, e)));
+    if written.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    written
+}
+
 /// A regular file's text, at most `limit` bytes ([`read_bounded`]); the error names the path
 /// and the fault (too long, not a file, not UTF-8).
 pub fn read_text(path: &Path, limit: u64) -> Result<String> {
@@ -70,6 +86,16 @@ mod tests {
         assert!(err.to_string().contains("over the limit"), "{err}");
         assert_eq!(read_bounded(&big, 4096).unwrap().len(), 2048);
         let err = read_text(&big, 1024).unwrap_err().to_string();
+        // An atomic write onto a folder fails and leaves the folder and no sibling.
+        let folder = big.with_file_name("a-folder");
+        std::fs::create_dir_all(&folder).unwrap();
+        assert!(write_atomic(&folder, b"x").is_err());
+        assert!(folder.is_dir() && !folder.with_file_name("a-folder.partial").exists());
+        write_atomic(&big.with_file_name("atomic.txt"), b"new").unwrap();
+        assert_eq!(
+            std::fs::read(big.with_file_name("atomic.txt")).unwrap(),
+            b"new"
+        );
         assert!(
             err.contains(&big.display().to_string()) && err.contains("limit"),
             "{err}"

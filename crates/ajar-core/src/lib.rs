@@ -34,7 +34,7 @@ pub use coco::{
     READABLE_VERSIONS,
 };
 pub use error::{ensure_finite, Error, Result};
-pub use files::{read_bounded, read_text, MAX_ANNOTATION_BYTES, MAX_TEXT_BYTES};
+pub use files::{read_bounded, read_text, write_atomic, MAX_ANNOTATION_BYTES, MAX_TEXT_BYTES};
 pub use geometry::{distance_to_point, Primitive, Shape};
 pub use joint_state::JointState;
 pub use mask::{decode_rle, encode_rle, CocoRle, RleCounts, MAX_IMAGE_SIDE, MAX_MASK_PIXELS};

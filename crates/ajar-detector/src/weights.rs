@@ -44,16 +44,8 @@ pub fn save(detector: &Detector, path: &Path, metadata: &BTreeMap<String, String
              an earlier file there is kept"
         )));
     }
-    // Written beside, then renamed: a failure leaves an earlier file exactly as it was, and no
-    // half-written sibling behind.
-    let tmp = path.with_extension("safetensors.partial");
-    let written = std::fs::write(&tmp, bytes)
-        .map_err(|e| Error::io(&tmp, e))
-        .and_then(|()| std::fs::rename(&tmp, path).map_err(|e| Error::io(path, e)));
-    if written.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    written
+    // Written beside, then renamed: a failure leaves an earlier file exactly as it was.
+    ajar_core::write_atomic(path, bytes)
 }
 
 /// The header of a safetensors file: tensors by name (dtype, shape, data offsets) and metadata.

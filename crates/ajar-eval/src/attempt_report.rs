@@ -89,7 +89,7 @@ pub fn write_page(
          <h2>The head camera</h2>{figures}<h2>The plan</h2><img src=\"plan.png\" width=\"900\"><p><a href=\"{json}\">{json}</a></p></body></html>\n",
         escape(outcome),
     );
-    std::fs::write(out.join("report.html"), html)?;
+    ajar_core::write_atomic(&out.join("report.html"), html)?;
     Ok(())
 }
 
@@ -120,8 +120,8 @@ pub fn write_demo_report(
         record,
         plan: attempt.plan.as_ref(),
     };
-    std::fs::write(
-        out.join("episode.json"),
+    ajar_core::write_atomic(
+        &out.join("episode.json"),
         serde_json::to_string_pretty(&file)? + "\n",
     )?;
     let outcome = if record.success {
@@ -170,8 +170,8 @@ pub fn write_robot_report(
 ) -> Result<String> {
     let figures = write_frames(out, attempt)?;
     write_plan(out, attempt, &[])?;
-    std::fs::write(
-        out.join("attempt.json"),
+    ajar_core::write_atomic(
+        &out.join("attempt.json"),
         serde_json::to_string_pretty(attempt)? + "\n",
     )?;
     let outcome = match attempt.failure() {
@@ -222,8 +222,8 @@ pub fn write_dry_run(
     )
     .write_png(&out.join("frame_0.png"))?;
     draw_plan(model, plan, &[]).write_png(&out.join("plan.png"))?;
-    std::fs::write(
-        out.join("plan.json"),
+    ajar_core::write_atomic(
+        &out.join("plan.json"),
         serde_json::to_string_pretty(plan)? + "\n",
     )?;
     let nav = plan.navigation_target;

@@ -104,11 +104,10 @@ impl DetectorEvaluation {
             worst,
         )?;
         let value = self.to_json(model, true)?;
-        std::fs::write(
-            dir.join("metrics.json"),
+        ajar_core::write_atomic(
+            &dir.join("metrics.json"),
             serde_json::to_string_pretty(&value)?,
-        )
-        .with_context(|| format!("writing {}", dir.display()))?;
+        )?;
         Ok(())
     }
 

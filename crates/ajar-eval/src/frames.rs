@@ -148,6 +148,6 @@ pub(crate) fn write_episode_frames(
         crate::report::escape(&json),
         id = crate::report::escape(&record.id),
     );
-    std::fs::write(dir.join("index.html"), page)?;
+    ajar_core::write_atomic(&dir.join("index.html"), page)?;
     Ok(())
 }

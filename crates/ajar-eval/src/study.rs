@@ -118,12 +118,9 @@ fn read_journal(out: &Path, header: &JournalHeader) -> Result<Vec<EpisodeRecord>
     Ok(records)
 }
 
-/// Writes `text` to `path` through a temporary sibling and a rename: a reader (or a failure)
-/// never sees half a file, and an earlier file stays until the new one is complete.
+/// Writes `text` to `path` atomically ([`ajar_core::write_atomic`]).
 fn write_atomic(path: &Path, text: &str) -> Result<()> {
-    let tmp = path.with_extension("partial");
-    std::fs::write(&tmp, text).with_context(|| format!("writing {}", tmp.display()))?;
-    std::fs::rename(&tmp, path).with_context(|| format!("writing {}", path.display()))
+    Ok(ajar_core::write_atomic(path, text)?)
 }
 
 /// Every run of an episode under `condition`, in index order.

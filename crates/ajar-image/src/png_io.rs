@@ -1,17 +1,15 @@
 //! PNG files: 8-bit RGB colour and 16-bit grey depth (millimetres), with errors naming the file.
 
-use std::fs::File;
-use std::io::BufWriter;
 use std::path::Path;
 
 use ajar_core::{Error, Result};
 
 fn encoder<'a>(
     path: &Path,
-    file: &'a mut BufWriter<File>,
+    file: &'a mut Vec<u8>,
     width: usize,
     height: usize,
-) -> Result<png::Encoder<'a, &'a mut BufWriter<File>>> {
+) -> Result<png::Encoder<'a, &'a mut Vec<u8>>> {
     let (w, h) = (u32::try_from(width), u32::try_from(height));
     let (Ok(w), Ok(h)) = (w, h) else {
         return Err(Error::invalid(
@@ -33,9 +31,9 @@ fn write(
     bytes: &[u8],
 ) -> Result<()> {
     let name = path.display().to_string();
-    let file = File::create(path).map_err(|e| Error::io(path, e))?;
-    let mut writer = BufWriter::new(file);
-    let mut encoder = encoder(path, &mut writer, width, height)?;
+    // Encoded in memory, then written atomically: a failure leaves an earlier picture as it was.
+    let mut encoded = Vec::new();
+    let mut encoder = encoder(path, &mut encoded, width, height)?;
     encoder.set_color(color);
     encoder.set_depth(depth);
     let mut png_writer = encoder
@@ -46,7 +44,8 @@ fn write(
         .map_err(|e| Error::invalid(&name, e.to_string()))?;
     png_writer
         .finish()
-        .map_err(|e| Error::invalid(&name, e.to_string()))
+        .map_err(|e| Error::invalid(&name, e.to_string()))?;
+    ajar_core::write_atomic(path, encoded)
 }
 
 /// Writes row-major RGB8.

@@ -709,7 +709,7 @@ pub fn write_dataset(dir: &Path, dataset: &CocoDataset) -> Result<()> {
     let path = dir.join("annotations.json");
     let text = serde_json::to_string(dataset)
         .map_err(|e| Error::invalid(path.display().to_string(), e.to_string()))?;
-    std::fs::write(&path, text).map_err(|e| Error::io(&path, e))
+    ajar_core::write_atomic(&path, text)
 }
 
 #[cfg(test)]

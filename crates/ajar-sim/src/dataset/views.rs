@@ -342,7 +342,7 @@ pub fn write_dataset(
     let path = out.join("annotations.json");
     let text =
         serde_json::to_string(&dataset).map_err(|e| Error::invalid("dataset", e.to_string()))?;
-    std::fs::write(&path, text).map_err(|e| Error::io(&path, e))?;
+    ajar_core::write_atomic(&path, text)?;
     Ok(dataset)
 }
 
