@@ -145,6 +145,11 @@ pub(crate) const MAX_ROTATION_RAD: f64 = std::f64::consts::PI;
 /// a live driver answers in milliseconds; a dead one never does.
 const FAULT_STOP_WAIT: Duration = Duration::from_millis(500);
 
+/// How often an idempotent service call (stop, mode switch) is sent again while unanswered: a
+/// request sent before the service is discovered is lost, and a fault's stop has only
+/// [`FAULT_STOP_WAIT`] to arrive.
+const RESEND_EVERY: Duration = Duration::from_millis(100);
+
 /// How long after a stop the next goal waits: stretch_driver may reject one within 0.2 s.
 const AFTER_STOP_WAIT: Duration = Duration::from_millis(250);
 
@@ -488,7 +493,7 @@ impl RosRobot {
     }
 
     /// Calls a `Trigger` service and waits at most `timeout` for its answer. `idempotent` ones
-    /// (stop, mode switches) are asked again every second, since a request sent before the
+    /// (stop, mode switches) are asked again every [`RESEND_EVERY`], since a request sent before the
     /// service was discovered is lost; home and stow, which move the robot, are asked once.
     /// `interrupted` ends the wait (not for the stop, which is what an interrupt calls).
     fn call_trigger(
@@ -507,7 +512,7 @@ impl RosRobot {
         let mut sent = Instant::now();
         let deadline = Instant::now() + timeout;
         loop {
-            if idempotent && sent.elapsed() > Duration::from_secs(1) {
+            if idempotent && sent.elapsed() > RESEND_EVERY {
                 ids.push(send()?);
                 sent = Instant::now();
             }
@@ -568,6 +573,46 @@ impl RosRobot {
         Ok(())
     }
 
+    /// Sends `command` and waits for the driver's answer: the goal's id once accepted, `None`
+    /// when rejected; any other end stops the robot.
+    fn send_and_await_acceptance(
+        &mut self,
+        command: &Command,
+        timeout: Duration,
+    ) -> Result<Option<ros2_client::action_msgs::GoalId>> {
+        let (request, goal_id) = match self.trajectory.send_goal(goal_msg(command, timeout)) {
+            Ok(x) => x,
+            Err(e) => {
+                return self.fail(ros_error(
+                    &format!("sending {TRAJECTORY_ACTION}"),
+                    format!("{e:?}"),
+                ))
+            }
+        };
+        self.goals_sent += 1;
+        self.stopped_by_fault = false;
+        let answer = Instant::now() + self.settings.answer_timeout;
+        loop {
+            match self.trajectory.receive_goal_response(request) {
+                Ok(Some(r)) if r.accepted => return Ok(Some(goal_id)),
+                Ok(Some(_)) => return Ok(None),
+                Ok(None) => {}
+                Err(e) => return self.fail(ros_error(&command.describe(), e)),
+            }
+            if Instant::now() > answer {
+                return self.fail(Error::Infeasible {
+                    what: command.describe(),
+                    why: format!(
+                        "the driver did not accept the goal within {:.1} s",
+                        self.settings.answer_timeout.as_secs_f64()
+                    ),
+                });
+            }
+            self.check_interrupt()?;
+            std::thread::sleep(Duration::from_micros(200));
+        }
+    }
+
     /// Sends one goal and waits for its outcome, at most `timeout` plus the answer timeout.
     fn run_command(&mut self, command: Command, timeout: Duration) -> Result<MoveOutcome> {
         self.check_interrupt()?;
@@ -588,42 +633,23 @@ impl RosRobot {
         {
             std::thread::sleep(wait);
         }
-        let (request, goal_id) = match self.trajectory.send_goal(goal_msg(&command, timeout)) {
-            Ok(x) => x,
-            Err(e) => {
-                return self.fail(ros_error(
-                    &format!("sending {TRAJECTORY_ACTION}"),
-                    format!("{e:?}"),
-                ))
-            }
-        };
-        self.goals_sent += 1;
-        self.stopped_by_fault = false;
-        let answer = Instant::now() + self.settings.answer_timeout;
-        loop {
-            match self.trajectory.receive_goal_response(request) {
-                Ok(Some(r)) if r.accepted => break,
-                Ok(Some(_)) => {
+        // A rejected goal is sent once more after the post-stop window: someone else's stop
+        // (another node, the runstop) may have just happened. A goal the driver cannot take is
+        // rejected again, and that ends the attempt.
+        let mut tries = 0;
+        let goal_id = loop {
+            tries += 1;
+            match self.send_and_await_acceptance(&command, timeout)? {
+                Some(goal_id) => break goal_id,
+                None if tries < 2 => std::thread::sleep(AFTER_STOP_WAIT),
+                None => {
                     return self.fail(Error::Infeasible {
                         what: command.describe(),
-                        why: "the driver rejected the goal".into(),
+                        why: "the driver rejected the goal (twice, 0.25 s apart)".into(),
                     })
                 }
-                Ok(None) => {}
-                Err(e) => return self.fail(ros_error(&command.describe(), e)),
             }
-            if Instant::now() > answer {
-                return self.fail(Error::Infeasible {
-                    what: command.describe(),
-                    why: format!(
-                        "the driver did not accept the goal within {:.1} s",
-                        self.settings.answer_timeout.as_secs_f64()
-                    ),
-                });
-            }
-            self.check_interrupt()?;
-            std::thread::sleep(Duration::from_micros(200));
-        }
+        };
         let result_request = match self.trajectory.request_result(goal_id) {
             Ok(r) => r,
             Err(e) => return self.fail(ros_error(&command.describe(), format!("{e:?}"))),
