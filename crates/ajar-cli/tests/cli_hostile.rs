@@ -195,9 +195,8 @@ fn a_plan_for_a_handle_out_of_reach_or_an_impossible_radius_is_refused() {
     let _ = std::fs::remove_dir_all(dir);
 }
 
-#[test]
-fn intrinsics_no_lens_could_have_are_blamed_on_the_intrinsics_file() {
-    let dir = temp("intrinsics");
+/// Seed 3's view rendered into `dir/scene` (rgb, depth, intrinsics, labels).
+fn rendered_scene(dir: &std::path::Path) -> std::path::PathBuf {
     let scene = dir.join("scene");
     let (ok, _, stderr) = ajar(&[
         "scene",
@@ -208,11 +207,17 @@ fn intrinsics_no_lens_could_have_are_blamed_on_the_intrinsics_file() {
         scene.to_str().unwrap(),
     ]);
     assert!(ok, "{stderr}");
-    let text = std::fs::read_to_string(scene.join("intrinsics.json")).unwrap();
-    let mut k: serde_json::Value = serde_json::from_str(&text).unwrap();
-    k["fx"] = serde_json::json!(1e300);
-    let bad = dir.join("fx.json");
-    std::fs::write(&bad, k.to_string()).unwrap();
+    scene
+}
+
+/// `ajar perceive` on `scene`'s images with these intrinsics and detections must be refused
+/// naming `says`.
+fn perceive_refused(
+    scene: &std::path::Path,
+    intrinsics: &std::path::Path,
+    detections: &std::path::Path,
+    says: &str,
+) {
     refused(
         &[
             "perceive",
@@ -221,28 +226,31 @@ fn intrinsics_no_lens_could_have_are_blamed_on_the_intrinsics_file() {
             "--depth",
             scene.join("depth.png").to_str().unwrap(),
             "--intrinsics",
-            bad.to_str().unwrap(),
+            intrinsics.to_str().unwrap(),
             "--detections",
-            scene.join("labels.json").to_str().unwrap(),
+            detections.to_str().unwrap(),
         ],
-        "fx.json",
+        says,
     );
+}
+
+#[test]
+fn intrinsics_no_lens_could_have_are_blamed_on_the_intrinsics_file() {
+    let dir = temp("intrinsics");
+    let scene = rendered_scene(&dir);
+    let text = std::fs::read_to_string(scene.join("intrinsics.json")).unwrap();
+    let mut k: serde_json::Value = serde_json::from_str(&text).unwrap();
+    k["fx"] = serde_json::json!(1e300);
+    let bad = dir.join("fx.json");
+    std::fs::write(&bad, k.to_string()).unwrap();
+    perceive_refused(&scene, &bad, &scene.join("labels.json"), "fx.json");
     let _ = std::fs::remove_dir_all(dir);
 }
 
 #[test]
 fn labels_and_annotations_that_would_fill_memory_are_refused_by_count_and_size() {
     let dir = temp("memory");
-    let scene = dir.join("scene");
-    let (ok, _, stderr) = ajar(&[
-        "scene",
-        "render",
-        "--seed",
-        "3",
-        "--out",
-        scene.to_str().unwrap(),
-    ]);
-    assert!(ok, "{stderr}");
+    let scene = rendered_scene(&dir);
     // 1,001 full-frame detections (20,000 took 6 GB before the cap).
     let text = std::fs::read_to_string(scene.join("labels.json")).unwrap();
     let mut labels: serde_json::Value = serde_json::from_str(&text).unwrap();
@@ -250,18 +258,10 @@ fn labels_and_annotations_that_would_fill_memory_are_refused_by_count_and_size()
     labels["objects"] = serde_json::Value::Array(vec![first; 1001]);
     let many = dir.join("many.json");
     std::fs::write(&many, labels.to_string()).unwrap();
-    refused(
-        &[
-            "perceive",
-            "--rgb",
-            scene.join("rgb.png").to_str().unwrap(),
-            "--depth",
-            scene.join("depth.png").to_str().unwrap(),
-            "--intrinsics",
-            scene.join("intrinsics.json").to_str().unwrap(),
-            "--detections",
-            many.to_str().unwrap(),
-        ],
+    perceive_refused(
+        &scene,
+        &scene.join("intrinsics.json"),
+        &many,
         "1001 objects",
     );
     // A dataset whose image claims 100000x100000 px (10 GB of masks before the cap).

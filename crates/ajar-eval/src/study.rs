@@ -118,11 +118,6 @@ fn read_journal(out: &Path, header: &JournalHeader) -> Result<Vec<EpisodeRecord>
     Ok(records)
 }
 
-/// Writes `text` to `path` atomically ([`ajar_core::write_atomic`]).
-fn write_atomic(path: &Path, text: &str) -> Result<()> {
-    Ok(ajar_core::write_atomic(path, text)?)
-}
-
 /// Every run of an episode under `condition`, in index order.
 fn episode_runs<'a>(suite: &'a Suite, condition: &Condition) -> Vec<EpisodeRun<'a>> {
     let injections = condition.injections();
@@ -152,10 +147,10 @@ fn write_outputs(
         lines += &serde_json::to_string(r)?;
         lines.push('\n');
     }
-    write_atomic(&out.join("episodes.jsonl"), &lines)?;
-    write_atomic(
+    ajar_core::write_atomic(&out.join("episodes.jsonl"), &lines)?;
+    ajar_core::write_atomic(
         &out.join("report.html"),
-        &report(
+        report(
             summary,
             records,
             frames != FrameKeeping::None,
@@ -163,9 +158,9 @@ fn write_outputs(
         ),
     )?;
     // The summary last: a folder with a summary holds a finished run.
-    write_atomic(
+    ajar_core::write_atomic(
         &out.join("summary.json"),
-        &(serde_json::to_string_pretty(summary)? + "\n"),
+        serde_json::to_string_pretty(summary)? + "\n",
     )?;
     Ok(())
 }
@@ -212,7 +207,7 @@ pub fn run(
         for r in &done {
             text += &(serde_json::to_string(r)? + "\n");
         }
-        write_atomic(&out.join(JOURNAL), &text)?;
+        ajar_core::write_atomic(&out.join(JOURNAL), &text)?;
         let file = std::fs::OpenOptions::new()
             .append(true)
             .open(out.join(JOURNAL))
@@ -262,7 +257,7 @@ pub fn run(
     let summary = summarise(
         &suite.info(),
         condition,
-        options.shard.map(|s| format!("{}/{}", s.index, s.count)),
+        header.shard.clone(),
         &records,
         start.elapsed().as_secs_f64(),
     );
