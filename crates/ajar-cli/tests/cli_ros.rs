@@ -289,9 +289,13 @@ fn a_driver_that_dies_during_the_attempt_ends_the_run_with_the_robot_fault_code(
     let reason = attempt["outcome"]["failed"]["reason"]
         .as_str()
         .unwrap_or("");
-    // The reason names what went quiet (the driver, a topic past its age limit).
+    // The reason names what went quiet: the driver, a topic past its age limit, or the camera
+    // (the look before the grasp waits for fresh colour and depth, and may be what notices).
     assert!(
-        reason.contains("driver") || reason.contains(" old ") || reason.contains("joint state"),
+        reason.contains("driver")
+            || reason.contains(" old ")
+            || reason.contains("joint state")
+            || reason.contains("nothing new within"),
         "{attempt}"
     );
     // The report says whether the driver confirmed the stop: a driver that has gone cannot.
