@@ -318,7 +318,7 @@ pub fn prepare_with_model(
 ) -> Result<World> {
     let spec = run.spec;
     let seed = spec.seed;
-    let mut scene = spec.scene.clone();
+    let mut scene = spec.scene.build();
     condition.apply_to_scene(&mut scene);
     let target = match &spec.target {
         Some(id) => Some(

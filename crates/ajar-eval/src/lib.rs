@@ -46,5 +46,5 @@ pub use lift_views::lift_benchmark;
 pub use pictures::{draw_lifted, draw_plan};
 pub use report::escape as html_escape;
 pub use study::{merge, run, RunOptions, Shard};
-pub use suite::{DemoEpisode, EpisodeSpec, Suite};
+pub use suite::{DemoEpisode, EpisodeSpec, SceneSource, Suite};
 pub use summary::{table, Summary};

@@ -11,9 +11,10 @@
 //!   (`.urdf`) placed against a wall of a generated room.
 //!
 //! A suite is built once, before any episode runs, so a bad file fails the run at the start
-//! with its name.
+//! with its name; `large` holds only its seeds and builds each room as its episode runs.
 
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 use anyhow::{bail, Context, Result};
 use rand::seq::SliceRandom;
@@ -23,8 +24,8 @@ use serde::{Deserialize, Serialize};
 use ajar_core::ArticulationKind;
 use ajar_robot::StretchModel;
 use ajar_sim::{
-    front_truths, generate, handle_height_range, initial_joints, place_facing, Environment,
-    FrontTruth, GenerateParams, Scene, UnitPose,
+    front_truths, generate, generated_environment, handle_height_range, initial_joints,
+    place_facing, Environment, FrontTruth, GenerateParams, Scene, UnitPose,
 };
 
 use crate::condition::Injection;
@@ -75,15 +76,39 @@ pub struct EpisodeSpec {
     /// Where the scene came from.
     pub source: String,
     /// The world.
-    pub scene: Scene,
+    pub scene: SceneSource,
     /// The front to face; `None` lets the seed choose among the reachable fronts with handles.
     pub target: Option<String>,
     /// Distance (m), yaw offset (rad), lateral shift (m); `None` lets the seed choose.
     pub placement: Option<(f64, f64, f64)>,
 }
 
-/// The most episodes one `large` run builds.
-pub(crate) const MAX_LARGE_EPISODES: usize = 10_000;
+/// Where an episode's world comes from.
+///
+/// A `large` run holds only seeds and builds each room when its episode runs (about 300 kB a
+/// room: 10^4 rooms held up front took 3 GB); paper31 and `dir:` hold their few scenes, shared
+/// between the episodes of one room.
+#[derive(Debug, Clone, PartialEq)]
+pub enum SceneSource {
+    /// A scene built when the suite was (a paper31 room, a file of a `dir:` suite).
+    Held(Arc<Scene>),
+    /// The generated room of this seed, built on demand.
+    Generated(u64),
+}
+
+impl SceneSource {
+    /// The scene, built now if it is generated.
+    pub fn build(&self) -> Scene {
+        match self {
+            SceneSource::Held(scene) => Scene::clone(scene),
+            SceneSource::Generated(seed) => generate(*seed, &GenerateParams::default()),
+        }
+    }
+}
+
+/// The most episodes one `large` run holds: its records (about 2 kB each, kept for the
+/// summary) stay in tens of MB.
+pub(crate) const MAX_LARGE_EPISODES: usize = 100_000;
 
 /// A named list of episodes.
 #[derive(Debug, Clone)]
@@ -141,8 +166,8 @@ impl Suite {
                 if n == 0 {
                     bail!("--episodes: must be at least 1");
                 }
-                // Every room is built before the run (about 300 kB each): a bound that keeps
-                // the largest run in a few GB; a bigger study runs in shards of seeds.
+                // Rooms are built as their episodes run; the records are kept for the
+                // summary, so a bigger study runs in shards of seeds.
                 if n > MAX_LARGE_EPISODES {
                     bail!(
                         "--episodes: {n} is more than the {MAX_LARGE_EPISODES} one run holds; \
@@ -218,13 +243,13 @@ fn environment_name(environment: Environment) -> String {
 
 /// An episode of `large`: everything from the seed, as `ajar eval` always did.
 fn large_spec(seed: u64) -> EpisodeSpec {
-    let scene = generate(seed, &GenerateParams::default());
+    let environment = generated_environment(seed, &GenerateParams::default());
     EpisodeSpec {
         id: format!("seed-{seed}"),
         seed,
-        environment: environment_name(scene.environment),
+        environment: environment_name(environment),
         source: format!("generated room {seed}"),
-        scene,
+        scene: SceneSource::Generated(seed),
         target: None,
         placement: None,
     }
@@ -285,6 +310,7 @@ pub(crate) fn paper31() -> Result<Vec<EpisodeSpec>> {
                 PAPER31_SEED + 1000 * k as u64
             )
         })?;
+        let scene = Arc::new(scene);
         for (index, yaw) in chosen {
             let n = specs.len();
             specs.push(EpisodeSpec {
@@ -292,7 +318,7 @@ pub(crate) fn paper31() -> Result<Vec<EpisodeSpec>> {
                 seed: PAPER31_SEED + 50_000 + n as u64,
                 environment: label.to_string(),
                 source: format!("generated room {room_seed}"),
-                scene: scene.clone(),
+                scene: SceneSource::Held(Arc::clone(&scene)),
                 target: Some(truths[index].id.clone()),
                 placement: Some((PAPER31_DISTANCE_M, yaw, 0.0)),
             });
@@ -406,7 +432,7 @@ fn dir_suite(dir: &Path, seed: u64) -> Result<Vec<EpisodeSpec>> {
                 environment_name(scene.environment)
             },
             source: path.display().to_string(),
-            scene,
+            scene: SceneSource::Held(Arc::new(scene)),
             target: None,
             placement: None,
         });
@@ -429,7 +455,8 @@ mod tests {
             .iter()
             .map(|s| {
                 let id = s.target.as_deref().unwrap();
-                let (_, front) = s.scene.fronts().find(|(_, f)| f.id == id).unwrap();
+                let scene = s.scene.build();
+                let (_, front) = scene.fronts().find(|(_, f)| f.id == id).unwrap();
                 ajar_sim::articulation_kind(front)
             })
             .collect();
@@ -483,9 +510,25 @@ mod tests {
         let seeds: Vec<u64> = suite.specs.iter().map(|s| s.seed).collect();
         assert_eq!(seeds, vec![40, 41, 42]);
         assert_eq!(
-            suite.specs[1].scene,
+            suite.specs[1].scene.build(),
             generate(41, &GenerateParams::default())
         );
         assert_eq!(suite.info().scenes, 3);
+    }
+
+    #[test]
+    fn the_largest_large_run_holds_seeds_not_rooms() {
+        // 10^5 rooms built up front would take about 30 GB; the suite holds only their seeds.
+        let suite = Suite::build("large", Some(MAX_LARGE_EPISODES), Some(7)).unwrap();
+        assert_eq!(suite.specs.len(), MAX_LARGE_EPISODES);
+        assert!(suite
+            .specs
+            .iter()
+            .all(|s| matches!(s.scene, SceneSource::Generated(seed) if seed == s.seed)));
+        let last = suite.specs.last().unwrap();
+        assert_eq!(
+            last.environment,
+            environment_name(last.scene.build().environment)
+        );
     }
 }

@@ -582,12 +582,21 @@ fn layouts_for(rng: &mut ChaCha8Rng, environment: Environment, run_length: f64) 
     out
 }
 
+/// The kind of room [`generate`] makes from `seed`, without building it (the first draw).
+pub fn generated_environment(seed: u64, params: &GenerateParams) -> Environment {
+    draw_environment(&mut ChaCha8Rng::seed_from_u64(seed), params)
+}
+
+fn draw_environment(rng: &mut ChaCha8Rng, params: &GenerateParams) -> Environment {
+    params
+        .environment
+        .unwrap_or_else(|| pick(rng, &Environment::GENERATED))
+}
+
 /// A scene from a seed.
 pub fn generate(seed: u64, params: &GenerateParams) -> Scene {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let environment = params
-        .environment
-        .unwrap_or_else(|| pick(&mut rng, &Environment::GENERATED));
+    let environment = draw_environment(&mut rng, params);
     let floor = params.floor.unwrap_or_else(|| {
         pick(
             &mut rng,
@@ -787,6 +796,8 @@ mod tests {
                 generate(seed, &GenerateParams::default()).to_json()
             );
             assert!(scene.fronts().count() >= 2, "seed {seed}: too few fronts");
+            let params = GenerateParams::default();
+            assert_eq!(generated_environment(seed, &params), scene.environment);
             for (_, front) in scene.fronts() {
                 let (w, h) = (front.width, front.height);
                 match front.kind {
