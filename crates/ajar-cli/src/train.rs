@@ -100,7 +100,7 @@ pub(crate) fn run(args: TrainArgs) -> Result<String> {
         settings.steps = steps;
     }
     if let Some(batch) = args.batch {
-        // A batch is laid on one canvas in memory: past 64 images it asks for tens of GB.
+        // A step's memory grows with its batch: past MAX_BATCH it would pass 4 GB.
         anyhow::ensure!(
             (1..=ajar_detector::MAX_BATCH).contains(&batch),
             "--batch: {batch} is not a batch ajar trains with (1 to {})",

@@ -340,3 +340,37 @@ fn run_refuses_what_it_cannot_do() {
     let (ok, _, stderr) = ajar(&["run", "--target", "ceiling", "--out", "/tmp/ajar-run-bad"]);
     assert!(!ok && stderr.contains("unknown target"), "{stderr}");
 }
+
+/// Sends `signal` (`STOP`, `CONT`, `INT`) to a child with the system's `kill`.
+fn signal(child: &Child, signal: &str) {
+    let status = Command::new("kill")
+        .args([format!("-{signal}"), child.id().to_string()])
+        .status()
+        .expect("kill runs");
+    assert!(status.success(), "kill -{signal}");
+}
+
+#[test]
+fn a_driver_stopped_and_continued_serves_new_clients() {
+    let _one = serial();
+    let dir = temp("paused");
+    let report = dir.join("driver.json");
+    let driver = spawn_sim_driver(5, 67, &report, &["--max-seconds", "300"]);
+    let heard = |when: &str| {
+        let (code, stdout, stderr) = ajar_code(&["joint-states", "--domain", "67"]);
+        assert_eq!(code, Some(0), "{when}: {stdout}\n{stderr}");
+        assert!(stdout.contains("joint_lift"), "{when}: {stdout}");
+    };
+    heard("before the pause");
+    // A pause as Ctrl-Z and `fg` make one: on Linux RustDDS's threads end on the EINTR it
+    // leaves, and the driver used to serve nobody after it.
+    signal(&driver, "STOP");
+    std::thread::sleep(std::time::Duration::from_secs(2));
+    signal(&driver, "CONT");
+    heard("after the pause");
+    signal(&driver, "INT");
+    let _ = finish(driver);
+    let world = json(&report);
+    assert_eq!(world["driver"]["reconnections"], 1, "{world}");
+    let _ = std::fs::remove_dir_all(dir);
+}

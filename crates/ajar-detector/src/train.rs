@@ -514,9 +514,10 @@ impl TrainSettings {
     }
 }
 
-/// The most images in one step: a batch is laid on one canvas in memory, and past this it asks
-/// for tens of GB.
-pub const MAX_BATCH: usize = 64;
+/// The most images in one step. Training's peak memory grows by about 115 MB an image of
+/// 640x480 (`ajar train --steps 2`, release build: batch 24 peaks near 3 GB, 32 at 3.96 GB, 64 at
+/// 7.5 GB), so this keeps a step under 4 GB.
+pub const MAX_BATCH: usize = 24;
 
 /// `out` must be a file path whose folder exists (it is created) and that is not a folder
 /// itself, checked before the first step rather than at the first checkpoint.

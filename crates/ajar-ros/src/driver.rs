@@ -15,7 +15,7 @@ use std::time::{Duration, Instant};
 
 use ros2_client::action::{ActionServer, GetResultResponse, SendGoalRequest, SendGoalResponse};
 use ros2_client::action_msgs::{GoalId, GoalInfo, GoalStatus, GoalStatusArray, GoalStatusEnum};
-use ros2_client::{MessageTypeName, Node, Publisher, RmwRequestId, Server};
+use ros2_client::{Context, MessageTypeName, Node, Publisher, RmwRequestId, Server};
 use serde::Serialize;
 
 use ajar_core::{Error, Result};
@@ -34,6 +34,7 @@ use crate::msgs::{
     FollowJointTrajectoryResult, ImageMsg, JointStateMsg, OdometryMsg, StringMsg, TriggerRequest,
     TriggerResponse,
 };
+use crate::resume;
 
 /// How the driver runs.
 #[derive(Debug, Clone)]
@@ -86,6 +87,8 @@ pub struct DriverReport {
     pub frames: usize,
     /// Each goal: what it asked and how it ended.
     pub log: Vec<String>,
+    /// Times the process was stopped and continued, each served by a new DDS participant.
+    pub reconnections: usize,
     /// Why serving stopped.
     pub ended: String,
     /// Wall time served (s).
@@ -174,13 +177,8 @@ pub fn serve<R: Robot>(
     settings: &DriverSettings,
     stop: &AtomicBool,
 ) -> Result<DriverReport> {
-    let (_context, mut node) = join(settings.domain_id, "stretch_driver")?;
-    let ends = endpoints(&mut node)?;
-    if let Some(urdf) = &settings.robot_description {
-        ends.description
-            .publish(StringMsg { data: urdf.clone() })
-            .map_err(|e| ros_error(&format!("publishing {ROBOT_DESCRIPTION}"), format!("{e:?}")))?;
-    }
+    let mut continues_seen = resume::watch();
+    let (mut _participant, ends) = connect(settings)?;
     let start = Instant::now();
     let mut serving = Serving::new(ends, settings);
     // Between goals the robot's time passes with the wall's: a goal reported done within its
@@ -193,6 +191,21 @@ pub fn serve<R: Robot>(
         if let Some(ended) = serving.end_reason(stop, start) {
             serving.report.ended = ended.into();
             break;
+        }
+        if resume::continues() != continues_seen {
+            // Stopped and continued: RustDDS's threads ended on the EINTR (see `resume`), so
+            // the old participant hears nothing; clients find the new one by discovery.
+            continues_seen = resume::continues();
+            let (new_participant, new_ends) = connect(settings)?;
+            serving.ends = new_ends;
+            _participant = new_participant;
+            // Requests of the old participant's clients cannot be answered on the new one.
+            serving.waiting.clear();
+            serving.report.reconnections += 1;
+            serving
+                .report
+                .log
+                .push("continued after a stop: a new DDS participant serves".into());
         }
         owed += last_tick.elapsed();
         if owed >= IDLE_TIME_PIECE {
@@ -215,6 +228,19 @@ pub fn serve<R: Robot>(
     let mut report = serving.report;
     report.wall_s = start.elapsed().as_secs_f64();
     Ok(report)
+}
+
+/// Joins the graph as `stretch_driver` and opens its endpoints, publishing the URDF if there is
+/// one. The context and node are returned to be kept alive beside the endpoints.
+fn connect(settings: &DriverSettings) -> Result<((Context, Node), Endpoints)> {
+    let (context, mut node) = join(settings.domain_id, "stretch_driver")?;
+    let ends = endpoints(&mut node)?;
+    if let Some(urdf) = &settings.robot_description {
+        ends.description
+            .publish(StringMsg { data: urdf.clone() })
+            .map_err(|e| ros_error(&format!("publishing {ROBOT_DESCRIPTION}"), format!("{e:?}")))?;
+    }
+    Ok(((context, node), ends))
 }
 
 /// How long after `/stop_the_robot` goals are rejected.

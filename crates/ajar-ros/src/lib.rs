@@ -17,6 +17,7 @@ mod client;
 mod driver;
 pub mod interface;
 pub mod msgs;
+mod resume;
 
 pub use client::{RosRobot, RosSettings};
 pub use driver::{serve, DriverReport, DriverSettings};
