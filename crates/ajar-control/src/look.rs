@@ -89,12 +89,14 @@ pub fn perceive<R: Robot>(
     })
 }
 
-/// How unlike a new sighting is to the expected target (m): handle distance, plus the distance
-/// between hinge axes for doors, plus 0.3 m for another articulation type. Beside a double
-/// door's twin (its handle a hand's width away, its hinge at the far side) odometry drift alone
-/// could make the twin's handle the nearer one.
+/// How unlike a new sighting is to the expected target (m): the handle's distance across the
+/// floor plus [`HEIGHT_WEIGHT`] times its height difference, plus the distance between hinge
+/// axes for doors, plus 0.3 m for another articulation type. Beside a double door's twin (its
+/// handle a hand's width away, its hinge at the far side) odometry drift alone could make the
+/// twin's handle the nearer one.
 fn resemblance(expected: &Articulation, seen: &Articulation) -> f64 {
-    let handle = (seen.handle_position - expected.handle_position).norm();
+    let offset = seen.handle_position - expected.handle_position;
+    let handle = offset.xy().norm() + HEIGHT_WEIGHT * offset.z.abs();
     let hinge = match (&expected.hinge_axis, &seen.hinge_axis) {
         (Some(a), Some(b)) => (b.point - a.point).xy().norm(),
         _ => 0.0,
@@ -102,6 +104,12 @@ fn resemblance(expected: &Articulation, seen: &Articulation) -> f64 {
     let kind = if seen.kind == expected.kind { 0.0 } else { 0.3 };
     handle + hinge + kind
 }
+
+/// How much more a handle's height difference counts than its offset across the floor. The
+/// base drifts in the floor plane (carpet slip moved paper31's handles up to 0.37 m between
+/// looks) but never up or down, so a handle at another height is another front (the drawer
+/// above a door) or a poor keypoint, rarely the target moved.
+const HEIGHT_WEIGHT: f64 = 3.0;
 
 /// Turns the head to look at a point of the base frame, and waits until it (and everything
 /// else) has stopped: the driver reports a head goal done within 0.52 rad of tilt, before the
@@ -124,4 +132,36 @@ pub fn head_at<R: Robot>(
     // one after the other, and must see the same head.
     settle(robot, rest)?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use ajar_core::{ArticulationKind, HandleOrientation};
+
+    fn drawer_at(x: f64, y: f64, z: f64) -> Articulation {
+        Articulation {
+            frame: "base_link".into(),
+            kind: ArticulationKind::Drawer,
+            handle_position: Point3::new(x, y, z),
+            handle_orientation: HandleOrientation::Horizontal,
+            surface_normal: Vector3::x_axis(),
+            hinge_axis: None,
+            radius: None,
+        }
+    }
+
+    #[test]
+    fn a_handle_carried_across_the_floor_is_more_alike_than_the_front_above() {
+        // Carpet slip carried the target 25 cm sideways; the drawer above it is 12 cm higher
+        // and right where the target was expected.
+        let expected = drawer_at(0.0, -0.85, 0.45);
+        let drifted = drawer_at(0.25, -0.85, 0.46);
+        let above = drawer_at(0.0, -0.85, 0.57);
+        assert!(resemblance(&expected, &drifted) < resemblance(&expected, &above));
+        // Handles at one height are compared by their distance alone.
+        let near = drawer_at(0.05, -0.85, 0.45);
+        assert!(resemblance(&expected, &near) < resemblance(&expected, &drifted));
+        assert!((resemblance(&expected, &near) - 0.05).abs() < 1e-12);
+    }
 }

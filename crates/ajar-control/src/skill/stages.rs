@@ -219,6 +219,10 @@ impl<R: Robot> Skill<'_, R> {
                 return fail_by(&e, Stage::Navigation, format!("to the pre-grasp pose: {e}"));
             }
             expected = seen.transformed(&first.world_from_base().inverse(), "base_link");
+            // Heights do not drift: the next look is matched against the first sighting's
+            // handle height, so one look that settled on the front above or below is not
+            // followed by the next.
+            expected.handle_position.z = target.handle_position.z;
         };
         let waypoints = plan_here.waypoints.clone();
         self.attempt.plan = Some(plan_here);
