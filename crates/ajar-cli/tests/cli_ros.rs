@@ -374,3 +374,44 @@ fn a_driver_stopped_and_continued_serves_new_clients() {
     assert_eq!(world["driver"]["reconnections"], 1, "{world}");
     let _ = std::fs::remove_dir_all(dir);
 }
+
+#[test]
+fn a_run_stopped_and_continued_ends_as_a_fault_and_stops_the_robot_from_a_new_participant() {
+    let _one = serial();
+    let dir = temp("run-paused");
+    let report = dir.join("driver.json");
+    let driver = sim_driver(5, 68, &report);
+    let out = dir.join("run");
+    let mut run = Command::new(env!("CARGO_BIN_EXE_ajar"))
+        .args(["run", "--domain", "68", "--out", out.to_str().unwrap()])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("ajar run starts");
+    // Connected and under way (an attempt takes a minute of wall time), then Ctrl-Z and `fg`.
+    std::thread::sleep(std::time::Duration::from_secs(8));
+    signal(&run, "STOP");
+    std::thread::sleep(std::time::Duration::from_secs(1));
+    signal(&run, "CONT");
+    let code = run.wait().unwrap().code();
+    let _ = finish(driver);
+    assert_eq!(code, Some(4), "a robot fault");
+    let attempt = json(&out.join("attempt.json"));
+    let reason = attempt["outcome"]["failed"]["reason"]
+        .as_str()
+        .unwrap_or("");
+    assert!(reason.contains("stopped (Ctrl-Z or SIGSTOP)"), "{attempt}");
+    // Its own participant is deaf; the stop went from a new one, and the driver answered.
+    assert!(
+        reason.contains("the driver confirmed the stop"),
+        "{attempt}"
+    );
+    let world = json(&report);
+    assert!(
+        world["driver"]["service_calls"]["/stop_the_robot"]
+            .as_u64()
+            .is_some_and(|n| n >= 1),
+        "{world}"
+    );
+    let _ = std::fs::remove_dir_all(dir);
+}

@@ -29,6 +29,7 @@ use crate::msgs::{
     FollowJointTrajectoryGoal, FollowJointTrajectoryResult, ImageMsg, JointStateMsg, OdometryMsg,
     StringMsg, TriggerRequest, TriggerResponse,
 };
+use crate::resume;
 
 /// The trajectory action's client.
 type TrajectoryClient = ActionClient<
@@ -134,6 +135,9 @@ pub struct RosRobot {
     stopped_by_fault: bool,
     /// When a stop was last asked for: the driver may reject a goal sent within 0.2 s of it.
     last_stop: Option<Instant>,
+    /// The process's continues-after-a-stop count when it connected: one more means its DDS
+    /// participant has gone deaf (see `resume`).
+    continues_at_connect: u64,
 }
 
 /// The longest base translation one command may ask for (m).
@@ -144,6 +148,10 @@ pub(crate) const MAX_ROTATION_RAD: f64 = std::f64::consts::PI;
 /// How long a fault waits for the driver to confirm the stop before the attempt ends anyway:
 /// a live driver answers in milliseconds; a dead one never does.
 const FAULT_STOP_WAIT: Duration = Duration::from_millis(500);
+
+/// How long the stop of a process continued after a stop waits: it goes from a new participant,
+/// which must first be discovered by the driver.
+const CONTINUED_STOP_WAIT: Duration = Duration::from_secs(3);
 
 /// How often an idempotent service call (stop, mode switch) is sent again while unanswered: a
 /// request sent before the service is discovered is lost, and a fault's stop has only
@@ -161,6 +169,7 @@ impl RosRobot {
     /// Joins the ROS graph as node `/ajar` and subscribes to the driver. Fails when the
     /// driver's joint states do not arrive within the connect timeout.
     pub fn connect(settings: RosSettings) -> Result<RosRobot> {
+        let continues_at_connect = resume::watch();
         let (context, mut node) = join(settings.domain_id, "ajar")?;
         let topic = |node: &mut Node, full: &str, package: &str, ty: &str, qos| {
             node.create_topic(&name(full)?, MessageTypeName::new(package, ty), qos)
@@ -255,6 +264,7 @@ impl RosRobot {
             goals_sent: 0,
             stopped_by_fault: false,
             last_stop: None,
+            continues_at_connect,
         };
         let deadline = Instant::now() + settings.connect_timeout;
         while robot.latest_joints.message.is_none() {
@@ -436,7 +446,13 @@ impl RosRobot {
         }
         self.stopped_by_fault = true;
         self.last_stop = Some(Instant::now());
-        let stop = match Self::call_trigger(&self.stop_service, STOP, FAULT_STOP_WAIT, true, None) {
+        // A participant deafened by a stop of this process cannot reach the driver: a new one can.
+        let result = if self.continued() {
+            Self::stop_from_new_node(self.settings.domain_id, CONTINUED_STOP_WAIT)
+        } else {
+            Self::call_trigger(&self.stop_service, STOP, FAULT_STOP_WAIT, true, None)
+        };
+        let stop = match result {
             Ok(()) => "the driver confirmed the stop".to_string(),
             Err(e) => format!("the stop was NOT confirmed ({e})"),
         };
@@ -454,7 +470,21 @@ impl RosRobot {
                 why: "interrupted (Ctrl-C)".into(),
             });
         }
+        if self.continued() {
+            // The robot ran on unwatched while this process was stopped.
+            return self.fail(Error::Infeasible {
+                what: "the attempt".into(),
+                why: "this process was stopped (Ctrl-Z or SIGSTOP) and continued: its DDS \
+                      participant ended with the stop and no longer hears the robot"
+                    .into(),
+            });
+        }
         Ok(())
+    }
+
+    /// Whether this process has been stopped and continued since it connected.
+    fn continued(&self) -> bool {
+        resume::continues() != self.continues_at_connect
     }
 
     /// The newest message of `topic` (kept in `latest`), checked fresh and converted; a stale,
