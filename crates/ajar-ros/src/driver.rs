@@ -178,7 +178,7 @@ pub fn serve<R: Robot>(
     stop: &AtomicBool,
 ) -> Result<DriverReport> {
     let mut continues_seen = resume::watch();
-    let (mut _participant, ends) = connect(settings)?;
+    let (mut participant, ends) = connect(settings)?;
     let start = Instant::now();
     let mut serving = Serving::new(ends, settings);
     // Between goals the robot's time passes with the wall's: a goal reported done within its
@@ -192,13 +192,15 @@ pub fn serve<R: Robot>(
             serving.report.ended = ended.into();
             break;
         }
-        if resume::continues() != continues_seen {
+        let continues = resume::continues();
+        if continues != continues_seen {
             // Stopped and continued: RustDDS's threads ended on the EINTR (see `resume`), so
             // the old participant hears nothing; clients find the new one by discovery.
-            continues_seen = resume::continues();
+            continues_seen = continues;
             let (new_participant, new_ends) = connect(settings)?;
+            // The old endpoints go first, then the participant they were made on.
             serving.ends = new_ends;
-            _participant = new_participant;
+            drop(std::mem::replace(&mut participant, new_participant));
             // Requests of the old participant's clients cannot be answered on the new one.
             serving.waiting.clear();
             serving.report.reconnections += 1;

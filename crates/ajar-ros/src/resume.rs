@@ -62,6 +62,8 @@ fn install() {}
 mod tests {
     use super::*;
 
+    // Raising SIGCONT counts a continue for the whole process: no test of this binary may hold
+    // a participant (the DDS loopback tests are in tests/, a process of their own).
     #[test]
     fn a_continue_is_counted() {
         let before = watch();
