@@ -54,6 +54,12 @@ enum DatasetCommand {
         /// door=not_a_front,refrigerator_door=not_a_front
         #[arg(long)]
         map: Option<String>,
+        /// Give fronts of unknown type that have a handle the type its place says (handle near
+        /// a side edge: a door hinged on the other side; centred on a front at least as wide as
+        /// tall: a drawer; see `ajar_detector::kind_from_handle`). For box-only sets such as
+        /// DoorDetect.
+        #[arg(long)]
+        kind_from_handle: bool,
     },
 }
 
@@ -66,7 +72,8 @@ pub(crate) fn run(args: DatasetArgs) -> Result<String> {
             images,
             out,
             map,
-        }) => import(&coco, &images, &out, map.as_deref()),
+            kind_from_handle,
+        }) => import(&coco, &images, &out, map.as_deref(), kind_from_handle),
         None => match args.out {
             Some(out) => generate(args.n, args.seed, &out),
             None => Err(anyhow::anyhow!("ajar dataset: --out DIR is required")),
@@ -116,11 +123,18 @@ fn check(dir: &Path) -> Result<String> {
 }
 
 /// Imports `coco` (file names relative to `images`) into `out/annotations.json`.
-fn import(coco: &Path, images: &Path, out: &Path, map: Option<&str>) -> Result<String> {
-    use ajar_detector::{import_coco, write_dataset, CategoryMap};
+fn import(
+    coco: &Path,
+    images: &Path,
+    out: &Path,
+    map: Option<&str>,
+    kind_from_handle: bool,
+) -> Result<String> {
+    use ajar_detector::{import_coco, infer_kinds_from_handles, write_dataset, CategoryMap};
     let start = std::time::Instant::now();
     let map = CategoryMap::parse(map.unwrap_or(""), "--map")?;
-    let (dataset, s) = import_coco(coco, images, &map)?;
+    let (mut dataset, s) = import_coco(coco, images, &map)?;
+    let inference = kind_from_handle.then(|| infer_kinds_from_handles(&mut dataset));
     write_dataset(out, &dataset)
         .with_context(|| format!("writing the import to {}", out.display()))?;
     let counts = |m: &std::collections::BTreeMap<String, usize>| {
@@ -150,6 +164,16 @@ fn import(coco: &Path, images: &Path, out: &Path, map: Option<&str>) -> Result<S
             "{} boxes clipped to their image, {} empty masks kept as boxes, {} annotations \
              ignored, {} handles on not_a_front dropped\n",
             s.boxes_clipped, s.empty_masks, s.ignored, s.negative_handles_dropped
+        );
+    }
+    if let Some(k) = &inference {
+        text += &format!(
+            "types from the handle's place: {} typed ({}), {} undecided and {} without a handle \
+             left as fronts of unknown type\n",
+            k.typed.values().sum::<usize>(),
+            counts(&k.typed),
+            k.undecided,
+            k.without_handle
         );
     }
     if !s.unused_map_entries.is_empty() {

@@ -36,7 +36,10 @@ mod targets;
 mod train;
 mod weights;
 
-pub use coco_import::{import_coco, write_dataset, CategoryMap, ImportSummary};
+pub use coco_import::{
+    import_coco, infer_kinds_from_handles, kind_from_handle, write_dataset, CategoryMap,
+    ImportSummary, KindInference,
+};
 pub use config::{Backbone, DetectorConfig, MAX_ANCHOR_RATIOS, MAX_DEPTH, MAX_ROIS, MAX_WIDTH};
 pub use dataset::{check_dataset, read_dataset};
 pub use detections::{accept, detect_raw_frame, kind_of, orientation_of};

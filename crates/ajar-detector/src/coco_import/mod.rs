@@ -38,8 +38,10 @@ use ajar_core::{
     FRONT_OF_UNKNOWN_TYPE_NAME, NOT_A_FRONT, NOT_A_FRONT_NAME,
 };
 
+mod kind_from_handle;
 mod masks;
 use ajar_core::{ArticulationKind, Error, HandleOrientation, Result};
+pub use kind_from_handle::{infer_kinds_from_handles, kind_from_handle, KindInference};
 use masks::segmentation_mask;
 
 /// How far (px) a box or keypoint may overhang the image and still be clipped into it.
