@@ -47,6 +47,16 @@ enum BenchCommand {
         #[arg(long)]
         model: Option<PathBuf>,
     },
+    /// Median time of the robot's own map per 640x480 depth frame: a first look into an empty
+    /// map, a second look updating it (carving what it sees through), and the planner's boxes.
+    Map {
+        /// Print one JSON object.
+        #[arg(long)]
+        json: bool,
+        /// Frames to time.
+        #[arg(long, default_value_t = 30)]
+        frames: usize,
+    },
     /// Accuracy of lifting (ours and the authors') on simulated views, and its speed.
     Lift {
         /// Number of views.
@@ -92,6 +102,7 @@ pub(crate) fn run(args: BenchArgs) -> Result<String> {
             frames,
             model,
         } => perceive(frames, json, model.as_deref()),
+        BenchCommand::Map { json, frames } => map(frames, json),
         BenchCommand::Lift { n, json } => lift(n, json),
         BenchCommand::Plan {
             n,
@@ -314,6 +325,63 @@ fn perceive(frames: usize, json: bool, model: Option<&Path>) -> Result<String> {
         median(&total_ms),
         median(&detect_ms),
         median(&lifted_per_frame)
+    ))
+}
+
+/// `ajar bench map`: the robot's own map on held-out simulated views (seeds from 1,000,000).
+fn map(frames: usize, json: bool) -> Result<String> {
+    use ajar_perception::{MapSettings, WorldMap};
+    anyhow::ensure!(frames > 0, "--frames must be at least 1");
+    let (mut first_ms, mut update_ms, mut boxes_ms) = (Vec::new(), Vec::new(), Vec::new());
+    let (mut voxels, mut boxes) = (Vec::new(), Vec::new());
+    let mut seed = ajar_sim::EVALUATION_SEEDS_FROM + 600_000;
+    while first_ms.len() < frames {
+        seed += 1;
+        let Ok(view) = ajar_sim::dataset_view(seed) else {
+            continue;
+        };
+        let k = &view.intrinsics;
+        let camera = view.room_from_camera;
+        // The base under the camera, facing where it looks.
+        let forward = camera.rotation * nalgebra::Vector3::z();
+        let base = ajar_core::BasePose::new(
+            camera.translation.x,
+            camera.translation.y,
+            forward.y.atan2(forward.x),
+        );
+        let mut map = WorldMap::new(MapSettings::default());
+        let start = Instant::now();
+        map.integrate(&view.depth_mm, k, &camera, &[])?;
+        first_ms.push(start.elapsed().as_secs_f64() * 1e3);
+        let start = Instant::now();
+        map.integrate(&view.depth_mm, k, &camera, &[])?;
+        update_ms.push(start.elapsed().as_secs_f64() * 1e3);
+        let start = Instant::now();
+        let planned = map.primitives_in(&base.world_from_base().inverse(), 3.0, None);
+        boxes_ms.push(start.elapsed().as_secs_f64() * 1e3);
+        voxels.push(map.occupied() as f64);
+        boxes.push(planned.len() as f64);
+    }
+    let value = serde_json::json!({
+        "frames": frames,
+        "width": 640,
+        "height": 480,
+        "first_look_ms_median": median(&first_ms),
+        "update_ms_median": median(&update_ms),
+        "boxes_ms_median": median(&boxes_ms),
+        "voxels_median": median(&voxels),
+        "boxes_median": median(&boxes),
+    });
+    if json {
+        return Ok(serde_json::to_string_pretty(&value)? + "\n");
+    }
+    Ok(format!(
+        "{frames} held-out 640x480 depth frames: first look {:.1} ms, update {:.1} ms, planner's boxes {:.1} ms median ({} voxels, {} boxes)\n",
+        median(&first_ms),
+        median(&update_ms),
+        median(&boxes_ms),
+        median(&voxels),
+        median(&boxes)
     ))
 }
 

@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use anyhow::Result;
 
 use ajar_eval::write_demo_report;
-use ajar_eval::{run_episode, Condition, DemoEpisode, Detections, Perception};
+use ajar_eval::{run_episode, Condition, DemoEpisode, Detections, Perception, PlanningScene};
 
 use crate::common::{choice, load_detector};
 
@@ -22,6 +22,10 @@ pub(crate) struct DemoArgs {
     /// Detector weights; default: the shipped model.
     #[arg(long)]
     model: Option<PathBuf>,
+    /// What the planner knows of the world: `perceived` (the robot's own map from its looks),
+    /// `truth` (the simulator's exact geometry: an ablation) or `none`.
+    #[arg(long, default_value = "perceived", value_parser = choice::<PlanningScene>("scene"))]
+    scene: PlanningScene,
     /// Output folder.
     #[arg(long, default_value = "out/demo")]
     out: PathBuf,
@@ -46,6 +50,7 @@ pub(crate) fn run(args: DemoArgs) -> Result<String> {
     let condition = Condition {
         perception: args.perception,
         model: args.model.as_ref().map(|m| m.display().to_string()),
+        scene: args.scene,
         ..Condition::default()
     };
     let demo = DemoEpisode::of_seed(args.seed)?;

@@ -6,7 +6,8 @@ use anyhow::Result;
 
 use ajar_eval::parse_lengths;
 use ajar_eval::{
-    Condition, Detections, FloorChoice, FrameKeeping, Perception, RunOptions, Shard, Suite,
+    Condition, Detections, FloorChoice, FrameKeeping, Perception, PlanningScene, RunOptions, Shard,
+    Suite,
 };
 use ajar_planning::Solver;
 
@@ -76,6 +77,10 @@ struct StudyArgs {
     /// Detections: `model` (the learned detector) or `gt2d` (the simulator's 2-D labels).
     #[arg(long, default_value = "model", value_parser = choice::<Perception>("source"))]
     perception: Perception,
+    /// What the planner knows of the world: `perceived` (the robot's own map from its looks'
+    /// depth and odometry), `truth` (the simulator's exact geometry: an ablation) or `none`.
+    #[arg(long, default_value = "perceived", value_parser = choice::<PlanningScene>("scene"))]
+    scene: PlanningScene,
     /// Detector weights for `--perception model`; default: the shipped model.
     #[arg(long)]
     model: Option<PathBuf>,
@@ -141,6 +146,7 @@ fn study(args: &StudyArgs) -> Result<String> {
         radius_error_m: parse_lengths("--radius-error", &args.radius_error)?,
         handle_error_m: parse_lengths("--handle-error", &args.handle_error)?,
         driver: args.driver.into(),
+        scene: args.scene,
     };
     condition.validate()?;
     let options = RunOptions {

@@ -48,6 +48,15 @@ impl Target {
     }
 }
 
+/// What the planner knows of the world on a robot (a robot has no truth to offer).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum RobotScene {
+    /// The attempt's own map from its looks' depth, joint states and odometry.
+    Perceived,
+    /// Nothing: the planner checks only the robot against itself (as the authors' system).
+    None,
+}
+
 /// What `ajar run` was asked.
 #[derive(clap::Args)]
 pub(crate) struct RunArgs {
@@ -63,6 +72,10 @@ pub(crate) struct RunArgs {
     /// Detector weights; default: the shipped model.
     #[arg(long)]
     model: Option<PathBuf>,
+    /// What the planner knows of the world: `perceived` (the robot's own map from the looks'
+    /// depth, joint states and odometry) or `none`. (`truth` exists only in the simulator.)
+    #[arg(long, default_value = "perceived", value_parser = choice::<RobotScene>("scene").note("`truth` is the simulator's: use `ajar demo` or `ajar eval`"))]
+    scene: RobotScene,
     /// ROS domain, 0 to 232 (default: $ROS_DOMAIN_ID, else 0).
     #[arg(long, value_parser = crate::common::ros_domain)]
     domain: Option<u16>,
@@ -117,13 +130,20 @@ pub(crate) fn run(args: RunArgs) -> Result<String> {
     if args.dry_run {
         return dry_run(&mut robot, &model, &mut detect, &args.out, &perception);
     }
+    let settings = SkillSettings {
+        map: match args.scene {
+            RobotScene::Perceived => SkillSettings::default().map,
+            RobotScene::None => None,
+        },
+        ..SkillSettings::default()
+    };
     let attempt = open_front(
         &mut robot,
         &model,
         &mut detect,
-        // A robot has no map here: the planner sees no obstacles (as the authors' system).
+        // No scene from outside: the skill's own map (`--scene perceived`) or nothing.
         &mut |_: &mut RosRobot| Ok(vec![]),
-        &SkillSettings::default(),
+        &settings,
     );
     let outcome = write_robot_report(&args.out, &attempt, &perception, robot.goals_sent)?;
     let line = format!(

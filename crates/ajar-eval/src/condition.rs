@@ -22,6 +22,21 @@ pub enum Perception {
     Model,
 }
 
+/// What the planner is told about the world around the robot.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "clap", derive(clap::ValueEnum))]
+#[serde(rename_all = "snake_case")]
+pub enum PlanningScene {
+    /// The attempt's own map from every look's depth, odometry and joint states (what a robot
+    /// can know), with the target front as perception saw it.
+    Perceived,
+    /// The simulator's exact geometry in the true base frame, every front at its true opening
+    /// (an ablation: no robot has it).
+    Truth,
+    /// Nothing: the planner checks only the robot against itself.
+    None,
+}
+
 /// The floor every episode drives on.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[cfg_attr(feature = "clap", derive(clap::ValueEnum))]
@@ -94,6 +109,15 @@ pub struct Condition {
     /// for comparison. Records written before the driver model lack it: they ran ideal.
     #[serde(default = "records_before_the_driver_model")]
     pub driver: DriverBehaviour,
+    /// What the planner is told about the world. Records written before the robot had its own
+    /// map lack it: they planned against the simulator's truth.
+    #[serde(default = "records_before_the_map")]
+    pub scene: PlanningScene,
+}
+
+/// What a record without a scene planned against: the simulator's truth, the only one there was.
+fn records_before_the_map() -> PlanningScene {
+    PlanningScene::Truth
 }
 
 /// What a record without a driver ran under: the idealised driver, the only one there was.
@@ -119,6 +143,7 @@ impl Default for Condition {
             radius_error_m: vec![0.0],
             handle_error_m: vec![0.0],
             driver: DriverBehaviour::StretchDriver,
+            scene: PlanningScene::Perceived,
         }
     }
 }
@@ -191,6 +216,9 @@ impl Condition {
             settings.max_looks = 0;
         }
         settings.compliance.enabled = self.wrist_compliance;
+        if self.scene != PlanningScene::Perceived {
+            settings.map = None;
+        }
         settings
     }
 
@@ -239,6 +267,11 @@ impl Condition {
         }
         if self.driver == DriverBehaviour::Ideal {
             parts.push("an idealised driver".into());
+        }
+        match self.scene {
+            PlanningScene::Perceived => {}
+            PlanningScene::Truth => parts.push("the simulator's true map".into()),
+            PlanningScene::None => parts.push("no map".into()),
         }
         if self.planner != d.planner {
             parts.push("the authors' SeqIK".into());

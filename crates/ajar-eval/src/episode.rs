@@ -18,7 +18,7 @@ use ajar_sim::{
     SimRobotSetup, ViewOptions,
 };
 
-use crate::condition::{Condition, Injection, Perception};
+use crate::condition::{Condition, Injection, Perception, PlanningScene};
 use crate::suite::EpisodeSpec;
 
 /// The detections an episode runs on: the simulator's labels, or a loaded detector.
@@ -159,6 +159,10 @@ pub struct EpisodeRecord {
     pub grasp_tries: usize,
     /// How far the target had moved in the robot's view after navigating (m).
     pub look_again_shift_m: Option<f64>,
+    /// The robot's own map when it planned last (looks, obstacle voxels, boxes); absent when
+    /// the planner got the simulator's truth or nothing.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub map: Option<ajar_control::MapRecord>,
     /// Commands the simulated robot refused as outside its limits.
     pub limit_violations: Vec<String>,
     /// Simulated motion time (s).
@@ -411,7 +415,14 @@ pub fn run_episode_with(
         &mut robot,
         &believed,
         &mut detect,
-        &mut |r: &mut SimRobot| Ok(r.planning_scene_in_base(3.0)),
+        // The truth only in its ablation; else the skill plans against its own map (or nothing).
+        &mut |r: &mut SimRobot| {
+            Ok(if condition.scene == PlanningScene::Truth {
+                r.planning_scene_in_base(3.0)
+            } else {
+                Vec::new()
+            })
+        },
         &settings,
     );
     // Judged on the front the robot was placed facing, as a person pointing at it would judge.
@@ -507,6 +518,7 @@ pub fn run_episode_with(
         looks: attempt.looks,
         grasp_tries: attempt.grasp_tries,
         look_again_shift_m: attempt.look_again_shift_m,
+        map: attempt.map,
         limit_violations: robot.violations.clone(),
         motion_time_s: robot.motion_time_s,
         timings: attempt.timings.clone(),

@@ -35,7 +35,7 @@ mod summary;
 pub use attempt_report::{
     write_demo_report, write_dry_run, write_frames, write_page, write_plan, write_robot_report,
 };
-pub use condition::{parse_lengths, Condition, FloorChoice, Injection, Perception};
+pub use condition::{parse_lengths, Condition, FloorChoice, Injection, Perception, PlanningScene};
 pub use detector_eval::{evaluate_detector, read_evaluation_set, DetectorEvaluation};
 pub use episode::{
     prepare, prepare_with_model, run_episode, run_episode_with, Detections, Episode, EpisodeRecord,

@@ -18,7 +18,9 @@ mod detection;
 mod lift;
 mod plane;
 mod quad;
+mod world_map;
 
 pub use bench::{BenchView, LiftBench, TruthInCamera};
 pub use detection::{keypoint_inside, read_detections, Detection, MAX_DETECTIONS};
 pub use lift::{lift_paper_recipe, lift_plane_quad, LiftSettings, Lifted, MAX_VALID_DEPTH_MM};
+pub use world_map::{BodySphere, MapSettings, MapUpdate, SeenFront, WorldMap};

@@ -118,21 +118,21 @@ impl CollisionModel {
             .iter()
             .map(|s| GRIPPER_LINKS.contains(&links[s.link].name.as_str()))
             .collect();
-        // The target: the primitive nearest the handle names the front; its siblings move too.
-        let nearest = scene
-            .iter()
-            .filter(|p| p.name != "floor")
-            .min_by(|a, b| {
-                let d = |p: &Primitive| {
-                    distance_to_point(&p.shape, &p.frame_from_shape, &articulation.handle_position)
-                        .0
-                };
-                d(a).total_cmp(&d(b))
-            })
-            .filter(|p| {
-                distance_to_point(&p.shape, &p.frame_from_shape, &articulation.handle_position).0
-                    < 0.03
-            });
+        // The target: the primitive nearest the handle names the front (a handle primitive
+        // within reach first, as a map's boxes around it may hold the grasp point deeper); its
+        // siblings move too.
+        let distance = |p: &Primitive| {
+            distance_to_point(&p.shape, &p.frame_from_shape, &articulation.handle_position).0
+        };
+        let within = |p: &&Primitive| p.name != "floor" && distance(p) < 0.03;
+        let nearest_of = |handles: bool| {
+            scene
+                .iter()
+                .filter(within)
+                .filter(|p| !handles || p.name.ends_with("/handle"))
+                .min_by(|a, b| distance(a).total_cmp(&distance(b)))
+        };
+        let nearest = nearest_of(true).or_else(|| nearest_of(false));
         let target = nearest.map(|p| p.name.trim_end_matches("/handle").to_string());
         let obstacles = scene
             .iter()

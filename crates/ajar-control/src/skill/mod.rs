@@ -13,7 +13,7 @@
 use serde::{Deserialize, Serialize};
 
 use ajar_core::{Articulation, Error, Primitive, Result, RgbdFrame};
-use ajar_perception::{Detection, Lifted};
+use ajar_perception::{Detection, Lifted, MapSettings};
 use ajar_planning::{Plan, PlanSettings};
 use ajar_robot::{Robot, StretchModel};
 
@@ -24,8 +24,11 @@ use crate::navigate::NavigationSettings;
 use crate::settle::SettleSettings;
 use crate::timing::{Step, StepTime, Stopwatch};
 
+mod mapping;
 mod motion;
 mod stages;
+
+use mapping::Mapping;
 
 pub use stages::{Approach, PreGrasp};
 
@@ -93,6 +96,10 @@ pub struct SkillSettings {
     pub planning: PlanSettings,
     /// Added to every sighting of the target (zero but in studies of error tolerance).
     pub injected: InjectedError,
+    /// The attempt's own map from every look's depth, added to the caller's planning scene;
+    /// `None` plans against the caller's scene alone (the simulator's truth in an ablation, or
+    /// nothing).
+    pub map: Option<MapSettings>,
 }
 
 impl Default for SkillSettings {
@@ -118,6 +125,7 @@ impl Default for SkillSettings {
             look_again_beyond_rad: 0.1,
             planning: PlanSettings::default(),
             injected: InjectedError::default(),
+            map: Some(MapSettings::default()),
         }
     }
 }
@@ -211,6 +219,21 @@ pub struct Attempt {
     pub compliance: Vec<GiveRecord>,
     /// Time spent in each step reached, in order.
     pub timings: Vec<StepTime>,
+    /// The attempt's own map when it planned last: looks taken into it and voxels that are
+    /// obstacles (absent when it planned against the caller's scene alone).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub map: Option<MapRecord>,
+}
+
+/// The size of the attempt's own map.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct MapRecord {
+    /// Looks integrated.
+    pub looks: usize,
+    /// Voxels that are obstacles.
+    pub voxels: usize,
+    /// Boxes the planner got from it last.
+    pub boxes: usize,
 }
 
 impl Attempt {
@@ -233,6 +256,7 @@ impl Attempt {
             grasp_tries: 0,
             compliance: Vec::new(),
             timings: Vec::new(),
+            map: None,
         }
     }
 
@@ -261,6 +285,7 @@ pub struct Skill<'a, R: Robot> {
     settings: &'a SkillSettings,
     attempt: Attempt,
     watch: Stopwatch,
+    mapping: Option<Mapping>,
 }
 
 /// One attempt. `detect` returns the 2-D detections in a camera frame just taken (raw pixels);
@@ -297,6 +322,7 @@ impl<'a, R: Robot> Skill<'a, R> {
             settings,
             attempt: Attempt::new(),
             watch,
+            mapping: settings.map.map(Mapping::new),
         }
     }
 

@@ -4,10 +4,10 @@
 
 use nalgebra::Point3;
 
-use ajar_core::{BasePose, Primitive, Result};
+use ajar_core::{BasePose, Result};
 use ajar_robot::{Configuration, DriverJoint, JointGoal, Robot, StretchModel};
 
-use super::{SceneFn, SkillSettings};
+use super::SkillSettings;
 
 /// The base motion between two whole-body poses (both in one frame), as a navigation target in
 /// the first one's base frame.
@@ -81,23 +81,6 @@ pub(super) fn arm_goals(model: &StretchModel, q: &Configuration) -> Vec<JointGoa
     .into_iter()
     .filter(|g| model.joint(g.joint).present)
     .collect()
-}
-
-/// The planning scene in the frame where the robot stood after navigating, given that it now
-/// stands at `current` in that frame.
-pub(super) fn scene_in<R: Robot>(
-    robot: &mut R,
-    scene: &mut SceneFn<'_, R>,
-    current: &BasePose,
-) -> Result<Vec<Primitive>> {
-    let frame_from_base = current.world_from_base();
-    Ok(scene(robot)?
-        .into_iter()
-        .map(|p| Primitive {
-            frame_from_shape: frame_from_base * p.frame_from_shape,
-            ..p
-        })
-        .collect())
 }
 
 #[cfg(test)]

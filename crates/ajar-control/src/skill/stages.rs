@@ -8,13 +8,15 @@
 
 use std::time::Duration;
 
-use nalgebra::Point3;
+use nalgebra::{Point3, UnitQuaternion, Vector3};
 
-use ajar_core::{Articulation, BasePose, Error, RgbdFrame};
+use ajar_core::{Articulation, BasePose, Error, Primitive, RgbdFrame};
+use ajar_perception::Lifted;
 use ajar_planning::{plan, Plan, PlanSettings, WaypointResult};
 use ajar_robot::{Configuration, DriverJoint, JointGoal, MoveOutcome, Robot};
 
-use super::motion::{arm_goals, holding, increments, lerp, relative, scene_in};
+use super::motion::{arm_goals, holding, increments, lerp, relative};
+use super::MapRecord;
 use super::{Skill, Stage, StageFailure};
 use crate::comply::{load_pct, PullCompliance};
 use crate::contact::{correct_by_touch, TouchMotion};
@@ -121,6 +123,32 @@ impl<R: Robot> Skill<'_, R> {
         self.watch.next(self.robot, step, &mut self.attempt.timings);
     }
 
+    /// Takes a look's depth into the attempt's map (when it keeps one), with `target` the front
+    /// chosen in it.
+    fn add_look(&mut self, frame: &RgbdFrame, target: Option<&Lifted>) -> StageResult<()> {
+        if let Some(mapping) = self.mapping.as_mut() {
+            mapping.add_look(self.robot, self.model, frame, target)?;
+        }
+        Ok(())
+    }
+
+    /// The planning scene in the robot's current base frame: the caller's, and the attempt's
+    /// own map with the target front moved by `target_shift` (odometry frame).
+    fn planning_scene(&mut self, target_shift: Vector3<f64>) -> StageResult<Vec<Primitive>> {
+        let mut scene = (self.scene)(self.robot)?;
+        if let Some(mapping) = self.mapping.as_ref() {
+            let mapped = mapping.primitives(self.robot, target_shift)?;
+            let (looks, voxels) = mapping.size();
+            self.attempt.map = Some(MapRecord {
+                looks,
+                voxels,
+                boxes: mapped.len(),
+            });
+            scene.extend(mapped);
+        }
+        Ok(scene)
+    }
+
     /// Stage 1: perceive from where the robot stands; the target in the start base frame.
     pub fn perceive(&mut self) -> StageResult<Articulation> {
         let Sighting {
@@ -139,6 +167,7 @@ impl<R: Robot> Skill<'_, R> {
             Ok(x) => x,
             Err(e) => return fail_by(&e, Stage::Perception, e.to_string()),
         };
+        self.add_look(&frame, lifted.get(chosen))?;
         self.attempt
             .frames
             .push(("before navigation".into(), frame));
@@ -152,7 +181,7 @@ impl<R: Robot> Skill<'_, R> {
     /// Stage 2: plan, to know where to stand; the stance in the start base frame.
     pub fn choose_stance(&mut self, target: &Articulation) -> StageResult<BasePose> {
         self.start_step(Step::Plan);
-        let scene = (self.scene)(self.robot)?;
+        let scene = self.planning_scene(Vector3::zeros())?;
         match plan(self.model, target, &scene, &self.settings.planning) {
             Ok(p) if p.success() => Ok(p.navigation_target),
             Ok(p) => {
@@ -202,6 +231,7 @@ impl<R: Robot> Skill<'_, R> {
             let seen = if settings.max_looks == 0 {
                 // The authors' way: trust odometry and the first sighting.
                 let frame = self.robot.camera_frame()?;
+                self.add_look(&frame, None)?;
                 self.attempt.frames.push(("after navigation".into(), frame));
                 expected.clone()
             } else {
@@ -244,7 +274,10 @@ impl<R: Robot> Skill<'_, R> {
             Some(expected),
             &self.settings.injected,
         ) {
-            Ok(x) => (x.target, x.frame),
+            Ok(x) => {
+                self.add_look(&x.frame, x.lifted.get(x.chosen))?;
+                (x.target, x.frame)
+            }
             Err(e) => return fail_by(&e, Stage::Perception, format!("after navigating: {e}")),
         };
         if first_look {
@@ -262,7 +295,7 @@ impl<R: Robot> Skill<'_, R> {
             fixed_navigation: Some(BasePose::default()),
             ..self.settings.planning
         };
-        let scene = (self.scene)(self.robot)?;
+        let scene = self.planning_scene(Vector3::zeros())?;
         let plan_here = match plan(self.model, seen, &scene, &here) {
             Ok(p) => p,
             Err(e) => return fail(Stage::Planning, format!("after navigating: {e}")),
@@ -270,7 +303,7 @@ impl<R: Robot> Skill<'_, R> {
         if plan_here.success() {
             return Ok(plan_here);
         }
-        let scene = (self.scene)(self.robot)?;
+        let scene = self.planning_scene(Vector3::zeros())?;
         let plan_here = match plan(self.model, seen, &scene, &self.settings.planning) {
             Ok(p) => p,
             Err(e) => return fail(Stage::Planning, format!("after navigating: {e}")),
@@ -462,7 +495,20 @@ impl<R: Robot> Skill<'_, R> {
             ..self.settings.planning
         };
         let before = self.attempt.plan.as_ref().map_or(0, |p| p.executable_count);
-        let scene = scene_in(self.robot, self.scene, &pre.base)?;
+        // The scene in the frame where the robot stood after navigating ("here"), where it now
+        // stands at `pre.base`; the target front where the hand found its handle.
+        let odom_yaw = self.robot.base_odometry()?.yaw;
+        let odom_from_here =
+            UnitQuaternion::from_axis_angle(&Vector3::z_axis(), odom_yaw - pre.base.yaw);
+        let here_from_base = pre.base.world_from_base();
+        let scene: Vec<Primitive> = self
+            .planning_scene(odom_from_here * shift)?
+            .into_iter()
+            .map(|p| Primitive {
+                frame_from_shape: here_from_base * p.frame_from_shape,
+                ..p
+            })
+            .collect();
         Ok(match plan(model, &measured, &scene, &from_here) {
             Ok(replanned) if replanned.executable_count >= before => {
                 let w = replanned.waypoints.clone();
