@@ -255,6 +255,7 @@ fn an_unguarded_pull_step_stopped_by_a_panel_fails_the_pull_and_says_so() {
     let waypoint = |q: &Configuration, arm: f64| WaypointResult {
         target_base: [0.0; 3],
         reached: true,
+        executable: true,
         q: WholeBodyQ {
             base_x: 0.0,
             base_y: 0.0,

@@ -274,7 +274,7 @@ impl Condition {
             PlanningScene::None => parts.push("no map".into()),
         }
         if self.planner != d.planner {
-            parts.push("the authors' SeqIK".into());
+            parts.push("the authors' SeqIK, its solutions executed as returned".into());
         }
         if !self.contact_correction {
             parts.push("no touch correction".into());

@@ -27,6 +27,9 @@ pub struct BaselineSettings {
     pub tolerance: f64,
     /// Iteration cap per waypoint.
     pub max_iterations: usize,
+    /// Execute what the solver returns, as the authors' released code did (no judging by
+    /// ajar's 5 mm / 3 degree and clearance rules); off: judged as ajar's plans are.
+    pub as_released: bool,
 }
 
 impl Default for BaselineSettings {
@@ -36,6 +39,7 @@ impl Default for BaselineSettings {
             damping: 1e-12,
             tolerance: 1e-4,
             max_iterations: 50_000,
+            as_released: true,
         }
     }
 }

@@ -212,10 +212,12 @@ fn reason_class(plan: &Plan) -> String {
 /// Plans every case (at least one) with `solver`, timing each.
 pub fn measure(model: &StretchModel, cases: &[Case], solver: Solver) -> Result<SolverFigures> {
     let n = cases.len();
-    let settings = PlanSettings {
+    let mut settings = PlanSettings {
         solver,
         ..PlanSettings::default()
     };
+    // Judged as ajar's plans are: the benchmark measures what the solver reaches.
+    settings.baseline.as_released = false;
     let mut times = Vec::with_capacity(n);
     let mut successes = 0;
     let mut kept = 0;

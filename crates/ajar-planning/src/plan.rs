@@ -236,6 +236,11 @@ pub struct WaypointResult {
     pub target_base: [f64; 3],
     /// Within 5 mm and 3 degrees, inside the limits and clear of the scene.
     pub reached: bool,
+    /// A robot is sent it: `reached` for ajar's solver, and for the authors' as they ran it
+    /// (`BaselineSettings::as_released`) whatever their solver returned inside the joint
+    /// limits. Plans written before this field say `reached` only.
+    #[serde(default)]
+    pub executable: bool,
     /// The solution.
     pub q: WholeBodyQ,
     /// Grasp-centre position error (m).
@@ -363,6 +368,7 @@ fn waypoint_result(solved: SolvedWaypoint<'_>) -> WaypointResult {
     WaypointResult {
         target_base: [target.position.x, target.position.y, target.position.z],
         reached,
+        executable: reached,
         q: WholeBodyQ::new(base, q),
         position_residual_m: position,
         yaw_residual_rad: yaw,
@@ -373,9 +379,9 @@ fn waypoint_result(solved: SolvedWaypoint<'_>) -> WaypointResult {
     }
 }
 
-/// Waypoints reached before the first that was not.
+/// Waypoints a robot is sent, before the first it is not.
 fn executable(waypoints: &[WaypointResult]) -> usize {
-    waypoints.iter().take_while(|w| w.reached).count()
+    waypoints.iter().take_while(|w| w.executable).count()
 }
 
 /// Solves every waypoint from one navigation pose.
@@ -487,6 +493,13 @@ fn solve_from(
                 }));
                 base = s.base;
                 q = s.q;
+            }
+            if settings.baseline.as_released {
+                // Their released code sent the robot what the solver returned: no residual or
+                // collision gate, only the limits a driver refuses beyond.
+                for w in &mut out {
+                    w.executable = model.check_limits(&w.q.configuration()).is_ok();
+                }
             }
         }
     }

@@ -187,9 +187,28 @@ fn an_unreachable_handle_fails_clearly() {
             ..PlanSettings::default()
         };
         settings.baseline.max_iterations = 2000;
+        // Judged: the authors' plan as released would send these anyway (below).
+        settings.baseline.as_released = false;
         let result = plan(&model, &far, &[], &settings).unwrap();
         assert_eq!(result.reached_count, 0, "{solver:?}");
         assert!(!result.success());
+        if solver == Solver::Baseline {
+            settings.baseline.as_released = true;
+            let released = plan(&model, &far, &[], &settings).unwrap();
+            assert_eq!(released.reached_count, 0);
+            // What their code sent a robot: every waypoint inside the joint limits, reached
+            // or not.
+            for w in &released.waypoints {
+                assert_eq!(
+                    w.executable,
+                    model.check_limits(&w.q.configuration()).is_ok()
+                );
+            }
+            assert!(released
+                .waypoints
+                .iter()
+                .any(|w| w.executable && !w.reached));
+        }
         for w in &result.waypoints {
             let reason = w.reason.as_deref().unwrap_or("");
             assert!(

@@ -543,7 +543,7 @@ impl<R: Robot> Skill<'_, R> {
         let mut q_from =
             compliance.remove(&model.configuration_from_joint_state(&state, "joint state")?);
         for (k, w) in waypoints.iter().enumerate().skip(1) {
-            if !w.reached {
+            if !w.executable {
                 return fail(
                     Stage::Pull,
                     format!("waypoint {k} was not reachable in the plan"),
