@@ -40,6 +40,11 @@ impl Detections<'_> {
     }
 }
 
+/// What a record written before `closed_at_start` existed says: every front started shut.
+fn started_closed() -> bool {
+    true
+}
+
 /// A door opened past this counts as open (the paper's criterion).
 pub(crate) const DOOR_OPEN_RAD: f64 = 60.0 * std::f64::consts::PI / 180.0;
 /// A drawer out this far counts as open (m): 70% of the 0.21 m the 7th waypoint asks, the rest
@@ -125,8 +130,19 @@ pub struct EpisodeRecord {
     /// Injected handle position error (m).
     pub handle_error_m: f64,
     /// At least 7 waypoints executed, and the aimed front open: a door past 60 degrees, a
-    /// drawer out 0.15 m.
+    /// drawer out 0.15 m (ours: stricter than the paper's for drawers), closed at the start.
     pub success: bool,
+    /// The paper's rule: at least 7 waypoints executed and a door past 60 degrees (a drawer
+    /// needs no distance), closed at the start. Records written before it lack it (false).
+    #[serde(default)]
+    pub success_paper_rule: bool,
+    /// The aimed front was closed at the start (within 1 cm or 2 degrees); one that was not is
+    /// reported and no success. Records written before it lack it (true: fronts started shut).
+    #[serde(default = "started_closed")]
+    pub closed_at_start: bool,
+    /// The aimed front's opening at the start (m or degrees, as `opening`).
+    #[serde(default)]
+    pub opening_at_start: f64,
     /// Waypoints executed (of 10).
     pub waypoints_executed: usize,
     /// The aimed front's final opening from the simulator's joint (m for drawers, degrees for
@@ -163,6 +179,12 @@ pub struct EpisodeRecord {
     /// the planner got the simulator's truth or nothing.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub map: Option<ajar_control::MapRecord>,
+    /// Collisions: a robot link that started pressing past 10 N on something other than what the
+    /// gripper works on (fixed geometry, or any front for a link other than the gripper's), and
+    /// the base stopped by a wall, a unit or an open front; in words, in time order. Records
+    /// written before they were counted lack them.
+    #[serde(default)]
+    pub collisions: Vec<String>,
     /// Commands the simulated robot refused as outside its limits.
     pub limit_violations: Vec<String>,
     /// Simulated motion time (s).
@@ -250,6 +272,43 @@ pub(crate) fn is_open(kind: ArticulationKind, q: f64) -> bool {
     match kind {
         ArticulationKind::Drawer => q >= DRAWER_OPEN_M,
         _ => q > DOOR_OPEN_RAD,
+    }
+}
+
+/// A front within this of its closed stop at the start counts as closed: 1 cm for a drawer,
+/// 2 degrees for a door.
+const CLOSED_DRAWER_M: f64 = 0.01;
+const CLOSED_DOOR_RAD: f64 = 2.0 * std::f64::consts::PI / 180.0;
+
+/// How one episode is judged.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Judgement {
+    /// The front was closed when the attempt began (else it is reported, not judged).
+    pub closed_at_start: bool,
+    /// The paper's rule: at least 7 of 10 waypoints executed, and a door past 60 degrees.
+    pub paper: bool,
+    /// Ours: the paper's, and a drawer out 0.15 m as well.
+    pub ours: bool,
+}
+
+/// Judges a front of `kind` that was at `start` and ended at `end` (m or rad) after
+/// `executed` waypoints. A front open at the start is no success under either rule.
+pub(crate) fn judge(kind: ArticulationKind, start: f64, end: f64, executed: usize) -> Judgement {
+    let closed_at_start = match kind {
+        ArticulationKind::Drawer => start.abs() <= CLOSED_DRAWER_M,
+        _ => start.abs() <= CLOSED_DOOR_RAD,
+    };
+    let waypoints = executed >= WAYPOINTS_FOR_SUCCESS;
+    let paper = closed_at_start
+        && waypoints
+        && match kind {
+            ArticulationKind::Drawer => true,
+            _ => end > DOOR_OPEN_RAD,
+        };
+    Judgement {
+        closed_at_start,
+        paper,
+        ours: closed_at_start && waypoints && is_open(kind, end),
     }
 }
 
@@ -447,12 +506,24 @@ pub fn run_episode_with(
     let kind = fronts[aimed_index];
     let opening = openings[aimed_index];
     let door = kind != ArticulationKind::Drawer;
-    let executed = attempt.waypoints_executed >= WAYPOINTS_FOR_SUCCESS;
-    let success = executed && is_open(kind, opening);
+    let opening_at_start = truths[aimed_index].joint;
+    let judged = judge(kind, opening_at_start, opening, attempt.waypoints_executed);
+    let success = judged.ours;
     let failure = attempt.failure();
     let (stage, reason) = match (failure.map(|f| f.stage), failure.map(|f| f.reason.clone())) {
         // Past 7 waypoints the skill may still stop early (a slip at the 9th): a success.
         (_, reason) if success => (None, reason),
+        (stage, _) if !judged.closed_at_start => (
+            stage,
+            Some(format!(
+                "not judged: the front was open {} at the start",
+                if door {
+                    format!("{:.0} degrees", opening_at_start.to_degrees())
+                } else {
+                    format!("{opening_at_start:.2} m")
+                }
+            )),
+        ),
         (Some(stage), reason) => (Some(stage), reason),
         (None, _) if pulled != aimed_index => (
             Some(Stage::Perception),
@@ -504,6 +575,13 @@ pub fn run_episode_with(
         radius_error_m: run.injection.radius_error_m,
         handle_error_m: run.injection.handle_error_m,
         success,
+        success_paper_rule: judged.paper,
+        closed_at_start: judged.closed_at_start,
+        opening_at_start: if door {
+            opening_at_start.to_degrees()
+        } else {
+            opening_at_start
+        },
         waypoints_executed: attempt.waypoints_executed,
         opening: if door { opening.to_degrees() } else { opening },
         opening_unit: if door { "deg" } else { "m" }.into(),
@@ -519,6 +597,23 @@ pub fn run_episode_with(
         grasp_tries: attempt.grasp_tries,
         look_again_shift_m: attempt.look_again_shift_m,
         map: attempt.map,
+        collisions: robot
+            .physics
+            .collisions
+            .iter()
+            .map(|c| {
+                let what = match c.touched {
+                    ajar_sim::Touched::Fixed => "fixed geometry".to_string(),
+                    ajar_sim::Touched::Front(i) => truths
+                        .get(i)
+                        .map_or_else(|| format!("front {i}"), |t| t.id.clone()),
+                };
+                format!(
+                    "{:.1} s: {} against {what} ({:.0} N)",
+                    c.time_s, c.link, c.force_n
+                )
+            })
+            .collect(),
         limit_violations: robot.violations.clone(),
         motion_time_s: robot.motion_time_s,
         timings: attempt.timings.clone(),
@@ -549,6 +644,28 @@ mod tests {
         run_episode(&demo.run(), &gt2d_condition(), Detections::Gt2d)
             .unwrap()
             .record
+    }
+
+    #[test]
+    fn the_papers_rule_and_ours_judge_drawers_doors_and_fronts_open_at_the_start() {
+        use ArticulationKind::*;
+        let deg = |d: f64| d.to_radians();
+        // A drawer: the paper needs 7 waypoints; ours also 0.15 m out.
+        let j = judge(Drawer, 0.0, 0.10, 7);
+        assert!(j.paper && !j.ours && j.closed_at_start);
+        let j = judge(Drawer, 0.0, 0.15, 7);
+        assert!(j.paper && j.ours);
+        assert!(!judge(Drawer, 0.0, 0.30, 6).paper);
+        // A door: both need more than 60 degrees.
+        let j = judge(LeftHinged, 0.0, deg(59.0), 10);
+        assert!(!j.paper && !j.ours);
+        let j = judge(RightHinged, deg(1.0), deg(61.0), 7);
+        assert!(j.paper && j.ours && j.closed_at_start);
+        // Open at the start: reported, never a success.
+        let j = judge(LeftHinged, deg(10.0), deg(90.0), 10);
+        assert!(!j.closed_at_start && !j.paper && !j.ours);
+        let j = judge(Drawer, 0.05, 0.30, 10);
+        assert!(!j.closed_at_start && !j.ours);
     }
 
     #[test]

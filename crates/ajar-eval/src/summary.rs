@@ -134,6 +134,13 @@ pub struct Summary {
     pub success_rate: f64,
     /// 95% Wilson interval.
     pub wilson_95: [f64; 2],
+    /// Successes by the paper's rule (7 waypoints, doors past 60 degrees, drawers with no
+    /// distance); `successes` is ours, stricter for drawers (out 0.15 m).
+    #[serde(default)]
+    pub successes_paper_rule: usize,
+    /// Episodes whose front was not closed at the start (reported, never a success).
+    #[serde(default)]
+    pub not_closed_at_start: usize,
     /// By articulation type.
     pub by_kind: BTreeMap<String, Rate>,
     /// By kind of place.
@@ -164,6 +171,12 @@ pub struct Summary {
     pub orientation_correct: [usize; 2],
     /// Commands refused as outside the robot's limits, over all episodes.
     pub limit_violations: usize,
+    /// Collisions of any link or the base, over all episodes (see the episodes' `collisions`).
+    #[serde(default)]
+    pub collisions: usize,
+    /// Episodes with at least one collision.
+    #[serde(default)]
+    pub episodes_with_collisions: usize,
     /// Episodes where the skill chose another front than the one the robot was placed facing.
     pub chose_another_front: usize,
     /// Episodes that needed more than one close of the gripper.
@@ -289,6 +302,8 @@ pub(crate) fn summarise(
         shard,
         episodes: all.episodes,
         successes: all.successes,
+        successes_paper_rule: records.iter().filter(|r| r.success_paper_rule).count(),
+        not_closed_at_start: records.iter().filter(|r| !r.closed_at_start).count(),
         success_rate: all.success_rate,
         wilson_95: all.wilson_95,
         by_kind: group(records, |r| name_of(&r.kind)),
@@ -328,6 +343,8 @@ pub(crate) fn summarise(
             beliefs.len(),
         ],
         limit_violations: records.iter().map(|r| r.limit_violations.len()).sum(),
+        collisions: records.iter().map(|r| r.collisions.len()).sum(),
+        episodes_with_collisions: records.iter().filter(|r| !r.collisions.is_empty()).count(),
         chose_another_front: records
             .iter()
             .filter(|r| r.target != r.aimed_target)
@@ -365,6 +382,16 @@ pub fn table(summary: &Summary) -> String {
         summary.wilson_95[1] * 100.0,
         summary.condition.describe()
     );
+    text += &format!(
+        "  by the paper's rule (drawers need no distance): {} of {}\n",
+        summary.successes_paper_rule, summary.episodes
+    );
+    if summary.not_closed_at_start > 0 {
+        text += &format!(
+            "  {} fronts were not closed at the start (reported, not judged a success)\n",
+            summary.not_closed_at_start
+        );
+    }
     for (title, groups) in [
         ("type", &summary.by_kind),
         ("place", &summary.by_environment),
@@ -399,6 +426,10 @@ pub fn table(summary: &Summary) -> String {
             s.share_of_failures * 100.0
         );
     }
+    text += &format!(
+        "  {} collisions in {} episodes\n",
+        summary.collisions, summary.episodes_with_collisions
+    );
     if summary.limit_violations > 0 {
         text += &format!(
             "  {} commands outside the robot's limits\n",

@@ -48,9 +48,9 @@ pub use render::{
 
 // Physics and the simulated robot.
 pub use physics::{
-    default_contact_effort_pct, goal_tolerance, pushing_benchmark, reaching_pose, DriverBehaviour,
-    DriverMode, FrontState, Grasp, JointLoads, Physics, PhysicsParams, SimRobot, SimRobotSetup,
-    EFFORT_FULL_SCALE_A, FINGER_RANGE_RAD, GOAL_TIME_LIMIT_S,
+    default_contact_effort_pct, goal_tolerance, pushing_benchmark, reaching_pose, Collision,
+    DriverBehaviour, DriverMode, FrontState, Grasp, JointLoads, Physics, PhysicsParams, SimRobot,
+    SimRobotSetup, Touched, EFFORT_FULL_SCALE_A, FINGER_RANGE_RAD, GOAL_TIME_LIMIT_S,
 };
 
 // Detector training data.

@@ -344,3 +344,119 @@ fn carpet_makes_rotations_fall_short() {
     assert!(shortfalls[0] < 0.02, "tile {}", shortfalls[0]);
     assert!(shortfalls[1] > 0.04, "carpet {}", shortfalls[1]);
 }
+
+/// A robot on the floor at `base`, arm in and raised, nothing in its hand.
+fn robot_at(scene: Scene, base: BasePose) -> SimRobot {
+    let model = StretchModel::builtin();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+    let mut robot = SimRobot::new(SimRobotSetup {
+        scene,
+        true_model: model.clone(),
+        believed_model: model,
+        intrinsics: d435_intrinsics(&mut rng),
+        base_in_room: base,
+        joints: Configuration {
+            lift: 0.9,
+            ..Default::default()
+        },
+        seed: 1,
+    });
+    robot.driver = DriverBehaviour::Ideal;
+    robot
+}
+
+#[test]
+fn the_base_driving_into_an_open_door_is_stopped_and_the_collision_recorded() {
+    // The door (hinged on its left seen from the room, at x = 2.25) stands open at 86 degrees,
+    // its panel across the path of a base driving along +x, 55 cm in front of the unit, the
+    // hand raised above the units.
+    let open_door = |initial: f64| {
+        let mut scene = test_scene(None, 1.0);
+        let door = &mut scene.units[0].fronts[1];
+        door.joint.recoil = None;
+        door.joint.initial = initial;
+        scene
+    };
+    let start = BasePose::new(1.4, 1.1, 0.0);
+    let mut shut = robot_at(open_door(0.0), start);
+    let outcome = shut.translate_base(1.0, Duration::from_secs(30)).unwrap();
+    assert_eq!(
+        outcome,
+        MoveOutcome::Reached,
+        "the path is clear with the door shut"
+    );
+    assert!(
+        shut.physics.collisions.is_empty(),
+        "{:?}",
+        shut.physics.collisions
+    );
+
+    let mut robot = robot_at(open_door(1.5), start);
+    let outcome = robot.translate_base(1.0, Duration::from_secs(30)).unwrap();
+    let MoveOutcome::Contact { joint, .. } = &outcome else {
+        panic!("the base drove through the open door: {outcome:?}");
+    };
+    assert!(joint.contains("open unit/door"), "{joint}");
+    let travelled = robot.true_base().x - start.x;
+    assert!(
+        (0.3..0.9).contains(&travelled),
+        "stopped after {travelled} m"
+    );
+    let base_hits: Vec<_> = robot
+        .physics
+        .collisions
+        .iter()
+        .filter(|c| c.link == "base")
+        .collect();
+    assert_eq!(base_hits.len(), 1, "{:?}", robot.physics.collisions);
+    assert_eq!(base_hits[0].touched, ajar_sim::Touched::Front(1));
+}
+
+#[test]
+fn the_arm_pressing_a_panel_is_a_collision_and_the_gripper_pressing_it_is_not() {
+    let scene = test_scene(None, 1.0);
+    let handle = handle_point(&scene, 0);
+    // The fingers against the drawer's panel beside its handle: the gripper's work.
+    let mut robot = robot_reaching(
+        scene.clone(),
+        handle + Vector3::new(0.15, 0.0, 0.0),
+        0.08,
+        0.1,
+        0.0,
+    );
+    let arm = robot.physics.joints.arm;
+    robot
+        .move_joints(
+            &[JointGoal::to(DriverJoint::Arm, arm + 0.1)],
+            Duration::from_secs(3),
+        )
+        .unwrap();
+    assert!(
+        robot.physics.loads.max_contact_n > 10.0,
+        "the fingers never pressed the panel"
+    );
+    assert!(
+        robot.physics.collisions.is_empty(),
+        "{:?}",
+        robot.physics.collisions
+    );
+    // The lift driven down onto the carcass's top (it has no countertop): pressed on.
+    let top = Point3::new(handle.x + 0.15, handle.y - 0.3, 0.78);
+    let mut robot = robot_reaching(scene, top + Vector3::new(0.0, 0.0, 0.12), 0.0, 0.3, 0.0);
+    let lift = robot.physics.joints.lift;
+    robot
+        .move_joints(
+            &[JointGoal::to(DriverJoint::Lift, lift - 0.2)],
+            Duration::from_secs(3),
+        )
+        .unwrap();
+    assert!(
+        robot
+            .physics
+            .collisions
+            .iter()
+            .any(|c| c.touched == ajar_sim::Touched::Fixed && c.force_n >= 10.0),
+        "the hand came down on the carcass with no collision: {:?}",
+        robot.physics.collisions
+    );
+}

@@ -119,6 +119,30 @@ pub struct Grasp {
     pub along_margin_m: f64,
 }
 
+/// What a robot link touched.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Touched {
+    /// Fixed geometry: a wall, a carcass, a countertop, clutter, or (for the base) a unit.
+    Fixed,
+    /// A front (scene order).
+    Front(usize),
+}
+
+/// A link of the robot that started pressing on something it should not (past 10 N): any link
+/// but the gripper on anything, the gripper on fixed geometry; or the base stopped by an
+/// obstacle.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Collision {
+    /// Simulated time (s).
+    pub time_s: f64,
+    /// The robot link (`base` for the base's footprint).
+    pub link: String,
+    /// What it touched.
+    pub touched: Touched,
+    /// The contact force when it started (N; 0 for the base, which is stopped, not pushed).
+    pub force_n: f64,
+}
+
 /// What the robot's joints felt in the last step.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct JointLoads {
@@ -149,6 +173,12 @@ pub struct Physics {
     pub(super) beyond_wrist_yaw: Vec<bool>,
     /// Whether each sphere covers a finger.
     pub(super) on_finger: Vec<bool>,
+    /// Whether each sphere covers the gripper (fingers, their pads, the gripper's body).
+    pub(super) on_gripper: Vec<bool>,
+    /// (link, what) pairs pressing in the last step.
+    pub(super) pressing: Vec<(usize, Touched)>,
+    /// Every collision so far: a link that started pressing on something it should not.
+    pub collisions: Vec<Collision>,
     /// The wrist-yaw joint: its child link and axis in that link.
     wrist_yaw: Option<(usize, Vector3<f64>)>,
     pub(super) previous_sphere_world: Vec<Point3<f64>>,
@@ -273,8 +303,18 @@ impl Physics {
             .iter()
             .map(|s| links[s.link].name.contains("finger"))
             .collect();
+        let on_gripper = spheres
+            .iter()
+            .map(|s| {
+                let name = &links[s.link].name;
+                name.contains("finger") || name.contains("gripper") || name.contains("grasp")
+            })
+            .collect();
         let mut physics = Physics {
             on_finger,
+            on_gripper,
+            pressing: Vec::new(),
+            collisions: Vec::new(),
             beyond_wrist_yaw,
             wrist_yaw,
             params,
@@ -339,6 +379,27 @@ impl Physics {
             .iter()
             .map(|s| room_from_base * (poses[s.link] * s.centre))
             .collect()
+    }
+
+    /// The open front (past 2 cm or 5 degrees) the base's footprint disc (`centre`, `radius`,
+    /// at the base's height, up to 0.3 m) overlaps, if any: a door swung into the robot's path,
+    /// a drawer pulled out over it.
+    pub fn open_front_under(&self, centre: &Point3<f64>, radius: f64) -> Option<usize> {
+        (0..self.fronts.len()).find(|&i| {
+            let body = &self.fronts[i];
+            let q = self.state[i].q;
+            let open = match body.axis {
+                JointAxis::Hinge { .. } => q.abs() > 5f64.to_radians(),
+                JointAxis::Slide(_) => q.abs() > 0.02,
+            };
+            open && body.parts.iter().any(|(shape, panel_from_shape, _)| {
+                let pose = self.room_from_panel_at(i, q) * panel_from_shape;
+                [0.05, 0.15, 0.3].iter().any(|&z| {
+                    let p = Point3::new(centre.x, centre.y, z);
+                    ajar_core::distance_to_point(shape, &pose, &p).0 < radius
+                })
+            })
+        })
     }
 
     /// `room_from_panel` of a front at joint value `q`.

@@ -147,7 +147,6 @@ mod motion {
     use crate::physics::sim_robot::{
         BaseDrive, SimRobot, CONTACT_DWELL_S, FINGER_WIDTH_M, GRIPPER_STALL_N,
     };
-    use crate::render::base_fits;
 
     impl SimRobot {
         /// One joint goal as stretch_driver runs it (the caller has checked the mode).
@@ -314,7 +313,7 @@ mod motion {
                 return;
             };
             self.integrate_odometry(drive.believed);
-            if base_fits(&self.scene, &self.physics.base).is_err() {
+            if self.base_blocked().is_some() {
                 self.physics.base = before;
                 self.pending_base = None;
                 return;

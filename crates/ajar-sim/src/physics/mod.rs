@@ -34,7 +34,7 @@ mod sim_robot;
 mod step;
 
 pub use self::bodies::{
-    FrontState, Grasp, JointLoads, Physics, PhysicsParams, EFFORT_FULL_SCALE_A,
+    Collision, FrontState, Grasp, JointLoads, Physics, PhysicsParams, Touched, EFFORT_FULL_SCALE_A,
 };
 pub use self::driver::{
     default_contact_effort_pct, goal_tolerance, DriverBehaviour, DriverMode, FINGER_RANGE_RAD,

@@ -17,7 +17,7 @@ use ajar_core::{BasePose, CameraIntrinsics, Error, JointState, Result, RgbdFrame
 use ajar_robot::BASE_LIMITS;
 use ajar_robot::{Configuration, DriverJoint, JointGoal, MoveOutcome, Robot, StretchModel};
 
-use super::bodies::{Physics, PhysicsParams};
+use super::bodies::{Collision, Physics, PhysicsParams, Touched};
 use super::driver::{DriverBehaviour, DriverMode};
 use crate::render::{
     base_fits, render_view, Labels, Placement, RenderSettings, SensorNoise, ViewRequest,
@@ -195,6 +195,40 @@ impl SimRobot {
         .collect()
     }
 
+    /// Why the base cannot stand where it now is (a wall, a low unit, an open front in its
+    /// footprint), recorded as a collision of the base; `None` when it fits.
+    pub(super) fn base_blocked(&mut self) -> Option<String> {
+        let base = self.physics.base;
+        let touched = match base_fits(&self.scene, &base) {
+            Err(why) => Some((why, Touched::Fixed)),
+            Ok(()) => {
+                // The footprint disc as `base_fits` takes it: 12 cm behind base_link.
+                let centre = base.world_from_base() * nalgebra::Point3::new(-0.12, 0.0, 0.0);
+                self.physics
+                    .open_front_under(&centre, crate::render::FOOTPRINT_RADIUS - 0.1)
+                    .map(|i| {
+                        let id = self
+                            .scene
+                            .fronts()
+                            .nth(i)
+                            .map_or_else(|| format!("front {i}"), |(_, f)| f.id.clone());
+                        (
+                            format!("the base would hit the open {id}"),
+                            Touched::Front(i),
+                        )
+                    })
+            }
+        };
+        let (why, touched) = touched?;
+        self.physics.collisions.push(Collision {
+            time_s: self.physics.time_s,
+            link: "base".into(),
+            touched,
+            force_n: 0.0,
+        });
+        Some(why)
+    }
+
     /// The true base pose in the room (ground truth; a real robot only has odometry).
     pub fn true_base(&self) -> BasePose {
         self.physics.base
@@ -311,7 +345,7 @@ impl SimRobot {
             let before = self.physics.base;
             self.step(&still, (forward, turn));
             self.integrate_odometry(believed);
-            if let Err(why) = base_fits(&self.scene, &self.physics.base) {
+            if let Some(why) = self.base_blocked() {
                 self.physics.base = before;
                 return Ok(MoveOutcome::Contact {
                     joint: format!("base ({why})"),

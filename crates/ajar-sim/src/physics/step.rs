@@ -7,7 +7,7 @@ use nalgebra::{Isometry3, Point3, Vector3};
 use ajar_core::Shape;
 use ajar_robot::Configuration;
 
-use super::bodies::{JointLoads, Physics, EFFORT_FULL_SCALE_A};
+use super::bodies::{Collision, JointLoads, Physics, Touched, EFFORT_FULL_SCALE_A};
 
 /// A shape near the arm: pose, bounding centre and radius, owning front (`None` for fixed
 /// geometry), whether it is a handle.
@@ -53,7 +53,12 @@ struct StepForces {
     finger_force: f64,
     /// Largest single contact force.
     max_contact: f64,
+    /// Contacts past [`COLLISION_N`] that are collisions: (sphere, force, what it touched).
+    collisions: Vec<(usize, f64, Touched)>,
 }
+
+/// A contact at least this strong (N) is a collision: a link pressing on something, not a brush.
+pub(super) const COLLISION_N: f64 = 10.0;
 
 impl Physics {
     /// Advances the world by one step with the robot's joints and base moving at the given
@@ -70,10 +75,34 @@ impl Physics {
             .collect();
         let candidates = self.geometry_near_arm(&body.spheres, &front_poses);
         let mut forces = self.contact_forces(&body, &candidates);
+        self.record_collisions(&forces.collisions);
         self.pull_grasp_spring(&body, &front_poses, &mut forces);
         self.previous_sphere_world = std::mem::take(&mut body.spheres);
         self.integrate_fronts(&forces.generalised);
         self.drive_robot(joint_velocity, base_velocity, &body, &forces)
+    }
+
+    /// A collision is counted when a link starts pressing on something (it was not the step
+    /// before); a link held against it is one collision, not one a millisecond.
+    fn record_collisions(&mut self, now: &[(usize, f64, Touched)]) {
+        let links = self.model.tree().links();
+        let mut pressing: Vec<(usize, Touched)> = Vec::new();
+        for &(s, force_n, touched) in now {
+            let link = self.spheres[s].link;
+            if pressing.contains(&(link, touched)) {
+                continue;
+            }
+            pressing.push((link, touched));
+            if !self.pressing.contains(&(link, touched)) {
+                self.collisions.push(Collision {
+                    time_s: self.time_s,
+                    link: links[link].name.clone(),
+                    touched,
+                    force_n,
+                });
+            }
+        }
+        self.pressing = pressing;
     }
 
     /// Phase 1: the robot's body at the current joints and base.
@@ -146,6 +175,7 @@ impl Physics {
             wrist_torque: 0.0,
             finger_force: 0.0,
             max_contact: 0.0,
+            collisions: Vec::new(),
         };
         for (s, (sphere, p)) in self.spheres.iter().zip(&body.spheres).enumerate() {
             let v_sphere = (p - self.previous_sphere_world.get(s).copied().unwrap_or(*p)) / dt;
@@ -188,6 +218,12 @@ impl Physics {
                         .dot(&body.wrist_axis);
                 }
                 forces.max_contact = forces.max_contact.max(f);
+                // The gripper's work is to press on fronts and their handles; anything else
+                // it presses, and anything any other link presses, is a collision.
+                if f >= COLLISION_N && !(self.on_gripper[s] && owner.is_some()) {
+                    let touched = owner.map_or(Touched::Fixed, Touched::Front);
+                    forces.collisions.push((s, f, touched));
+                }
                 if let Some(i) = owner {
                     forces.generalised[*i] -= self.generalised(*i, &surface, &(normal * f));
                 }
