@@ -121,3 +121,18 @@ fn broken_urdf_objects_name_the_problem() {
     );
     let _ = std::fs::remove_dir_all(dir);
 }
+
+#[test]
+fn a_ros_package_layout_with_package_uris_and_limits_without_velocity_imports_as_the_plain_file() {
+    // urdf/ beside meshes/ under a folder whose package.xml names the package; the drawer's
+    // <limit> has no velocity (as in PartNet-Mobility). Fault 1 and fault 2 of issue 19.
+    let packaged = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data/ros_package/test_cabinet_description/urdf/cabinet.urdf");
+    let text = std::fs::read_to_string(&packaged).unwrap();
+    assert!(text.contains("package://test_cabinet_description/meshes/handle.obj"));
+    assert!(text.contains(r#"<limit lower="0" upper="0.35" effort="10"/>"#));
+    let scene = Scene::load(&packaged).unwrap();
+    let plain = Scene::load(&cabinet()).unwrap();
+    assert_eq!(scene.units[0].fronts, plain.units[0].fronts);
+    assert_eq!(scene.units[0].width, plain.units[0].width);
+}

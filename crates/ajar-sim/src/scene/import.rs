@@ -11,7 +11,8 @@
 //!   joint limits are flipped where the file opens toward negative values.
 //!
 //! Geometry: boxes, cylinders and spheres are used as they are; meshes (OBJ or STL, relative to
-//! the URDF's folder) are reduced to their bounding boxes. Imported objects therefore render as
+//! the URDF's folder, or `package://` through the ROS package's `package.xml`: see
+//! `urdf_files`) are reduced to their bounding boxes. Imported objects therefore render as
 //! boxes, which keeps sizes, positions, joints and dynamics but not the exact shape.
 
 use std::path::Path;
@@ -25,6 +26,7 @@ use super::format::{
     Hinge, Light, Material, MaterialKind, Room, Scene, Unit, UnitPose, SCHEMA_VERSION,
 };
 use super::urdf_boxes::{link_boxes, outer, Aabb};
+use super::urdf_files::fill_missing_limit_velocity;
 
 /// Reads a URDF object as a [`Unit`] standing at `pose` (its face's bottom centre on the floor
 /// plan, facing `pose.yaw`). `id` names the unit and prefixes its fronts.
@@ -71,6 +73,9 @@ impl UrdfObject {
     fn read(path: &Path) -> Result<UrdfObject> {
         let source = path.display().to_string();
         let text = ajar_core::read_text(path, ajar_core::MAX_TEXT_BYTES)?;
+        // PartNet-Mobility's limits name no velocity, which urdf-rs requires; a cabinet's joint
+        // has no motor, so none is lost.
+        let (text, _filled) = fill_missing_limit_velocity(&text);
         let tree = ajar_robot::parse_urdf(&text, &source)?;
         let robot =
             urdf_rs::read_from_string(&text).map_err(|e| Error::invalid(&source, e.to_string()))?;

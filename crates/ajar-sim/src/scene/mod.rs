@@ -25,6 +25,7 @@ mod geometry;
 mod import;
 mod load;
 mod urdf_boxes;
+mod urdf_files;
 mod validate;
 
 pub use self::format::{

@@ -167,8 +167,10 @@ pub(super) fn link_boxes(
                 hi: Vector3::repeat(*radius),
             },
             urdf_rs::Geometry::Mesh { filename, scale } => {
-                let file = filename.strip_prefix("package://").unwrap_or(filename);
-                let path: PathBuf = folder.join(file);
+                let path: PathBuf =
+                    super::urdf_files::resolve_mesh(filename, folder).map_err(|why| {
+                        Error::invalid(format!("{source}: link {:?}", link.name), why)
+                    })?;
                 let scale = scale
                     .as_ref()
                     .map_or(Vector3::repeat(1.0), |s| Vector3::from(s.0));
