@@ -293,20 +293,33 @@ fn a_folder_of_scenes_and_urdf_objects_runs_and_a_bad_file_is_named() {
         .unwrap()
         .ends_with("kitchen.json"));
     assert!(!out.join("episodes").exists());
-    // A scene with a misspelt field fails the run before any episode, naming the file.
+    // A scene with a misspelt field is named and skipped; the rest run.
     let mut broken = scene.to_json().replacen("\"units\"", "\"unitz\"", 1);
     broken.push('\n');
     std::fs::write(dir.join("broken.json"), broken).unwrap();
-    let (ok, _, stderr) = ajar(&[
+    let (ok, stdout, stderr) = ajar(&[
         "eval",
         "--suite",
         &format!("dir:{}", dir.display()),
         "--perception",
         "gt2d",
+        "--frames",
+        "none",
         "--out",
         out.to_str().unwrap(),
     ]);
-    assert!(!ok && stderr.contains("broken.json"), "{stderr}");
+    assert!(ok, "{stderr}");
+    assert!(
+        stdout.contains("of 2 episodes")
+            && stdout.contains("skipped")
+            && stdout.contains("broken.json"),
+        "{stdout}"
+    );
+    let summary = json(&out.join("summary.json"));
+    assert!(summary["suite"]["skipped"][0]
+        .as_str()
+        .unwrap()
+        .contains("unitz"));
     let _ = std::fs::remove_dir_all(dir);
 }
 

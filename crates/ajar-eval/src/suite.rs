@@ -119,6 +119,8 @@ pub struct Suite {
     pub seed: u64,
     /// The episodes.
     pub specs: Vec<EpisodeSpec>,
+    /// Files of a `dir:` suite left out, each with why (`path: reason`).
+    pub skipped: Vec<String>,
 }
 
 /// What `summary.json` records of the suite.
@@ -133,6 +135,9 @@ pub struct SuiteInfo {
     pub objects: usize,
     /// Distinct scenes.
     pub scenes: usize,
+    /// Files of a `dir:` suite left out, each with why.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub skipped: Vec<String>,
 }
 
 impl Suite {
@@ -140,14 +145,17 @@ impl Suite {
     /// `large` (and `seed` for the rooms `dir:` places URDF objects in).
     pub fn build(name: &str, episodes: Option<usize>, seed: Option<u64>) -> Result<Suite> {
         if let Some(path) = name.strip_prefix("dir:") {
-            if episodes.is_some() {
-                bail!("--suite dir: runs every file of the folder once: --episodes does not apply");
+            let repeats = episodes.unwrap_or(1);
+            if repeats == 0 || repeats > MAX_DIR_REPEATS {
+                bail!("--episodes: a dir: suite repeats each file 1 to {MAX_DIR_REPEATS} times, not {repeats}");
             }
             let seed = seed.unwrap_or(LARGE_SEED);
+            let (specs, skipped) = dir_suite(Path::new(path), seed, repeats)?;
             return Ok(Suite {
                 name: name.to_string(),
                 seed,
-                specs: dir_suite(Path::new(path), seed)?,
+                specs,
+                skipped,
             });
         }
         match name {
@@ -159,6 +167,7 @@ impl Suite {
                     name: name.into(),
                     seed: PAPER31_SEED,
                     specs: paper31()?,
+                    skipped: Vec::new(),
                 })
             }
             "large" => {
@@ -182,6 +191,7 @@ impl Suite {
                     name: name.into(),
                     seed,
                     specs: (0..n as u64).map(|k| large_spec(seed + k)).collect(),
+                    skipped: Vec::new(),
                 })
             }
             other => bail!(
@@ -200,9 +210,13 @@ impl Suite {
             seed: self.seed,
             objects: self.specs.len(),
             scenes: scenes.len(),
+            skipped: self.skipped.clone(),
         }
     }
 }
+
+/// The most times a `dir:` suite repeats each file (`--episodes`).
+pub(crate) const MAX_DIR_REPEATS: usize = 1000;
 
 /// The demo's episode of a seed S: the one episode of suite `large` from seed S, without
 /// injected errors. `ajar demo --seed S` runs it, `ajar sim-driver --seed S` serves its robot.
@@ -366,7 +380,7 @@ pub(crate) fn urdf_in_generated_room(path: &Path, seed: u64) -> Result<Scene> {
 }
 
 /// Every scene and URDF object in `dir`, sorted by file name.
-fn dir_suite(dir: &Path, seed: u64) -> Result<Vec<EpisodeSpec>> {
+fn dir_suite(dir: &Path, seed: u64, repeats: usize) -> Result<(Vec<EpisodeSpec>, Vec<String>)> {
     let entries = std::fs::read_dir(dir)
         .with_context(|| format!("--suite dir:{}: cannot read the folder", dir.display()))?;
     let mut files: Vec<PathBuf> = entries
@@ -386,58 +400,90 @@ fn dir_suite(dir: &Path, seed: u64) -> Result<Vec<EpisodeSpec>> {
             dir.display()
         );
     }
-    if seed.checked_add(files.len() as u64).is_none() {
+    let episodes = (files.len() as u64).saturating_mul(repeats as u64);
+    if seed.checked_add(episodes).is_none() {
+        bail!("--seed: {seed} + {episodes} episodes passes the largest seed");
+    }
+    let (mut specs, mut skipped) = (Vec::new(), Vec::new());
+    for (k, path) in files.iter().enumerate() {
+        for repeat in 0..repeats {
+            // A URDF object gets a new room per repeat; a scene file its own room, with a new
+            // calibration error, sensor and placement drawn from the seed.
+            let episode_seed = seed + (k * repeats + repeat) as u64;
+            match dir_spec(path, k, repeat, repeats, episode_seed) {
+                Ok(spec) => specs.push(spec),
+                Err(e) => {
+                    skipped.push(format!("{}: {e:#}", path.display()));
+                    // A scene file fails the same way every repeat; a URDF object too, as the
+                    // import does not depend on the room.
+                    break;
+                }
+            }
+        }
+    }
+    if specs.is_empty() {
         bail!(
-            "--seed: {seed} + {} files passes the largest seed",
-            files.len()
+            "--suite dir:{}: no file could be run:\n  {}",
+            dir.display(),
+            skipped.join("\n  ")
         );
     }
-    let mut specs = Vec::new();
-    for (k, path) in files.iter().enumerate() {
-        let episode_seed = seed + k as u64;
-        let urdf = path.extension().and_then(|e| e.to_str()) == Some("urdf");
-        let scene = if urdf {
-            urdf_in_generated_room(path, episode_seed)?
-        } else {
-            Scene::load(path).with_context(|| format!("--suite dir: scene {}", path.display()))?
-        };
-        let truths = front_truths(&scene, &initial_joints(&scene));
-        if reachable(&truths).next().is_none() {
-            bail!(
-                "--suite dir: {}: no front has a handle the robot can reach (handles between {:.2} and {:.2} m)",
-                path.display(),
-                handle_height_range(&StretchModel::builtin()).0,
-                handle_height_range(&StretchModel::builtin()).1
-            );
-        }
-        let stem = path
-            .file_stem()
-            .and_then(|s| s.to_str())
-            .unwrap_or("scene")
-            .chars()
-            .map(|c| {
-                if c.is_ascii_alphanumeric() || c == '-' {
-                    c
-                } else {
-                    '_'
-                }
-            })
-            .collect::<String>();
-        specs.push(EpisodeSpec {
-            id: format!("{:03}-{stem}", k + 1),
-            seed: episode_seed,
-            environment: if urdf {
-                "imported".into()
-            } else {
-                environment_name(scene.environment)
-            },
-            source: path.display().to_string(),
-            scene: SceneSource::Held(Arc::new(scene)),
-            target: None,
-            placement: None,
-        });
+    Ok((specs, skipped))
+}
+
+/// The episode of file `path` (the `k`-th of its folder), repeat `repeat` of `repeats`.
+fn dir_spec(
+    path: &Path,
+    k: usize,
+    repeat: usize,
+    repeats: usize,
+    episode_seed: u64,
+) -> Result<EpisodeSpec> {
+    let urdf = path.extension().and_then(|e| e.to_str()) == Some("urdf");
+    let scene = if urdf {
+        urdf_in_generated_room(path, episode_seed)?
+    } else {
+        Scene::load(path).with_context(|| format!("scene {}", path.display()))?
+    };
+    let truths = front_truths(&scene, &initial_joints(&scene));
+    if reachable(&truths).next().is_none() {
+        bail!(
+            "no front has a handle the robot can reach (handles between {:.2} and {:.2} m)",
+            handle_height_range(&StretchModel::builtin()).0,
+            handle_height_range(&StretchModel::builtin()).1
+        );
     }
-    Ok(specs)
+    let stem = path
+        .file_stem()
+        .and_then(|s| s.to_str())
+        .unwrap_or("scene")
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect::<String>();
+    let id = if repeats > 1 {
+        format!("{:03}-{stem}-{:02}", k + 1, repeat + 1)
+    } else {
+        format!("{:03}-{stem}", k + 1)
+    };
+    Ok(EpisodeSpec {
+        id,
+        seed: episode_seed,
+        environment: if urdf {
+            "imported".into()
+        } else {
+            environment_name(scene.environment)
+        },
+        source: path.display().to_string(),
+        scene: SceneSource::Held(Arc::new(scene)),
+        target: None,
+        placement: None,
+    })
 }
 
 #[cfg(test)]
@@ -495,10 +541,34 @@ mod tests {
         assert!(format!("{e:#}").contains("/no/such/folder"), "{e:#}");
         assert!(Suite::build("paper31", Some(5), None).is_err());
         assert!(Suite::build("large", Some(0), None).is_err());
-        let e = Suite::build("dir:.", Some(3), None).unwrap_err();
+        let e = Suite::build("dir:.", Some(0), None).unwrap_err();
         assert!(format!("{e:#}").contains("--episodes"), "{e:#}");
         let e = Suite::build("large", Some(2), Some(u64::MAX)).unwrap_err();
         assert!(format!("{e:#}").contains("--seed"), "{e:#}");
+        // A folder with one good URDF object and one broken file: the broken one is named and
+        // skipped, the good one repeated on two rooms.
+        let dir = std::env::temp_dir().join(format!("ajar-dir-suite-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let cabinet = Path::new(env!("CARGO_MANIFEST_DIR")).join("../ajar-sim/tests/data/cabinet");
+        for name in ["cabinet.urdf", "handle.obj"] {
+            std::fs::copy(cabinet.join(name), dir.join(name)).unwrap();
+        }
+        std::fs::write(dir.join("broken.urdf"), "<robot name=\"b\">").unwrap();
+        let suite = Suite::build(&format!("dir:{}", dir.display()), Some(2), None).unwrap();
+        let ids: Vec<&str> = suite.specs.iter().map(|s| s.id.as_str()).collect();
+        assert_eq!(ids, vec!["002-cabinet-01", "002-cabinet-02"]);
+        assert_ne!(suite.specs[0].seed, suite.specs[1].seed);
+        assert_eq!(suite.skipped.len(), 1);
+        assert!(
+            suite.skipped[0].contains("broken.urdf"),
+            "{:?}",
+            suite.skipped
+        );
+        assert_eq!(suite.info().skipped, suite.skipped);
+        std::fs::remove_file(dir.join("cabinet.urdf")).unwrap();
+        let e = Suite::build(&format!("dir:{}", dir.display()), None, None).unwrap_err();
+        assert!(format!("{e:#}").contains("no file could be run"), "{e:#}");
+        std::fs::remove_dir_all(&dir).ok();
         // Refused before a single room is built (10^8 rooms took 33.6 GB).
         let e = Suite::build("large", Some(100_000_000), None).unwrap_err();
         assert!(format!("{e:#}").contains("ajar eval merge"), "{e:#}");

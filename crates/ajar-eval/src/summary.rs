@@ -386,6 +386,9 @@ pub fn table(summary: &Summary) -> String {
         "  by the paper's rule (drawers need no distance): {} of {}\n",
         summary.successes_paper_rule, summary.episodes
     );
+    for skipped in &summary.suite.skipped {
+        text += &format!("  skipped {skipped}\n");
+    }
     if summary.not_closed_at_start > 0 {
         text += &format!(
             "  {} fronts were not closed at the start (reported, not judged a success)\n",
