@@ -136,3 +136,43 @@ fn a_ros_package_layout_with_package_uris_and_limits_without_velocity_imports_as
     assert_eq!(scene.units[0].fronts, plain.units[0].fronts);
     assert_eq!(scene.units[0].width, plain.units[0].width);
 }
+
+#[test]
+fn a_continuous_door_opening_toward_negative_angles_opens_a_quarter_turn() {
+    // Issue 19, fault 7: a continuous joint got 0..pi/2, flipped to 0..0 (a door that cannot
+    // open). It now opens a quarter turn outward, whichever sign that is.
+    let dir = std::env::temp_dir().join(format!("ajar-continuous-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::copy(
+        cabinet().with_file_name("handle.obj"),
+        dir.join("handle.obj"),
+    )
+    .unwrap();
+    let text = std::fs::read_to_string(cabinet()).unwrap();
+    let continuous = text
+        .replace(
+            r#"<joint name="door_hinge" type="revolute">"#,
+            r#"<joint name="door_hinge" type="continuous">"#,
+        )
+        .replace(
+            r#"<limit lower="-1.8" upper="0" effort="10" velocity="1"/>"#,
+            "",
+        );
+    assert_ne!(continuous, text);
+    let path = dir.join("continuous.urdf");
+    std::fs::write(&path, continuous).unwrap();
+    let scene = Scene::load(&path).unwrap();
+    let door = scene.units[0]
+        .fronts
+        .iter()
+        .find(|f| f.kind == FrontKind::Door)
+        .unwrap();
+    assert_eq!(door.hinge, Some(Hinge::Right));
+    assert_eq!(door.joint.lower, 0.0);
+    assert!(
+        (door.joint.upper - std::f64::consts::FRAC_PI_2).abs() < 1e-9,
+        "{}",
+        door.joint.upper
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}

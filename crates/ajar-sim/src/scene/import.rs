@@ -331,11 +331,13 @@ fn opening(
         _ => axis_root.cross(&(panel_centre - axis_point)).dot(outward),
     };
     let flip = outward_motion < 0.0;
-    let limits = joint.limits.unwrap_or(ajar_robot::PositionLimits {
-        lower: 0.0,
-        upper: std::f64::consts::FRAC_PI_2,
-    });
-    let upper = if flip { -limits.lower } else { limits.upper };
+    let upper = match joint.limits {
+        Some(limits) if flip => -limits.lower,
+        Some(limits) => limits.upper,
+        // A continuous joint turns either way: it opens a quarter turn outward, whichever sign
+        // that is (the documented default; a file that means more gives limits).
+        None => CONTINUOUS_DOOR_OPENING_RAD,
+    };
     // The imported front opens from 0 (closed) to `upper`; motion past closed is dropped.
     let upper = upper.max(0.0);
     let (kind, hinge, drawer_depth, upper) = match joint.kind {
@@ -370,6 +372,9 @@ fn opening(
         upper,
     }
 }
+
+/// How far a door on a `continuous` joint (no limits) is taken to open: a quarter turn.
+const CONTINUOUS_DOOR_OPENING_RAD: f64 = std::f64::consts::FRAC_PI_2;
 
 /// The least a front must open to be imported: 3 degrees for a door, 1 cm for a drawer.
 const MIN_DOOR_OPENING_RAD: f64 = 0.05;
