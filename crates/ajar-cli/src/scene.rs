@@ -28,11 +28,17 @@ enum SceneCommand {
         #[arg(long)]
         out: PathBuf,
     },
-    /// The same for a saved scene file (JSON or TOML).
+    /// The same for a saved scene file (JSON or TOML) or a URDF object (against a wall).
     Show {
         /// The scene.
         #[arg(long)]
         scene: PathBuf,
+        /// A URDF object's up axis: `z` (ROS) or `y` (many mesh exports, PartNet-Mobility).
+        #[arg(long, default_value = "z", value_parser = ["z", "y"])]
+        up: String,
+        /// A URDF object's scale: every length multiplied by it (0.01 to 100).
+        #[arg(long, default_value_t = 1.0)]
+        scale: f64,
         /// Seed for the robot's placement and the sensor.
         #[arg(long, default_value_t = 0)]
         seed: u64,
@@ -46,7 +52,23 @@ enum SceneCommand {
 pub(crate) fn run(args: SceneArgs) -> Result<String> {
     match args.command {
         SceneCommand::Render { seed, out } => render(seed, &out),
-        SceneCommand::Show { scene, seed, out } => show(&scene, seed, &out),
+        SceneCommand::Show {
+            scene,
+            up,
+            scale,
+            seed,
+            out,
+        } => {
+            let how = ajar_sim::UrdfImport {
+                up: if up == "y" {
+                    ajar_sim::UpAxis::Y
+                } else {
+                    ajar_sim::UpAxis::Z
+                },
+                scale,
+            };
+            show(&scene, &how, seed, &out)
+        }
     }
 }
 
@@ -126,8 +148,19 @@ fn render(seed: u64, out: &Path) -> Result<String> {
     write_view(&scene, &view, &calibration, seed, out)
 }
 
-fn show(scene_path: &Path, seed: u64, out: &Path) -> Result<String> {
-    let scene = Scene::load(scene_path)?;
+fn show(scene_path: &Path, how: &ajar_sim::UrdfImport, seed: u64, out: &Path) -> Result<String> {
+    let urdf = scene_path.extension().and_then(|e| e.to_str()) == Some("urdf");
+    let scene = if urdf {
+        ajar_sim::scene_with_urdf_object_with(scene_path, how)?
+    } else {
+        if *how != ajar_sim::UrdfImport::default() {
+            anyhow::bail!(
+                "--up and --scale are for URDF objects; {} is a scene file",
+                scene_path.display()
+            );
+        }
+        Scene::load(scene_path)?
+    };
     let (view, calibration) = sample_view(&scene, seed)?;
     write_view(&scene, &view, &calibration, seed, out)
 }

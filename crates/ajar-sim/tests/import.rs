@@ -176,3 +176,100 @@ fn a_continuous_door_opening_toward_negative_angles_opens_a_quarter_turn() {
     );
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn a_y_up_file_read_as_y_up_and_a_scaled_read_give_the_objects_real_shape() {
+    // Issue 19, fault 8. The test cabinet expressed with +y up (a root link turned -90 degrees
+    // about x), read with `UpAxis::Y`, is the plain cabinet again.
+    use ajar_sim::{import_urdf_unit, import_urdf_unit_with, UnitPose, UpAxis, UrdfImport};
+    let dir = std::env::temp_dir().join(format!("ajar-up-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::copy(
+        cabinet().with_file_name("handle.obj"),
+        dir.join("handle.obj"),
+    )
+    .unwrap();
+    let text = std::fs::read_to_string(cabinet()).unwrap();
+    let y_up = text.replace(
+        r#"<link name="base"/>"#,
+        r#"<link name="file_root"/><link name="base"/>
+  <joint name="to_y_up" type="fixed"><origin rpy="-1.5707963267948966 0 0"/><parent link="file_root"/><child link="base"/></joint>"#,
+    );
+    let path = dir.join("y_up.urdf");
+    std::fs::write(&path, y_up).unwrap();
+    let pose = UnitPose {
+        x: 2.0,
+        y: 0.5,
+        yaw: 0.0,
+    };
+    let plain = import_urdf_unit(&cabinet(), "c", pose).unwrap();
+    // Read as z-up, the y-up file is a different (lying) object.
+    let lying = import_urdf_unit(&path, "c", pose);
+    assert!(lying.map_or(true, |u| (u.height - plain.height).abs() > 0.05));
+    let upright = import_urdf_unit_with(
+        &path,
+        "c",
+        pose,
+        &UrdfImport {
+            up: UpAxis::Y,
+            ..UrdfImport::default()
+        },
+    )
+    .unwrap();
+    for (a, b) in [
+        (upright.width, plain.width),
+        (upright.depth, plain.depth),
+        (upright.height, plain.height),
+    ] {
+        assert!((a - b).abs() < 1e-6, "{a} vs {b}");
+    }
+    assert_eq!(upright.fronts.len(), plain.fronts.len());
+    for (a, b) in upright.fronts.iter().zip(&plain.fronts) {
+        assert_eq!((a.kind, a.hinge), (b.kind, b.hinge));
+        assert!((a.joint.upper - b.joint.upper).abs() < 1e-6);
+        assert!((a.bottom - b.bottom).abs() < 1e-6 && (a.width - b.width).abs() < 1e-6);
+    }
+    // Twice the size: every length doubles, the door's angle does not.
+    let doubled = import_urdf_unit_with(
+        &cabinet(),
+        "c",
+        pose,
+        &UrdfImport {
+            scale: 2.0,
+            ..UrdfImport::default()
+        },
+    )
+    .unwrap();
+    assert!((doubled.width - 2.0 * plain.width).abs() < 1e-6);
+    assert!((doubled.height - 2.0 * plain.height).abs() < 1e-6);
+    let kind =
+        |u: &ajar_sim::Unit, k: FrontKind| u.fronts.iter().find(|f| f.kind == k).cloned().unwrap();
+    let (d2, d1) = (
+        kind(&doubled, FrontKind::Drawer),
+        kind(&plain, FrontKind::Drawer),
+    );
+    assert!(
+        (d2.joint.upper - 2.0 * d1.joint.upper).abs() < 1e-6,
+        "{} {}",
+        d2.joint.upper,
+        d1.joint.upper
+    );
+    let (g2, g1) = (
+        kind(&doubled, FrontKind::Door),
+        kind(&plain, FrontKind::Door),
+    );
+    assert!((g2.joint.upper - g1.joint.upper).abs() < 1e-9);
+    let bad = import_urdf_unit_with(
+        &cabinet(),
+        "c",
+        pose,
+        &UrdfImport {
+            scale: 0.0,
+            ..UrdfImport::default()
+        },
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(bad.contains("--scale"), "{bad}");
+    std::fs::remove_dir_all(&dir).ok();
+}

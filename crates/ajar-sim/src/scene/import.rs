@@ -28,10 +28,56 @@ use super::format::{
 use super::urdf_boxes::{link_boxes, outer, Aabb};
 use super::urdf_files::fill_missing_limit_velocity;
 
+/// Which axis of a URDF file points up.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum UpAxis {
+    /// +z up (ROS's convention, REP 103).
+    #[default]
+    Z,
+    /// +y up (many mesh exports, PartNet-Mobility's normalised objects): turned +90 degrees
+    /// about x, so +y becomes +z.
+    Y,
+}
+
+/// How a URDF object is read: its up axis and a uniform scale (PartNet-Mobility normalises its
+/// objects to about a unit; `scale` gives them their real size).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct UrdfImport {
+    /// The file's up axis.
+    pub up: UpAxis,
+    /// Every length multiplied by this (0.01 to 100).
+    pub scale: f64,
+}
+
+impl Default for UrdfImport {
+    fn default() -> Self {
+        UrdfImport {
+            up: UpAxis::Z,
+            scale: 1.0,
+        }
+    }
+}
+
 /// Reads a URDF object as a [`Unit`] standing at `pose` (its face's bottom centre on the floor
 /// plan, facing `pose.yaw`). `id` names the unit and prefixes its fronts.
 pub fn import_urdf_unit(path: &Path, id: &str, pose: UnitPose) -> Result<Unit> {
-    let object = UrdfObject::read(path)?;
+    import_urdf_unit_with(path, id, pose, &UrdfImport::default())
+}
+
+/// [`import_urdf_unit`] with the file's up axis and scale given.
+pub fn import_urdf_unit_with(
+    path: &Path,
+    id: &str,
+    pose: UnitPose,
+    how: &UrdfImport,
+) -> Result<Unit> {
+    if !how.scale.is_finite() || !(0.01..=100.0).contains(&how.scale) {
+        return Err(Error::invalid(
+            "--scale",
+            format!("{} is outside 0.01 to 100", how.scale),
+        ));
+    }
+    let object = UrdfObject::read(path, how)?;
     let folder = path.parent().unwrap_or(Path::new("."));
     let (carcass, parts) = carcass_and_moving_parts(&object, folder)?;
     let frame = UnitFrame::new(&carcass, outward_face(&carcass, &parts));
@@ -65,12 +111,15 @@ struct UrdfObject {
     source: String,
     tree: ajar_robot::KinematicTree,
     robot: urdf_rs::Robot,
-    /// Every link's pose in the object's root frame at q = 0 (tree order).
+    /// Every link's pose in the object's root frame at q = 0 (tree order), turned z-up; the
+    /// translations are the file's, unscaled.
     poses: Vec<Isometry3<f64>>,
+    /// The uniform scale every length is multiplied by.
+    scale: f64,
 }
 
 impl UrdfObject {
-    fn read(path: &Path) -> Result<UrdfObject> {
+    fn read(path: &Path, how: &UrdfImport) -> Result<UrdfObject> {
         let source = path.display().to_string();
         let text = ajar_core::read_text(path, ajar_core::MAX_TEXT_BYTES)?;
         // PartNet-Mobility's limits name no velocity, which urdf-rs requires; a cabinet's joint
@@ -79,12 +128,21 @@ impl UrdfObject {
         let tree = ajar_robot::parse_urdf(&text, &source)?;
         let robot =
             urdf_rs::read_from_string(&text).map_err(|e| Error::invalid(&source, e.to_string()))?;
-        let poses = tree.link_poses(&vec![0.0; tree.dof_count()])?;
+        let up = match how.up {
+            UpAxis::Z => Isometry3::identity(),
+            UpAxis::Y => Isometry3::rotation(Vector3::x() * std::f64::consts::FRAC_PI_2),
+        };
+        let poses = tree
+            .link_poses(&vec![0.0; tree.dof_count()])?
+            .into_iter()
+            .map(|p| up * p)
+            .collect();
         Ok(UrdfObject {
             source,
             tree,
             robot,
             poses,
+            scale: how.scale,
         })
     }
 }
@@ -111,7 +169,14 @@ fn carcass_and_moving_parts(object: &UrdfObject, folder: &Path) -> Result<(Aabb,
         let Some(urdf_link) = object.robot.links.iter().find(|u| u.name == link.name) else {
             continue;
         };
-        let boxes = link_boxes(urdf_link, &object.poses[l], folder, source)?;
+        // Scaled about the root: a uniform scale of the root-frame boxes is exact.
+        let boxes: Vec<Aabb> = link_boxes(urdf_link, &object.poses[l], folder, source)?
+            .into_iter()
+            .map(|b| Aabb {
+                lo: b.lo * object.scale,
+                hi: b.hi * object.scale,
+            })
+            .collect();
         match mover[l] {
             None => boxes.iter().for_each(|b| carcass.merge(b)),
             Some(j) => match parts.iter_mut().find(|(joint, _)| *joint == j) {
@@ -324,16 +389,21 @@ fn opening(
     // Which way opens: a small positive motion must carry the panel outward.
     let root_from_parent = object.poses[joint.parent];
     let axis_root = (root_from_parent * joint.origin).rotation * joint.axis.into_inner();
-    let axis_point = (root_from_parent * joint.origin).translation.vector;
+    let axis_point = (root_from_parent * joint.origin).translation.vector * object.scale;
     let panel_centre = panel.centre();
     let outward_motion = match joint.kind {
         ajar_robot::JointKind::Prismatic => axis_root.dot(outward),
         _ => axis_root.cross(&(panel_centre - axis_point)).dot(outward),
     };
     let flip = outward_motion < 0.0;
+    // A slide's travel is a length, scaled with the object.
+    let length_scale = match joint.kind {
+        ajar_robot::JointKind::Prismatic => object.scale,
+        _ => 1.0,
+    };
     let upper = match joint.limits {
-        Some(limits) if flip => -limits.lower,
-        Some(limits) => limits.upper,
+        Some(limits) if flip => -limits.lower * length_scale,
+        Some(limits) => limits.upper * length_scale,
         // A continuous joint turns either way: it opens a quarter turn outward, whichever sign
         // that is (the documented default; a file that means more gives limits).
         None => CONTINUOUS_DOOR_OPENING_RAD,
@@ -453,12 +523,17 @@ fn import_front(
 
 /// A scene holding one imported object against the wall y = 0 of a plain room.
 pub fn scene_with_urdf_object(path: &Path) -> Result<Scene> {
+    scene_with_urdf_object_with(path, &UrdfImport::default())
+}
+
+/// [`scene_with_urdf_object`] with the file's up axis and scale given.
+pub fn scene_with_urdf_object_with(path: &Path, how: &UrdfImport) -> Result<Scene> {
     let id = path
         .file_stem()
         .and_then(|s| s.to_str())
         .unwrap_or("object")
         .to_string();
-    let mut unit = import_urdf_unit(
+    let mut unit = import_urdf_unit_with(
         path,
         &id,
         UnitPose {
@@ -466,6 +541,7 @@ pub fn scene_with_urdf_object(path: &Path) -> Result<Scene> {
             y: 0.0,
             yaw: std::f64::consts::FRAC_PI_2,
         },
+        how,
     )?;
     unit.pose.y = unit.depth;
     let width = unit.width.max(1.0);

@@ -39,5 +39,8 @@ pub use self::geometry::{
     room_from_unit, solids, FrontTruth, Part, Solid,
 };
 pub(crate) use self::geometry::{front_parts, handle_grip};
-pub use self::import::{import_urdf_unit, scene_with_urdf_object};
+pub use self::import::{
+    import_urdf_unit, import_urdf_unit_with, scene_with_urdf_object, scene_with_urdf_object_with,
+    UpAxis, UrdfImport,
+};
 pub use self::validate::{MAX_CLUTTER, MAX_FRONTS, MAX_LIGHTS, MAX_ROOM_SIDE_M, MAX_UNITS};
