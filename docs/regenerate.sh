@@ -17,6 +17,8 @@ study no_compliance --no-wrist-compliance --frames none
 study ideal_driver --driver ideal --frames none
 study baseline --planner baseline --frames none
 study gt2d --perception gt2d --frames none
+study truth_map --scene truth --frames none
+study no_map --scene none --frames none
 study radius --radius-error 0,0.025,0.05,0.075,0.1,0.125,0.15 --frames none
 study large_radius --suite large --episodes 100 --radius-error 0,0.05,0.1,0.15 --frames none
 study large300 --suite large --episodes 300 --frames none
