@@ -162,5 +162,72 @@ fn show(scene_path: &Path, how: &ajar_sim::UrdfImport, seed: u64, out: &Path) ->
         Scene::load(scene_path)?
     };
     let (view, calibration) = sample_view(&scene, seed)?;
-    write_view(&scene, &view, &calibration, seed, out)
+    let written = write_view(&scene, &view, &calibration, seed, out)?;
+    Ok(if urdf {
+        imported(&scene, how) + &written
+    } else {
+        written
+    })
+}
+
+/// What a URDF object became: its unit's box and each front's kind, range and handle, with a
+/// warning for what the robot cannot use.
+fn imported(scene: &Scene, how: &ajar_sim::UrdfImport) -> String {
+    use ajar_sim::{FrontKind, Hinge};
+    let mut text = String::new();
+    for unit in &scene.units {
+        text += &format!(
+            "imported {} (up {}, scale {}): {:.2} m wide, {:.2} m deep, {:.2} m tall, {} fronts\n",
+            unit.id,
+            match how.up {
+                ajar_sim::UpAxis::Z => "z",
+                ajar_sim::UpAxis::Y => "y",
+            },
+            how.scale,
+            unit.width,
+            unit.depth,
+            unit.height,
+            unit.fronts.len()
+        );
+        for front in &unit.fronts {
+            let motion = match (front.kind, front.hinge) {
+                (FrontKind::Drawer, _) => {
+                    format!("drawer, slides out 0 to {:.2} m", front.joint.upper)
+                }
+                (_, hinge) => format!(
+                    "door hinged {}, opens 0 to {:.0} degrees",
+                    match hinge {
+                        Some(Hinge::Left) => "left",
+                        Some(Hinge::Right) => "right",
+                        Some(Hinge::Top) => "top",
+                        Some(Hinge::Bottom) => "bottom",
+                        None => "nowhere",
+                    },
+                    front.joint.upper.to_degrees()
+                ),
+            };
+            let handle = front.handle.as_ref().map_or("no handle".to_string(), |h| {
+                format!(
+                    "{:?} handle {:.2} m long, {:.0} mm thick, at {:.2} across and {:.2} up the panel",
+                    h.orientation,
+                    h.length,
+                    h.diameter * 1000.0,
+                    h.u,
+                    h.v
+                )
+                .to_lowercase()
+            });
+            text += &format!(
+                "  {}: {motion}; {:.2} x {:.2} m panel {:.2} m up; {handle}\n",
+                front.id, front.width, front.height, front.bottom
+            );
+            if front.handle.is_none() {
+                text += &format!(
+                    "  warning: {} has no handle (nothing stands proud of its panel): the robot cannot grasp it\n",
+                    front.id
+                );
+            }
+        }
+    }
+    text
 }

@@ -91,6 +91,48 @@ fn render_writes_every_file_and_the_same_seed_gives_the_same_bytes() {
 }
 
 #[test]
+fn scene_show_lists_what_a_urdf_object_became() {
+    let cabinet = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../ajar-sim/tests/data/cabinet/cabinet.urdf");
+    let out = temp("urdf");
+    let (ok, stdout, stderr) = ajar(&[
+        "scene",
+        "show",
+        "--scene",
+        cabinet.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(ok, "{stderr}");
+    assert!(
+        stdout.contains("0.60 m wide, 0.50 m deep, 0.80 m tall, 2 fronts"),
+        "{stdout}"
+    );
+    assert!(
+        stdout.contains("door hinged right, opens 0 to 103 degrees"),
+        "{stdout}"
+    );
+    assert!(
+        stdout.contains("drawer, slides out 0 to 0.35 m"),
+        "{stdout}"
+    );
+    assert!(stdout.contains("horizontal handle 0.20 m long"), "{stdout}");
+    // --up and --scale are for URDF objects only.
+    let (ok, _, stderr) = ajar(&[
+        "scene",
+        "show",
+        "--scene",
+        out.join("scene.json").to_str().unwrap(),
+        "--scale",
+        "2",
+        "--out",
+        out.join("again").to_str().unwrap(),
+    ]);
+    assert!(!ok && stderr.contains("--scale"), "{stderr}");
+    let _ = std::fs::remove_dir_all(out);
+}
+
+#[test]
 fn a_bad_scene_file_is_an_error_naming_the_field() {
     let dir = temp("bad");
     std::fs::create_dir_all(&dir).unwrap();
