@@ -79,9 +79,20 @@ fn finish(mut driver: Child) -> String {
 fn over_ros_the_demos_drawer_opens_as_in_the_demo() {
     let _one = serial();
     let dir = temp("drawer");
-    // Seed 5: a drawer, opened by `ajar demo --seed 5`.
+    // Seed 5: a drawer, opened by `ajar demo --seed 5`. Both plan without a map here: this test
+    // is of the ROS path against the in-process one, and the map over ROS is built from frames
+    // the served driver takes on the wall clock, so its boxes (and a plan's last waypoints) vary
+    // from run to run. The map over ROS is exercised by the other runs below.
     let demo = dir.join("demo");
-    let (ok, _, stderr) = ajar(&["demo", "--seed", "5", "--out", demo.to_str().unwrap()]);
+    let (ok, _, stderr) = ajar(&[
+        "demo",
+        "--seed",
+        "5",
+        "--scene",
+        "none",
+        "--out",
+        demo.to_str().unwrap(),
+    ]);
     assert!(ok, "{stderr}");
     let demo = json(&demo.join("episode.json"));
     assert_eq!(demo["kind"], "drawer");
@@ -95,6 +106,8 @@ fn over_ros_the_demos_drawer_opens_as_in_the_demo() {
         "ros2",
         "--domain",
         "61",
+        "--scene",
+        "none",
         "--out",
         run.to_str().unwrap(),
     ]);
