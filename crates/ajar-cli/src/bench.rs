@@ -282,13 +282,12 @@ fn perceive(frames: usize, json: bool, model: Option<&Path>) -> Result<String> {
     let mut detect_ms = Vec::new();
     let mut total_ms = Vec::new();
     let mut lifted_per_frame = Vec::new();
-    let mut seed = ajar_sim::EVALUATION_SEEDS_FROM + 500_000;
+    let mut views = held_out_views(500_000);
     // One untimed frame first: the first pass allocates.
     let mut warm = true;
     while total_ms.len() < frames {
-        seed += 1;
-        let Ok(view) = ajar_sim::dataset_view(seed) else {
-            continue;
+        let Some(view) = views.next() else {
+            break;
         };
         let k = &view.intrinsics;
         let (w, h) = (k.width as usize, k.height as usize);
@@ -328,18 +327,20 @@ fn perceive(frames: usize, json: bool, model: Option<&Path>) -> Result<String> {
     ))
 }
 
+/// Held-out simulated views (seeds from 1,000,000 + `offset` + 1), skipping seeds that give no
+/// view.
+fn held_out_views(offset: u64) -> impl Iterator<Item = ajar_sim::View> {
+    (ajar_sim::EVALUATION_SEEDS_FROM + offset + 1..)
+        .filter_map(|seed| ajar_sim::dataset_view(seed).ok())
+}
+
 /// `ajar bench map`: the robot's own map on held-out simulated views (seeds from 1,000,000).
 fn map(frames: usize, json: bool) -> Result<String> {
     use ajar_perception::{MapSettings, WorldMap};
     anyhow::ensure!(frames > 0, "--frames must be at least 1");
     let (mut first_ms, mut update_ms, mut boxes_ms) = (Vec::new(), Vec::new(), Vec::new());
     let (mut voxels, mut boxes) = (Vec::new(), Vec::new());
-    let mut seed = ajar_sim::EVALUATION_SEEDS_FROM + 600_000;
-    while first_ms.len() < frames {
-        seed += 1;
-        let Ok(view) = ajar_sim::dataset_view(seed) else {
-            continue;
-        };
+    for view in held_out_views(600_000).take(frames) {
         let k = &view.intrinsics;
         let camera = view.room_from_camera;
         // The base under the camera, facing where it looks.

@@ -143,15 +143,6 @@ impl WorldMap {
         ]
     }
 
-    fn centre(&self, key: &[i32; 3]) -> Point3<f64> {
-        let s = self.settings.voxel_m;
-        Point3::new(
-            (key[0] as f64 + 0.5) * s,
-            (key[1] as f64 + 0.5) * s,
-            (key[2] as f64 + 0.5) * s,
-        )
-    }
-
     /// Adds one look: `depth_mm` (row-major, 0 = no reading) taken by a camera with intrinsics
     /// `k` at `odom_from_camera`; points inside `body` (the robot's own spheres) are left out.
     pub fn integrate(
@@ -253,23 +244,19 @@ impl WorldMap {
         let (w, h) = (k.width as i64, k.height as i64);
         let carve_m = self.settings.carve_m;
         let max_range = self.settings.max_range_m;
+        let voxel_m = self.settings.voxel_m;
         let before = self.hits.len();
-        let centres: Vec<([i32; 3], Point3<f64>)> = self
-            .hits
-            .keys()
-            .map(|key| (*key, self.centre(key)))
-            .collect();
-        for (key, centre) in centres {
-            let p = camera_from_odom * centre;
+        self.hits.retain(|key, _| {
+            let p = camera_from_odom * voxel_centre(key, voxel_m);
             if p.z < 0.2 || p.z > max_range {
-                continue;
+                return true;
             }
             let Some(px) = k.project(&p) else {
-                continue;
+                return true;
             };
             let (u, v) = (px.x.floor() as i64, px.y.floor() as i64);
             if u < 1 || v < 1 || u >= w - 1 || v >= h - 1 {
-                continue;
+                return true;
             }
             // The nearest reading around the pixel: an edge's near side keeps the voxel.
             let mut nearest = f64::INFINITY;
@@ -280,10 +267,8 @@ impl WorldMap {
                     }
                 }
             }
-            if nearest.is_finite() && nearest > p.z + carve_m {
-                self.hits.remove(&key);
-            }
-        }
+            !(nearest.is_finite() && nearest > p.z + carve_m)
+        });
         before - self.hits.len()
     }
 
@@ -306,7 +291,7 @@ impl WorldMap {
             if n < self.settings.min_hits {
                 continue;
             }
-            let c = self.centre(key);
+            let c = voxel_centre(key, s);
             if (c.x - base_in_odom.x).hypot(c.y - base_in_odom.y) > radius_m {
                 continue;
             }
@@ -339,6 +324,15 @@ impl WorldMap {
         }
         out
     }
+}
+
+/// The centre of voxel `key` of edge `voxel_m`.
+fn voxel_centre(key: &[i32; 3], voxel_m: f64) -> Point3<f64> {
+    Point3::new(
+        (key[0] as f64 + 0.5) * voxel_m,
+        (key[1] as f64 + 0.5) * voxel_m,
+        (key[2] as f64 + 0.5) * voxel_m,
+    )
 }
 
 /// A merged box of voxels, `x0..=x1`, `y0..=y1`, `z0..=z1`.

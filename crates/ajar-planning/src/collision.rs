@@ -11,18 +11,7 @@ use nalgebra::{Isometry3, Point3, Translation3, Unit, UnitQuaternion, Vector3};
 
 use ajar_core::distance_to_point;
 use ajar_core::{Articulation, ArticulationKind, BasePose, Primitive, Shape};
-use ajar_robot::{CollisionSphere, Configuration, StretchModel};
-
-/// Links that hold the handle and may touch it.
-const GRIPPER_LINKS: [&str; 7] = [
-    "link_straight_gripper",
-    "link_gripper_finger_left",
-    "link_gripper_finger_right",
-    "link_gripper_fingertip_left",
-    "link_gripper_fingertip_right",
-    "link_grasp_center",
-    "link_gripper",
-];
+use ajar_robot::{CollisionSphere, Configuration, StretchModel, GRIPPER_LINKS};
 
 /// A scene primitive prepared for clearance queries.
 #[derive(Debug, Clone)]

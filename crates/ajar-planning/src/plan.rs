@@ -238,7 +238,7 @@ pub struct WaypointResult {
     pub reached: bool,
     /// A robot is sent it: `reached` for ajar's solver, and for the authors' as they ran it
     /// (`BaselineSettings::as_released`) whatever their solver returned inside the joint
-    /// limits. Plans written before this field say `reached` only.
+    /// limits. Plans written before this field read as sent nothing.
     #[serde(default)]
     pub executable: bool,
     /// The solution.

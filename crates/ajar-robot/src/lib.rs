@@ -34,7 +34,7 @@ pub use limits::{BaseLimits, ContactEffort, MotionLimits, BASE_LIMITS};
 pub use robot::{JointGoal, MoveOutcome, Robot};
 pub use stretch::{
     CollisionSphere, Configuration, DriverJoint, DriverJointInfo, StretchModel, WholeBodyJacobian,
-    WHOLE_BODY_DOFS,
+    GRIPPER_LINKS, WHOLE_BODY_DOFS,
 };
 pub use tree::{Joint, JointKind, KinematicTree, Link, LinkShape, PositionLimits, MAX_LINKS};
 pub use urdf::{parse_urdf, read_urdf_file, write_urdf};

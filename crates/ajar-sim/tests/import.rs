@@ -9,6 +9,24 @@ fn cabinet() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/cabinet/cabinet.urdf")
 }
 
+/// The test cabinet with `edit` applied (it must change the text), written as `name` into a
+/// folder of its own beside the cabinet's mesh; returns the file and the folder to remove.
+fn cabinet_variant(name: &str, edit: impl Fn(&str) -> String) -> (PathBuf, PathBuf) {
+    let dir = std::env::temp_dir().join(format!("ajar-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::copy(
+        cabinet().with_file_name("handle.obj"),
+        dir.join("handle.obj"),
+    )
+    .unwrap();
+    let text = std::fs::read_to_string(cabinet()).unwrap();
+    let edited = edit(&text);
+    assert_ne!(edited, text, "{name}: the edit changed nothing");
+    let path = dir.join(format!("{name}.urdf"));
+    std::fs::write(&path, edited).unwrap();
+    (path, dir)
+}
+
 #[test]
 fn a_urdf_cabinet_becomes_a_unit_with_a_door_and_a_drawer() {
     let scene = Scene::load(&cabinet()).unwrap();
@@ -141,26 +159,16 @@ fn a_ros_package_layout_with_package_uris_and_limits_without_velocity_imports_as
 fn a_continuous_door_opening_toward_negative_angles_opens_a_quarter_turn() {
     // Issue 19, fault 7: a continuous joint got 0..pi/2, flipped to 0..0 (a door that cannot
     // open). It now opens a quarter turn outward, whichever sign that is.
-    let dir = std::env::temp_dir().join(format!("ajar-continuous-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    std::fs::copy(
-        cabinet().with_file_name("handle.obj"),
-        dir.join("handle.obj"),
-    )
-    .unwrap();
-    let text = std::fs::read_to_string(cabinet()).unwrap();
-    let continuous = text
-        .replace(
+    let (path, dir) = cabinet_variant("continuous", |text| {
+        text.replace(
             r#"<joint name="door_hinge" type="revolute">"#,
             r#"<joint name="door_hinge" type="continuous">"#,
         )
         .replace(
             r#"<limit lower="-1.8" upper="0" effort="10" velocity="1"/>"#,
             "",
-        );
-    assert_ne!(continuous, text);
-    let path = dir.join("continuous.urdf");
-    std::fs::write(&path, continuous).unwrap();
+        )
+    });
     let scene = Scene::load(&path).unwrap();
     let door = scene.units[0]
         .fronts
@@ -182,21 +190,13 @@ fn a_y_up_file_read_as_y_up_and_a_scaled_read_give_the_objects_real_shape() {
     // Issue 19, fault 8. The test cabinet expressed with +y up (a root link turned -90 degrees
     // about x), read with `UpAxis::Y`, is the plain cabinet again.
     use ajar_sim::{import_urdf_unit, import_urdf_unit_with, UnitPose, UpAxis, UrdfImport};
-    let dir = std::env::temp_dir().join(format!("ajar-up-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    std::fs::copy(
-        cabinet().with_file_name("handle.obj"),
-        dir.join("handle.obj"),
-    )
-    .unwrap();
-    let text = std::fs::read_to_string(cabinet()).unwrap();
-    let y_up = text.replace(
-        r#"<link name="base"/>"#,
-        r#"<link name="file_root"/><link name="base"/>
+    let (path, dir) = cabinet_variant("y_up", |text| {
+        text.replace(
+            r#"<link name="base"/>"#,
+            r#"<link name="file_root"/><link name="base"/>
   <joint name="to_y_up" type="fixed"><origin rpy="-1.5707963267948966 0 0"/><parent link="file_root"/><child link="base"/></joint>"#,
-    );
-    let path = dir.join("y_up.urdf");
-    std::fs::write(&path, y_up).unwrap();
+        )
+    });
     let pose = UnitPose {
         x: 2.0,
         y: 0.5,

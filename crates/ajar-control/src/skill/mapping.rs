@@ -16,7 +16,7 @@ use ajar_robot::{Robot, StretchModel};
 const BODY_MARGIN_M: f64 = 0.04;
 
 /// Planning scene radius around the base (m): what the planner looks at.
-pub(super) const MAP_RADIUS_M: f64 = 3.0;
+const MAP_RADIUS_M: f64 = 3.0;
 
 /// The map and the target as last seen (odometry frame).
 pub(super) struct Mapping {

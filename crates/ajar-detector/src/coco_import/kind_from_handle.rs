@@ -94,13 +94,7 @@ pub fn infer_kinds_from_handles(dataset: &mut CocoDataset) -> KindInference {
         }
     }
     // The dataset's category list must name the types now used.
-    let used: std::collections::BTreeSet<u32> =
-        dataset.annotations.iter().map(|a| a.category_id).collect();
-    dataset.categories = ajar_core::dataset_categories()
-        .into_iter()
-        .chain(ajar_core::extra_categories())
-        .filter(|c| used.contains(&c.id))
-        .collect();
+    dataset.categories = super::categories_used(&dataset.annotations);
     report
 }
 

@@ -679,13 +679,7 @@ pub fn import_coco(
     )?;
     assign_handles(&handle_boxes, &mut open, &mut annotations, &mut summary);
 
-    // Categories used, in id order.
-    let used: BTreeSet<u32> = annotations.iter().map(|a| a.category_id).collect();
-    let categories = ajar_core::dataset_categories()
-        .into_iter()
-        .chain(ajar_core::extra_categories())
-        .filter(|c| used.contains(&c.id))
-        .collect();
+    let categories = categories_used(&annotations);
 
     count(&annotations, out_images.len(), &mut summary);
     let dataset = CocoDataset {
@@ -703,6 +697,16 @@ pub fn import_coco(
     };
     ajar_core::validate_dataset(&dataset, &format!("the import of {source}"))?;
     Ok((dataset, summary))
+}
+
+/// The categories `annotations` use, in id order.
+pub(crate) fn categories_used(annotations: &[CocoAnnotation]) -> Vec<ajar_core::CocoCategory> {
+    let used: BTreeSet<u32> = annotations.iter().map(|a| a.category_id).collect();
+    ajar_core::dataset_categories()
+        .into_iter()
+        .chain(ajar_core::extra_categories())
+        .filter(|c| used.contains(&c.id))
+        .collect()
 }
 
 /// Writes `dir/annotations.json` (creating `dir`).

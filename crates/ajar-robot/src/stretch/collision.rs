@@ -9,6 +9,19 @@ use super::{Configuration, StretchModel};
 use crate::builtin::collision_shapes_at_zero;
 use crate::tree::{KinematicTree, LinkShape};
 
+/// The links of the gripper: what holds a handle and may press on a front (the planner lets
+/// them touch the target; the simulator does not count their pressing on a front as a
+/// collision).
+pub const GRIPPER_LINKS: [&str; 7] = [
+    "link_straight_gripper",
+    "link_gripper_finger_left",
+    "link_gripper_finger_right",
+    "link_gripper_fingertip_left",
+    "link_gripper_fingertip_right",
+    "link_grasp_center",
+    "link_gripper",
+];
+
 /// A sphere covering part of a link, in the link's frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CollisionSphere {

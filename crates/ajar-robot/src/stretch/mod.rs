@@ -25,7 +25,7 @@ mod kinematics;
 mod loading;
 mod positions;
 
-pub use collision::CollisionSphere;
+pub use collision::{CollisionSphere, GRIPPER_LINKS};
 pub use configuration::Configuration;
 pub use joints::{DriverJoint, DriverJointInfo};
 pub use kinematics::{WholeBodyJacobian, WHOLE_BODY_DOFS};

@@ -305,10 +305,7 @@ impl Physics {
             .collect();
         let on_gripper = spheres
             .iter()
-            .map(|s| {
-                let name = &links[s.link].name;
-                name.contains("finger") || name.contains("gripper") || name.contains("grasp")
-            })
+            .map(|s| ajar_robot::GRIPPER_LINKS.contains(&links[s.link].name.as_str()))
             .collect();
         let mut physics = Physics {
             on_finger,
