@@ -444,6 +444,18 @@ impl RosRobot {
         if error.is_robot() {
             return Err(error);
         }
+        // A fault met after a stop of this process (a topic gone stale while it was stopped) is
+        // the stop's: the continue may be counted a moment after this thread ran on.
+        let error = if self.continued() {
+            continued_error(Some(&error))
+        } else {
+            error
+        };
+        self.stop_and_report(error)
+    }
+
+    /// Stops the robot and returns `error` as the robot's fault (see [`Self::fail`]).
+    fn stop_and_report<T>(&mut self, error: Error) -> Result<T> {
         self.stopped_by_fault = true;
         self.last_stop = Some(Instant::now());
         // A participant deafened by a stop of this process cannot reach the driver: a new one can.
@@ -472,12 +484,7 @@ impl RosRobot {
         }
         if self.continued() {
             // The robot ran on unwatched while this process was stopped.
-            return self.fail(Error::Infeasible {
-                what: "the attempt".into(),
-                why: "this process was stopped (Ctrl-Z or SIGSTOP) and continued: its DDS \
-                      participant ended with the stop and no longer hears the robot"
-                    .into(),
-            });
+            return self.stop_and_report(continued_error(None));
         }
         Ok(())
     }
@@ -909,5 +916,19 @@ impl Robot for RosRobot {
             .message
             .as_ref()
             .map(|(m, _)| time_s(&m.header.stamp))
+    }
+}
+
+/// The fault of an attempt whose process was stopped and continued, with the symptom it was
+/// first seen as, if any.
+fn continued_error(seen: Option<&Error>) -> Error {
+    let why = "this process was stopped (Ctrl-Z or SIGSTOP) and continued: its DDS participant \
+               ended with the stop and no longer hears the robot";
+    Error::Infeasible {
+        what: "the attempt".into(),
+        why: match seen {
+            Some(e) => format!("{why} (first seen as: {e})"),
+            None => why.into(),
+        },
     }
 }
