@@ -37,7 +37,7 @@ pub use settle::{
     SettleSettings, Settled,
 };
 pub use skill::{
-    open_front, Approach, Attempt, DetectFn, MapRecord, Outcome, PreGrasp, SceneFn, Skill,
-    SkillSettings, Stage, StageFailure,
+    body_spheres, open_front, Approach, Attempt, DetectFn, MapRecord, Outcome, PreGrasp, SceneFn,
+    Skill, SkillSettings, Stage, StageFailure,
 };
 pub use timing::{Step, StepTime};

@@ -62,10 +62,16 @@ pub fn write_frames(out: &Path, attempt: &Attempt) -> Result<String> {
     Ok(figures)
 }
 
-/// Draws the attempt's plan, if it has one, into `out/plan.png` over `scene` (primitives in the
-/// base frame).
+/// Draws the attempt's plan, if it has one, into `out/plan.png` over what it was planned
+/// against (the attempt's own map where it kept one), else over `scene` (primitives in the
+/// plan's base frame).
 pub fn write_plan(out: &Path, attempt: &Attempt, scene: &[Primitive]) -> Result<()> {
     if let Some(plan) = &attempt.plan {
+        let scene = if attempt.planned_against.is_empty() {
+            scene
+        } else {
+            &attempt.planned_against
+        };
         let picture = draw_plan(&StretchModel::builtin(), plan, scene);
         picture.write_png(&out.join("plan.png"))?;
     }
@@ -86,7 +92,7 @@ pub fn write_page(
         "<!doctype html><html><head><meta charset=\"utf-8\"><title>{title}</title>\
          <style>body{{font-family:sans-serif;margin:2em}} figure{{display:inline-block;margin:0.5em}}</style></head><body>\
          <h1>{title}</h1><p><b>{}</b></p><p>{details}</p>\
-         <h2>The head camera</h2>{figures}<h2>The plan</h2><img src=\"plan.png\" width=\"900\"><p><a href=\"{json}\">{json}</a></p></body></html>\n",
+         <h2>The head camera</h2>{figures}<h2>The plan</h2><p>Drawn against what it was planned with: grey boxes are obstacles (the robot's own map where it kept one), red the target front.</p><img src=\"plan.png\" width=\"900\"><p><a href=\"{json}\">{json}</a></p></body></html>\n",
         escape(outcome),
     );
     ajar_core::write_atomic(&out.join("report.html"), html)?;

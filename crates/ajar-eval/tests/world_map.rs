@@ -188,3 +188,95 @@ fn a_box_seen_only_in_depth_keeps_the_arm_off_it_which_an_empty_scene_does_not()
     );
     assert!(!hits(&seeing), "the plan against the map runs into the box");
 }
+
+/// The official URDF of an RE2 with the standard gripper, if `../shared` is beside the checkout.
+fn standard_gripper_model() -> Option<StretchModel> {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(
+        "../../../shared/robots/stretch_urdf/RE2V0/stretch_description_RE2V0_tool_stretch_gripper.urdf",
+    );
+    path.is_file()
+        .then(|| StretchModel::from_urdf_file(&path).unwrap())
+}
+
+#[test]
+fn the_robots_own_arm_and_gripper_stay_out_of_its_map_under_the_heads_calibration_error() {
+    use ajar_robot::{DriverJoint, JointGoal};
+    use std::time::Duration;
+    // Seed 8's room and calibration error, with the built-in model and the standard-gripper
+    // URDF: the arm in, the gripper open as after navigating, the head looking down at the
+    // gripper and the base from several angles. No box of the map may lie on or beside the
+    // robot. (Without the body's pointing margin, the steep looks left 3 to 5 boxes on the
+    // base and beside the gripper: the head's few degrees of error put them outside the
+    // spheres.)
+    let mut models = vec![StretchModel::builtin()];
+    models.extend(standard_gripper_model());
+    let demo = DemoEpisode::of_seed(8).unwrap();
+    let mut worst = (0usize, String::new());
+    for believed in models {
+        let mut world =
+            ajar_eval::prepare_with_model(&demo.run(), &Condition::default(), believed).unwrap();
+        let model = world.believed.clone();
+        let robot = &mut world.robot;
+        let wait = Duration::from_secs(20);
+        let settle = ajar_control::SettleSettings::default();
+        ajar_control::move_joints_arrived(
+            robot,
+            &[
+                JointGoal::to(DriverJoint::Lift, 0.4),
+                JointGoal::to(DriverJoint::Arm, 0.0),
+                JointGoal::to(DriverJoint::WristYaw, 0.0),
+                JointGoal::to(DriverJoint::Gripper, 0.2),
+            ],
+            wait,
+            &settle,
+        )
+        .unwrap();
+        for pan in [-1.3, -1.6, -1.9] {
+            for tilt in [-0.7, -0.87, -1.1] {
+                ajar_control::move_joints_arrived(
+                    robot,
+                    &[
+                        JointGoal::to(DriverJoint::HeadPan, pan),
+                        JointGoal::to(DriverJoint::HeadTilt, tilt),
+                    ],
+                    wait,
+                    &settle,
+                )
+                .unwrap();
+                let frame = robot.camera_frame().unwrap();
+                let state = robot.joint_state().unwrap();
+                let q = model
+                    .configuration_from_joint_state(&state, "joint state")
+                    .unwrap();
+                let odom_from_base = robot.base_odometry().unwrap().world_from_base();
+                let odom_from_camera =
+                    odom_from_base * model.base_from_camera(q.head_pan, q.head_tilt);
+                let body = ajar_control::body_spheres(&model, &q, &odom_from_base).unwrap();
+                let mut map = WorldMap::new(MapSettings::default());
+                let update = map
+                    .integrate(&frame.depth_mm, &frame.intrinsics, &odom_from_camera, &body)
+                    .unwrap();
+                let robot_shapes = model.collision_shapes(&q);
+                let on_robot: Vec<String> = map
+                    .primitives_in(&odom_from_base.inverse(), 3.0, None)
+                    .iter()
+                    .filter(|b| {
+                        let centre = Point3::from(b.frame_from_shape.translation.vector);
+                        nearest(&robot_shapes, &centre) < 0.06
+                    })
+                    .map(|b| b.name.clone())
+                    .collect();
+                let view = format!(
+                    "{} pan {pan} tilt {tilt}: {} points on the robot, boxes beside it {on_robot:?}",
+                    model.source(),
+                    update.on_robot
+                );
+                eprintln!("{view}");
+                if on_robot.len() >= worst.0 {
+                    worst = (on_robot.len(), view);
+                }
+            }
+        }
+    }
+    assert_eq!(worst.0, 0, "{}", worst.1);
+}

@@ -60,6 +60,12 @@ pub struct MapSettings {
     pub min_hits: u32,
     /// How far in front of a new reading an old voxel must lie to be seen through (m).
     pub carve_m: f64,
+    /// How far off the camera may point from where the joint state says (rad): the robot's
+    /// own body spheres grow by their range times this. The camera sees its arm through the
+    /// head's true pose, the body is placed from the believed one, so under a head calibrated
+    /// off by a few degrees a gripper 0.8 m away reads several centimetres from where it is
+    /// modelled (and entered the map as an obstacle beside the arm: cli_ros, seed 8).
+    pub body_pointing_margin_rad: f64,
 }
 
 impl Default for MapSettings {
@@ -72,6 +78,9 @@ impl Default for MapSettings {
             floor_search_m: 0.25,
             min_hits: 2,
             carve_m: 0.08,
+            // The simulator's head offsets are up to 3 degrees on pan and tilt, plus the
+            // camera mount's: 5 degrees covers both.
+            body_pointing_margin_rad: 5f64.to_radians(),
         }
     }
 }
@@ -144,7 +153,8 @@ impl WorldMap {
     }
 
     /// Adds one look: `depth_mm` (row-major, 0 = no reading) taken by a camera with intrinsics
-    /// `k` at `odom_from_camera`; points inside `body` (the robot's own spheres) are left out.
+    /// `k` at `odom_from_camera`; points inside `body` (the robot's own spheres, grown by
+    /// [`MapSettings::body_pointing_margin_rad`] at their range) are left out.
     pub fn integrate(
         &mut self,
         depth_mm: &[u16],
@@ -178,6 +188,12 @@ impl WorldMap {
             }
         }
         let floor = self.floor_plane(&points);
+        let camera = odom_from_camera.translation.vector;
+        let pointing = s.body_pointing_margin_rad.tan();
+        let body: Vec<BodySphere> = body
+            .iter()
+            .map(|(c, r)| (*c, r + (c.coords - camera).norm() * pointing))
+            .collect();
         for p in points {
             if floor.distance(&p) < s.floor_m {
                 continue;

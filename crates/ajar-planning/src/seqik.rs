@@ -335,7 +335,10 @@ impl Problem<'_> {
         let (e, _) = self.task(&v, target);
         let (base, q) = self.pose(&v, target.roll);
         let names = ajar_robot::WHOLE_BODY_DOFS;
+        // A joint without range (a wrist pitch the robot lacks: lower = upper) is always at
+        // its bounds and never the reason a waypoint falls short.
         let at_limit = (2..6)
+            .filter(|&k| lim.upper[k] - lim.lower[k] > 1e-9)
             .find(|&k| (v[k] - lim.lower[k]).abs() < 1e-9 || (v[k] - lim.upper[k]).abs() < 1e-9)
             .map(|k| names[k]);
         Solution {

@@ -6,8 +6,10 @@
 //!
 //! One thread does everything in turn: a goal runs to its end before the next message is read
 //! (the simulator runs faster than real time, so a motion takes milliseconds of wall time).
-//! Camera frames are rendered only when the robot has moved since the last one, at most every
-//! `camera_period`, so a client waiting for a frame newer than its last motion gets one.
+//! Camera frames are rendered only when the robot has moved since the last one (a goal ran, or
+//! a joint or the base is elsewhere than at the last frame: joints settle after a goal ends),
+//! at most every `camera_period`, so a client waiting for a frame newer than its last motion
+//! gets one of the robot at rest.
 
 use std::collections::BTreeMap;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -232,6 +234,14 @@ pub fn serve<R: Robot>(
     Ok(report)
 }
 
+/// What the camera's view depends on: every joint position and the base's odometry.
+fn state_signature<R: Robot>(robot: &mut R) -> Result<Vec<f64>> {
+    let mut state = robot.joint_state()?.position;
+    let odometry = robot.base_odometry()?;
+    state.extend([odometry.x, odometry.y, odometry.yaw]);
+    Ok(state)
+}
+
 /// Joins the graph as `stretch_driver` and opens its endpoints, publishing the URDF if there is
 /// one. The context and node are returned to be kept alive beside the endpoints.
 fn connect(settings: &DriverSettings) -> Result<((Context, Node), Endpoints)> {
@@ -266,6 +276,8 @@ struct Serving<'s> {
     last_frame: Option<Instant>,
     /// Whether the robot may have moved since the last rendered frame.
     moved: bool,
+    /// Joint positions and odometry when the last frame was rendered.
+    rendered_state: Option<Vec<f64>>,
     /// The last rendered frame, as published.
     cached: Option<(ImageMsg, ImageMsg, CameraInfoMsg)>,
     position_mode: bool,
@@ -287,6 +299,7 @@ impl<'s> Serving<'s> {
             last_state: Instant::now() - settings.state_period,
             last_frame: None,
             moved: true,
+            rendered_state: None,
             cached: None,
             position_mode: settings.start_in_position_mode,
             results: Vec::new(),
@@ -563,7 +576,13 @@ impl<'s> Serving<'s> {
         let due = self
             .last_frame
             .is_none_or(|t| t.elapsed() >= self.settings.camera_period);
+        if due && !self.moved {
+            // Joints go on settling after a goal has ended (the simulator's time passes while
+            // idle): a frame from the goal's end would show the head where it no longer is.
+            self.moved = self.rendered_state.as_ref() != Some(&state_signature(robot)?);
+        }
         if self.moved && due {
+            self.rendered_state = Some(state_signature(robot)?);
             let frame = robot.camera_frame()?;
             let (color, depth) = image_msgs(&frame);
             let info = camera_info_msg(&frame.intrinsics, frame.stamp_s);

@@ -78,6 +78,7 @@ fn the_simulated_stretch_moves_senses_and_feels_contact_over_dds() {
     };
     // As stretch_driver: done within the lift's 15 mm tolerance, and the lift goes on.
     let done_at = lift_now(&mut robot);
+    let at_the_goals_end = robot.camera_frame().unwrap().stamp_s;
     assert!(
         (done_at - (lift + 0.05)).abs() < 0.016,
         "{lift} -> {done_at}"
@@ -85,6 +86,14 @@ fn the_simulated_stretch_moves_senses_and_feels_contact_over_dds() {
     robot.wait(Duration::from_secs(1)).unwrap();
     let after = lift_now(&mut robot);
     assert!((after - (lift + 0.05)).abs() < 0.005, "{lift} -> {after}");
+    // A frame now shows the lift where it went on to, not where the goal's end left it: the
+    // camera keeps streaming while joints settle (a frame from a goal's end once placed the
+    // map's view of the gripper centimetres off, cli_ros seed 8).
+    let settled = robot.camera_frame().unwrap().stamp_s;
+    assert!(
+        settled > at_the_goals_end,
+        "the frame after settling was taken at {settled} s, as the one at the goal's end"
+    );
     // The arm pushes the drawer's panel: a guarded extension ends in contact (code 100).
     let arm = robot
         .joint_state()

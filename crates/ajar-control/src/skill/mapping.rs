@@ -5,11 +5,11 @@
 //! What it uses is what a robot has: the depth image, the joint state (head pan and tilt for the
 //! camera, every joint for the robot's own body, which is not an obstacle) and wheel odometry.
 
-use nalgebra::{Point3, Vector3};
+use nalgebra::{Isometry3, Point3, Vector3};
 
 use ajar_core::{Primitive, Result, RgbdFrame};
 use ajar_perception::{BodySphere, Lifted, MapSettings, MapUpdate, SeenFront, WorldMap};
-use ajar_robot::{Robot, StretchModel};
+use ajar_robot::{Configuration, Robot, StretchModel};
 
 /// How far beyond the robot's own collision spheres a depth point is still the robot (m): the
 /// spheres are fitted to the links, the depth edge of a link reads a little outside them.
@@ -17,6 +17,29 @@ const BODY_MARGIN_M: f64 = 0.04;
 
 /// Planning scene radius around the base (m): what the planner looks at.
 const MAP_RADIUS_M: f64 = 3.0;
+
+/// The robot's own body at `q` in the odometry frame (the base at `odom_from_base`): its
+/// collision spheres grown by a margin, which a map leaves out of what it sees.
+pub fn body_spheres(
+    model: &StretchModel,
+    q: &Configuration,
+    odom_from_base: &Isometry3<f64>,
+) -> Result<Vec<BodySphere>> {
+    let poses = model
+        .tree()
+        .link_poses(&model.tree_positions(q))
+        .map_err(|e| ajar_core::Error::invalid("joint state", e.to_string()))?;
+    Ok(model
+        .collision_spheres(&[], false)
+        .iter()
+        .map(|s| {
+            (
+                odom_from_base * (poses[s.link] * s.centre),
+                s.radius + BODY_MARGIN_M,
+            )
+        })
+        .collect())
+}
 
 /// The map and the target as last seen (odometry frame).
 pub(super) struct Mapping {
@@ -45,20 +68,7 @@ impl Mapping {
         let q = model.configuration_from_joint_state(&state, "joint state")?;
         let odom_from_base = robot.base_odometry()?.world_from_base();
         let odom_from_camera = odom_from_base * model.base_from_camera(q.head_pan, q.head_tilt);
-        let poses = model
-            .tree()
-            .link_poses(&model.tree_positions(&q))
-            .map_err(|e| ajar_core::Error::invalid("joint state", e.to_string()))?;
-        let body: Vec<BodySphere> = model
-            .collision_spheres(&[], false)
-            .iter()
-            .map(|s| {
-                (
-                    odom_from_base * (poses[s.link] * s.centre),
-                    s.radius + BODY_MARGIN_M,
-                )
-            })
-            .collect();
+        let body = body_spheres(model, &q, &odom_from_base)?;
         let update =
             self.map
                 .integrate(&frame.depth_mm, &frame.intrinsics, &odom_from_camera, &body)?;

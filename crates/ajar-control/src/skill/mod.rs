@@ -28,6 +28,7 @@ mod mapping;
 mod motion;
 mod stages;
 
+pub use mapping::body_spheres;
 use mapping::Mapping;
 
 pub use stages::{Approach, PreGrasp};
@@ -198,6 +199,10 @@ pub struct Attempt {
     pub planned_from: Option<Articulation>,
     /// The plan executed (frame where the robot stood after navigating).
     pub plan: Option<Plan>,
+    /// What `plan` was planned against, in its frame: the caller's scene and the attempt's own
+    /// map (what the planner knew, for pictures and for reading a failure).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub planned_against: Vec<Primitive>,
     /// Camera frames: before navigation, after navigation, pre-grasp, mid-pull, after the pull.
     #[serde(skip)]
     pub frames: Vec<(String, RgbdFrame)>,
@@ -247,6 +252,7 @@ impl Attempt {
             articulation: None,
             planned_from: None,
             plan: None,
+            planned_against: Vec::new(),
             frames: Vec::new(),
             touch_motion: None,
             contact_extension_m: None,

@@ -149,6 +149,12 @@ impl<R: Robot> Skill<'_, R> {
         Ok(scene)
     }
 
+    /// Keeps `plan` and the `scene` it was planned against as the attempt's.
+    fn keep_plan(&mut self, plan: Plan, scene: Vec<Primitive>) {
+        self.attempt.plan = Some(plan);
+        self.attempt.planned_against = scene;
+    }
+
     /// Stage 1: perceive from where the robot stands; the target in the start base frame.
     pub fn perceive(&mut self) -> StageResult<Articulation> {
         let Sighting {
@@ -187,7 +193,7 @@ impl<R: Robot> Skill<'_, R> {
             Ok(p) => {
                 let why = short_plan(&p);
                 // Kept for the report: where it tried to stand and what fell short.
-                self.attempt.plan = Some(p);
+                self.keep_plan(p, scene);
                 fail(Stage::Planning, why)
             }
             Err(e) => fail(Stage::Planning, e.to_string()),
@@ -220,7 +226,7 @@ impl<R: Robot> Skill<'_, R> {
         let settings = self.settings;
         let mut expected = target.transformed(&stance.world_from_base().inverse(), "base_link");
         let mut looks = 0;
-        let (seen, plan_here) = loop {
+        let (seen, plan_here, scene) = loop {
             looks += 1;
             head_at(
                 self.robot,
@@ -237,13 +243,13 @@ impl<R: Robot> Skill<'_, R> {
             } else {
                 self.sight_expected(&expected, looks == 1)?
             };
-            let plan_here = self.plan_from_here(&seen)?;
+            let (plan_here, scene) = self.plan_from_here(&seen)?;
             let first = plan_here.waypoints[0].q.base();
             let far = first.x.hypot(first.y) > settings.look_again_beyond_m
                 || first.yaw.abs() > settings.look_again_beyond_rad;
             if !far || looks >= settings.max_looks {
                 self.attempt.looks = looks.min(settings.max_looks);
-                break (seen, plan_here);
+                break (seen, plan_here, scene);
             }
             if let Err(e) = navigate(self.robot, &first, &settings.navigation) {
                 return fail_by(&e, Stage::Navigation, format!("to the pre-grasp pose: {e}"));
@@ -255,7 +261,7 @@ impl<R: Robot> Skill<'_, R> {
             expected.handle_position.z = target.handle_position.z;
         };
         let waypoints = plan_here.waypoints.clone();
-        self.attempt.plan = Some(plan_here);
+        self.keep_plan(plan_here, scene);
         self.attempt.planned_from = Some(seen.clone());
         Ok(Approach { seen, waypoints })
     }
@@ -290,33 +296,32 @@ impl<R: Robot> Skill<'_, R> {
 
     /// The plan of stage 4: from where the robot stands, or, where that does not work (carpet,
     /// a moved target), from a base pose searched anew.
-    fn plan_from_here(&mut self, seen: &Articulation) -> StageResult<Plan> {
+    fn plan_from_here(&mut self, seen: &Articulation) -> StageResult<(Plan, Vec<Primitive>)> {
         let here = PlanSettings {
             fixed_navigation: Some(BasePose::default()),
             ..self.settings.planning
         };
         let scene = self.planning_scene(Vector3::zeros())?;
-        let plan_here = match plan(self.model, seen, &scene, &here) {
+        let planned = plan(self.model, seen, &scene, &here).and_then(|p| {
+            if p.success() {
+                Ok(p)
+            } else {
+                plan(self.model, seen, &scene, &self.settings.planning)
+            }
+        });
+        let plan_here = match planned {
             Ok(p) => p,
             Err(e) => return fail(Stage::Planning, format!("after navigating: {e}")),
         };
         if plan_here.success() {
-            return Ok(plan_here);
-        }
-        let scene = self.planning_scene(Vector3::zeros())?;
-        let plan_here = match plan(self.model, seen, &scene, &self.settings.planning) {
-            Ok(p) => p,
-            Err(e) => return fail(Stage::Planning, format!("after navigating: {e}")),
-        };
-        if plan_here.success() {
-            return Ok(plan_here);
+            return Ok((plan_here, scene));
         }
         let why = format!(
             "after navigating only the first {} waypoints reachable (first failure: {})",
             plan_here.executable_count,
             first_failure(&plan_here)
         );
-        self.attempt.plan = Some(plan_here);
+        self.keep_plan(plan_here, scene);
         fail(Stage::Planning, why)
     }
 
@@ -512,7 +517,7 @@ impl<R: Robot> Skill<'_, R> {
         Ok(match plan(model, &measured, &scene, &from_here) {
             Ok(replanned) if replanned.executable_count >= before => {
                 let w = replanned.waypoints.clone();
-                self.attempt.plan = Some(replanned);
+                self.keep_plan(replanned, scene);
                 w
             }
             _ => approach.waypoints.clone(),
