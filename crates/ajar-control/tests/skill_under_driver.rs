@@ -246,6 +246,91 @@ fn fingers_closing_on_a_handle_never_finish_their_goal_and_the_grasp_holds() {
     assert!(robot.physics.grasp.is_some());
 }
 
+fn gripper_load(robot: &mut SimRobot) -> f64 {
+    robot
+        .joint_state()
+        .unwrap()
+        .effort_of(DriverJoint::Gripper.name())
+        .unwrap()
+}
+
+#[test]
+fn fingers_closed_on_nothing_squeeze_each_other_and_only_their_position_tells() {
+    // In free air the fingers close until their tips meet, then squeeze each other: the goal
+    // never completes and the servo reads the load it reads on a handle. Where they stopped
+    // (where the model's fingertips meet, not short of it) is what says nothing is held.
+    let mut robot = empty_room();
+    let model = robot.physics.model.clone();
+    let open = JointGoal::to(DriverJoint::Gripper, 0.2);
+    robot.move_joints(&[open], Duration::from_secs(10)).unwrap();
+    let free = gripper_load(&mut robot);
+    assert!(
+        free.abs() < 5.0,
+        "open and at rest the servo reads little: {free}"
+    );
+    let outcome = robot
+        .move_joints(
+            &[JointGoal::to(DriverJoint::Gripper, -0.25)],
+            Duration::from_secs(20),
+        )
+        .unwrap();
+    assert_eq!(outcome, MoveOutcome::Timeout);
+    let squeeze = gripper_load(&mut robot);
+    assert!(
+        squeeze <= -25.0,
+        "the fingers squeeze each other: {squeeze}"
+    );
+    let meet = model.fingers_meet_rad().unwrap();
+    let stopped = position(&mut robot, DriverJoint::Gripper);
+    assert!(
+        (stopped - meet).abs() < 0.01,
+        "stopped at {stopped}, tips meet at {meet}"
+    );
+    // Two readings are not the same number: the load is measured, with noise.
+    robot.wait(Duration::from_millis(100)).unwrap();
+    assert_ne!(gripper_load(&mut robot), squeeze);
+    // The skill's grasp is not fooled: it closes, sees the fingers closed and fails.
+    let mut robot = empty_room();
+    let q = robot.physics.joints;
+    let settings = SkillSettings {
+        grasp_tries: 1,
+        ..SkillSettings::default()
+    };
+    let (mut detect, mut scene) = (nothing_seen, no_obstacles);
+    let mut skill = Skill::new(&mut robot, &model, &mut detect, &mut scene, &settings);
+    let failure = skill.grasp(&pre_grasp_at(q, &model)).unwrap_err();
+    assert_eq!(failure.stage, Stage::Grasp, "{failure}");
+}
+
+#[test]
+fn a_grasp_slid_off_the_end_of_its_bar_shows_in_the_fingers() {
+    // Held, the fingers stop short on the bar and squeeze. The base then drives along the
+    // front, sliding the hand along the bar past its end: the fingers close on to where their
+    // tips meet. The load squeezes on (on each other now); the position falls to closed.
+    let (mut robot, _) = around_a_handle();
+    let model = robot.physics.model.clone();
+    robot
+        .move_joints(
+            &[JointGoal::to(DriverJoint::Gripper, -0.25)],
+            Duration::from_secs(20),
+        )
+        .unwrap();
+    assert!(robot.physics.grasp.is_some());
+    let meet = model.fingers_meet_rad().unwrap();
+    let held_at = position(&mut robot, DriverJoint::Gripper);
+    assert!(
+        held_at > meet + 0.02,
+        "held open by the bar: {held_at} vs {meet}"
+    );
+    let held_load = gripper_load(&mut robot);
+    assert!(held_load <= -25.0, "{held_load}");
+    let _ = robot.translate_base(0.4, Duration::from_secs(10)).unwrap();
+    robot.wait(Duration::from_secs(1)).unwrap();
+    assert!(robot.physics.grasp.is_none(), "the hand slid off the bar");
+    let after = position(&mut robot, DriverJoint::Gripper);
+    assert!((after - meet).abs() < 0.01, "closed on: {after} vs {meet}");
+}
+
 #[test]
 fn an_unguarded_pull_step_stopped_by_a_panel_fails_the_pull_and_says_so() {
     // The arm 3 cm from a closed drawer's panel; the "pull" drives it 10 cm into the panel.

@@ -16,23 +16,31 @@ pub(super) fn relative(from: &BasePose, to: &BasePose) -> BasePose {
     BasePose::new(p.x, p.y, to.yaw - from.yaw)
 }
 
-/// How far short of the closed command the fingers must have stopped for something to be between
-/// them (rad).
+/// How far short of closed the fingers must have stopped for something to be between them
+/// (rad): a 1 cm bar holds them about 0.03 rad open of where their tips meet.
 const FINGERS_STOPPED_SHORT_RAD: f64 = 0.02;
 
 /// Whether the gripper holds something: the size of its servo's load past the holding
-/// threshold, with the fingers stopped short of where they were told to close.
-pub(super) fn holding<R: Robot>(robot: &mut R, settings: &SkillSettings) -> Result<bool> {
+/// threshold, with the fingers stopped short of closed. Closed is where `model`'s fingertips
+/// meet (a Stretch's fingers closed on nothing squeeze each other there, and the servo reads
+/// the same load as on a handle), or the closed command if that comes first.
+pub(super) fn holding<R: Robot>(
+    robot: &mut R,
+    model: &StretchModel,
+    settings: &SkillSettings,
+) -> Result<bool> {
     let state = robot.joint_state()?;
     let gripper = DriverJoint::Gripper.name();
     // The servo's load is signed (squeezing reads negative on a Stretch): its size counts.
     let load = state.effort_of(gripper).unwrap_or(0.0).abs();
+    let closed = model
+        .fingers_meet_rad()
+        .map_or(settings.gripper_closed, |meet| {
+            meet.max(settings.gripper_closed)
+        });
     // Fingers that closed all the way hold nothing, whatever the load.
-    let fingers = state
-        .position_of(gripper)
-        .unwrap_or(settings.gripper_closed);
-    Ok(load >= settings.holding_load_pct
-        && fingers > settings.gripper_closed + FINGERS_STOPPED_SHORT_RAD)
+    let fingers = state.position_of(gripper).unwrap_or(closed);
+    Ok(load >= settings.holding_load_pct && fingers > closed + FINGERS_STOPPED_SHORT_RAD)
 }
 
 /// Joint values a fraction `t` of the way from `a` to `b` (arm, lift and wrist).

@@ -429,10 +429,10 @@ impl<R: Robot> Skill<'_, R> {
             // reads its torque, whatever stops it). Eased back a little, a held handle comes
             // along and keeps the load; a stalled finger comes free and closes on, onto the
             // handle or onto nothing.
-            if holding(self.robot, settings)? {
+            if holding(self.robot, self.model, settings)? {
                 self.ease_back(pre, settings.tug_m)?;
             }
-            if holding(self.robot, settings)? {
+            if holding(self.robot, self.model, settings)? {
                 self.attempt.grasp_tries = try_;
                 self.attempt.waypoints_executed = 1;
                 return Ok(());
@@ -591,7 +591,7 @@ impl<R: Robot> Skill<'_, R> {
                         ),
                     );
                 }
-                if !holding(self.robot, settings)? {
+                if !holding(self.robot, self.model, settings)? {
                     return fail(
                         Stage::Pull,
                         format!("the handle slipped out at waypoint {k}"),

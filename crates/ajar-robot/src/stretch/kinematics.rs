@@ -30,6 +30,45 @@ impl StretchModel {
         isometry(r, t)
     }
 
+    /// Opening between the fingertips' frames across the gripper at `q` (m); `None` when the
+    /// model has no fingertip links. The rigid fingers of the URDFs cross past closed, which
+    /// reads as a negative opening.
+    pub fn fingertip_opening(&self, q: &Configuration) -> Option<f64> {
+        let tree = self.tree();
+        let left = tree.link_index("link_gripper_fingertip_left")?;
+        let right = tree.link_index("link_gripper_fingertip_right")?;
+        let poses = tree.link_poses(&self.tree_positions(q)).ok()?;
+        let across = self.grasp_center(q).rotation * Vector3::y();
+        Some((poses[left].translation.vector - poses[right].translation.vector).dot(&across))
+    }
+
+    /// The gripper joint's position (rad) where the fingertips meet: where closing fingers stop
+    /// with nothing between them. `None` without fingertip links, or when they never meet
+    /// within the finger joint's limits.
+    pub fn fingers_meet_rad(&self) -> Option<f64> {
+        let limits = self.joint(DriverJoint::Gripper).limits;
+        let at = |g: f64| {
+            self.fingertip_opening(&Configuration {
+                gripper: g,
+                ..Configuration::default()
+            })
+        };
+        // The opening grows with the joint: bisect for zero.
+        let (mut closed, mut open) = (limits.lower, limits.upper);
+        if at(closed)? > 0.0 || at(open)? < 0.0 {
+            return None;
+        }
+        for _ in 0..40 {
+            let mid = 0.5 * (closed + open);
+            if at(mid)? < 0.0 {
+                closed = mid;
+            } else {
+                open = mid;
+            }
+        }
+        Some(0.5 * (closed + open))
+    }
+
     /// The grasp centre in the world frame of `base` (`world_from_grasp`) and its Jacobian over
     /// [`WHOLE_BODY_DOFS`] in that frame. This is the planner's inner loop.
     pub fn grasp_center_whole_body(

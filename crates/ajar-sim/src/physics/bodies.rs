@@ -527,20 +527,7 @@ impl Physics {
     /// Opening between the fingertips across the gripper (m, from the true model). The URDF's
     /// rigid fingers cross past closed, which reads as a negative opening.
     pub fn gripper_aperture(&self) -> f64 {
-        let tree = self.model.tree();
-        let poses = tree
-            .link_poses(&self.model.tree_positions(&self.joints))
-            .expect("positions fit the tree");
-        let across = self.model.grasp_center(&self.joints).rotation * Vector3::y();
-        match (
-            tree.link_index("link_gripper_fingertip_left"),
-            tree.link_index("link_gripper_fingertip_right"),
-        ) {
-            (Some(l), Some(r)) => {
-                (poses[l].translation.vector - poses[r].translation.vector).dot(&across)
-            }
-            _ => 0.0,
-        }
+        self.model.fingertip_opening(&self.joints).unwrap_or(0.0)
     }
 
     /// Lets go of any handle.

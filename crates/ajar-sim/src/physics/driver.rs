@@ -19,7 +19,9 @@
 //! * The gripper's command is clamped to the finger range (about -0.38..0.20 rad,
 //!   `command_groups.py`, `GripperCommandGroup`), silently.
 //! * The gripper's published effort is the Dynamixel servo's signed load: squeezing reads
-//!   negative (stretch_body `StretchGripper`), and a finger pressed on anything reads a load.
+//!   negative (stretch_body `StretchGripper`), and a finger pressed on anything reads a load,
+//!   with noise (`gripper_servo`). Fingers closed on nothing stop where their tips meet and
+//!   squeeze each other: the load alone does not say a handle is held, the position does.
 //!
 //! [`DriverBehaviour::Ideal`] keeps the earlier, idealised behaviour (goals end when every joint
 //! has arrived, a grasped gripper ends its goal, the caller's timeout).
@@ -323,8 +325,8 @@ mod motion {
         }
 
         /// Closing fingers catch a grip within their sweep and stop on it, or stall against
-        /// anything else they press on; either way the servo keeps squeezing (its goal never
-        /// completes). Fingers freed from what stalled them close on.
+        /// anything else they press on, or meet each other; either way the servo keeps
+        /// squeezing (its goal never completes). Fingers freed from what stalled them close on.
         fn advance_fingers(&mut self) {
             let closing = self.targets.iter().any(|g| {
                 g.joint == DriverJoint::Gripper && g.position < self.physics.joints.gripper - 1e-6
@@ -339,7 +341,9 @@ mod motion {
                     return;
                 }
             }
-            self.gripper_blocked = self.physics.loads.finger_n > GRIPPER_STALL_N;
+            // The fingertips meet and press on each other: closed on nothing, they stop too.
+            self.gripper_blocked = self.physics.loads.finger_n > GRIPPER_STALL_N
+                || self.physics.gripper_aperture() <= 0.0;
         }
     }
 }

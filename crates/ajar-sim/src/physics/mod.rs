@@ -30,6 +30,7 @@
 
 mod bodies;
 mod driver;
+mod gripper_servo;
 mod sim_robot;
 mod step;
 

@@ -19,6 +19,7 @@ use ajar_robot::{Configuration, DriverJoint, JointGoal, MoveOutcome, Robot, Stre
 
 use super::bodies::{Collision, Physics, PhysicsParams, Touched};
 use super::driver::{DriverBehaviour, DriverMode};
+use super::gripper_servo;
 use crate::render::{
     base_fits, render_view, Labels, Placement, RenderSettings, SensorNoise, ViewRequest,
 };
@@ -27,8 +28,8 @@ use crate::scene::{planning_scene, FloorType, Scene};
 /// How long a guarded joint's effort must stay past its threshold before it stops (s).
 pub(super) const CONTACT_DWELL_S: f64 = 0.05;
 
-/// Gripper servo load reported while squeezing a handle (percent).
-pub(super) const GRIPPER_HOLDING_LOAD_PCT: f64 = 35.0;
+/// Gripper servo load the idealised driver reports while a handle is held (percent).
+pub(super) const GRIPPER_HOLDING_LOAD_PCT: f64 = gripper_servo::SQUEEZE_LOAD_PCT;
 
 /// Contact force on a finger at which the closing gripper servo stalls (N).
 pub(super) const GRIPPER_STALL_N: f64 = 40.0;
@@ -290,18 +291,29 @@ impl SimRobot {
     }
 
     /// The gripper servo's load (percent). Idealised: +35 while a handle is held, else 0. As a
-    /// Stretch reports it: the Dynamixel's signed load, negative while squeezing (stretch_body
-    /// `StretchGripper`), whether on a handle or on a panel a finger is stalled against.
+    /// Stretch reports it ([`gripper_servo`]): the servo's signed load from what stops its
+    /// fingers, negative while squeezing, with noise; the same on a handle, a panel or nothing.
     fn gripper_load_pct(&self) -> f64 {
         match self.driver {
             DriverBehaviour::Ideal if self.physics.grasp.is_some() => GRIPPER_HOLDING_LOAD_PCT,
             DriverBehaviour::Ideal => 0.0,
-            DriverBehaviour::StretchDriver if self.physics.grasp.is_some() => {
-                -GRIPPER_HOLDING_LOAD_PCT
+            DriverBehaviour::StretchDriver => {
+                let position = self.physics.joints.gripper;
+                let target = self
+                    .targets
+                    .iter()
+                    .find(|g| g.joint == DriverJoint::Gripper)
+                    .map_or(position, |g| g.position);
+                let reading = (self.physics.time_s / self.physics.params.dt).round() as u64;
+                gripper_servo::load_pct(
+                    self.gripper_blocked,
+                    target,
+                    position,
+                    self.physics.loads.finger_n,
+                    self.seed ^ 0x6772_6970,
+                    reading,
+                )
             }
-            DriverBehaviour::StretchDriver => -(self.physics.loads.finger_n / GRIPPER_STALL_N
-                * GRIPPER_HOLDING_LOAD_PCT)
-                .min(100.0),
         }
     }
 
