@@ -23,6 +23,7 @@
 //! `render`.
 
 mod dataset;
+mod hashing;
 mod physics;
 mod render;
 mod scene;

@@ -208,6 +208,56 @@ fn free_motion_stays_below_the_contact_threshold() {
 }
 
 #[test]
+fn joint_efforts_are_measured_with_noise_and_the_offsets_of_gravity_and_cable_drag() {
+    // At rest in an empty room: the lift holds the arm up (about 20 effort_pct), the arm's
+    // cable chain pulls harder the further it is out, and no two readings are the same.
+    let mut scene = test_scene(None, 2.0);
+    scene.units.clear();
+    let mut robot = robot_at(scene, BasePose::new(2.0, 2.0, 0.0));
+    let mut at_rest = |robot: &mut SimRobot, arm: f64| {
+        robot
+            .move_joints(
+                &[JointGoal::to(DriverJoint::Arm, arm)],
+                Duration::from_secs(10),
+            )
+            .unwrap();
+        robot.wait(Duration::from_millis(200)).unwrap();
+        let mut readings = Vec::new();
+        for _ in 0..50 {
+            robot.wait(Duration::from_millis(20)).unwrap();
+            let state = robot.joint_state().unwrap();
+            readings.push((
+                state.effort_of("joint_lift").unwrap(),
+                state.effort_of("joint_arm").unwrap(),
+            ));
+        }
+        readings
+    };
+    let mean = |r: &[(f64, f64)], pick: fn(&(f64, f64)) -> f64| {
+        r.iter().map(pick).sum::<f64>() / r.len() as f64
+    };
+    let sd = |r: &[(f64, f64)], pick: fn(&(f64, f64)) -> f64| {
+        let m = mean(r, pick);
+        (r.iter().map(|x| (pick(x) - m).powi(2)).sum::<f64>() / r.len() as f64).sqrt()
+    };
+    let retracted = at_rest(&mut robot, 0.0);
+    let extended = at_rest(&mut robot, 0.5);
+    let lift = mean(&retracted, |x| x.0);
+    assert!((15.0..25.0).contains(&lift), "lift holding the arm: {lift}");
+    let drag = mean(&extended, |x| x.1) - mean(&retracted, |x| x.1);
+    assert!((1.0..4.0).contains(&drag), "cable drag at 0.5 m: {drag}");
+    for (name, spread) in [
+        ("lift", sd(&retracted, |x| x.0)),
+        ("arm", sd(&retracted, |x| x.1)),
+    ] {
+        assert!(
+            (0.3..3.0).contains(&spread),
+            "{name} effort spread {spread}"
+        );
+    }
+}
+
+#[test]
 fn a_released_door_with_a_recoil_spring_swings_shut() {
     let scene = test_scene(None, 2.0);
     let far = Point3::new(3.5, 3.0, 0.5);

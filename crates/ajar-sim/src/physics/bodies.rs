@@ -29,6 +29,8 @@ pub struct PhysicsParams {
     pub motion_current: f64,
     /// Current the lift draws to hold the arm up (A).
     pub lift_gravity_current: f64,
+    /// Current the arm draws at full extension against its cable chain, which pulls it in (A).
+    pub arm_cable_current: f64,
     /// Gripper squeeze force (N).
     pub squeeze_force: f64,
     /// Friction coefficient between finger pads and handles.
@@ -49,6 +51,7 @@ impl Default for PhysicsParams {
             lift_force_per_amp: 75.0,
             motion_current: 0.25,
             lift_gravity_current: 0.9,
+            arm_cable_current: 0.1,
             squeeze_force: 35.0,
             pad_friction: 1.0,
             grasp_stiffness: 3000.0,
@@ -548,7 +551,9 @@ impl Physics {
         // The motor pushes against the external load: its current carries the load's opposite.
         let lift_a = p.lift_gravity_current + moving(lift_velocity)
             - self.loads.lift_n / p.lift_force_per_amp;
-        let arm_a = moving(arm_velocity) - self.loads.arm_n / p.arm_force_per_amp;
+        // The cable chain's pull grows as the arm runs out (0.52 m at full extension).
+        let cable_a = p.arm_cable_current * (self.joints.arm / 0.52).clamp(0.0, 1.0);
+        let arm_a = moving(arm_velocity) + cable_a - self.loads.arm_n / p.arm_force_per_amp;
         (
             100.0 * lift_a / EFFORT_FULL_SCALE_A,
             100.0 * arm_a / EFFORT_FULL_SCALE_A,

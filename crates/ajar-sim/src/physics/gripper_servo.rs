@@ -9,17 +9,14 @@
 //! before it stalls reads the contact force. Nothing here knows whether a handle is held:
 //! a held handle, a finger on a panel and fingers closed on each other read the same.
 
-use super::sim_robot::GRIPPER_STALL_N;
+use super::sim_robot::{GRIPPER_STALL_N, SERVO_LOAD_NOISE_PCT};
+use crate::hashing::standard_normal;
 
 /// Load (percent) of a servo squeezing at its limit.
 pub(super) const SQUEEZE_LOAD_PCT: f64 = 35.0;
 
 /// Position error (rad) past which the squeeze is at its limit.
 const SATURATION_RAD: f64 = 0.05;
-
-/// Standard deviation of one load reading (percent): the present-load register of a
-/// Dynamixel flickers by a percent or two at rest.
-const NOISE_PCT: f64 = 1.0;
 
 /// The published load: `blocked` when something stops the fingers, `target` and `position`
 /// the commanded and measured finger joint (rad), `finger_n` the contact force pressing a
@@ -43,23 +40,7 @@ pub(super) fn load_pct(
     } else {
         pressed
     };
-    load + NOISE_PCT * standard_normal(seed, reading)
-}
-
-/// A standard normal variate from (`seed`, `index`), by Box-Muller on two hashed uniforms.
-fn standard_normal(seed: u64, index: u64) -> f64 {
-    let u1 = uniform(seed, 2 * index).max(1e-12);
-    let u2 = uniform(seed, 2 * index + 1);
-    (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
-}
-
-fn uniform(seed: u64, index: u64) -> f64 {
-    // splitmix64 of the pair.
-    let mut z = seed ^ index.wrapping_mul(0x9e37_79b9_7f4a_7c15);
-    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-    z ^= z >> 31;
-    (z >> 11) as f64 / (1u64 << 53) as f64
+    load + SERVO_LOAD_NOISE_PCT * standard_normal(seed, reading)
 }
 
 #[cfg(test)]

@@ -20,6 +20,7 @@ use ajar_robot::{Configuration, DriverJoint, JointGoal, MoveOutcome, Robot, Stre
 use super::bodies::{Collision, Physics, PhysicsParams, Touched};
 use super::driver::{DriverBehaviour, DriverMode};
 use super::gripper_servo;
+use crate::hashing::standard_normal;
 use crate::render::{
     base_fits, render_view, Labels, Placement, RenderSettings, SensorNoise, ViewRequest,
 };
@@ -30,6 +31,12 @@ pub(super) const CONTACT_DWELL_S: f64 = 0.05;
 
 /// Gripper servo load the idealised driver reports while a handle is held (percent).
 pub(super) const GRIPPER_HOLDING_LOAD_PCT: f64 = gripper_servo::SQUEEZE_LOAD_PCT;
+
+/// Noise of one step's motor current reading, lift and arm (effort_pct, before the filter).
+const MOTOR_CURRENT_NOISE_PCT: f64 = 5.0;
+
+/// Noise of one reading of a Dynamixel's present load (percent).
+pub(super) const SERVO_LOAD_NOISE_PCT: f64 = 1.0;
 
 /// Contact force on a finger at which the closing gripper servo stalls (N).
 pub(super) const GRIPPER_STALL_N: f64 = 40.0;
@@ -281,6 +288,12 @@ impl SimRobot {
     pub(super) fn step(&mut self, velocity: &Configuration, base: (f64, f64)) {
         let (lift_v, arm_v) = self.physics.step(velocity, base);
         let (lift_e, arm_e) = self.physics.efforts_pct(lift_v, arm_v);
+        // The motor currents are measured: each step's reading carries noise the effort filter
+        // then smooths (to about 1 effort_pct at rest).
+        let reading = self.reading_index();
+        let lift_e =
+            lift_e + MOTOR_CURRENT_NOISE_PCT * standard_normal(self.seed ^ 0x6c69, reading);
+        let arm_e = arm_e + MOTOR_CURRENT_NOISE_PCT * standard_normal(self.seed ^ 0x6172, reading);
         let alpha = (self.physics.params.dt / self.physics.params.effort_filter_s).min(1.0);
         self.filtered_effort.0 += (lift_e - self.filtered_effort.0) * alpha;
         self.filtered_effort.1 += (arm_e - self.filtered_effort.1) * alpha;
@@ -304,17 +317,21 @@ impl SimRobot {
                     .iter()
                     .find(|g| g.joint == DriverJoint::Gripper)
                     .map_or(position, |g| g.position);
-                let reading = (self.physics.time_s / self.physics.params.dt).round() as u64;
                 gripper_servo::load_pct(
                     self.gripper_blocked,
                     target,
                     position,
                     self.physics.loads.finger_n,
                     self.seed ^ 0x6772_6970,
-                    reading,
+                    self.reading_index(),
                 )
             }
         }
+    }
+
+    /// The time step's index, which keys the sensors' noise (the same step reads the same).
+    fn reading_index(&self) -> u64 {
+        (self.physics.time_s / self.physics.params.dt).round() as u64
     }
 
     /// Filtered (lift, arm) efforts, effort_pct.
@@ -411,6 +428,8 @@ impl Robot for SimRobot {
                 DriverJoint::Gripper => self.gripper_load_pct(),
                 DriverJoint::WristYaw => {
                     100.0 * self.physics.loads.wrist_yaw_nm / WRIST_YAW_FULL_SCALE_NM
+                        + SERVO_LOAD_NOISE_PCT
+                            * standard_normal(self.seed ^ 0x7961_77, self.reading_index())
                 }
                 _ => 0.0,
             });

@@ -14,6 +14,7 @@ use ajar_core::CameraIntrinsics;
 
 use super::raster::{Rendered, NO_SOLID};
 use super::texture::{loses_depth, noise2};
+use crate::hashing::{mix, uniform};
 use crate::scene::Solid;
 
 /// Raw colour image width of the head D435i.
@@ -59,19 +60,6 @@ impl SensorNoise {
         holes: 0.0,
         colour_sigma: 0.0,
     };
-}
-
-#[inline]
-fn mix(seed: u64, index: u64) -> u64 {
-    let mut z = seed ^ index.wrapping_mul(0x9e37_79b9_7f4a_7c15);
-    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-    z ^ (z >> 31)
-}
-
-#[inline]
-fn uniform(seed: u64, index: u64) -> f64 {
-    (mix(seed, index) >> 11) as f64 / (1u64 << 53) as f64
 }
 
 /// Standard deviation of D435 depth at `z` metres.

@@ -100,13 +100,10 @@ impl CameraEffects {
     }
 }
 
-/// A hash of (seed, index) to 64 bits (splitmix64).
+/// A hash of (seed, index) to 64 bits, salted for the camera's effects.
 #[inline]
 fn mix(seed: u64, index: u64) -> u64 {
-    let mut z = seed ^ 0x63_616d ^ index.wrapping_mul(0x9e37_79b9_7f4a_7c15);
-    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-    z ^ (z >> 31)
+    crate::hashing::mix(seed ^ 0x63_616d, index)
 }
 
 /// A roughly standard normal draw: the sum of four uniforms, centred and scaled.
