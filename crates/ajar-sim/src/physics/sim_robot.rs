@@ -429,7 +429,7 @@ impl Robot for SimRobot {
                 DriverJoint::WristYaw => {
                     100.0 * self.physics.loads.wrist_yaw_nm / WRIST_YAW_FULL_SCALE_NM
                         + SERVO_LOAD_NOISE_PCT
-                            * standard_normal(self.seed ^ 0x7961_77, self.reading_index())
+                            * standard_normal(self.seed ^ 0x0079_6177, self.reading_index())
                 }
                 _ => 0.0,
             });
