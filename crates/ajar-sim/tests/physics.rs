@@ -214,7 +214,7 @@ fn joint_efforts_are_measured_with_noise_and_the_offsets_of_gravity_and_cable_dr
     let mut scene = test_scene(None, 2.0);
     scene.units.clear();
     let mut robot = robot_at(scene, BasePose::new(2.0, 2.0, 0.0));
-    let mut at_rest = |robot: &mut SimRobot, arm: f64| {
+    let at_rest = |robot: &mut SimRobot, arm: f64| {
         robot
             .move_joints(
                 &[JointGoal::to(DriverJoint::Arm, arm)],
