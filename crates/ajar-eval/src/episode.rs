@@ -392,10 +392,15 @@ pub fn prepare_with_model(
         ),
         None => None,
     };
+    // The episode's camera is a unit of its own (its depth scale error drawn from the seed);
+    // the condition scales everything the depth sensor does.
+    let unit = SensorNoise::d435_unit(seed);
     let noise = SensorNoise {
-        depth_noise: SensorNoise::REALISTIC.depth_noise * condition.depth_noise,
-        holes: SensorNoise::REALISTIC.holes * condition.depth_noise,
-        ..SensorNoise::REALISTIC
+        depth_noise: unit.depth_noise * condition.depth_noise,
+        holes: unit.holes * condition.depth_noise,
+        flying_pixels: unit.flying_pixels * condition.depth_noise,
+        depth_scale_error: unit.depth_scale_error * condition.depth_noise,
+        ..unit
     };
     let options = ViewOptions {
         target,

@@ -85,6 +85,12 @@ impl Default for MapSettings {
     }
 }
 
+/// A neighbour this much nearer or farther (a fraction of the depth, at least
+/// [`EDGE_JUMP_MIN_M`]) puts a reading on a depth edge.
+const EDGE_JUMP_FRACTION: f64 = 0.03;
+/// The least depth jump to a neighbour that makes an edge (m).
+const EDGE_JUMP_MIN_M: f64 = 0.03;
+
 /// The target front as one look saw it (base frame at the time of planning).
 #[derive(Debug, Clone, PartialEq)]
 pub struct SeenFront {
@@ -180,9 +186,27 @@ impl WorldMap {
         let s = self.settings;
         let stride = s.stride_px.max(1);
         let mut points = Vec::with_capacity((w / stride + 1) * (h / stride + 1));
+        // A reading across a depth edge from its neighbours may be a flying pixel (the stereo
+        // window straddled the edge and read in between): left out, with the true edge pixels
+        // beside it, which the neighbouring surfaces' own readings cover.
+        let on_edge = |u: usize, v: usize, z: f64| {
+            let jump = (EDGE_JUMP_FRACTION * z).max(EDGE_JUMP_MIN_M);
+            [
+                (u + 1 < w).then(|| (u + 1, v)),
+                u.checked_sub(1).map(|x| (x, v)),
+                (v + 1 < h).then(|| (u, v + 1)),
+                v.checked_sub(1).map(|y| (u, y)),
+            ]
+            .into_iter()
+            .flatten()
+            .any(|(x, y)| depth_m(x, y).is_some_and(|zn| (zn - z).abs() > jump))
+        };
         for v in (0..h).step_by(stride) {
             for u in (0..w).step_by(stride) {
-                if let Some(z) = depth_m(u, v).filter(|z| *z <= s.max_range_m) {
+                if let Some(z) = depth_m(u, v)
+                    .filter(|z| *z <= s.max_range_m)
+                    .filter(|z| !on_edge(u, v, *z))
+                {
                     points.push(odom_from_camera * k.unproject(u as f64 + 0.5, v as f64 + 0.5, z));
                 }
             }

@@ -1,6 +1,7 @@
 //! The study's views (`ajar eval`, `ajar demo`, `ajar scene render`) must not change when the
 //! dataset's randomisation grows: scenes and views rendered with the defaults are pinned here by
-//! checksums computed before domain randomisation was added.
+//! checksums computed before domain randomisation was added. (The sensor depth's were renewed
+//! once, on purpose, when the depth sensor gained flying pixels and correlated noise.)
 
 use ajar_sim::{generate, sample_view, GenerateParams};
 
@@ -38,7 +39,7 @@ fn default_scenes_and_views_are_unchanged() {
             0x3febf10232c9375d,
             0x5b488edd42de348b,
             0xa2ac5014d57c62b0,
-            0x2bfbc84ee9c8cb1a,
+            0x0276_a8ec_99ae_b86c,
             0xf865a8dc581960c9,
         ]
     );
@@ -48,7 +49,7 @@ fn default_scenes_and_views_are_unchanged() {
             0x93b764de918114a2,
             0x7c0edc85af2d6267,
             0x412b7881710789cd,
-            0x957b18a2ebaad182,
+            0x78ef_dd22_90d1_84b9,
             0x39fb993e0605c7a1,
         ]
     );

@@ -5,7 +5,10 @@
 //! disparity error sigma_d = 0.08 px, f = 615 px and baseline B = 0.05 m, i.e. about 6 mm at 1.5 m
 //! and 16 mm at 2.5 m. Holes appear (i) at depth edges, where one stereo view is occluded, (ii) in
 //! blobs on dark or shiny surfaces, (iii) as sparse random dropout, and (iv) outside the sensor's
-//! range (0.28 m to 6 m). Every random draw is a hash of (seed, pixel), so results are identical
+//! range (0.28 m to 6 m). Of the edge pixels that survive, some fly: they read a depth between
+//! the two surfaces. Beside the per-pixel noise, a smooth error correlated over ~24 px makes
+//! planes read wavy, and each unit carries its own depth scale error (a bias that grows with
+//! distance, [`SensorNoise::d435_unit`]). Every random draw is a hash of (seed, pixel), so results are identical
 //! for the same seed whatever the thread count.
 
 use rand::Rng;
@@ -45,6 +48,12 @@ pub struct SensorNoise {
     pub holes: f64,
     /// Colour noise standard deviation in 8-bit levels.
     pub colour_sigma: f64,
+    /// Scales the share of depth-edge pixels that read between the two surfaces (flying
+    /// pixels: the stereo match window straddles the edge).
+    pub flying_pixels: f64,
+    /// The unit's depth scale error (fraction: 0.004 reads 0.4% far at every range), which
+    /// grows the bias with distance; a D435's is within about 1% at 2 m (Intel's spec allows 2%).
+    pub depth_scale_error: f64,
 }
 
 impl SensorNoise {
@@ -53,14 +62,33 @@ impl SensorNoise {
         depth_noise: 1.0,
         holes: 1.0,
         colour_sigma: 2.5,
+        flying_pixels: 1.0,
+        depth_scale_error: 0.0,
     };
     /// A perfect sensor (clean depth and colour).
     pub const NONE: SensorNoise = SensorNoise {
         depth_noise: 0.0,
         holes: 0.0,
         colour_sigma: 0.0,
+        flying_pixels: 0.0,
+        depth_scale_error: 0.0,
     };
+
+    /// A realistic D435i unit: [`SensorNoise::REALISTIC`] with its own depth scale error
+    /// drawn from `seed` (uniform within +-0.6%).
+    pub fn d435_unit(seed: u64) -> SensorNoise {
+        SensorNoise {
+            depth_scale_error: 0.006 * (2.0 * uniform(seed ^ 0x6269_6173, 0) - 1.0),
+            ..SensorNoise::REALISTIC
+        }
+    }
 }
+
+/// Share of surviving depth-edge pixels that fly (read between the two surfaces).
+const FLYING_SHARE: f64 = 0.3;
+
+/// Size of the spatially correlated depth error against the per-pixel one (at its peaks).
+const CORRELATED_SHARE: f64 = 0.8;
 
 /// Standard deviation of D435 depth at `z` metres.
 pub(super) fn depth_sigma_m(z: f64) -> f64 {
@@ -118,16 +146,27 @@ pub fn capture(
                 continue;
             }
             let index = i as u64;
+            // Depth edges: a 4-neighbour more than 4 cm away (or empty); the first such
+            // neighbour's depth, when it has one.
+            let mut neighbour_jump = false;
+            let mut across_edge = None;
+            if noise.holes > 0.0 || noise.flying_pixels > 0.0 {
+                let neighbours = [
+                    (u + 1 < w).then(|| depth_at(u + 1, v)),
+                    (u > 0).then(|| depth_at(u - 1, v)),
+                    (v + 1 < h).then(|| depth_at(u, v + 1)),
+                    (v > 0).then(|| depth_at(u, v - 1)),
+                ];
+                for zn in neighbours.into_iter().flatten() {
+                    if zn <= 0.0 || (zn - z).abs() > 0.04 {
+                        neighbour_jump = true;
+                        if zn > 0.0 && across_edge.is_none() {
+                            across_edge = Some(zn);
+                        }
+                    }
+                }
+            }
             if noise.holes > 0.0 {
-                // Depth edges: a 4-neighbour more than 4 cm away (or empty).
-                let jump = |x: usize, y: usize| {
-                    let zn = depth_at(x, y);
-                    zn <= 0.0 || (zn - z).abs() > 0.04
-                };
-                let neighbour_jump = (u + 1 < w && jump(u + 1, v))
-                    || (u > 0 && jump(u - 1, v))
-                    || (v + 1 < h && jump(u, v + 1))
-                    || (v > 0 && jump(u, v - 1));
                 let mut p_hole = 0.002;
                 if neighbour_jump {
                     p_hole += 0.55;
@@ -149,7 +188,20 @@ pub fn capture(
                     continue;
                 }
             }
-            let noisy = z + noise.depth_noise * depth_sigma_m(z) * fast_gaussian(seed, index);
+            // A flying pixel: the match window straddles the edge and reads in between.
+            let z = match across_edge {
+                Some(zn) if uniform(seed ^ 0xf1f1, index) < FLYING_SHARE * noise.flying_pixels => {
+                    z + (zn - z) * uniform(seed ^ 0xf2f2, index)
+                }
+                _ => z,
+            };
+            // Stereo errors are correlated over the matcher's window and beyond (planes read
+            // wavy): a smooth field over ~24 px cells beside the per-pixel noise.
+            let smooth =
+                2.0 * noise2(u as f32 / 24.0, v as f32 / 24.0, (seed as i32) ^ 0x7761) as f64 - 1.0;
+            let error = fast_gaussian(seed, index) + CORRELATED_SHARE * smooth;
+            let noisy =
+                z * (1.0 + noise.depth_scale_error) + noise.depth_noise * depth_sigma_m(z) * error;
             *out = (noisy * 1000.0 + 0.5).clamp(1.0, 65535.0) as u16;
         }
     });
