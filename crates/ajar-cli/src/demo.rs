@@ -13,8 +13,8 @@ use crate::common::{choice, load_detector};
 /// What `ajar demo` was asked.
 #[derive(clap::Args)]
 pub(crate) struct DemoArgs {
-    /// Scene seed (27: a kitchen, carpet, a right-hinged door).
-    #[arg(long, default_value_t = 27)]
+    /// Scene seed (34: a lounge, carpet, a right-hinged sideboard door).
+    #[arg(long, default_value_t = 34)]
     seed: u64,
     /// Detections: `model` (the shipped learned detector) or `gt2d` (the simulator's labels).
     #[arg(long, default_value = "model", value_parser = choice::<Perception>("source"))]

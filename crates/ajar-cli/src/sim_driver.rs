@@ -24,7 +24,7 @@ use crate::common::{choice, DriverChoice};
 #[derive(clap::Args)]
 pub(crate) struct SimDriverArgs {
     /// Episode seed (as `ajar demo --seed`).
-    #[arg(long, default_value_t = 27)]
+    #[arg(long, default_value_t = 34)]
     seed: u64,
     /// ROS domain, 0 to 232 (default: $ROS_DOMAIN_ID, else 0).
     #[arg(long, value_parser = crate::common::ros_domain)]

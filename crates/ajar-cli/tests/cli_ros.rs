@@ -232,8 +232,8 @@ fn over_ros_the_demos_door_runs_the_whole_path_and_reports_it() {
     let _one = serial();
     let dir = temp("door");
     let report = dir.join("driver.json");
-    // Seed 27: the demo's right-hinged kitchen door on carpet.
-    let driver = sim_driver(27, 64, &report);
+    // Seed 34: the demo's right-hinged sideboard door on carpet.
+    let driver = sim_driver(34, 64, &report);
     let (_, attempt, world) = run_against(driver, 64, &dir, &report);
     assert_eq!(world["target"]["kind"], "right_hinged");
     // The whole path runs over ROS and attempt.json keeps the waypoints executed and, if it

@@ -19,7 +19,7 @@ fn nearest(boxes: &[Primitive], p: &Point3<f64>) -> f64 {
 
 #[test]
 fn the_map_of_a_generated_kitchen_covers_what_the_camera_saw_within_3_cm() {
-    // The demo's kitchen (seed 27), realistic depth noise, no calibration error: the map is
+    // Seed 27's kitchen, realistic depth noise, no calibration error: the map is
     // judged on sensing, not on a head calibrated off.
     let demo = DemoEpisode::of_seed(27).unwrap();
     let condition = Condition {

@@ -291,6 +291,25 @@ fn articulation(
     }
 }
 
+/// How far the bar's readings spread below the highest (m): the sensor's noise at a
+/// couple of metres, less than a bar's stand-off.
+const BAR_SURFACE_BAND_M: f64 = 0.015;
+
+/// The visible surface's height above the face from the heights of the pixels at a handle's
+/// keypoint: the median of those within [`BAR_SURFACE_BAND_M`] of the highest (its 90th
+/// percentile, so that one stray reading does not lead). Panel pixels beside a thin bar and
+/// flying pixels between bar and panel (the stereo window straddling the edge) lie below it
+/// and are left out; a plain median was pulled toward the panel by them.
+fn bar_surface_height(heights: &[f64]) -> Option<f64> {
+    let top = quantile(heights, 0.9)?;
+    let near_top: Vec<f64> = heights
+        .iter()
+        .copied()
+        .filter(|h| *h >= top - BAR_SURFACE_BAND_M)
+        .collect();
+    quantile(&near_top, 0.5)
+}
+
 /// Ours: a RANSAC plane, the quadrilateral's corners on it, the handle from its own depth (see
 /// the module docs). `frames` are one or more aligned depth images (mm).
 pub fn lift_plane_quad(
@@ -342,9 +361,10 @@ pub fn lift_plane_quad(
     }
     let corners = order_corners(lifted, &normal, &up);
     // The handle: its own depth pixels right at the keypoint (a 5 px disc, which a bar fills at
-    // these distances). Their middle height above the face (the upper median, quantile 0.5 by
-    // nearest rank) is robust to the sensor's noise; the grip axis lies a bar's radius behind the
-    // visible surface.
+    // these distances). Their height above the face is read from the highest of them
+    // ([`bar_surface_height`]): the disc also holds panel pixels beside a thin bar and flying
+    // pixels between bar and panel. The grip axis lies a bar's radius behind the visible
+    // surface.
     let [hu, hv] = detection.handle_px;
     let mut heights: Vec<f64> = Vec::new();
     let r = 2i64;
@@ -360,7 +380,7 @@ pub fn lift_plane_quad(
         }
     }
     let measured = (heights.len() >= 4)
-        .then(|| quantile(&heights, 0.5))
+        .then(|| bar_surface_height(&heights))
         .flatten()
         .filter(|h| (0.01..0.1).contains(h));
     let standoff = measured.map_or(TYPICAL_STANDOFF_M, |h| {
