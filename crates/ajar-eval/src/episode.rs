@@ -748,8 +748,27 @@ mod tests {
             .unwrap()
             .record;
         let belief = r.belief.clone().unwrap();
-        // Perception's own error is a few centimetres; 20 cm were added.
-        assert!((0.15..0.25).contains(&belief.handle_error_m), "{belief:?}");
+        // 20 cm were added to perception's own error (a few centimetres, more at the first
+        // look's range under the head's calibration error): the two add as vectors, so the
+        // error seen lies within the own error of 20 cm.
+        let own = run_episode(
+            &EpisodeRun {
+                injection: Injection::default(),
+                ..run
+            },
+            &gt2d_condition(),
+            Detections::Gt2d,
+        )
+        .unwrap()
+        .record
+        .belief
+        .unwrap()
+        .handle_error_m;
+        assert!(own < 0.1, "perception's own error {own}");
+        assert!(
+            (belief.handle_error_m - 0.2).abs() <= own + 1e-6,
+            "{belief:?}, own error {own}"
+        );
         assert!(belief.wrong());
         assert_eq!(r.id, "seed-5-r0cm-h20cm");
         if !r.success {

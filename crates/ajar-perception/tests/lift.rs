@@ -40,7 +40,8 @@ fn scene(handle_side: f64) -> Synthetic {
             let rel = p - (handle.coords - normal * 0.035);
             let on_handle = rel.dot(&right).abs() < 0.006 && rel.dot(&up).abs() < 0.06;
             let z = if on_handle {
-                normal.dot(&(handle.coords - normal * 0.006)) / normal.dot(&ray)
+                // Its visible surface: a bar's radius in front of its axis.
+                normal.dot(&(handle.coords + normal * 0.006)) / normal.dot(&ray)
             } else if on_front {
                 t
             } else {
