@@ -218,19 +218,10 @@ fn fingers_closing_on_a_handle_never_finish_their_goal_and_the_grasp_holds() {
     // 10 s (-4, a timeout), and the servo reads a signed (negative) load.
     let (mut robot, _) = around_a_handle();
     let t0 = robot.clock_s().unwrap();
-    let outcome = robot
-        .move_joints(
-            &[JointGoal::to(DriverJoint::Gripper, -0.25)],
-            Duration::from_secs(20),
-        )
-        .unwrap();
+    let outcome = close_gripper(&mut robot);
     assert_eq!(outcome, MoveOutcome::Timeout);
     assert!((robot.clock_s().unwrap() - t0 - 10.0).abs() < 0.05);
-    let load = robot
-        .joint_state()
-        .unwrap()
-        .effort_of(DriverJoint::Gripper.name())
-        .unwrap();
+    let load = gripper_load(&mut robot);
     assert!(load <= -10.0, "squeezing reads negative: {load}");
 
     // The skill's grasp takes that timeout as closed and judges the hold by the load's size.
@@ -244,6 +235,16 @@ fn fingers_closing_on_a_handle_never_finish_their_goal_and_the_grasp_holds() {
         .expect("the handle is between the fingers");
     assert_eq!(skill.attempt().grasp_tries, 1);
     assert!(robot.physics.grasp.is_some());
+}
+
+/// A bare close of the gripper (to -0.25 rad, the skill's command), its goal's outcome.
+fn close_gripper(robot: &mut SimRobot) -> MoveOutcome {
+    robot
+        .move_joints(
+            &[JointGoal::to(DriverJoint::Gripper, -0.25)],
+            Duration::from_secs(20),
+        )
+        .unwrap()
 }
 
 fn gripper_load(robot: &mut SimRobot) -> f64 {
@@ -268,12 +269,7 @@ fn fingers_closed_on_nothing_squeeze_each_other_and_only_their_position_tells() 
         free.abs() < 5.0,
         "open and at rest the servo reads little: {free}"
     );
-    let outcome = robot
-        .move_joints(
-            &[JointGoal::to(DriverJoint::Gripper, -0.25)],
-            Duration::from_secs(20),
-        )
-        .unwrap();
+    let outcome = close_gripper(&mut robot);
     assert_eq!(outcome, MoveOutcome::Timeout);
     let squeeze = gripper_load(&mut robot);
     assert!(
@@ -309,12 +305,7 @@ fn a_grasp_slid_off_the_end_of_its_bar_shows_in_the_fingers() {
     // tips meet. The load squeezes on (on each other now); the position falls to closed.
     let (mut robot, _) = around_a_handle();
     let model = robot.physics.model.clone();
-    robot
-        .move_joints(
-            &[JointGoal::to(DriverJoint::Gripper, -0.25)],
-            Duration::from_secs(20),
-        )
-        .unwrap();
+    close_gripper(&mut robot);
     assert!(robot.physics.grasp.is_some());
     let meet = model.fingers_meet_rad().unwrap();
     let held_at = position(&mut robot, DriverJoint::Gripper);
