@@ -35,13 +35,16 @@ fn sim_driver(seed: u64, domain: u16, report: &Path) -> Child {
 }
 
 /// `ajar sim-driver` for episode `seed` on `domain`, reporting to `report`, with `extra`
-/// arguments (`--mode`, `--urdf`) and an idle exit after 4 s.
+/// arguments (`--mode`, `--urdf`). `finish` ends it when the run is over; the idle exit only
+/// guards against a test that panics first. (It was 4 s and ended the driver under runs that
+/// were still waiting: a debug build on two cores can plan, or wait for its first camera frame,
+/// for longer than that without calling the driver, seen in CI and here.)
 fn sim_driver_with(seed: u64, domain: u16, report: &Path, extra: &[&str]) -> Child {
     spawn_sim_driver(
         seed,
         domain,
         report,
-        &[&["--idle-exit", "4", "--max-seconds", "600"], extra].concat(),
+        &[&["--idle-exit", "60", "--max-seconds", "600"], extra].concat(),
     )
 }
 
@@ -64,7 +67,12 @@ fn spawn_sim_driver(seed: u64, domain: u16, report: &Path, args: &[&str]) -> Chi
         .expect("ajar sim-driver starts")
 }
 
+/// Ends a driver that still serves with Ctrl-C (its report is written on the way out) and
+/// returns what it printed.
 fn finish(mut driver: Child) -> String {
+    if driver.try_wait().unwrap().is_none() {
+        signal(&driver, "INT");
+    }
     let status = driver.wait().unwrap();
     let mut stderr = String::new();
     if let Some(mut e) = driver.stderr.take() {
@@ -381,7 +389,6 @@ fn a_driver_stopped_and_continued_serves_new_clients() {
     std::thread::sleep(std::time::Duration::from_secs(2));
     signal(&driver, "CONT");
     heard("after the pause");
-    signal(&driver, "INT");
     let _ = finish(driver);
     let world = json(&report);
     assert_eq!(world["driver"]["reconnections"], 1, "{world}");

@@ -152,12 +152,28 @@ pub fn arrive(
         robot.wait(poll)?;
         let now = (robot.joint_state()?, robot.base_odometry()?);
         let there = arrived((&now.0, &now.1), goals, odometry, settings);
-        if moved(
-            (&last.0, &last.1),
-            (&now.0, &now.1),
-            poll.as_secs_f64(),
-            settings,
-        ) {
+        // Rest is judged between joint states, not polls: a poll that brought no new one (the
+        // driver publishes at 15-30 Hz, less when its machine is busy) says nothing of motion,
+        // and two polls reading one message once took a turning head for a still one (the
+        // frame then saw it 4 degrees from where the joint state put it). A source that
+        // stamps nothing (0) is judged per poll.
+        let (stamp_0, stamp_1) = (last.0.stamp_s, now.0.stamp_s);
+        let unstamped = stamp_0 == 0.0 && stamp_1 == 0.0;
+        if !unstamped && stamp_1 == stamp_0 {
+            if there {
+                return Ok(Settled {
+                    waited_s: k as f64 * poll.as_secs_f64(),
+                    at_rest: true,
+                });
+            }
+            continue;
+        }
+        let dt_s = if unstamped || stamp_1 < stamp_0 {
+            poll.as_secs_f64()
+        } else {
+            stamp_1 - stamp_0
+        };
+        if moved((&last.0, &last.1), (&now.0, &now.1), dt_s, settings) {
             still = 0;
         } else {
             still += 1;

@@ -96,16 +96,22 @@ fn a_one_and_a_half_metre_drive_arrives_in_pieces_each_inside_ten_seconds() {
     assert!(robot.violations.is_empty(), "{:?}", robot.violations);
 }
 
-#[test]
-fn a_frame_after_a_head_look_is_taken_with_the_head_where_it_was_sent() {
-    let model = StretchModel::builtin();
-    let mut robot = empty_room();
-    let pan_before = position(&mut robot, DriverJoint::HeadPan);
-    // A point well to the side: the head must pan about a radian.
+/// A point (base frame) the head of `robot` must pan about a radian to look at, and the pan
+/// and tilt that look at it.
+fn a_look_a_radian_aside(robot: &mut SimRobot, model: &StretchModel) -> (Point3<f64>, f64, f64) {
+    let pan_before = position(robot, DriverJoint::HeadPan);
     let target = Point3::new(0.6, 0.0, 1.0)
         + nalgebra::Vector3::new((pan_before + 1.0).cos(), (pan_before + 1.0).sin(), 0.0) * 1.5;
     let (pan, tilt) = model.head_angles_to_look_at(&target);
     assert!((pan - pan_before).abs() > 0.5, "{pan} vs {pan_before}");
+    (target, pan, tilt)
+}
+
+#[test]
+fn a_frame_after_a_head_look_is_taken_with_the_head_where_it_was_sent() {
+    let model = StretchModel::builtin();
+    let mut robot = empty_room();
+    let (target, pan, tilt) = a_look_a_radian_aside(&mut robot, &model);
 
     // A bare head goal is "done" within 0.15 rad of pan, before the head arrives.
     robot
@@ -133,6 +139,74 @@ fn a_frame_after_a_head_look_is_taken_with_the_head_where_it_was_sent() {
     // At rest: a second wait ends after its first polls.
     let again = settle(&mut robot, &SettleSettings::default()).unwrap();
     assert!(again.at_rest && again.waited_s <= 0.11, "{again:?}");
+}
+
+/// A driver whose machine is busy: joint states come every `period_s` of the robot's clock
+/// (stretch_driver publishes at 15-30 Hz; a loaded computer, or `ajar sim-driver` rendering in
+/// a debug build, publishes less often), and every read between them returns the last one.
+struct BusyDriver {
+    robot: SimRobot,
+    period_s: f64,
+    last: Option<ajar_core::JointState>,
+}
+
+impl Robot for BusyDriver {
+    fn joint_state(&mut self) -> ajar_core::Result<ajar_core::JointState> {
+        let now = self.robot.clock_s().unwrap_or(0.0);
+        match &self.last {
+            Some(last) if now - last.stamp_s < self.period_s => Ok(last.clone()),
+            _ => {
+                let state = self.robot.joint_state()?;
+                self.last = Some(state.clone());
+                Ok(state)
+            }
+        }
+    }
+    fn camera_frame(&mut self) -> ajar_core::Result<RgbdFrame> {
+        self.robot.camera_frame()
+    }
+    fn move_joints(
+        &mut self,
+        goals: &[JointGoal],
+        timeout: Duration,
+    ) -> ajar_core::Result<MoveOutcome> {
+        self.robot.move_joints(goals, timeout)
+    }
+    fn translate_base(&mut self, d: f64, timeout: Duration) -> ajar_core::Result<MoveOutcome> {
+        self.robot.translate_base(d, timeout)
+    }
+    fn rotate_base(&mut self, a: f64, timeout: Duration) -> ajar_core::Result<MoveOutcome> {
+        self.robot.rotate_base(a, timeout)
+    }
+    fn base_odometry(&mut self) -> ajar_core::Result<BasePose> {
+        self.robot.base_odometry()
+    }
+    fn stop(&mut self) -> ajar_core::Result<()> {
+        self.robot.stop()
+    }
+    fn wait(&mut self, duration: Duration) -> ajar_core::Result<()> {
+        self.robot.wait(duration)
+    }
+    fn clock_s(&mut self) -> Option<f64> {
+        self.robot.clock_s()
+    }
+}
+
+#[test]
+fn a_look_through_a_busy_driver_waits_for_joint_states_that_show_the_head_at_rest() {
+    let model = StretchModel::builtin();
+    let mut robot = empty_room();
+    let (target, pan, _) = a_look_a_radian_aside(&mut robot, &model);
+    // Joint states every 0.3 s: two 50 ms polls often read the same one, which shows no motion
+    // though the head is still turning.
+    let mut busy = BusyDriver {
+        robot,
+        period_s: 0.3,
+        last: None,
+    };
+    head_at(&mut busy, &model, &target, &SettleSettings::default()).unwrap();
+    let pan_now = position(&mut busy.robot, DriverJoint::HeadPan);
+    assert!((pan_now - pan).abs() < 0.01, "pan {pan_now} vs {pan}");
 }
 
 /// The first generated kitchen (seeds `seeds`) with a floor front of `kind` whose handle runs

@@ -3,7 +3,7 @@
 //! A [`Shape`] is centred on its own origin (boxes by half extents, cylinders along their local z
 //! with a half height); a [`Primitive`] places a shape in a frame with `frame_from_shape`.
 
-use nalgebra::{Isometry3, Vector3};
+use nalgebra::{Isometry3, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
@@ -62,7 +62,25 @@ impl Shape {
             Shape::Sphere { radius } => *radius,
         }
     }
+
+    /// Half extents of the axis-aligned box that contains the shape turned by `rotation` (about
+    /// its origin): a tighter broad phase than the bounding sphere for long, thin boxes.
+    pub fn aabb_half_extents(&self, rotation: &UnitQuaternion<f64>) -> Vector3<f64> {
+        let local = match self {
+            Shape::Box { half_extents } => *half_extents,
+            Shape::Cylinder {
+                radius,
+                half_height,
+            } => Vector3::new(*radius, *radius, *half_height),
+            Shape::Sphere { radius } => return Vector3::repeat(*radius),
+        };
+        rotation.to_rotation_matrix().matrix().abs() * local
+    }
 }
+
+/// The name a robot's own map gives the target front's panel in a planning scene; its handle
+/// and the map's boxes of it are `target/...`. The planner moves these along the opening.
+pub const PERCEIVED_TARGET: &str = "target";
 
 /// A shape placed in a frame.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -234,6 +252,35 @@ mod tests {
             let local = pose.inverse_transform_point(&p);
             let inside = local.x.hypot(local.y) < 0.2 && local.z.abs() < 0.3;
             prop_assert_eq!(inside, d < 0.0);
+        }
+
+        #[test]
+        fn every_point_of_a_turned_shape_lies_in_its_bounding_box(
+            rx in -3.0..3.0f64, ry in -3.0..3.0f64, rz in -3.0..3.0f64,
+            u in -1.0..1.0f64, v in -1.0..1.0f64, w in -1.0..1.0f64,
+        ) {
+            let rotation = UnitQuaternion::new(Vector3::new(rx, ry, rz));
+            let pose = Isometry3::from_parts(Vector3::new(0.4, -0.1, 0.2).into(), rotation);
+            for shape in [
+                Shape::Box { half_extents: Vector3::new(0.3, 0.02, 0.1) },
+                Shape::Cylinder { radius: 0.05, half_height: 0.4 },
+                Shape::Sphere { radius: 0.1 },
+            ] {
+                // A point of the shape (a corner of the box at the extremes; on or in the
+                // cylinder; in the sphere's cube, kept if inside it).
+                let local = match shape {
+                    Shape::Box { half_extents: h } => Point3::new(u * h.x, v * h.y, w * h.z),
+                    Shape::Cylinder { radius, half_height } => {
+                        let scale = radius / u.hypot(v).max(1.0);
+                        Point3::new(u * scale, v * scale, w * half_height)
+                    }
+                    Shape::Sphere { radius } => Point3::new(u, v, w) * (radius / 3f64.sqrt()),
+                };
+                let p = pose * local;
+                let half = shape.aabb_half_extents(&rotation);
+                let offset = (p - pose * Point3::origin()).abs();
+                prop_assert!((offset - half).max() <= 1e-12, "{shape:?}: {offset} outside {half}");
+            }
         }
     }
 }

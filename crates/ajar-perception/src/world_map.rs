@@ -32,7 +32,7 @@ use std::collections::{BTreeMap, HashMap};
 
 use nalgebra::{Isometry3, Point3, Rotation3, Translation3, UnitQuaternion, Vector3};
 
-use ajar_core::{CameraIntrinsics, Error, Primitive, Result, Shape};
+use ajar_core::{CameraIntrinsics, Error, Primitive, Result, Shape, PERCEIVED_TARGET};
 
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -342,7 +342,7 @@ impl WorldMap {
                 .push(key[2]);
         }
         let mut out = Vec::new();
-        for (which, name) in [(0, "map"), (1, "target")] {
+        for (which, name) in [(0, "map"), (1, PERCEIVED_TARGET)] {
             for (n, b) in merge_boxes(&mut columns[which]).into_iter().enumerate() {
                 let lo = Vector3::new(b.x0 as f64, b.y0 as f64, b.z0 as f64) * s;
                 let hi = Vector3::new((b.x1 + 1) as f64, (b.y1 + 1) as f64, (b.z1 + 1) as f64) * s;
@@ -486,7 +486,7 @@ fn target_primitives(t: &SeenFront) -> Vec<Primitive> {
         across, up, normal,
     ]));
     let panel = Primitive {
-        name: "target".into(),
+        name: PERCEIVED_TARGET.into(),
         shape: Shape::Box {
             half_extents: Vector3::new(
                 (across_v.norm() / 2.0).max(0.01),
@@ -500,7 +500,7 @@ fn target_primitives(t: &SeenFront) -> Vec<Primitive> {
         ),
     };
     let handle = Primitive {
-        name: "target/handle".into(),
+        name: format!("{PERCEIVED_TARGET}/handle"),
         shape: Shape::Box {
             half_extents: Vector3::repeat(0.01),
         },

@@ -1,15 +1,16 @@
 //! Clearance between the robot and the planning scene.
 //!
 //! The robot is covered by spheres ([`ajar_robot::StretchModel::collision_spheres`]); the scene is
-//! a list of primitives in the start frame. The target front (the primitives nearest the handle
-//! and those named like it) moves along the trajectory, so each waypoint checks against the
+//! a list of primitives in the start frame. The target front (named [`PERCEIVED_TARGET`] in a
+//! scene from the robot's map; else the primitives nearest the handle and those named like it)
+//! moves along the trajectory, so each waypoint checks against the
 //! front's pose at that waypoint's opening. The gripper may touch the target front (it holds its
-//! handle and touch seeks its panel); everything else must stay clear. A broad phase on bounding spheres keeps the check to the few primitives
-//! near each robot sphere.
+//! handle and touch seeks its panel); everything else must stay clear. A broad phase on bounding
+//! spheres keeps the check to the few primitives near each robot sphere.
 
 use nalgebra::{Isometry3, Point3, Translation3, Unit, UnitQuaternion, Vector3};
 
-use ajar_core::distance_to_point;
+use ajar_core::{distance_to_point, PERCEIVED_TARGET};
 use ajar_core::{Articulation, ArticulationKind, BasePose, Primitive, Shape};
 use ajar_robot::{CollisionSphere, Configuration, StretchModel, GRIPPER_LINKS};
 
@@ -121,8 +122,15 @@ impl CollisionModel {
                 .filter(|p| !handles || p.name.ends_with("/handle"))
                 .min_by(|a, b| distance(a).total_cmp(&distance(b)))
         };
+        // A scene from the robot's own map names its target front: the front the look saw,
+        // which the plan's articulation came from, whatever the two say of the handle.
+        let named = scene
+            .iter()
+            .any(|p| p.name == PERCEIVED_TARGET)
+            .then(|| PERCEIVED_TARGET.to_string());
         let nearest = nearest_of(true).or_else(|| nearest_of(false));
-        let target = nearest.map(|p| p.name.trim_end_matches("/handle").to_string());
+        let target =
+            named.or_else(|| nearest.map(|p| p.name.trim_end_matches("/handle").to_string()));
         let obstacles = scene
             .iter()
             .filter(|p| p.name != "floor")
@@ -277,5 +285,82 @@ impl CollisionModel {
             }
         }
         worst
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::trajectory::tests::door;
+
+    fn box_at(name: &str, centre: Point3<f64>, half: Vector3<f64>) -> Primitive {
+        Primitive {
+            name: name.into(),
+            shape: Shape::Box { half_extents: half },
+            frame_from_shape: Isometry3::translation(centre.x, centre.y, centre.z),
+        }
+    }
+
+    #[test]
+    fn the_maps_target_moves_even_when_another_of_its_boxes_is_nearer_the_handle() {
+        // The plan's handle at (1.5, 0, 0.8); the map's panel behind it, its handle box 5 cm
+        // along the front, and one of the target's voxel boxes 2 cm from the handle (the look's
+        // handle and the map's once disagreed so: a head still turning).
+        let door = door(ArticulationKind::LeftHinged);
+        let scene = vec![
+            box_at(
+                PERCEIVED_TARGET,
+                Point3::new(1.56, 0.0, 0.8),
+                Vector3::new(0.01, 0.3, 0.35),
+            ),
+            box_at(
+                "target/handle",
+                Point3::new(1.5, 0.05, 0.8),
+                Vector3::repeat(0.01),
+            ),
+            box_at(
+                "target/3",
+                Point3::new(1.52, 0.0, 0.8),
+                Vector3::repeat(0.01),
+            ),
+            box_at("map/0", Point3::new(1.6, 1.0, 0.8), Vector3::repeat(0.1)),
+        ];
+        let model = StretchModel::builtin();
+        let collision = CollisionModel::new(&model, &scene, &door);
+        let moving: Vec<(&str, bool)> = collision
+            .obstacles
+            .iter()
+            .map(|o| (o.name.as_str(), o.moving))
+            .collect();
+        assert_eq!(
+            moving,
+            [
+                ("target", true),
+                ("target/handle", true),
+                ("target/3", true),
+                ("map/0", false)
+            ]
+        );
+        // A truth scene names its fronts: the one nearest the handle moves.
+        let truth = vec![
+            box_at(
+                "unit/door_0",
+                Point3::new(1.56, 0.0, 0.8),
+                Vector3::new(0.01, 0.3, 0.35),
+            ),
+            box_at(
+                "unit/door_0/handle",
+                Point3::new(1.5, 0.0, 0.8),
+                Vector3::repeat(0.01),
+            ),
+            box_at(
+                "unit/door_1",
+                Point3::new(1.56, 0.65, 0.8),
+                Vector3::new(0.01, 0.3, 0.35),
+            ),
+        ];
+        let collision = CollisionModel::new(&model, &truth, &door);
+        let moving: Vec<bool> = collision.obstacles.iter().map(|o| o.moving).collect();
+        assert_eq!(moving, [true, true, false]);
     }
 }

@@ -179,7 +179,7 @@ pub fn end_effector_targets(
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use ajar_core::HingeAxis;
 

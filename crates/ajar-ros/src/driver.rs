@@ -9,7 +9,10 @@
 //! Camera frames are rendered only when the robot has moved since the last one (a goal ran, or
 //! a joint or the base is elsewhere than at the last frame: joints settle after a goal ends),
 //! at most every `camera_period`, so a client waiting for a frame newer than its last motion
-//! gets one of the robot at rest.
+//! gets one of the robot at rest. Rendering shares the machine with the client (a real camera
+//! has its own hardware), so a new frame also waits twice as long as the last one took to
+//! render: rendering takes at most a third of the driver's time, which matters in a debug build
+//! on two cores, where a frame takes a large part of a second.
 
 use std::collections::BTreeMap;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -280,6 +283,8 @@ struct Serving<'s> {
     rendered_state: Option<Vec<f64>>,
     /// The last rendered frame, as published.
     cached: Option<(ImageMsg, ImageMsg, CameraInfoMsg)>,
+    /// When the last frame was rendered, and how long that took.
+    last_render: Option<(Instant, Duration)>,
     position_mode: bool,
     /// Finished goals whose result nobody has asked for yet (few: one goal runs at a time).
     results: Vec<FinishedGoal>,
@@ -301,6 +306,7 @@ impl<'s> Serving<'s> {
             moved: true,
             rendered_state: None,
             cached: None,
+            last_render: None,
             position_mode: settings.start_in_position_mode,
             results: Vec::new(),
             waiting: Vec::new(),
@@ -573,17 +579,21 @@ impl<'s> Serving<'s> {
     /// A new frame when the robot has moved; otherwise the last one again now and then, for
     /// subscribers that joined after it went out (a stale one never follows a motion).
     fn publish_camera<R: Robot>(&mut self, robot: &mut R) -> Result<()> {
-        let due = self
-            .last_frame
-            .is_none_or(|t| t.elapsed() >= self.settings.camera_period);
-        if due && !self.moved {
+        let period = self.settings.camera_period;
+        let due = self.last_frame.is_none_or(|t| t.elapsed() >= period);
+        let render_due = self
+            .last_render
+            .is_none_or(|(t, took)| t.elapsed() >= period.max(2 * took));
+        if render_due && !self.moved {
             // Joints go on settling after a goal has ended (the simulator's time passes while
             // idle): a frame from the goal's end would show the head where it no longer is.
             self.moved = self.rendered_state.as_ref() != Some(&state_signature(robot)?);
         }
-        if self.moved && due {
+        if self.moved && render_due {
             self.rendered_state = Some(state_signature(robot)?);
+            let rendering = Instant::now();
             let frame = robot.camera_frame()?;
+            self.last_render = Some((rendering, rendering.elapsed()));
             let (color, depth) = image_msgs(&frame);
             let info = camera_info_msg(&frame.intrinsics, frame.stamp_s);
             self.cached = Some((color, depth, info));

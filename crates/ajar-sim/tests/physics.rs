@@ -452,14 +452,56 @@ fn the_base_driving_into_an_open_door_is_stopped_and_the_collision_recorded() {
         (0.3..0.9).contains(&travelled),
         "stopped after {travelled} m"
     );
+    // One collision, of the base: its footprint stopped it, or its body pressed the panel first
+    // (the physics' base_link).
     let base_hits: Vec<_> = robot
         .physics
         .collisions
         .iter()
-        .filter(|c| c.link == "base")
+        .filter(|c| c.link == "base" || c.link == "base_link")
         .collect();
     assert_eq!(base_hits.len(), 1, "{:?}", robot.physics.collisions);
     assert_eq!(base_hits[0].touched, ajar_sim::Touched::Front(1));
+}
+
+#[test]
+fn a_door_swinging_into_the_standing_base_stops_there_and_the_collision_is_recorded() {
+    // The door hinged at (2.25, 0.55) is flung open toward the room at 4 rad/s (free, it swings
+    // past 90 degrees); a base standing beside its arc (its box from x = 2.02 to 2.35 and y =
+    // 0.68 to 1.02) is in its way at about 30 degrees, and the door bounces off it.
+    let swinging = || {
+        let mut scene = test_scene(None, 1.0);
+        scene.units[0].fronts[1].joint.recoil = None;
+        scene
+    };
+    let swing = |robot: &mut SimRobot| {
+        robot.physics.state[1].q = 0.05;
+        robot.physics.state[1].qd = 4.0;
+        let mut widest: f64 = 0.0;
+        for _ in 0..2000 {
+            robot.physics.step(&Configuration::default(), (0.0, 0.0));
+            widest = widest.max(robot.physics.state[1].q);
+        }
+        widest
+    };
+    let mut away = robot_at(swinging(), BasePose::new(0.8, 2.5, 0.0));
+    let free = swing(&mut away);
+    assert!(free > 0.8, "the free door only swung to {free} rad");
+    assert!(away.physics.collisions.is_empty());
+
+    let mut robot = robot_at(swinging(), BasePose::new(2.3, 0.85, 0.0));
+    let stopped = swing(&mut robot);
+    assert!(
+        (0.35..0.65).contains(&stopped),
+        "the door beside the base swung to {stopped} rad"
+    );
+    let hits: Vec<_> = robot.physics.collisions.iter().collect();
+    assert!(!hits.is_empty(), "no collision recorded");
+    assert!(
+        hits.iter()
+            .all(|c| c.link == "base_link" && c.touched == ajar_sim::Touched::Front(1)),
+        "{hits:?}"
+    );
 }
 
 #[test]

@@ -1,6 +1,6 @@
 //! The bodies of the physical world and what can be asked of them: fronts on their joints (with
-//! their dynamics and collision parts), the robot's arm and gripper as collision spheres, the
-//! fixed geometry they can touch, the grasp, and the motor model's efforts. One step of the world
+//! their dynamics and collision parts), the robot as collision spheres (the arm and gripper, and
+//! the rest of its body: base, mast, lift carriage, head), the fixed geometry they can touch, the grasp, and the motor model's efforts. One step of the world
 //! is `step.rs`; the model itself is described in [`crate::physics`].
 
 use nalgebra::{Isometry3, Point3, Translation3, Unit, UnitQuaternion, Vector3};
@@ -169,9 +169,16 @@ pub struct Physics {
     pub(super) fronts: Vec<FrontBody>,
     /// Front joint states (scene order).
     pub state: Vec<FrontState>,
-    /// Fixed geometry the arm can touch (carcasses, countertops, clutter, walls, floor).
-    pub(super) statics: Vec<(Shape, Isometry3<f64>, Point3<f64>, f64)>,
+    /// Fixed geometry the robot can touch (carcasses, countertops, clutter, walls, floor).
+    pub(super) statics: Vec<StaticSolid>,
+    /// The arm's and gripper's spheres ([`ARM_LINKS`]): their contacts load the lift, the arm
+    /// and the wrist, and the fingers'.
     pub(super) spheres: Vec<CollisionSphere>,
+    /// The rest of the body's spheres ([`BODY_LINKS`]): they push fronts and count collisions.
+    pub(super) body_spheres: Vec<CollisionSphere>,
+    /// Whether each body sphere rides on the lift (the carriage), whose motor feels it.
+    pub(super) body_on_lift: Vec<bool>,
+    pub(super) previous_body_world: Vec<Point3<f64>>,
     /// Whether each sphere's link lies beyond the wrist-yaw joint (loads that servo).
     pub(super) beyond_wrist_yaw: Vec<bool>,
     /// Whether each sphere covers a finger.
@@ -199,6 +206,18 @@ pub struct Physics {
     pub time_s: f64,
 }
 
+/// A piece of fixed geometry, with its bounding box in the room for the broad phase.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct StaticSolid {
+    pub(super) shape: Shape,
+    pub(super) pose: Isometry3<f64>,
+    pub(super) centre: Point3<f64>,
+    /// Half extents of its axis-aligned bounding box.
+    pub(super) half: Vector3<f64>,
+    /// The floor, which the body stands on (only the arm can press it).
+    pub(super) floor: bool,
+}
+
 /// The moving arm's links, whose spheres touch the world.
 const ARM_LINKS: [&str; 14] = [
     "link_arm_l0",
@@ -215,6 +234,20 @@ const ARM_LINKS: [&str; 14] = [
     "link_gripper_fingertip_left",
     "link_gripper_fingertip_right",
     "link_gripper",
+];
+
+/// The rest of the robot's body that can hit the world: the base (a door swung into it, a
+/// drawer pulled over it), the laser on top of it, the mast, the lift carriage and the head.
+/// The wheels and the caster roll on the floor and are left out; the base's footprint is also
+/// checked against walls, low units and open fronts while driving (`SimRobot::base_blocked`).
+const BODY_LINKS: [&str; 7] = [
+    "base_link",
+    "laser",
+    "link_mast",
+    "link_lift",
+    "link_head",
+    "link_head_pan",
+    "link_head_tilt",
 ];
 
 impl Physics {
@@ -280,18 +313,22 @@ impl Physics {
                     Part::Carcass(_) | Part::Clutter | Part::Wall | Part::Floor
                 )
             })
-            .map(|s| {
-                let centre = Point3::from(s.room_from_shape.translation.vector);
-                (
-                    s.shape,
-                    s.room_from_shape,
-                    centre,
-                    s.shape.bounding_radius(),
-                )
+            .map(|s| StaticSolid {
+                shape: s.shape,
+                pose: s.room_from_shape,
+                centre: Point3::from(s.room_from_shape.translation.vector),
+                half: s.shape.aabb_half_extents(&s.room_from_shape.rotation),
+                floor: s.part == Part::Floor,
             })
             .collect();
         let spheres = model.collision_spheres(&ARM_LINKS, false);
+        let body_spheres = model.collision_spheres(&BODY_LINKS, false);
         let tree = model.tree();
+        let lift_joint = tree.joint_index("joint_lift");
+        let body_on_lift = body_spheres
+            .iter()
+            .map(|s| lift_joint.is_some_and(|j| tree.path_to(s.link).contains(&j)))
+            .collect();
         let wrist_joint = tree.joint_index("joint_wrist_yaw");
         let wrist_yaw = wrist_joint.map(|j| {
             let joint = &tree.joints()[j];
@@ -323,6 +360,9 @@ impl Physics {
             statics,
             previous_sphere_world: Vec::new(),
             spheres,
+            previous_body_world: Vec::new(),
+            body_spheres,
+            body_on_lift,
             model,
             base,
             joints,
@@ -330,7 +370,9 @@ impl Physics {
             loads: JointLoads::default(),
             time_s: 0.0,
         };
-        physics.previous_sphere_world = physics.sphere_world(&physics.link_poses());
+        let poses = physics.link_poses();
+        physics.previous_sphere_world = physics.place(&physics.spheres, &poses);
+        physics.previous_body_world = physics.place(&physics.body_spheres, &poses);
         physics
     }
 
@@ -372,10 +414,14 @@ impl Physics {
         }
     }
 
-    /// Robot sphere centres in the room, from the link poses.
-    pub(super) fn sphere_world(&self, poses: &[Isometry3<f64>]) -> Vec<Point3<f64>> {
+    /// Centres of robot `spheres` in the room, from the link poses.
+    pub(super) fn place(
+        &self,
+        spheres: &[CollisionSphere],
+        poses: &[Isometry3<f64>],
+    ) -> Vec<Point3<f64>> {
         let room_from_base = self.base.world_from_base();
-        self.spheres
+        spheres
             .iter()
             .map(|s| room_from_base * (poses[s.link] * s.centre))
             .collect()

@@ -1,7 +1,7 @@
 //! Physics of the world the robot acts on, and the simulated Stretch that acts in it.
 //!
-//! * `bodies.rs` — the bodies: fronts on their joints, the robot's arm and gripper as collision
-//!   spheres, the fixed geometry they touch, the grasp on a handle, and the motor model's efforts
+//! * `bodies.rs` — the bodies: fronts on their joints, the robot as collision spheres (the arm
+//!   and gripper; the base, laser, mast, lift carriage and head), the fixed geometry they touch, the grasp on a handle, and the motor model's efforts
 //!   ([`Physics`]).
 //! * `step.rs` — one integration step of that world, in named phases.
 //! * `driver.rs` — how stretch_driver ends goals (tolerances checked at once, a fixed 10 s,
@@ -14,10 +14,13 @@
 //! position-controlled robot joint, and the quantities the pipeline reads are efforts and grasp
 //! forces. So each front is integrated in its own joint coordinate (semi-implicit Euler with
 //! spring, viscous damping, Coulomb stiction/friction and inelastic limits), and contacts are
-//! penalty springs between spheres that cover the robot's arm and gripper and the boxes and
-//! cylinders of the scene. A contact force F at point p acts on a front as the generalised force
-//! `F . axis` (drawer) or `((p - a) x F) . axis` (door), and on the robot as `F . axis_lift` and
-//! `F . axis_arm`, which the motor model turns into stall and `effort_pct`. Nothing sleeps, every
+//! penalty springs between spheres that cover the robot and the boxes and cylinders of the scene.
+//! A contact force F at point p acts on a front as the generalised force `F . axis` (drawer) or
+//! `((p - a) x F) . axis` (door), and on the robot as `F . axis_lift` and `F . axis_arm` (from
+//! the arm's spheres; of the rest of the body only the lift carriage's, along the lift), which
+//! the motor model turns into stall and `effort_pct`. The base does not yield: a door swung into
+//! it stops there. A broad phase on axis-aligned boxes keeps each sphere to the few shapes near
+//! it. Nothing sleeps, every
 //! body is stepped every step, and the result is a pure function of the inputs.
 //!
 //! The grasp is a spring between a point fixed in the gripper and a point fixed on the handle,

@@ -228,6 +228,18 @@ impl SimRobot {
             }
         };
         let (why, touched) = touched?;
+        // The base's spheres may have pressed the same thing on the way (the physics records
+        // that as a collision of base_link): one event, one collision.
+        let now = self.physics.time_s;
+        let pressed = self
+            .physics
+            .collisions
+            .iter()
+            .rev()
+            .any(|c| now - c.time_s < 1.0 && c.touched == touched && c.link == "base_link");
+        if pressed {
+            return Some(why);
+        }
         self.physics.collisions.push(Collision {
             time_s: self.physics.time_s,
             link: "base".into(),

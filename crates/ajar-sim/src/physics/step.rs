@@ -1,17 +1,41 @@
 //! One step of the physical world, in named phases: where the robot's body is, what geometry is
-//! near its arm, the contact forces, the grasp spring, the fronts' joint integration and the
-//! robot's motors. The order of the phases (and of every sum within them) is the model's.
+//! near its arm and near the rest of its body, the contact forces, the grasp spring, the fronts'
+//! joint integration and the robot's motors. The order of the phases (and of every sum within them) is the model's.
 
 use nalgebra::{Isometry3, Point3, Vector3};
 
 use ajar_core::Shape;
-use ajar_robot::Configuration;
+use ajar_robot::{CollisionSphere, Configuration};
 
 use super::bodies::{Collision, JointLoads, Physics, Touched, EFFORT_FULL_SCALE_A};
 
-/// A shape near the arm: pose, bounding centre and radius, owning front (`None` for fixed
-/// geometry), whether it is a handle.
-type Candidate = (Shape, Isometry3<f64>, Point3<f64>, f64, Option<usize>, bool);
+/// A shape near a group of robot spheres, with its bounding box in the room.
+struct Candidate {
+    shape: Shape,
+    pose: Isometry3<f64>,
+    /// Centre and half extents of its axis-aligned bounding box.
+    centre: Point3<f64>,
+    half: Vector3<f64>,
+    /// The front it moves with (`None` for fixed geometry).
+    owner: Option<usize>,
+    /// Whether it is a front's handle.
+    handle: bool,
+}
+
+impl Candidate {
+    /// Whether a sphere at `p` of `radius` may touch it (their boxes overlap).
+    fn near(&self, p: &Point3<f64>, radius: f64) -> bool {
+        ((p - self.centre).abs() - self.half).max() <= radius
+    }
+}
+
+/// A penalty contact between a robot sphere and a candidate: force (N), the shape's outward
+/// normal, the surface point.
+struct Contact {
+    force_n: f64,
+    normal: Vector3<f64>,
+    surface: Point3<f64>,
+}
 
 /// Penetration of a sphere into a shape: (depth, outward normal, surface point), if touching.
 fn sphere_contact(
@@ -31,8 +55,10 @@ struct BodyAtStep {
     lift_axis: Vector3<f64>,
     /// Direction an arm motion moves the grasp centre.
     arm_axis: Vector3<f64>,
-    /// Every collision sphere's centre.
+    /// Every arm collision sphere's centre.
     spheres: Vec<Point3<f64>>,
+    /// Every body collision sphere's centre (base, mast, lift carriage, head).
+    body_spheres: Vec<Point3<f64>>,
     /// A point on the wrist-yaw axis and its direction.
     wrist_point: Point3<f64>,
     wrist_axis: Vector3<f64>,
@@ -53,7 +79,7 @@ struct StepForces {
     finger_force: f64,
     /// Largest single contact force.
     max_contact: f64,
-    /// Contacts past [`COLLISION_N`] that are collisions: (sphere, force, what it touched).
+    /// Contacts past [`COLLISION_N`] that are collisions: (link, force, what it touched).
     collisions: Vec<(usize, f64, Touched)>,
 }
 
@@ -73,11 +99,15 @@ impl Physics {
         let front_poses: Vec<Isometry3<f64>> = (0..self.fronts.len())
             .map(|i| self.room_from_panel_at(i, self.state[i].q))
             .collect();
-        let candidates = self.geometry_near_arm(&body.spheres, &front_poses);
+        let candidates = self.geometry_near(&body.spheres, &self.spheres, &front_poses, true);
         let mut forces = self.contact_forces(&body, &candidates);
+        let near_body =
+            self.geometry_near(&body.body_spheres, &self.body_spheres, &front_poses, false);
+        self.body_contact_forces(&body, &near_body, &mut forces);
         self.record_collisions(&forces.collisions);
         self.pull_grasp_spring(&body, &front_poses, &mut forces);
         self.previous_sphere_world = std::mem::take(&mut body.spheres);
+        self.previous_body_world = std::mem::take(&mut body.body_spheres);
         self.integrate_fronts(&forces.generalised);
         self.drive_robot(joint_velocity, base_velocity, &body, &forces)
     }
@@ -87,8 +117,7 @@ impl Physics {
     fn record_collisions(&mut self, now: &[(usize, f64, Touched)]) {
         let links = self.model.tree().links();
         let mut pressing: Vec<(usize, Touched)> = Vec::new();
-        for &(s, force_n, touched) in now {
-            let link = self.spheres[s].link;
+        for &(link, force_n, touched) in now {
             if pressing.contains(&(link, touched)) {
                 continue;
             }
@@ -111,7 +140,8 @@ impl Physics {
         let lift_axis = Vector3::new(jacobian[(0, 2)], jacobian[(1, 2)], jacobian[(2, 2)]);
         let arm_axis = Vector3::new(jacobian[(0, 3)], jacobian[(1, 3)], jacobian[(2, 3)]);
         let poses = self.link_poses();
-        let spheres = self.sphere_world(&poses);
+        let spheres = self.place(&self.spheres, &poses);
+        let body_spheres = self.place(&self.body_spheres, &poses);
         let (wrist_point, wrist_axis) = self.wrist_yaw_axis(&poses);
         let room_from_grasp = self.room_from_grasp();
         let across = room_from_grasp.rotation * Vector3::y();
@@ -119,6 +149,7 @@ impl Physics {
             lift_axis,
             arm_axis,
             spheres,
+            body_spheres,
             wrist_point,
             wrist_axis,
             room_from_grasp,
@@ -126,13 +157,21 @@ impl Physics {
         }
     }
 
-    /// Phase 2: only geometry near the arm can touch it; gather it once per step, with poses.
-    fn geometry_near_arm(
+    /// Phase 2: only geometry near a group of spheres (the arm's, the body's) can touch it;
+    /// gather it once per step, with poses. The floor only with `with_floor` (the body stands
+    /// on it).
+    fn geometry_near(
         &self,
         spheres: &[Point3<f64>],
+        model_spheres: &[CollisionSphere],
         front_poses: &[Isometry3<f64>],
+        with_floor: bool,
     ) -> Vec<Candidate> {
-        let max_radius = self.spheres.iter().map(|s| s.radius).fold(0.0, f64::max);
+        let mut candidates: Vec<Candidate> = Vec::new();
+        if spheres.is_empty() {
+            return candidates;
+        }
+        let max_radius = model_spheres.iter().map(|s| s.radius).fold(0.0, f64::max);
         let (lo, hi) = spheres.iter().fold(
             (
                 Vector3::repeat(f64::INFINITY),
@@ -140,35 +179,71 @@ impl Physics {
             ),
             |(lo, hi), p| (lo.inf(&p.coords), hi.sup(&p.coords)),
         );
-        let (lo, hi) = (lo.add_scalar(-max_radius), hi.add_scalar(max_radius));
-        let near_box = |centre: &Point3<f64>, radius: f64| {
-            let closest = centre.coords.sup(&lo).inf(&hi);
-            (closest - centre.coords).norm_squared() <= radius * radius
+        // The group's box, and a shape's: near when they overlap.
+        let (group_centre, group_half) = ((lo + hi) / 2.0, (hi - lo) / 2.0);
+        let near = |centre: &Point3<f64>, half: &Vector3<f64>| {
+            ((centre.coords - group_centre).abs() - half - group_half).max() <= max_radius
         };
-        let mut candidates: Vec<Candidate> = Vec::new();
-        for (shape, pose, centre, radius) in &self.statics {
-            if near_box(centre, *radius) {
-                candidates.push((*shape, *pose, *centre, *radius, None, false));
+        for solid in &self.statics {
+            if (with_floor || !solid.floor) && near(&solid.centre, &solid.half) {
+                candidates.push(Candidate {
+                    shape: solid.shape,
+                    pose: solid.pose,
+                    centre: solid.centre,
+                    half: solid.half,
+                    owner: None,
+                    handle: false,
+                });
             }
         }
         for (i, body) in self.fronts.iter().enumerate() {
             for (shape, panel_from_shape, handle) in &body.parts {
                 let pose = front_poses[i] * panel_from_shape;
                 let centre = Point3::from(pose.translation.vector);
-                let radius = shape.bounding_radius();
-                if near_box(&centre, radius) {
-                    candidates.push((*shape, pose, centre, radius, Some(i), *handle));
+                let half = shape.aabb_half_extents(&pose.rotation);
+                if near(&centre, &half) {
+                    candidates.push(Candidate {
+                        shape: *shape,
+                        pose,
+                        centre,
+                        half,
+                        owner: Some(i),
+                        handle: *handle,
+                    });
                 }
             }
         }
         candidates
     }
 
-    /// Phase 3: penalty contacts between the robot's spheres and the geometry near them.
+    /// The penalty contact of a robot sphere at `p` moving at `v_sphere` with a candidate, if
+    /// they touch.
+    fn contact(
+        &self,
+        candidate: &Candidate,
+        p: &Point3<f64>,
+        v_sphere: &Vector3<f64>,
+        radius: f64,
+    ) -> Option<Contact> {
+        let (depth, normal, surface) =
+            sphere_contact(&candidate.shape, &candidate.pose, p, radius)?;
+        let v_rel = match candidate.owner {
+            Some(i) => v_sphere - self.point_velocity(i, &surface),
+            None => *v_sphere,
+        };
+        let force_n = (self.params.contact_stiffness * depth
+            - self.params.contact_damping * v_rel.dot(&normal))
+        .max(0.0);
+        Some(Contact {
+            force_n,
+            normal,
+            surface,
+        })
+    }
+
+    /// Phase 3: penalty contacts between the arm's spheres and the geometry near them.
     fn contact_forces(&self, body: &BodyAtStep, candidates: &[Candidate]) -> StepForces {
         let dt = self.params.dt;
-        let k = self.params.contact_stiffness;
-        let c = self.params.contact_damping;
         let mut forces = StepForces {
             generalised: vec![0.0; self.fronts.len()],
             robot_force: Vector3::zeros(),
@@ -179,28 +254,25 @@ impl Physics {
         };
         for (s, (sphere, p)) in self.spheres.iter().zip(&body.spheres).enumerate() {
             let v_sphere = (p - self.previous_sphere_world.get(s).copied().unwrap_or(*p)) / dt;
-            for (shape, pose, centre, radius, owner, handle) in candidates {
-                let reach = radius + sphere.radius;
-                if (centre - p).norm_squared() > reach * reach {
+            for candidate in candidates {
+                if !candidate.near(p, sphere.radius) {
                     continue;
                 }
+                let (owner, handle) = (candidate.owner, candidate.handle);
                 // The fingers' hold on a grasped handle is the grasp spring's (friction-capped)
                 // alone; their spheres do not also hook the bar.
-                if *handle
-                    && self.on_finger[s]
-                    && self.grasp.is_some_and(|g| Some(g.front) == *owner)
+                if handle && self.on_finger[s] && self.grasp.is_some_and(|g| Some(g.front) == owner)
                 {
                     continue;
                 }
-                let Some((depth, normal, surface)) = sphere_contact(shape, pose, p, sphere.radius)
+                let Some(Contact {
+                    force_n: f,
+                    normal,
+                    surface,
+                }) = self.contact(candidate, p, &v_sphere, sphere.radius)
                 else {
                     continue;
                 };
-                let v_rel = match owner {
-                    Some(i) => v_sphere - self.point_velocity(*i, &surface),
-                    None => v_sphere,
-                };
-                let f = (k * depth - c * v_rel.dot(&normal)).max(0.0);
                 forces.robot_force += normal * f;
                 if self.on_finger[s] && !handle {
                     // Only the part of the force against the finger's closing motion (toward
@@ -222,14 +294,58 @@ impl Physics {
                 // it presses, and anything any other link presses, is a collision.
                 if f >= COLLISION_N && !(self.on_gripper[s] && owner.is_some()) {
                     let touched = owner.map_or(Touched::Fixed, Touched::Front);
-                    forces.collisions.push((s, f, touched));
+                    forces.collisions.push((sphere.link, f, touched));
                 }
                 if let Some(i) = owner {
-                    forces.generalised[*i] -= self.generalised(*i, &surface, &(normal * f));
+                    forces.generalised[i] -= self.generalised(i, &surface, &(normal * f));
                 }
             }
         }
         forces
+    }
+
+    /// Phase 3b: the rest of the body. A front pressed by the base, the mast or the head is
+    /// pushed back (a door swung into the robot stops there); the base is too heavy for it to
+    /// move, and of the body's motors only the lift's feels a push, on its carriage, along the
+    /// lift. Every press past [`COLLISION_N`] is a collision.
+    fn body_contact_forces(
+        &self,
+        body: &BodyAtStep,
+        candidates: &[Candidate],
+        forces: &mut StepForces,
+    ) {
+        if candidates.is_empty() {
+            return;
+        }
+        let dt = self.params.dt;
+        for (s, (sphere, p)) in self.body_spheres.iter().zip(&body.body_spheres).enumerate() {
+            let v_sphere = (p - self.previous_body_world.get(s).copied().unwrap_or(*p)) / dt;
+            for candidate in candidates {
+                if !candidate.near(p, sphere.radius) {
+                    continue;
+                }
+                let owner = candidate.owner;
+                let Some(Contact {
+                    force_n: f,
+                    normal,
+                    surface,
+                }) = self.contact(candidate, p, &v_sphere, sphere.radius)
+                else {
+                    continue;
+                };
+                if self.body_on_lift[s] {
+                    forces.robot_force += body.lift_axis * (normal * f).dot(&body.lift_axis);
+                }
+                forces.max_contact = forces.max_contact.max(f);
+                if f >= COLLISION_N {
+                    let touched = owner.map_or(Touched::Fixed, Touched::Front);
+                    forces.collisions.push((sphere.link, f, touched));
+                }
+                if let Some(i) = owner {
+                    forces.generalised[i] -= self.generalised(i, &surface, &(normal * f));
+                }
+            }
+        }
     }
 
     /// Phase 4: the grasp spring. Across the fingers (grasp y, the closing direction) the squeeze
