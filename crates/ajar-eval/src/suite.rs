@@ -341,8 +341,12 @@ pub(crate) fn paper31() -> Result<Vec<EpisodeSpec>> {
     Ok(specs)
 }
 
+/// The random stream of imported fronts' recoil springs, apart from the room's own draws.
+const IMPORTED_RECOIL_STREAM: u64 = 0x7265_636f_696c;
+
 /// A URDF object against the wall y = 0 of the room generated from `seed` (its furniture and
-/// clutter removed; its size, floor, walls and lights kept).
+/// clutter removed; its size, floor, walls and lights kept), its fronts sprung as the
+/// generator's are (URDF gives no spring).
 pub(crate) fn urdf_in_generated_room(path: &Path, seed: u64) -> Result<Scene> {
     let id = path
         .file_stem()
@@ -361,6 +365,18 @@ pub(crate) fn urdf_in_generated_room(path: &Path, seed: u64) -> Result<Scene> {
     )
     .with_context(|| format!("importing {}", path.display()))?;
     unit.pose.y = unit.depth;
+    // URDF's <dynamics> has damping and friction but no spring: the room's seed draws each
+    // front's recoil as the generator does for its own fronts (`--no-recoil` removes it later).
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed ^ IMPORTED_RECOIL_STREAM);
+    for front in &mut unit.fronts {
+        if front.joint.recoil.is_none() {
+            front.joint.recoil = ajar_sim::random_recoil(
+                &mut rng,
+                front.kind == ajar_sim::FrontKind::Drawer,
+                ajar_sim::RECOIL_PROBABILITY,
+            );
+        }
+    }
     if unit.width > scene.room.size[0] - 0.2 {
         bail!(
             "{}: the object is {:.2} m wide, wider than the generated room ({:.2} m)",
@@ -489,6 +505,35 @@ fn dir_spec(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn imported_fronts_spring_shut_as_generated_ones_do_drawn_from_the_room_seed() {
+        let cabinet = Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../ajar-sim/tests/data/cabinet/cabinet.urdf");
+        let springs = |seed: u64| -> Vec<Option<f64>> {
+            let scene = urdf_in_generated_room(&cabinet, seed).unwrap();
+            scene.units[0]
+                .fronts
+                .iter()
+                .map(|f| f.joint.recoil.as_ref().map(|r| r.stiffness))
+                .collect()
+        };
+        let rooms: Vec<Vec<Option<f64>>> = (0..12).map(springs).collect();
+        // The same room, the same springs; over rooms, most fronts sprung, some not.
+        assert_eq!(rooms[3], springs(3));
+        let fronts: Vec<Option<f64>> = rooms.concat();
+        let sprung = fronts.iter().filter(|s| s.is_some()).count();
+        assert!(
+            (12..fronts.len()).contains(&sprung),
+            "{sprung} of {} sprung",
+            fronts.len()
+        );
+        // The generator's ranges: the door (first) 0.5-2.5 N m/rad, the drawer 5-20 N/m.
+        for room in &rooms {
+            assert!(room[0].is_none_or(|k| (0.5..2.5).contains(&k)), "{room:?}");
+            assert!(room[1].is_none_or(|k| (5.0..20.0).contains(&k)), "{room:?}");
+        }
+    }
 
     #[test]
     fn paper31_has_the_papers_shape() {

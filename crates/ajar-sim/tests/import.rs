@@ -141,6 +141,31 @@ fn broken_urdf_objects_name_the_problem() {
 }
 
 #[test]
+fn a_slide_along_the_face_is_refused_as_a_sliding_door_not_imported_as_a_drawer() {
+    // The drawer's slide turned to run along the face (the cabinet faces -x): a sliding door.
+    let (path, dir) = cabinet_variant("sliding", |text| {
+        text.replace(r#"<axis xyz="-1 0 0"/>"#, r#"<axis xyz="0 -1 0"/>"#)
+    });
+    let err = Scene::load(&path).unwrap_err().to_string();
+    assert!(
+        err.contains("sliding.urdf")
+            && err.contains("drawer_slide")
+            && err.contains("sliding door")
+            && err.contains("90 degrees"),
+        "{err}"
+    );
+    // A slide 20 degrees off the normal is still a drawer.
+    let (path, dir_2) = cabinet_variant("leaning", |text| {
+        text.replace(r#"<axis xyz="-1 0 0"/>"#, r#"<axis xyz="-0.94 -0.342 0"/>"#)
+    });
+    let scene = Scene::load(&path).unwrap();
+    let kinds: Vec<FrontKind> = scene.units[0].fronts.iter().map(|f| f.kind).collect();
+    assert!(kinds.contains(&FrontKind::Drawer), "{kinds:?}");
+    let _ = std::fs::remove_dir_all(dir);
+    let _ = std::fs::remove_dir_all(dir_2);
+}
+
+#[test]
 fn a_ros_package_layout_with_package_uris_and_limits_without_velocity_imports_as_the_plain_file() {
     // urdf/ beside meshes/ under a folder whose package.xml names the package; the drawer's
     // <limit> has no velocity (as in PartNet-Mobility). Fault 1 and fault 2 of issue 19.

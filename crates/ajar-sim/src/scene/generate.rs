@@ -236,14 +236,7 @@ fn fronts_from_rows(rng: &mut ChaCha8Rng, face: &FrontRows<'_>) -> Vec<Front> {
             };
             let u = u.clamp(margin_u.min(0.5), (1.0 - margin_u).max(0.5));
             let v = v.clamp(margin_v.min(0.5), (1.0 - margin_v).max(0.5));
-            let recoil = rng.random_bool(recoil_p).then(|| Recoil {
-                stiffness: if is_drawer {
-                    rng.random_range(5.0..20.0)
-                } else {
-                    rng.random_range(0.5..2.5)
-                },
-                rest: 0.0,
-            });
+            let recoil = random_recoil(rng, is_drawer, recoil_p);
             let drawer_depth = is_drawer.then(|| (depth - 0.05).clamp(0.2, 0.55));
             fronts.push(Front {
                 id: format!(
@@ -603,7 +596,10 @@ pub fn generate(seed: u64, params: &GenerateParams) -> Scene {
             &[FloorType::Tile, FloorType::Carpet, FloorType::Wood],
         )
     });
-    let recoil_p = params.recoil_probability.unwrap_or(0.75).clamp(0.0, 1.0);
+    let recoil_p = params
+        .recoil_probability
+        .unwrap_or(RECOIL_PROBABILITY)
+        .clamp(0.0, 1.0);
     let size = [
         rng.random_range(3.8..6.0),
         rng.random_range(3.4..5.0),
@@ -721,6 +717,24 @@ pub fn generate(seed: u64, params: &GenerateParams) -> Scene {
         clutter,
     }
 }
+
+/// A front's recoil spring as the generator draws it: with probability `probability`, a spring
+/// pulling it shut (drawers 5-20 N/m, doors 0.5-2.5 N m/rad), else none. Imported objects whose
+/// file gives no spring (URDF's `<dynamics>` has none) get theirs from here too.
+pub fn random_recoil(rng: &mut impl Rng, is_drawer: bool, probability: f64) -> Option<Recoil> {
+    rng.random_bool(probability.clamp(0.0, 1.0))
+        .then(|| Recoil {
+            stiffness: if is_drawer {
+                rng.random_range(5.0..20.0)
+            } else {
+                rng.random_range(0.5..2.5)
+            },
+            rest: 0.0,
+        })
+}
+
+/// How often the generator gives a front a recoil spring: most real cabinets swing shut.
+pub const RECOIL_PROBABILITY: f64 = 0.75;
 
 fn build_unit(
     rng: &mut ChaCha8Rng,

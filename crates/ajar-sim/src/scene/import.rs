@@ -6,9 +6,12 @@
 //!   box (at q = 0, in the object's root frame) becomes the unit's box;
 //! * every link moved by a revolute or prismatic joint (with the links fixed to it) is a front:
 //!   its largest shape is the panel, shapes standing proud of the panel are the handle;
-//! * the face the fronts sit on gives the unit's outward normal; a prismatic front is a drawer, a
-//!   revolute one a door hinged left, right, top or bottom depending on where its axis lies, and
-//!   joint limits are flipped where the file opens toward negative values.
+//! * the face the fronts sit on gives the unit's outward normal; a prismatic front sliding along
+//!   it is a drawer (one sliding along the face, a sliding door, is refused by name), a revolute
+//!   one a door hinged left, right, top or bottom depending on where its axis lies, and joint
+//!   limits are flipped where the file opens toward negative values;
+//! * `<dynamics>` gives each front's damping and friction; URDF has no spring, so an imported
+//!   front has none (the `dir:` suite draws the generator's recoil for it, per room).
 //!
 //! Geometry: boxes, cylinders and spheres are used as they are; meshes (OBJ or STL, relative to
 //! the URDF's folder, or `package://` through the ROS package's `package.xml`: see
@@ -368,6 +371,10 @@ fn proud_handle(frame: &UnitFrame, slot: &PanelSlot, boxes: &[Aabb]) -> Option<H
     })
 }
 
+/// The most a drawer's slide may lean from the face's outward normal (its cosine): a prismatic
+/// joint farther off runs along the face, a sliding door, which the skill cannot open.
+const MIN_DRAWER_AXIS_COS: f64 = 0.8;
+
 /// How a front opens, read from its joint.
 struct Opening {
     kind: FrontKind,
@@ -377,18 +384,40 @@ struct Opening {
     upper: f64,
 }
 
-/// A prismatic joint is a drawer, any other a door hinged by where its axis lies; the limits are
-/// flipped where a small positive motion would carry the panel inward.
+/// A prismatic joint along the outward normal is a drawer (one along the face, a sliding door, is
+/// refused), any other a door hinged by where its axis lies; the limits are flipped where a
+/// small positive motion would carry the panel inward.
 fn opening(
     object: &UrdfObject,
     frame: &UnitFrame,
     joint: &ajar_robot::Joint,
     panel: &Aabb,
-) -> Opening {
+) -> Result<Opening> {
     let (outward, right) = (&frame.outward, &frame.right);
     // Which way opens: a small positive motion must carry the panel outward.
     let root_from_parent = object.poses[joint.parent];
     let axis_root = (root_from_parent * joint.origin).rotation * joint.axis.into_inner();
+    if joint.kind == ajar_robot::JointKind::Prismatic
+        && axis_root.normalize().dot(outward).abs() < MIN_DRAWER_AXIS_COS
+    {
+        let degrees = axis_root
+            .normalize()
+            .dot(outward)
+            .abs()
+            .clamp(-1.0, 1.0)
+            .acos()
+            .to_degrees();
+        return Err(Error::invalid(
+            &object.source,
+            format!(
+                "joint {:?} slides {degrees:.0} degrees off the front's outward normal: a sliding \
+                 door (or a slide along the face), which ajar does not open; it is not imported \
+                 as a drawer (a drawer's slide is within {:.0} degrees of the normal)",
+                joint.name,
+                MIN_DRAWER_AXIS_COS.acos().to_degrees()
+            ),
+        ));
+    }
     let axis_point = (root_from_parent * joint.origin).translation.vector * object.scale;
     let panel_centre = panel.centre();
     let outward_motion = match joint.kind {
@@ -435,12 +464,12 @@ fn opening(
             )
         }
     };
-    Opening {
+    Ok(Opening {
         kind,
         hinge,
         drawer_depth,
         upper,
-    }
+    })
 }
 
 /// How far a door on a `continuous` joint (no limits) is taken to open: a quarter turn.
@@ -465,7 +494,7 @@ fn import_front(
     let urdf_joint = robot.joints.iter().find(|u| u.name == joint.name);
     let slot = panel_slot(frame, boxes);
     let handle = proud_handle(frame, &slot, boxes);
-    let opens = opening(object, frame, joint, &slot.panel);
+    let opens = opening(object, frame, joint, &slot.panel)?;
     // A front that cannot open is a broken file, not a front: urdf-rs reads a revolute or
     // prismatic joint without <limit> as [0, 0], which would import as a door that opens 0 rad.
     let (least, unit) = match opens.kind {

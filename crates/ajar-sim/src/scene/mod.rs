@@ -33,7 +33,9 @@ pub use self::format::{
     FrontKind, Handle, HandleKind, Hinge, Light, Material, MaterialKind, Recoil, Room, Scene, Unit,
     UnitPose, SCHEMA_VERSION,
 };
-pub use self::generate::{generate, generated_environment, GenerateParams};
+pub use self::generate::{
+    generate, generated_environment, random_recoil, GenerateParams, RECOIL_PROBABILITY,
+};
 pub use self::geometry::{
     articulation_kind, front_truths, initial_joints, planning_scene, room_from_panel,
     room_from_unit, solids, FrontTruth, Part, Solid,
