@@ -166,6 +166,63 @@ fn a_slide_along_the_face_is_refused_as_a_sliding_door_not_imported_as_a_drawer(
 }
 
 #[test]
+fn a_drawers_front_and_handle_come_from_part_names_and_its_back_is_not_taken_for_its_front() {
+    // PartNet-Mobility style: the drawer's parts named, its body and its back (as large as its
+    // front) listed after the front and the handle.
+    let parts = |named: bool| {
+        move |text: &str| {
+            let name = |n: &str| {
+                if named {
+                    format!(r#" name="{n}""#)
+                } else {
+                    String::new()
+                }
+            };
+            text.replace(
+                r#"<visual><origin xyz="-0.01 0 0"/><geometry><box size="0.02 0.56 0.18"/></geometry></visual>
+    <visual><origin xyz="0 0 0"/><geometry><mesh filename="handle.obj"/></geometry></visual>"#,
+                &format!(
+                    r#"<visual{}><origin xyz="-0.01 0 0"/><geometry><box size="0.02 0.56 0.18"/></geometry></visual>
+    <visual{}><origin xyz="0 0 0"/><geometry><mesh filename="handle.obj"/></geometry></visual>
+    <visual{}><origin xyz="0.21 0 -0.02"/><geometry><box size="0.4 0.54 0.14"/></geometry></visual>
+    <visual{}><origin xyz="0.42 0 0"/><geometry><box size="0.02 0.56 0.18"/></geometry></visual>"#,
+                    name("drawer_front-2"),
+                    name("handle-3"),
+                    name("drawer_box-1"),
+                    name("drawer_back-4")
+                ),
+            )
+        }
+    };
+    for named in [true, false] {
+        let (path, dir) = cabinet_variant(if named { "named" } else { "unnamed" }, parts(named));
+        let scene = Scene::load(&path).unwrap();
+        let drawer = scene.units[0]
+            .fronts
+            .iter()
+            .find(|f| f.kind == FrontKind::Drawer)
+            .unwrap();
+        // The front's 2 cm panel, and the 20 cm bar of 1.2 cm, 0.5-1.7 cm out from its face.
+        assert!(
+            (drawer.thickness - 0.02).abs() < 1e-6,
+            "named {named}: {drawer:?}"
+        );
+        let handle = drawer.handle.as_ref().expect("a handle");
+        assert_eq!(handle.orientation, BarOrientation::Horizontal, "{handle:?}");
+        assert!(
+            (handle.length - 0.2).abs() < 0.01,
+            "named {named}: {handle:?}"
+        );
+        assert!(handle.diameter < 0.015, "named {named}: {handle:?}");
+        assert!(
+            (0.008..0.014).contains(&handle.standoff),
+            "named {named}: {handle:?}"
+        );
+        let _ = std::fs::remove_dir_all(dir);
+    }
+}
+
+#[test]
 fn a_ros_package_layout_with_package_uris_and_limits_without_velocity_imports_as_the_plain_file() {
     // urdf/ beside meshes/ under a folder whose package.xml names the package; the drawer's
     // <limit> has no velocity (as in PartNet-Mobility). Fault 1 and fault 2 of issue 19.

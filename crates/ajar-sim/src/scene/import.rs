@@ -5,7 +5,10 @@
 //! * every link that no revolute or prismatic joint moves is part of the carcass, whose bounding
 //!   box (at q = 0, in the object's root frame) becomes the unit's box;
 //! * every link moved by a revolute or prismatic joint (with the links fixed to it) is a front:
-//!   its largest shape is the panel, shapes standing proud of the panel are the handle;
+//!   its panel and handle are the parts named so where the file names them (PartNet-Mobility's
+//!   `drawer_front-5` and `handle-3` visuals, a `door_handle` link), else its largest shape
+//!   (the outermost of near-equals: a drawer's back is as large as its front) and the shapes
+//!   standing proud of it;
 //! * the face the fronts sit on gives the unit's outward normal; a prismatic front sliding along
 //!   it is a drawer (one sliding along the face, a sliding door, is refused by name), a revolute
 //!   one a door hinged left, right, top or bottom depending on where its axis lies, and joint
@@ -28,7 +31,7 @@ use super::format::{
     BarOrientation, Environment, FloorType, Front, FrontJoint, FrontKind, Handle, HandleKind,
     Hinge, Light, Material, MaterialKind, Room, Scene, Unit, UnitPose, SCHEMA_VERSION,
 };
-use super::urdf_boxes::{link_boxes, outer, Aabb};
+use super::urdf_boxes::{link_boxes, outer, Aabb, PartName};
 use super::urdf_files::fill_missing_limit_velocity;
 
 /// Which axis of a URDF file points up.
@@ -150,8 +153,9 @@ impl UrdfObject {
     }
 }
 
-/// Per moving joint (its index in the tree), the boxes of the links it moves.
-type MovingParts = Vec<(usize, Vec<Aabb>)>;
+/// Per moving joint (its index in the tree), the boxes of the links it moves, with what their
+/// names say.
+type MovingParts = Vec<(usize, Vec<(Aabb, PartName)>)>;
 
 /// The carcass's bounding box (every link no moving joint moves) and, per moving joint, the boxes
 /// of the links it moves (joints in the order their first link appears; none without geometry).
@@ -173,15 +177,18 @@ fn carcass_and_moving_parts(object: &UrdfObject, folder: &Path) -> Result<(Aabb,
             continue;
         };
         // Scaled about the root: a uniform scale of the root-frame boxes is exact.
-        let boxes: Vec<Aabb> = link_boxes(urdf_link, &object.poses[l], folder, source)?
+        let boxes: Vec<(Aabb, PartName)> = link_boxes(urdf_link, &object.poses[l], folder, source)?
             .into_iter()
-            .map(|b| Aabb {
-                lo: b.lo * object.scale,
-                hi: b.hi * object.scale,
+            .map(|(b, name)| {
+                let scaled = Aabb {
+                    lo: b.lo * object.scale,
+                    hi: b.hi * object.scale,
+                };
+                (scaled, name)
             })
             .collect();
         match mover[l] {
-            None => boxes.iter().for_each(|b| carcass.merge(b)),
+            None => boxes.iter().for_each(|(b, _)| carcass.merge(b)),
             Some(j) => match parts.iter_mut().find(|(joint, _)| *joint == j) {
                 Some((_, list)) => list.extend(boxes),
                 None => parts.push((j, boxes)),
@@ -205,7 +212,7 @@ fn carcass_and_moving_parts(object: &UrdfObject, folder: &Path) -> Result<(Aabb,
 }
 
 /// The face: the horizontal side of the carcass the moving parts stick out of most.
-fn outward_face(carcass: &Aabb, parts: &[(usize, Vec<Aabb>)]) -> Vector3<f64> {
+fn outward_face(carcass: &Aabb, parts: &MovingParts) -> Vector3<f64> {
     let faces = [Vector3::x(), -Vector3::x(), Vector3::y(), -Vector3::y()];
     faces
         .iter()
@@ -217,7 +224,7 @@ fn outward_face(carcass: &Aabb, parts: &[(usize, Vec<Aabb>)]) -> Vector3<f64> {
                     .map(|(_, boxes)| {
                         boxes
                             .iter()
-                            .map(|b| b.centre().dot(n))
+                            .map(|(b, _)| b.centre().dot(n))
                             .fold(f64::MIN, f64::max)
                     })
                     .sum::<f64>()
@@ -267,8 +274,10 @@ impl UnitFrame {
     }
 }
 
-/// A front's panel (the moving box with the largest face area seen from the front) and its slot
-/// on the unit's face.
+/// A front's panel and its slot on the unit's face. The panel is the box with the largest face
+/// seen from the front among those named as a panel (`drawer_front-5`), else among all that
+/// are not named a handle; of boxes within 80% of that area, the outermost (a drawer's back is
+/// as large as its front).
 struct PanelSlot {
     panel: Aabb,
     /// How far the panel's outer face reaches along the outward normal.
@@ -283,16 +292,38 @@ struct PanelSlot {
     height: f64,
 }
 
-fn panel_slot(frame: &UnitFrame, boxes: &[Aabb]) -> PanelSlot {
+fn panel_slot(frame: &UnitFrame, boxes: &[(Aabb, PartName)]) -> PanelSlot {
     let face_area = |b: &Aabb| {
         let s = b.size();
         (s.dot(&frame.right)).abs() * s.z
     };
-    let panel = boxes
+    let named: Vec<Aabb> = boxes
+        .iter()
+        .filter(|(_, n)| *n == PartName::Panel)
+        .map(|(b, _)| *b)
+        .collect();
+    let candidates: Vec<Aabb> = if named.is_empty() {
+        let unnamed: Vec<Aabb> = boxes
+            .iter()
+            .filter(|(_, n)| *n != PartName::Handle)
+            .map(|(b, _)| *b)
+            .collect();
+        // Every box named a handle: judge them all by geometry.
+        if unnamed.is_empty() {
+            boxes.iter().map(|(b, _)| *b).collect()
+        } else {
+            unnamed
+        }
+    } else {
+        named
+    };
+    let largest = candidates.iter().map(face_area).fold(0.0, f64::max);
+    let panel = candidates
         .iter()
         .copied()
-        .max_by(|a, b| face_area(a).total_cmp(&face_area(b)))
-        .unwrap_or(boxes[0]);
+        .filter(|b| face_area(b) >= 0.8 * largest)
+        .max_by(|a, b| outer(a, &frame.outward).total_cmp(&outer(b, &frame.outward)))
+        .unwrap_or(candidates[0]);
     let panel_outer = outer(&panel, &frame.outward);
     let thickness = (panel.size().dot(&frame.outward)).abs().max(0.005);
     let (p_left, p_right) = frame.width_extent(&panel);
@@ -313,16 +344,27 @@ fn panel_slot(frame: &UnitFrame, boxes: &[Aabb]) -> PanelSlot {
     }
 }
 
-/// The handle: the shapes standing proud of the panel's outer face, merged; a knob when about as
-/// tall as wide, else a bar along its longer side. `None` when nothing stands proud.
-fn proud_handle(frame: &UnitFrame, slot: &PanelSlot, boxes: &[Aabb]) -> Option<Handle> {
+/// The handle: the shapes named a handle, else those standing proud of the panel's outer face,
+/// merged; a knob when about as tall as wide, else a bar along its longer side. `None` when
+/// nothing is named or stands proud.
+fn front_handle(frame: &UnitFrame, slot: &PanelSlot, boxes: &[(Aabb, PartName)]) -> Option<Handle> {
     let (right, outward) = (&frame.right, &frame.outward);
     let (panel, panel_outer) = (&slot.panel, slot.panel_outer);
     let (p_left, p_right) = (slot.panel_left, slot.panel_right);
-    let proud: Vec<&Aabb> = boxes
+    let named: Vec<&Aabb> = boxes
         .iter()
-        .filter(|b| outer(b, outward) > panel_outer + 0.005 && **b != *panel)
+        .filter(|(b, n)| *n == PartName::Handle && *b != *panel)
+        .map(|(b, _)| b)
         .collect();
+    let proud: Vec<&Aabb> = if named.is_empty() {
+        boxes
+            .iter()
+            .map(|(b, _)| b)
+            .filter(|b| outer(b, outward) > panel_outer + 0.005 && **b != *panel)
+            .collect()
+    } else {
+        named
+    };
     let handle = proud.iter().fold(None::<Aabb>, |acc, b| {
         let mut merged = acc.unwrap_or_else(Aabb::empty);
         merged.merge(b);
@@ -331,7 +373,7 @@ fn proud_handle(frame: &UnitFrame, slot: &PanelSlot, boxes: &[Aabb]) -> Option<H
     handle.map(|h| {
         let across = (h.size().dot(right)).abs();
         let up = h.size().z;
-        let proud_by = outer(&h, outward) - panel_outer;
+        let proud_by = (outer(&h, outward) - panel_outer).max(0.005);
         let (kind, orientation, length, diameter) = if across.max(up) < 2.5 * across.min(up) {
             (
                 HandleKind::Knob,
@@ -487,13 +529,13 @@ fn import_front(
     id: &str,
     k: usize,
     j: usize,
-    boxes: &[Aabb],
+    boxes: &[(Aabb, PartName)],
 ) -> Result<Front> {
     let (tree, robot) = (&object.tree, &object.robot);
     let joint = &tree.joints()[j];
     let urdf_joint = robot.joints.iter().find(|u| u.name == joint.name);
     let slot = panel_slot(frame, boxes);
-    let handle = proud_handle(frame, &slot, boxes);
+    let handle = front_handle(frame, &slot, boxes);
     let opens = opening(object, frame, joint, &slot.panel)?;
     // A front that cannot open is a broken file, not a front: urdf-rs reads a revolute or
     // prismatic joint without <limit> as [0, 0], which would import as a door that opens 0 rad.

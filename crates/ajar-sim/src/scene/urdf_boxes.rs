@@ -44,6 +44,34 @@ impl Aabb {
     }
 }
 
+/// What a part's name says it is. PartNet-Mobility names each visual by its part (`handle-3`,
+/// `drawer_front-5`, `drawer_box-4`); ROS files name links (`door_handle`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum PartName {
+    /// A handle or knob (by the element's name or its link's).
+    Handle,
+    /// A front's panel (by the element's own name: a link named `door` holds its handle too).
+    Panel,
+    /// Nothing said: the importer judges by geometry.
+    Unnamed,
+}
+
+impl PartName {
+    fn of(element: Option<&str>, link: &str) -> PartName {
+        let says = |name: &str, words: &[&str]| {
+            let name = name.to_ascii_lowercase();
+            words.iter().any(|w| name.contains(w))
+        };
+        const HANDLE: [&str; 3] = ["handle", "knob", "pull"];
+        match element {
+            Some(e) if says(e, &HANDLE) => PartName::Handle,
+            Some(e) if says(e, &["front", "door", "panel", "lid"]) => PartName::Panel,
+            _ if says(link, &HANDLE) => PartName::Handle,
+            _ => PartName::Unnamed,
+        }
+    }
+}
+
 /// How far a box reaches along the axis direction `n`.
 pub(super) fn outer(b: &Aabb, n: &Vector3<f64>) -> f64 {
     b.lo.dot(n).max(b.hi.dot(n))
@@ -131,27 +159,36 @@ fn mesh_bounds(path: &Path, scale: Vector3<f64>) -> Result<Aabb> {
     Ok(bounds)
 }
 
-/// Bounding boxes (object root frame) of one link's geometry, one per element.
+/// Bounding boxes (object root frame) of one link's geometry, one per element, each with what
+/// its name says it is.
 pub(super) fn link_boxes(
     link: &urdf_rs::Link,
     root_from_link: &Isometry3<f64>,
     folder: &Path,
     source: &str,
-) -> Result<Vec<Aabb>> {
+) -> Result<Vec<(Aabb, PartName)>> {
     let mut out = Vec::new();
-    // Collision geometry when present (what a robot touches), else the visuals.
-    let elements: Vec<(&urdf_rs::Pose, &urdf_rs::Geometry)> = if !link.collision.is_empty() {
-        link.collision
-            .iter()
-            .map(|c| (&c.origin, &c.geometry))
-            .collect()
-    } else {
-        link.visual
-            .iter()
-            .map(|v| (&v.origin, &v.geometry))
-            .collect()
-    };
-    for (origin, geometry) in elements {
+    // Collision geometry when present (what a robot touches), else the visuals. Unnamed
+    // collisions take the names of the visuals they pair with (PartNet-Mobility writes one of
+    // each per part, in the same order).
+    let paired = link.collision.len() == link.visual.len();
+    let elements: Vec<(&urdf_rs::Pose, &urdf_rs::Geometry, Option<&str>)> =
+        if !link.collision.is_empty() {
+            link.collision
+                .iter()
+                .enumerate()
+                .map(|(k, c)| {
+                    let visual = paired.then(|| link.visual[k].name.as_deref()).flatten();
+                    (&c.origin, &c.geometry, c.name.as_deref().or(visual))
+                })
+                .collect()
+        } else {
+            link.visual
+                .iter()
+                .map(|v| (&v.origin, &v.geometry, v.name.as_deref()))
+                .collect()
+        };
+    for (origin, geometry, name) in elements {
         let local = match geometry {
             urdf_rs::Geometry::Box { size } => {
                 let h = Vector3::from(size.0) / 2.0;
@@ -189,7 +226,7 @@ pub(super) fn link_boxes(
             );
             world.add(&(frame * p).coords);
         }
-        out.push(world);
+        out.push((world, PartName::of(name, &link.name)));
     }
     Ok(out)
 }
@@ -197,6 +234,18 @@ pub(super) fn link_boxes(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn part_names_say_handle_or_panel_in_partnets_and_ros_conventions() {
+        let of = PartName::of;
+        assert_eq!(of(Some("handle-3"), "link_1"), PartName::Handle);
+        assert_eq!(of(Some("drawer_front-5"), "link_1"), PartName::Panel);
+        assert_eq!(of(Some("drawer_box-4"), "link_1"), PartName::Unnamed);
+        assert_eq!(of(None, "door_handle"), PartName::Handle);
+        assert_eq!(of(Some("Knob"), "door"), PartName::Handle);
+        // A link named `door` holds the handle too: only an element's name says panel.
+        assert_eq!(of(None, "door"), PartName::Unnamed);
+    }
 
     #[test]
     fn a_mesh_that_is_a_device_or_too_long_is_refused_before_reading() {
