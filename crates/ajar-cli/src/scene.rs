@@ -150,8 +150,8 @@ fn render(seed: u64, out: &Path) -> Result<String> {
 
 fn show(scene_path: &Path, how: &ajar_sim::UrdfImport, seed: u64, out: &Path) -> Result<String> {
     let urdf = scene_path.extension().and_then(|e| e.to_str()) == Some("urdf");
-    let scene = if urdf {
-        ajar_sim::scene_with_urdf_object_with(scene_path, how)?
+    let (scene, guessed) = if urdf {
+        ajar_sim::scene_with_urdf_object_noted(scene_path, how)?
     } else {
         if *how != ajar_sim::UrdfImport::default() {
             anyhow::bail!(
@@ -159,12 +159,16 @@ fn show(scene_path: &Path, how: &ajar_sim::UrdfImport, seed: u64, out: &Path) ->
                 scene_path.display()
             );
         }
-        Scene::load(scene_path)?
+        (Scene::load(scene_path)?, Vec::new())
     };
     let (view, calibration) = sample_view(&scene, seed)?;
     let written = write_view(&scene, &view, &calibration, seed, out)?;
     Ok(if urdf {
-        imported(&scene, how) + &written
+        let guesses: String = guessed
+            .iter()
+            .map(|g| format!("  guessed: {g}\n"))
+            .collect();
+        imported(&scene, how) + &guesses + &written
     } else {
         written
     })

@@ -267,6 +267,61 @@ fn a_continuous_door_opening_toward_negative_angles_opens_a_quarter_turn() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
+/// What importing `path` guessed.
+fn guesses(path: &std::path::Path) -> Vec<String> {
+    ajar_sim::scene_with_urdf_object_noted(path, &ajar_sim::UrdfImport::default())
+        .unwrap()
+        .1
+}
+
+#[test]
+fn what_the_file_left_to_a_default_or_gave_past_what_the_unit_holds_is_reported() {
+    // The test cabinet: the drawer's joint has no <dynamics>, the door's link no mass.
+    let plain = guesses(&cabinet());
+    assert_eq!(plain.len(), 2, "{plain:?}");
+    assert!(plain
+        .iter()
+        .any(|g| g.contains("drawer_slide") && g.contains("<dynamics>")));
+    assert!(plain
+        .iter()
+        .any(|g| g.contains("\"door\"") && g.contains("no mass")));
+    // A continuous door: its quarter turn is a default, and said so.
+    let (path, dir) = cabinet_variant("continuous_noted", |text| {
+        text.replace(
+            r#"<joint name="door_hinge" type="revolute">"#,
+            r#"<joint name="door_hinge" type="continuous">"#,
+        )
+        .replace(
+            r#"<limit lower="-1.8" upper="0" effort="10" velocity="1"/>"#,
+            "",
+        )
+    });
+    assert!(guesses(&path)
+        .iter()
+        .any(|g| g.contains("door_hinge") && g.contains("continuous")));
+    std::fs::remove_dir_all(&dir).ok();
+    // One-sided the other way: the door's range also turns 0.5 rad inward past closed, and the
+    // drawer's slides 0.8 m, more than the 0.5 m carcass holds.
+    let (path, dir) = cabinet_variant("past_closed", |text| {
+        text.replace(r#"lower="-1.8" upper="0""#, r#"lower="-1.8" upper="0.5""#)
+            .replace(r#"lower="0" upper="0.35""#, r#"lower="0" upper="0.8""#)
+    });
+    let noted = guesses(&path);
+    assert!(
+        noted
+            .iter()
+            .any(|g| g.contains("door_hinge") && g.contains("0.500 past closed")),
+        "{noted:?}"
+    );
+    assert!(
+        noted
+            .iter()
+            .any(|g| g.contains("drawer_slide") && g.contains("cut to its depth")),
+        "{noted:?}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
 #[test]
 fn a_y_up_file_read_as_y_up_and_a_scaled_read_give_the_objects_real_shape() {
     // Issue 19, fault 8. The test cabinet expressed with +y up (a root link turned -90 degrees

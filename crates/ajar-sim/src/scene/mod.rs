@@ -5,8 +5,8 @@
 //!   names the field of a wrong one.
 //! * `generate.rs` — procedural rooms from a seed (kitchens, offices, bedrooms, lounges,
 //!   classrooms), byte for byte the same for the same seed.
-//! * `import.rs` — a URDF articulated object (PartNet-Mobility style) read as a unit of the
-//!   format, from its links' bounding boxes (`urdf_boxes.rs`); `load.rs` reads a scene file of
+//! * `import/` — a URDF articulated object (PartNet-Mobility style) read as a unit of the
+//!   format, from its links' bounding boxes (`urdf_boxes.rs`) and its joints (`opening.rs`); `load.rs` reads a scene file of
 //!   any of these kinds.
 //! * `geometry.rs` — a scene at given front joint values as solids (boxes, cylinders, spheres in
 //!   the room frame) and the ground truth of every front: what the renderer draws, the physics
@@ -42,7 +42,7 @@ pub use self::geometry::{
 };
 pub(crate) use self::geometry::{front_parts, handle_grip};
 pub use self::import::{
-    import_urdf_unit, import_urdf_unit_with, scene_with_urdf_object, scene_with_urdf_object_with,
-    UpAxis, UrdfImport,
+    import_urdf_unit, import_urdf_unit_noted, import_urdf_unit_with, scene_with_urdf_object,
+    scene_with_urdf_object_noted, scene_with_urdf_object_with, UpAxis, UrdfImport,
 };
 pub use self::validate::{MAX_CLUTTER, MAX_FRONTS, MAX_LIGHTS, MAX_ROOM_SIDE_M, MAX_UNITS};

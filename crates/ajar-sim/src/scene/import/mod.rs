@@ -29,10 +29,13 @@ use ajar_core::{Error, Result};
 
 use super::format::{
     BarOrientation, Environment, FloorType, Front, FrontJoint, FrontKind, Handle, HandleKind,
-    Hinge, Light, Material, MaterialKind, Room, Scene, Unit, UnitPose, SCHEMA_VERSION,
+    Light, Material, MaterialKind, Room, Scene, Unit, UnitPose, SCHEMA_VERSION,
 };
 use super::urdf_boxes::{link_boxes, outer, Aabb, PartName};
 use super::urdf_files::fill_missing_limit_velocity;
+
+mod opening;
+use opening::{opening, MIN_DOOR_OPENING_RAD, MIN_DRAWER_TRAVEL_M};
 
 /// Which axis of a URDF file points up.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -77,6 +80,18 @@ pub fn import_urdf_unit_with(
     pose: UnitPose,
     how: &UrdfImport,
 ) -> Result<Unit> {
+    import_urdf_unit_noted(path, id, pose, how).map(|(unit, _)| unit)
+}
+
+/// [`import_urdf_unit_with`], and what was guessed: each thing the file left to a default (a
+/// `continuous` joint's range, a missing `<dynamics>` or mass) or gave beyond what the unit holds
+/// (motion past closed, a slide longer than the carcass), one line each.
+pub fn import_urdf_unit_noted(
+    path: &Path,
+    id: &str,
+    pose: UnitPose,
+    how: &UrdfImport,
+) -> Result<(Unit, Vec<String>)> {
     if !how.scale.is_finite() || !(0.01..=100.0).contains(&how.scale) {
         return Err(Error::invalid(
             "--scale",
@@ -87,11 +102,13 @@ pub fn import_urdf_unit_with(
     let folder = path.parent().unwrap_or(Path::new("."));
     let (carcass, parts) = carcass_and_moving_parts(&object, folder)?;
     let frame = UnitFrame::new(&carcass, outward_face(&carcass, &parts));
-    let fronts = parts
-        .iter()
-        .enumerate()
-        .map(|(k, (j, boxes))| import_front(&object, &frame, id, k, *j, boxes))
-        .collect::<Result<Vec<_>>>()?;
+    let mut guessed = Vec::new();
+    let mut fronts = Vec::new();
+    for (k, (j, boxes)) in parts.iter().enumerate() {
+        let (front, notes) = import_front(&object, &frame, id, k, *j, boxes)?;
+        fronts.push(front);
+        guessed.extend(notes);
+    }
     let unit = Unit {
         id: id.to_string(),
         pose,
@@ -107,7 +124,7 @@ pub fn import_urdf_unit_with(
         countertop: None,
         fronts,
     };
-    Ok(unit)
+    Ok((unit, guessed))
 }
 
 /// A URDF file read twice: as ajar's kinematic tree (link poses, which joints move) and as
@@ -413,115 +430,6 @@ fn front_handle(frame: &UnitFrame, slot: &PanelSlot, boxes: &[(Aabb, PartName)])
     })
 }
 
-/// The most a drawer's slide may lean from the face's outward normal (its cosine): a prismatic
-/// joint farther off runs along the face, a sliding door, which the skill cannot open.
-const MIN_DRAWER_AXIS_COS: f64 = 0.8;
-
-/// How a front opens, read from its joint.
-struct Opening {
-    kind: FrontKind,
-    hinge: Option<Hinge>,
-    drawer_depth: Option<f64>,
-    /// How far it opens on ajar's convention (positive opens outward, from the closed pose).
-    upper: f64,
-}
-
-/// A prismatic joint along the outward normal is a drawer (one along the face, a sliding door, is
-/// refused), any other a door hinged by where its axis lies; the limits are flipped where a
-/// small positive motion would carry the panel inward.
-fn opening(
-    object: &UrdfObject,
-    frame: &UnitFrame,
-    joint: &ajar_robot::Joint,
-    panel: &Aabb,
-) -> Result<Opening> {
-    let (outward, right) = (&frame.outward, &frame.right);
-    // Which way opens: a small positive motion must carry the panel outward.
-    let root_from_parent = object.poses[joint.parent];
-    let axis_root = (root_from_parent * joint.origin).rotation * joint.axis.into_inner();
-    if joint.kind == ajar_robot::JointKind::Prismatic
-        && axis_root.normalize().dot(outward).abs() < MIN_DRAWER_AXIS_COS
-    {
-        let degrees = axis_root
-            .normalize()
-            .dot(outward)
-            .abs()
-            .clamp(-1.0, 1.0)
-            .acos()
-            .to_degrees();
-        return Err(Error::invalid(
-            &object.source,
-            format!(
-                "joint {:?} slides {degrees:.0} degrees off the front's outward normal: a sliding \
-                 door (or a slide along the face), which ajar does not open; it is not imported \
-                 as a drawer (a drawer's slide is within {:.0} degrees of the normal)",
-                joint.name,
-                MIN_DRAWER_AXIS_COS.acos().to_degrees()
-            ),
-        ));
-    }
-    let axis_point = (root_from_parent * joint.origin).translation.vector * object.scale;
-    let panel_centre = panel.centre();
-    let outward_motion = match joint.kind {
-        ajar_robot::JointKind::Prismatic => axis_root.dot(outward),
-        _ => axis_root.cross(&(panel_centre - axis_point)).dot(outward),
-    };
-    let flip = outward_motion < 0.0;
-    // A slide's travel is a length, scaled with the object.
-    let length_scale = match joint.kind {
-        ajar_robot::JointKind::Prismatic => object.scale,
-        _ => 1.0,
-    };
-    let upper = match joint.limits {
-        Some(limits) if flip => -limits.lower * length_scale,
-        Some(limits) => limits.upper * length_scale,
-        // A continuous joint turns either way: it opens a quarter turn outward, whichever sign
-        // that is (the documented default; a file that means more gives limits).
-        None => CONTINUOUS_DOOR_OPENING_RAD,
-    };
-    // The imported front opens from 0 (closed) to `upper`; motion past closed is dropped.
-    let upper = upper.max(0.0);
-    let (kind, hinge, drawer_depth, upper) = match joint.kind {
-        ajar_robot::JointKind::Prismatic => {
-            let d = (frame.depth - 0.02).max(0.05);
-            (FrontKind::Drawer, None, Some(d), upper.min(d))
-        }
-        _ => {
-            let hinge = if axis_root.z.abs() > 0.7 {
-                if (axis_point - panel_centre).dot(right) < 0.0 {
-                    Hinge::Left
-                } else {
-                    Hinge::Right
-                }
-            } else if axis_point.z > panel_centre.z {
-                Hinge::Top
-            } else {
-                Hinge::Bottom
-            };
-            (
-                FrontKind::Door,
-                Some(hinge),
-                None,
-                upper.min(std::f64::consts::PI),
-            )
-        }
-    };
-    Ok(Opening {
-        kind,
-        hinge,
-        drawer_depth,
-        upper,
-    })
-}
-
-/// How far a door on a `continuous` joint (no limits) is taken to open: a quarter turn.
-const CONTINUOUS_DOOR_OPENING_RAD: f64 = std::f64::consts::FRAC_PI_2;
-
-/// The least a front must open to be imported: 3 degrees for a door, 1 cm for a drawer.
-const MIN_DOOR_OPENING_RAD: f64 = 0.05;
-/// See [`MIN_DOOR_OPENING_RAD`].
-const MIN_DRAWER_TRAVEL_M: f64 = 0.01;
-
 /// Front `k` of unit `id`: the links moving joint `j` moves, as boxes.
 fn import_front(
     object: &UrdfObject,
@@ -530,13 +438,13 @@ fn import_front(
     k: usize,
     j: usize,
     boxes: &[(Aabb, PartName)],
-) -> Result<Front> {
+) -> Result<(Front, Vec<String>)> {
     let (tree, robot) = (&object.tree, &object.robot);
     let joint = &tree.joints()[j];
     let urdf_joint = robot.joints.iter().find(|u| u.name == joint.name);
     let slot = panel_slot(frame, boxes);
     let handle = front_handle(frame, &slot, boxes);
-    let opens = opening(object, frame, joint, &slot.panel)?;
+    let mut opens = opening(object, frame, joint, &slot.panel)?;
     // A front that cannot open is a broken file, not a front: urdf-rs reads a revolute or
     // prismatic joint without <limit> as [0, 0], which would import as a door that opens 0 rad.
     let (least, unit) = match opens.kind {
@@ -557,14 +465,28 @@ fn import_front(
         ));
     }
     let dynamics = urdf_joint.and_then(|u| u.dynamics.clone());
+    let mut guessed = std::mem::take(&mut opens.guessed);
+    if dynamics.is_none() {
+        guessed.push(format!(
+            "joint {:?} has no <dynamics>: damping {DEFAULT_DAMPING} and friction \
+             {DEFAULT_FRICTION} taken",
+            joint.name
+        ));
+    }
+    let child = &tree.links()[joint.child].name;
     let mass = robot
         .links
         .iter()
-        .find(|u| u.name == tree.links()[joint.child].name)
+        .find(|u| u.name == *child)
         .map(|u| u.inertial.mass.value)
-        .filter(|m| *m > 0.0)
-        .unwrap_or(2.0);
-    Ok(Front {
+        .filter(|m| *m > 0.0);
+    if mass.is_none() {
+        guessed.push(format!(
+            "link {child:?} has no mass: {DEFAULT_FRONT_MASS_KG} kg taken"
+        ));
+    }
+    let mass = mass.unwrap_or(DEFAULT_FRONT_MASS_KG);
+    let front = Front {
         id: format!("{id}/{}_{k}", joint.name),
         kind: opens.kind,
         hinge: opens.hinge,
@@ -583,14 +505,26 @@ fn import_front(
             lower: 0.0,
             upper: opens.upper,
             initial: 0.0,
-            damping: dynamics.as_ref().map_or(2.0, |d| d.damping.max(0.0)),
-            friction: dynamics.as_ref().map_or(0.5, |d| d.friction.max(0.0)),
+            damping: dynamics
+                .as_ref()
+                .map_or(DEFAULT_DAMPING, |d| d.damping.max(0.0)),
+            friction: dynamics
+                .as_ref()
+                .map_or(DEFAULT_FRICTION, |d| d.friction.max(0.0)),
             recoil: None,
             mass,
         },
         drawer_depth: opens.drawer_depth,
-    })
+    };
+    Ok((front, guessed))
 }
+
+/// A front's joint damping when the file gives no `<dynamics>` (N s/m or N m s/rad).
+const DEFAULT_DAMPING: f64 = 2.0;
+/// A front's joint friction when the file gives no `<dynamics>` (N or N m).
+const DEFAULT_FRICTION: f64 = 0.5;
+/// A front's mass when its link has none (kg).
+const DEFAULT_FRONT_MASS_KG: f64 = 2.0;
 
 /// A scene holding one imported object against the wall y = 0 of a plain room.
 pub fn scene_with_urdf_object(path: &Path) -> Result<Scene> {
@@ -599,12 +533,18 @@ pub fn scene_with_urdf_object(path: &Path) -> Result<Scene> {
 
 /// [`scene_with_urdf_object`] with the file's up axis and scale given.
 pub fn scene_with_urdf_object_with(path: &Path, how: &UrdfImport) -> Result<Scene> {
+    scene_with_urdf_object_noted(path, how).map(|(scene, _)| scene)
+}
+
+/// [`scene_with_urdf_object_with`], and what the import guessed
+/// ([`import_urdf_unit_noted`]).
+pub fn scene_with_urdf_object_noted(path: &Path, how: &UrdfImport) -> Result<(Scene, Vec<String>)> {
     let id = path
         .file_stem()
         .and_then(|s| s.to_str())
         .unwrap_or("object")
         .to_string();
-    let mut unit = import_urdf_unit_with(
+    let (mut unit, guessed) = import_urdf_unit_noted(
         path,
         &id,
         UnitPose {
@@ -650,5 +590,5 @@ pub fn scene_with_urdf_object_with(path: &Path, how: &UrdfImport) -> Result<Scen
     scene
         .validate()
         .map_err(|e| e.within(&format!("{} as a scene", path.display())))?;
-    Ok(scene)
+    Ok((scene, guessed))
 }
