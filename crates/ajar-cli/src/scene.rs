@@ -150,6 +150,12 @@ fn render(seed: u64, out: &Path) -> Result<String> {
 
 fn show(scene_path: &Path, how: &ajar_sim::UrdfImport, seed: u64, out: &Path) -> Result<String> {
     let urdf = scene_path.extension().and_then(|e| e.to_str()) == Some("urdf");
+    // The flags, where given; else the file's own NAME.import.toml, if any.
+    let how = &if urdf && *how == ajar_sim::UrdfImport::default() {
+        ajar_sim::UrdfImport::beside(scene_path)?
+    } else {
+        *how
+    };
     let (scene, guessed) = if urdf {
         ajar_sim::scene_with_urdf_object_noted(scene_path, how)?
     } else {

@@ -345,8 +345,8 @@ pub(crate) fn paper31() -> Result<Vec<EpisodeSpec>> {
 const IMPORTED_RECOIL_STREAM: u64 = 0x7265_636f_696c;
 
 /// A URDF object against the wall y = 0 of the room generated from `seed` (its furniture and
-/// clutter removed; its size, floor, walls and lights kept), its fronts sprung as the
-/// generator's are (URDF gives no spring).
+/// clutter removed; its size, floor, walls and lights kept), read as its `NAME.import.toml`
+/// says (up axis, scale), its fronts sprung as the generator's are (URDF gives no spring).
 pub(crate) fn urdf_in_generated_room(path: &Path, seed: u64) -> Result<Scene> {
     let id = path
         .file_stem()
@@ -354,7 +354,8 @@ pub(crate) fn urdf_in_generated_room(path: &Path, seed: u64) -> Result<Scene> {
         .unwrap_or("object")
         .to_string();
     let mut scene = generate(seed, &GenerateParams::default());
-    let mut unit = ajar_sim::import_urdf_unit(
+    let how = ajar_sim::UrdfImport::beside(path)?;
+    let mut unit = ajar_sim::import_urdf_unit_with(
         path,
         &id,
         UnitPose {
@@ -362,6 +363,7 @@ pub(crate) fn urdf_in_generated_room(path: &Path, seed: u64) -> Result<Scene> {
             y: 0.0,
             yaw: std::f64::consts::FRAC_PI_2,
         },
+        &how,
     )
     .with_context(|| format!("importing {}", path.display()))?;
     unit.pose.y = unit.depth;

@@ -408,5 +408,25 @@ fn a_y_up_file_read_as_y_up_and_a_scaled_read_give_the_objects_real_shape() {
     .unwrap_err()
     .to_string();
     assert!(bad.contains("--scale"), "{bad}");
+    // The file's own y_up.import.toml says how to read it (what a dir: suite of objects in
+    // several conventions relies on); a wrong one is named.
+    assert_eq!(UrdfImport::beside(&path).unwrap(), UrdfImport::default());
+    let sidecar = path.with_extension("import.toml");
+    std::fs::write(&sidecar, "# PartNet-Mobility export\nup = \"y\"\n").unwrap();
+    let how = UrdfImport::beside(&path).unwrap();
+    assert_eq!(how.up, UpAxis::Y);
+    let beside = import_urdf_unit_with(&path, "c", pose, &how).unwrap();
+    assert_eq!(beside, upright);
+    for (text, fault) in [
+        ("up = \"x\"", "unknown variant"),
+        ("scale = 500.0", "outside"),
+    ] {
+        std::fs::write(&sidecar, text).unwrap();
+        let err = UrdfImport::beside(&path).unwrap_err().to_string();
+        assert!(
+            err.contains("y_up.import.toml") && err.contains(fault),
+            "{err}"
+        );
+    }
     std::fs::remove_dir_all(&dir).ok();
 }

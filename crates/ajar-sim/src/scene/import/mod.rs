@@ -38,7 +38,8 @@ mod opening;
 use opening::{opening, MIN_DOOR_OPENING_RAD, MIN_DRAWER_TRAVEL_M};
 
 /// Which axis of a URDF file points up.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum UpAxis {
     /// +z up (ROS's convention, REP 103).
     #[default]
@@ -49,8 +50,10 @@ pub enum UpAxis {
 }
 
 /// How a URDF object is read: its up axis and a uniform scale (PartNet-Mobility normalises its
-/// objects to about a unit; `scale` gives them their real size).
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// objects to about a unit; `scale` gives them their real size). A file may carry its own in a
+/// TOML file beside it ([`UrdfImport::beside`]).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct UrdfImport {
     /// The file's up axis.
     pub up: UpAxis,
@@ -64,6 +67,34 @@ impl Default for UrdfImport {
             up: UpAxis::Z,
             scale: 1.0,
         }
+    }
+}
+
+impl UrdfImport {
+    /// How to read the URDF at `path`: from `NAME.import.toml` beside `NAME.urdf` where there is
+    /// one (`up = "y"`, `scale = 0.8`; either may be left out), else the default (z up, scale
+    /// 1). A folder of objects in several conventions is run as one `dir:` suite so.
+    pub fn beside(path: &Path) -> Result<UrdfImport> {
+        let sidecar = path.with_extension("import.toml");
+        if !sidecar.is_file() {
+            return Ok(UrdfImport::default());
+        }
+        let name = sidecar.display().to_string();
+        let text = ajar_core::read_text(&sidecar, ajar_core::MAX_TEXT_BYTES)?;
+        let how: UrdfImport =
+            toml::from_str(&text).map_err(|e| Error::invalid(&name, e.to_string()))?;
+        how.validate(&name)?;
+        Ok(how)
+    }
+
+    fn validate(&self, input: &str) -> Result<()> {
+        if !self.scale.is_finite() || !(0.01..=100.0).contains(&self.scale) {
+            return Err(Error::invalid(
+                input,
+                format!("scale {} is outside 0.01 to 100", self.scale),
+            ));
+        }
+        Ok(())
     }
 }
 
@@ -92,12 +123,7 @@ pub fn import_urdf_unit_noted(
     pose: UnitPose,
     how: &UrdfImport,
 ) -> Result<(Unit, Vec<String>)> {
-    if !how.scale.is_finite() || !(0.01..=100.0).contains(&how.scale) {
-        return Err(Error::invalid(
-            "--scale",
-            format!("{} is outside 0.01 to 100", how.scale),
-        ));
-    }
+    how.validate("--scale")?;
     let object = UrdfObject::read(path, how)?;
     let folder = path.parent().unwrap_or(Path::new("."));
     let (carcass, parts) = carcass_and_moving_parts(&object, folder)?;
