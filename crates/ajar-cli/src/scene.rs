@@ -39,6 +39,9 @@ enum SceneCommand {
         /// A URDF object's scale: every length multiplied by it (0.01 to 100).
         #[arg(long, default_value_t = 1.0)]
         scale: f64,
+        /// Mount a URDF object's carcass this high above the floor (m; a wall cabinet: 1.4).
+        #[arg(long)]
+        elevation: Option<f64>,
         /// Seed for the robot's placement and the sensor.
         #[arg(long, default_value_t = 0)]
         seed: u64,
@@ -56,6 +59,7 @@ pub(crate) fn run(args: SceneArgs) -> Result<String> {
             scene,
             up,
             scale,
+            elevation,
             seed,
             out,
         } => {
@@ -66,6 +70,7 @@ pub(crate) fn run(args: SceneArgs) -> Result<String> {
                     ajar_sim::UpAxis::Z
                 },
                 scale,
+                elevation,
             };
             show(&scene, &how, seed, &out)
         }
@@ -161,7 +166,7 @@ fn show(scene_path: &Path, how: &ajar_sim::UrdfImport, seed: u64, out: &Path) ->
     } else {
         if *how != ajar_sim::UrdfImport::default() {
             anyhow::bail!(
-                "--up and --scale are for URDF objects; {} is a scene file",
+                "--up, --scale and --elevation are for URDF objects; {} is a scene file",
                 scene_path.display()
             );
         }

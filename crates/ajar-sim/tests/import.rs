@@ -417,9 +417,22 @@ fn a_y_up_file_read_as_y_up_and_a_scaled_read_give_the_objects_real_shape() {
     assert_eq!(how.up, UpAxis::Y);
     let beside = import_urdf_unit_with(&path, "c", pose, &how).unwrap();
     assert_eq!(beside, upright);
+    // Mounted as a wall cabinet: its carcass 1.4 m up, everything else as before.
+    std::fs::write(&sidecar, "up = \"y\"\nelevation = 1.4\n").unwrap();
+    let how = UrdfImport::beside(&path).unwrap();
+    let on_the_wall = import_urdf_unit_with(&path, "c", pose, &how).unwrap();
+    assert_eq!(on_the_wall.elevation, 1.4);
+    assert_eq!(
+        ajar_sim::Unit {
+            elevation: upright.elevation,
+            ..on_the_wall
+        },
+        upright
+    );
     for (text, fault) in [
         ("up = \"x\"", "unknown variant"),
         ("scale = 500.0", "outside"),
+        ("elevation = -1.0", "outside 0 to 2.5"),
     ] {
         std::fs::write(&sidecar, text).unwrap();
         let err = UrdfImport::beside(&path).unwrap_err().to_string();

@@ -59,6 +59,9 @@ pub struct UrdfImport {
     pub up: UpAxis,
     /// Every length multiplied by this (0.01 to 100).
     pub scale: f64,
+    /// Where the carcass's bottom is mounted above the floor (m, 0 to 2.5: a wall cabinet at
+    /// 1.4); `None`: where the file puts it (on the floor for most).
+    pub elevation: Option<f64>,
 }
 
 impl Default for UrdfImport {
@@ -66,14 +69,15 @@ impl Default for UrdfImport {
         UrdfImport {
             up: UpAxis::Z,
             scale: 1.0,
+            elevation: None,
         }
     }
 }
 
 impl UrdfImport {
     /// How to read the URDF at `path`: from `NAME.import.toml` beside `NAME.urdf` where there is
-    /// one (`up = "y"`, `scale = 0.8`; either may be left out), else the default (z up, scale
-    /// 1). A folder of objects in several conventions is run as one `dir:` suite so.
+    /// one (`up = "y"`, `scale = 0.8`, `elevation = 1.4`; any may be left out), else the default
+    /// (z up, scale 1, mounted where the file puts it). A folder of objects in several conventions is run as one `dir:` suite so.
     pub fn beside(path: &Path) -> Result<UrdfImport> {
         let sidecar = path.with_extension("import.toml");
         if !sidecar.is_file() {
@@ -92,6 +96,15 @@ impl UrdfImport {
             return Err(Error::invalid(
                 input,
                 format!("scale {} is outside 0.01 to 100", self.scale),
+            ));
+        }
+        if let Some(e) = self
+            .elevation
+            .filter(|e| !e.is_finite() || !(0.0..=2.5).contains(e))
+        {
+            return Err(Error::invalid(
+                input,
+                format!("elevation {e} m is outside 0 to 2.5 m"),
             ));
         }
         Ok(())
@@ -141,7 +154,7 @@ pub fn import_urdf_unit_noted(
         width: frame.width,
         depth: frame.depth,
         height: frame.height,
-        elevation: frame.bottom_z.max(0.0),
+        elevation: how.elevation.unwrap_or(frame.bottom_z.max(0.0)),
         carcass_material: Material {
             kind: MaterialKind::Wood,
             color: [0.55, 0.4, 0.28],
