@@ -465,6 +465,46 @@ fn the_base_driving_into_an_open_door_is_stopped_and_the_collision_recorded() {
 }
 
 #[test]
+fn the_base_driving_into_a_box_on_the_floor_stalls_against_it_and_the_collision_is_recorded() {
+    // A 30 cm box on the floor 0.7 m ahead of a base driving along +x, away from the unit.
+    let start = BasePose::new(0.8, 2.5, 0.0);
+    let with_box = |present: bool| {
+        let mut scene = test_scene(None, 1.0);
+        if present {
+            scene.clutter.push(ajar_sim::Clutter {
+                shape: ajar_sim::ClutterShape::Box,
+                position: [1.65, 2.5, 0.0],
+                yaw: 0.0,
+                size: [0.3, 0.3, 0.3],
+                material: material(MaterialKind::Wood),
+            });
+        }
+        scene
+    };
+    let mut clear = robot_at(with_box(false), start);
+    let outcome = clear.translate_base(1.0, Duration::from_secs(30)).unwrap();
+    assert_eq!(outcome, MoveOutcome::Reached);
+    assert!(clear.physics.collisions.is_empty());
+
+    let mut robot = robot_at(with_box(true), start);
+    let outcome = robot.translate_base(1.0, Duration::from_secs(30)).unwrap();
+    let MoveOutcome::Contact { joint, .. } = &outcome else {
+        panic!("the base drove through the box: {outcome:?}");
+    };
+    assert!(joint.contains("pressed fixed geometry"), "{joint}");
+    // Stopped at the box: base_link's front edge (4.5 cm ahead of it) at the box's face (1.5 m).
+    let travelled = robot.true_base().x - start.x;
+    assert!(
+        (0.6..0.68).contains(&travelled),
+        "stopped after {travelled} m"
+    );
+    let hits = &robot.physics.collisions;
+    assert_eq!(hits.len(), 1, "{hits:?}");
+    assert_eq!(hits[0].touched, ajar_sim::Touched::Fixed);
+    assert_eq!(hits[0].link, "base_link");
+}
+
+#[test]
 fn a_door_swinging_into_the_standing_base_stops_there_and_the_collision_is_recorded() {
     // The door hinged at (2.25, 0.55) is flung open toward the room at 4 rad/s (free, it swings
     // past 90 degrees); a base standing beside its arc (its box from x = 2.02 to 2.35 and y =

@@ -203,8 +203,17 @@ impl SimRobot {
         .collect()
     }
 
+    /// The id of front `i` (scene order).
+    fn front_id(&self, i: usize) -> String {
+        self.scene
+            .fronts()
+            .nth(i)
+            .map_or_else(|| format!("front {i}"), |(_, f)| f.id.clone())
+    }
+
     /// Why the base cannot stand where it now is (a wall, a low unit, an open front in its
-    /// footprint), recorded as a collision of the base; `None` when it fits.
+    /// footprint, recorded as a collision of the base; or its body pressing anything, which the
+    /// physics recorded); `None` when it fits.
     pub(super) fn base_blocked(&mut self) -> Option<String> {
         let base = self.physics.base;
         let touched = match base_fits(&self.scene, &base) {
@@ -215,19 +224,33 @@ impl SimRobot {
                 self.physics
                     .open_front_under(&centre, crate::render::FOOTPRINT_RADIUS - 0.1)
                     .map(|i| {
-                        let id = self
-                            .scene
-                            .fronts()
-                            .nth(i)
-                            .map_or_else(|| format!("front {i}"), |(_, f)| f.id.clone());
                         (
-                            format!("the base would hit the open {id}"),
+                            format!("the base would hit the open {}", self.front_id(i)),
                             Touched::Front(i),
                         )
                     })
             }
         };
-        let (why, touched) = touched?;
+        let Some((why, touched)) = touched else {
+            // The body pressing something the footprint check does not know (a box on the
+            // floor, a wall cabinet at head height): the wheels stall against it, as
+            // stretch_body's base stops a motion past its contact threshold. The physics has
+            // recorded the press as the link's collision.
+            let links = self.physics.model.tree().links();
+            let body = &self.physics.body_spheres;
+            return self
+                .physics
+                .pressing
+                .iter()
+                .find(|(link, _)| body.iter().any(|s| s.link == *link))
+                .map(|&(link, touched)| {
+                    let what = match touched {
+                        Touched::Front(i) => self.front_id(i),
+                        Touched::Fixed => "fixed geometry".to_string(),
+                    };
+                    format!("its {} pressed {what}", links[link].name)
+                });
+        };
         // The base's spheres may have pressed the same thing on the way (the physics records
         // that as a collision of base_link): one event, one collision.
         let now = self.physics.time_s;
