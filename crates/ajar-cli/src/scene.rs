@@ -172,17 +172,21 @@ fn show(scene_path: &Path, how: &ajar_sim::UrdfImport, seed: u64, out: &Path) ->
         }
         (Scene::load(scene_path)?, Vec::new())
     };
-    let (view, calibration) = sample_view(&scene, seed)?;
-    let written = write_view(&scene, &view, &calibration, seed, out)?;
-    Ok(if urdf {
+    let summary = if urdf {
         let guesses: String = guessed
             .iter()
             .map(|g| format!("  guessed: {g}\n"))
             .collect();
-        imported(&scene, how) + &guesses + &written
+        imported(&scene, how) + &guesses
     } else {
-        written
-    })
+        String::new()
+    };
+    // What was imported is worth seeing even where no view can be placed (every handle out of
+    // reach, say).
+    let (view, calibration) = sample_view(&scene, seed)
+        .map_err(|e| anyhow::anyhow!("{summary}cannot place the robot to look: {e}"))?;
+    let written = write_view(&scene, &view, &calibration, seed, out)?;
+    Ok(summary + &written)
 }
 
 /// What a URDF object became: its unit's box and each front's kind, range and handle, with a
@@ -190,6 +194,9 @@ fn show(scene_path: &Path, how: &ajar_sim::UrdfImport, seed: u64, out: &Path) ->
 fn imported(scene: &Scene, how: &ajar_sim::UrdfImport) -> String {
     use ajar_sim::{FrontKind, Hinge};
     let mut text = String::new();
+    // Where the robot can grasp (the built-in model's lift range at the gripper's height).
+    let (low, high) = ajar_sim::handle_height_range(&ajar_robot::StretchModel::builtin());
+    let truths = ajar_sim::front_truths(scene, &ajar_sim::initial_joints(scene));
     for unit in &scene.units {
         text += &format!(
             "imported {} (up {}, scale {}): {:.2} m wide, {:.2} m deep, {:.2} m tall, {} fronts\n",
@@ -241,6 +248,14 @@ fn imported(scene: &Scene, how: &ajar_sim::UrdfImport) -> String {
                     "  warning: {} has no handle (nothing stands proud of its panel): the robot cannot grasp it\n",
                     front.id
                 );
+            } else if let Some(t) = truths.iter().find(|t| t.id == front.id) {
+                let z = t.handle_room.z;
+                if !(low..=high).contains(&z) {
+                    text += &format!(
+                        "  warning: {}'s handle is {z:.2} m above the floor, outside the {low:.2}-{high:.2} m the gripper reaches: no episode aims at it\n",
+                        front.id
+                    );
+                }
             }
         }
     }

@@ -117,6 +117,31 @@ fn scene_show_lists_what_a_urdf_object_became() {
         "{stdout}"
     );
     assert!(stdout.contains("horizontal handle 0.20 m long"), "{stdout}");
+    // What the import guessed, and no reach warning for a floor cabinet.
+    assert!(
+        stdout.contains("guessed: joint \"drawer_slide\" has no <dynamics>"),
+        "{stdout}"
+    );
+    assert!(!stdout.contains("the gripper reaches"), "{stdout}");
+    // Mounted 0.8 m up, the drawer's handle (1.48 m) is out of reach, and said so; the door's
+    // is not.
+    let (ok, stdout, stderr) = ajar(&[
+        "scene",
+        "show",
+        "--scene",
+        cabinet.to_str().unwrap(),
+        "--elevation",
+        "0.8",
+        "--out",
+        out.join("high").to_str().unwrap(),
+    ]);
+    assert!(ok, "{stderr}");
+    assert!(
+        stdout.contains("cabinet/drawer_slide_1's handle is 1.48 m above the floor")
+            && stdout.contains("no episode aims at it")
+            && !stdout.contains("door_hinge_0's handle"),
+        "{stdout}"
+    );
     // --up and --scale are for URDF objects only.
     let (ok, _, stderr) = ajar(&[
         "scene",
