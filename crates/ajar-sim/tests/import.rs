@@ -237,11 +237,9 @@ fn a_ros_package_layout_with_package_uris_and_limits_without_velocity_imports_as
     assert_eq!(scene.units[0].width, plain.units[0].width);
 }
 
-#[test]
-fn a_continuous_door_opening_toward_negative_angles_opens_a_quarter_turn() {
-    // Issue 19, fault 7: a continuous joint got 0..pi/2, flipped to 0..0 (a door that cannot
-    // open). It now opens a quarter turn outward, whichever sign that is.
-    let (path, dir) = cabinet_variant("continuous", |text| {
+/// The test cabinet with its door on a `continuous` joint (no limits), as [`cabinet_variant`].
+fn continuous_door(name: &str) -> (PathBuf, PathBuf) {
+    cabinet_variant(name, |text| {
         text.replace(
             r#"<joint name="door_hinge" type="revolute">"#,
             r#"<joint name="door_hinge" type="continuous">"#,
@@ -250,7 +248,14 @@ fn a_continuous_door_opening_toward_negative_angles_opens_a_quarter_turn() {
             r#"<limit lower="-1.8" upper="0" effort="10" velocity="1"/>"#,
             "",
         )
-    });
+    })
+}
+
+#[test]
+fn a_continuous_door_opening_toward_negative_angles_opens_a_quarter_turn() {
+    // Issue 19, fault 7: a continuous joint got 0..pi/2, flipped to 0..0 (a door that cannot
+    // open). It now opens a quarter turn outward, whichever sign that is.
+    let (path, dir) = continuous_door("continuous");
     let scene = Scene::load(&path).unwrap();
     let door = scene.units[0]
         .fronts
@@ -286,16 +291,7 @@ fn what_the_file_left_to_a_default_or_gave_past_what_the_unit_holds_is_reported(
         .iter()
         .any(|g| g.contains("\"door\"") && g.contains("no mass")));
     // A continuous door: its quarter turn is a default, and said so.
-    let (path, dir) = cabinet_variant("continuous_noted", |text| {
-        text.replace(
-            r#"<joint name="door_hinge" type="revolute">"#,
-            r#"<joint name="door_hinge" type="continuous">"#,
-        )
-        .replace(
-            r#"<limit lower="-1.8" upper="0" effort="10" velocity="1"/>"#,
-            "",
-        )
-    });
+    let (path, dir) = continuous_door("continuous_noted");
     assert!(guesses(&path)
         .iter()
         .any(|g| g.contains("door_hinge") && g.contains("continuous")));

@@ -289,16 +289,16 @@ impl Physics {
                         .cross(&(normal * f))
                         .dot(&body.wrist_axis);
                 }
-                forces.max_contact = forces.max_contact.max(f);
                 // The gripper's work is to press on fronts and their handles; anything else
                 // it presses, and anything any other link presses, is a collision.
-                if f >= COLLISION_N && !(self.on_gripper[s] && owner.is_some()) {
-                    let touched = owner.map_or(Touched::Fixed, Touched::Front);
-                    forces.collisions.push((sphere.link, f, touched));
-                }
-                if let Some(i) = owner {
-                    forces.generalised[i] -= self.generalised(i, &surface, &(normal * f));
-                }
+                let counts = !(self.on_gripper[s] && owner.is_some());
+                self.press(
+                    &mut forces,
+                    sphere.link,
+                    owner,
+                    (f, &normal, &surface),
+                    counts,
+                );
             }
         }
         forces
@@ -336,15 +336,29 @@ impl Physics {
                 if self.body_on_lift[s] {
                     forces.robot_force += body.lift_axis * (normal * f).dot(&body.lift_axis);
                 }
-                forces.max_contact = forces.max_contact.max(f);
-                if f >= COLLISION_N {
-                    let touched = owner.map_or(Touched::Fixed, Touched::Front);
-                    forces.collisions.push((sphere.link, f, touched));
-                }
-                if let Some(i) = owner {
-                    forces.generalised[i] -= self.generalised(i, &surface, &(normal * f));
-                }
+                self.press(forces, sphere.link, owner, (f, &normal, &surface), true);
             }
+        }
+    }
+
+    /// What every contact does, of the arm or the body: `link` presses with `force_n` along
+    /// `normal` at `surface` on its front (if `owner`), which it pushes; the largest contact is
+    /// kept, and one past [`COLLISION_N`] that `counts` is a collision.
+    fn press(
+        &self,
+        forces: &mut StepForces,
+        link: usize,
+        owner: Option<usize>,
+        (force_n, normal, surface): (f64, &Vector3<f64>, &Point3<f64>),
+        counts: bool,
+    ) {
+        forces.max_contact = forces.max_contact.max(force_n);
+        if counts && force_n >= COLLISION_N {
+            let touched = owner.map_or(Touched::Fixed, Touched::Front);
+            forces.collisions.push((link, force_n, touched));
+        }
+        if let Some(i) = owner {
+            forces.generalised[i] -= self.generalised(i, surface, &(normal * force_n));
         }
     }
 
