@@ -84,6 +84,67 @@ fn an_imported_cabinet_renders_with_labels() {
 }
 
 #[test]
+fn an_imported_object_takes_its_files_colours_by_value_and_by_name() {
+    // The carcass by a named material, the door's panel and its bar inline; the drawer none.
+    let (path, dir) = cabinet_variant("coloured", |text| {
+        text.replace(
+            r#"<robot name="test_cabinet">"#,
+            r#"<robot name="test_cabinet">
+  <material name="oak"><color rgba="0.6 0.45 0.3 1"/></material>"#,
+        )
+        .replace(
+            r#"<geometry><box size="0.5 0.6 0.8"/></geometry></visual>"#,
+            r#"<geometry><box size="0.5 0.6 0.8"/></geometry><material name="oak"/></visual>"#,
+        )
+        .replace(
+            r#"<geometry><box size="0.02 0.3 0.5"/></geometry></visual>"#,
+            r#"<geometry><box size="0.02 0.3 0.5"/></geometry><material name="blue"><color rgba="0.1 0.2 0.8 1"/></material></visual>"#,
+        )
+        .replace(
+            r#"<geometry><cylinder radius="0.006" length="0.16"/></geometry></visual>"#,
+            r#"<geometry><cylinder radius="0.006" length="0.16"/></geometry><material name="brass"><color rgba="0.8 0.6 0.2 1"/></material></visual>"#,
+        )
+    });
+    let scene = Scene::load(&path).unwrap();
+    let unit = &scene.units[0];
+    assert_eq!(unit.carcass_material.color, [0.6, 0.45, 0.3]);
+    let of = |kind: FrontKind| unit.fronts.iter().find(|f| f.kind == kind).unwrap();
+    let (door, drawer) = (of(FrontKind::Door), of(FrontKind::Drawer));
+    assert_eq!(door.material.color, [0.1, 0.2, 0.8]);
+    assert_eq!(
+        door.handle.as_ref().unwrap().material.color,
+        [0.8, 0.6, 0.2]
+    );
+    // Nothing said: cream paint and a metal bar, as before.
+    assert_eq!(drawer.material.color, [0.8, 0.78, 0.72]);
+    assert_eq!(
+        drawer.handle.as_ref().unwrap().material.color,
+        [0.7, 0.7, 0.72]
+    );
+    // And the camera sees a blue door: the middle of its labelled face is bluer than red.
+    let (view, _) = sample_view(&scene, 4).unwrap();
+    let label = view
+        .labels
+        .objects
+        .iter()
+        .find(|o| o.kind == ArticulationKind::RightHinged)
+        .expect("the door in view");
+    let centre = label
+        .corners_px
+        .iter()
+        .fold([0.0, 0.0], |a, c| [a[0] + c[0] / 4.0, a[1] + c[1] / 4.0]);
+    let width = view.intrinsics.width as usize;
+    let at = (centre[1] as usize * width + centre[0] as usize) * 3;
+    let (r, b) = (view.rgb[at], view.rgb[at + 2]);
+    assert!(
+        b > r + 40,
+        "the door's middle reads rgb {:?}",
+        &view.rgb[at..at + 3]
+    );
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
 fn broken_urdf_objects_name_the_problem() {
     let dir = std::env::temp_dir().join(format!("ajar-import-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();

@@ -72,6 +72,32 @@ impl PartName {
     }
 }
 
+/// One geometry element of a link: its box in the object's root frame, what its name says, and
+/// its colour where the file gives one (a visual's `<material>`, by value or by name).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct LinkPart {
+    pub(super) aabb: Aabb,
+    pub(super) name: PartName,
+    /// Linear RGB, 0 to 1.
+    pub(super) color: Option<[f64; 3]>,
+}
+
+/// A visual's colour: its material's own, else the file's material of that name.
+fn visual_color(visual: &urdf_rs::Visual, materials: &[urdf_rs::Material]) -> Option<[f64; 3]> {
+    let material = visual.material.as_ref()?;
+    let color = material.color.as_ref().or_else(|| {
+        materials
+            .iter()
+            .find(|m| m.name == material.name)
+            .and_then(|m| m.color.as_ref())
+    })?;
+    let [r, g, b, _] = *color.rgba;
+    [r, g, b]
+        .iter()
+        .all(|c| c.is_finite())
+        .then(|| [r, g, b].map(|c| c.clamp(0.0, 1.0)))
+}
+
 /// How far a box reaches along the axis direction `n`.
 pub(super) fn outer(b: &Aabb, n: &Vector3<f64>) -> f64 {
     b.lo.dot(n).max(b.hi.dot(n))
@@ -160,35 +186,57 @@ fn mesh_bounds(path: &Path, scale: Vector3<f64>) -> Result<Aabb> {
 }
 
 /// Bounding boxes (object root frame) of one link's geometry, one per element, each with what
-/// its name says it is.
+/// its name says it is and its colour (`materials`: the file's named ones).
 pub(super) fn link_boxes(
     link: &urdf_rs::Link,
     root_from_link: &Isometry3<f64>,
     folder: &Path,
     source: &str,
-) -> Result<Vec<(Aabb, PartName)>> {
+    materials: &[urdf_rs::Material],
+) -> Result<Vec<LinkPart>> {
     let mut out = Vec::new();
     // Collision geometry when present (what a robot touches), else the visuals. Unnamed
     // collisions take the names of the visuals they pair with (PartNet-Mobility writes one of
     // each per part, in the same order).
     let paired = link.collision.len() == link.visual.len();
-    let elements: Vec<(&urdf_rs::Pose, &urdf_rs::Geometry, Option<&str>)> =
-        if !link.collision.is_empty() {
-            link.collision
-                .iter()
-                .enumerate()
-                .map(|(k, c)| {
-                    let visual = paired.then(|| link.visual[k].name.as_deref()).flatten();
-                    (&c.origin, &c.geometry, c.name.as_deref().or(visual))
-                })
-                .collect()
-        } else {
-            link.visual
-                .iter()
-                .map(|v| (&v.origin, &v.geometry, v.name.as_deref()))
-                .collect()
-        };
-    for (origin, geometry, name) in elements {
+    // An unpaired collision takes the link's first coloured visual's colour.
+    let link_color = link.visual.iter().find_map(|v| visual_color(v, materials));
+    type Element<'a> = (
+        &'a urdf_rs::Pose,
+        &'a urdf_rs::Geometry,
+        Option<&'a str>,
+        Option<[f64; 3]>,
+    );
+    let elements: Vec<Element> = if !link.collision.is_empty() {
+        link.collision
+            .iter()
+            .enumerate()
+            .map(|(k, c)| {
+                let visual = paired.then(|| &link.visual[k]);
+                let name = visual.and_then(|v| v.name.as_deref());
+                let color = visual.and_then(|v| visual_color(v, materials));
+                (
+                    &c.origin,
+                    &c.geometry,
+                    c.name.as_deref().or(name),
+                    color.or(link_color),
+                )
+            })
+            .collect()
+    } else {
+        link.visual
+            .iter()
+            .map(|v| {
+                (
+                    &v.origin,
+                    &v.geometry,
+                    v.name.as_deref(),
+                    visual_color(v, materials),
+                )
+            })
+            .collect()
+    };
+    for (origin, geometry, name, color) in elements {
         let local = match geometry {
             urdf_rs::Geometry::Box { size } => {
                 let h = Vector3::from(size.0) / 2.0;
@@ -226,7 +274,11 @@ pub(super) fn link_boxes(
             );
             world.add(&(frame * p).coords);
         }
-        out.push((world, PartName::of(name, &link.name)));
+        out.push(LinkPart {
+            aabb: world,
+            name: PartName::of(name, &link.name),
+            color,
+        });
     }
     Ok(out)
 }

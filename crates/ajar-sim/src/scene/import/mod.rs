@@ -16,6 +16,9 @@
 //! * `<dynamics>` gives each front's damping and friction; URDF has no spring, so an imported
 //!   front has none (the `dir:` suite draws the generator's recoil for it, per room).
 //!
+//! Appearance: the colours of the file's `<material>`s (the panel's, the handle's, the
+//! carcass's first), else cream paint, metal and wood; textures are not read.
+//!
 //! Geometry: boxes, cylinders and spheres are used as they are; meshes (OBJ or STL, relative to
 //! the URDF's folder, or `package://` through the ROS package's `package.xml`: see
 //! `urdf_files`) are reduced to their bounding boxes. Imported objects therefore render as
@@ -31,7 +34,7 @@ use super::format::{
     BarOrientation, Environment, FloorType, Front, FrontJoint, FrontKind, Handle, HandleKind,
     Light, Material, MaterialKind, Room, Scene, Unit, UnitPose, SCHEMA_VERSION,
 };
-use super::urdf_boxes::{link_boxes, outer, Aabb, PartName};
+use super::urdf_boxes::{link_boxes, outer, Aabb, LinkPart, PartName};
 use super::urdf_files::fill_missing_limit_velocity;
 
 mod opening;
@@ -139,7 +142,11 @@ pub fn import_urdf_unit_noted(
     how.validate("--scale")?;
     let object = UrdfObject::read(path, how)?;
     let folder = path.parent().unwrap_or(Path::new("."));
-    let (carcass, parts) = carcass_and_moving_parts(&object, folder)?;
+    let Parts {
+        carcass,
+        carcass_color,
+        moving: parts,
+    } = carcass_and_moving_parts(&object, folder)?;
     let frame = UnitFrame::new(&carcass, outward_face(&carcass, &parts));
     let mut guessed = Vec::new();
     let mut fronts = Vec::new();
@@ -157,7 +164,7 @@ pub fn import_urdf_unit_noted(
         elevation: how.elevation.unwrap_or(frame.bottom_z.max(0.0)),
         carcass_material: Material {
             kind: MaterialKind::Wood,
-            color: [0.55, 0.4, 0.28],
+            color: carcass_color.unwrap_or([0.55, 0.4, 0.28]),
         },
         plinth: 0.0,
         countertop: None,
@@ -211,11 +218,19 @@ impl UrdfObject {
 
 /// Per moving joint (its index in the tree), the boxes of the links it moves, with what their
 /// names say.
-type MovingParts = Vec<(usize, Vec<(Aabb, PartName)>)>;
+type MovingParts = Vec<(usize, Vec<LinkPart>)>;
+
+/// What an object is made of: the carcass's box (every link no moving joint moves) and its
+/// colour where the file gives one, and the parts each moving joint moves.
+struct Parts {
+    carcass: Aabb,
+    carcass_color: Option<[f64; 3]>,
+    moving: MovingParts,
+}
 
 /// The carcass's bounding box (every link no moving joint moves) and, per moving joint, the boxes
 /// of the links it moves (joints in the order their first link appears; none without geometry).
-fn carcass_and_moving_parts(object: &UrdfObject, folder: &Path) -> Result<(Aabb, MovingParts)> {
+fn carcass_and_moving_parts(object: &UrdfObject, folder: &Path) -> Result<Parts> {
     let (tree, source) = (&object.tree, &object.source);
     // Which moving joint (if any) each link hangs from.
     let mut mover: Vec<Option<usize>> = vec![None; tree.links().len()];
@@ -227,24 +242,30 @@ fn carcass_and_moving_parts(object: &UrdfObject, folder: &Path) -> Result<(Aabb,
         }
     }
     let mut carcass = Aabb::empty();
+    let mut carcass_color = None;
     let mut parts: MovingParts = Vec::new();
     for (l, link) in tree.links().iter().enumerate() {
         let Some(urdf_link) = object.robot.links.iter().find(|u| u.name == link.name) else {
             continue;
         };
         // Scaled about the root: a uniform scale of the root-frame boxes is exact.
-        let boxes: Vec<(Aabb, PartName)> = link_boxes(urdf_link, &object.poses[l], folder, source)?
-            .into_iter()
-            .map(|(b, name)| {
-                let scaled = Aabb {
-                    lo: b.lo * object.scale,
-                    hi: b.hi * object.scale,
-                };
-                (scaled, name)
-            })
-            .collect();
+        let materials = &object.robot.materials;
+        let boxes: Vec<LinkPart> =
+            link_boxes(urdf_link, &object.poses[l], folder, source, materials)?
+                .into_iter()
+                .map(|part| LinkPart {
+                    aabb: Aabb {
+                        lo: part.aabb.lo * object.scale,
+                        hi: part.aabb.hi * object.scale,
+                    },
+                    ..part
+                })
+                .collect();
         match mover[l] {
-            None => boxes.iter().for_each(|(b, _)| carcass.merge(b)),
+            None => boxes.iter().for_each(|part| {
+                carcass.merge(&part.aabb);
+                carcass_color = carcass_color.or(part.color);
+            }),
             Some(j) => match parts.iter_mut().find(|(joint, _)| *joint == j) {
                 Some((_, list)) => list.extend(boxes),
                 None => parts.push((j, boxes)),
@@ -264,7 +285,11 @@ fn carcass_and_moving_parts(object: &UrdfObject, folder: &Path) -> Result<(Aabb,
             "no revolute or prismatic joint moves a link with geometry",
         ));
     }
-    Ok((carcass, parts))
+    Ok(Parts {
+        carcass,
+        carcass_color,
+        moving: parts,
+    })
 }
 
 /// The face: the horizontal side of the carcass the moving parts stick out of most.
@@ -280,7 +305,7 @@ fn outward_face(carcass: &Aabb, parts: &MovingParts) -> Vector3<f64> {
                     .map(|(_, boxes)| {
                         boxes
                             .iter()
-                            .map(|(b, _)| b.centre().dot(n))
+                            .map(|part| part.aabb.centre().dot(n))
                             .fold(f64::MIN, f64::max)
                     })
                     .sum::<f64>()
@@ -336,6 +361,8 @@ impl UnitFrame {
 /// as large as its front).
 struct PanelSlot {
     panel: Aabb,
+    /// The panel's colour where the file gives one.
+    color: Option<[f64; 3]>,
     /// How far the panel's outer face reaches along the outward normal.
     panel_outer: f64,
     thickness: f64,
@@ -348,38 +375,42 @@ struct PanelSlot {
     height: f64,
 }
 
-fn panel_slot(frame: &UnitFrame, boxes: &[(Aabb, PartName)]) -> PanelSlot {
+fn panel_slot(frame: &UnitFrame, boxes: &[LinkPart]) -> PanelSlot {
     let face_area = |b: &Aabb| {
         let s = b.size();
         (s.dot(&frame.right)).abs() * s.z
     };
-    let named: Vec<Aabb> = boxes
+    let named: Vec<LinkPart> = boxes
         .iter()
-        .filter(|(_, n)| *n == PartName::Panel)
-        .map(|(b, _)| *b)
+        .filter(|p| p.name == PartName::Panel)
+        .copied()
         .collect();
-    let candidates: Vec<Aabb> = if named.is_empty() {
-        let unnamed: Vec<Aabb> = boxes
+    let candidates: Vec<LinkPart> = if named.is_empty() {
+        let unnamed: Vec<LinkPart> = boxes
             .iter()
-            .filter(|(_, n)| *n != PartName::Handle)
-            .map(|(b, _)| *b)
+            .filter(|p| p.name != PartName::Handle)
+            .copied()
             .collect();
         // Every box named a handle: judge them all by geometry.
         if unnamed.is_empty() {
-            boxes.iter().map(|(b, _)| *b).collect()
+            boxes.to_vec()
         } else {
             unnamed
         }
     } else {
         named
     };
-    let largest = candidates.iter().map(face_area).fold(0.0, f64::max);
-    let panel = candidates
+    let largest = candidates
+        .iter()
+        .map(|p| face_area(&p.aabb))
+        .fold(0.0, f64::max);
+    let chosen = candidates
         .iter()
         .copied()
-        .filter(|b| face_area(b) >= 0.8 * largest)
-        .max_by(|a, b| outer(a, &frame.outward).total_cmp(&outer(b, &frame.outward)))
+        .filter(|p| face_area(&p.aabb) >= 0.8 * largest)
+        .max_by(|a, b| outer(&a.aabb, &frame.outward).total_cmp(&outer(&b.aabb, &frame.outward)))
         .unwrap_or(candidates[0]);
+    let panel = chosen.aabb;
     let panel_outer = outer(&panel, &frame.outward);
     let thickness = (panel.size().dot(&frame.outward)).abs().max(0.005);
     let (p_left, p_right) = frame.width_extent(&panel);
@@ -389,6 +420,7 @@ fn panel_slot(frame: &UnitFrame, boxes: &[(Aabb, PartName)]) -> PanelSlot {
     let slot_height = panel.size().z.min(frame.height - slot_bottom).max(0.02);
     PanelSlot {
         panel,
+        color: chosen.color,
         panel_outer,
         thickness,
         panel_left: p_left,
@@ -403,25 +435,24 @@ fn panel_slot(frame: &UnitFrame, boxes: &[(Aabb, PartName)]) -> PanelSlot {
 /// The handle: the shapes named a handle, else those standing proud of the panel's outer face,
 /// merged; a knob when about as tall as wide, else a bar along its longer side. `None` when
 /// nothing is named or stands proud.
-fn front_handle(frame: &UnitFrame, slot: &PanelSlot, boxes: &[(Aabb, PartName)]) -> Option<Handle> {
+fn front_handle(frame: &UnitFrame, slot: &PanelSlot, boxes: &[LinkPart]) -> Option<Handle> {
     let (right, outward) = (&frame.right, &frame.outward);
     let (panel, panel_outer) = (&slot.panel, slot.panel_outer);
     let (p_left, p_right) = (slot.panel_left, slot.panel_right);
-    let named: Vec<&Aabb> = boxes
+    let named: Vec<&LinkPart> = boxes
         .iter()
-        .filter(|(b, n)| *n == PartName::Handle && *b != *panel)
-        .map(|(b, _)| b)
+        .filter(|p| p.name == PartName::Handle && p.aabb != *panel)
         .collect();
-    let proud: Vec<&Aabb> = if named.is_empty() {
+    let proud: Vec<&LinkPart> = if named.is_empty() {
         boxes
             .iter()
-            .map(|(b, _)| b)
-            .filter(|b| outer(b, outward) > panel_outer + 0.005 && **b != *panel)
+            .filter(|p| outer(&p.aabb, outward) > panel_outer + 0.005 && p.aabb != *panel)
             .collect()
     } else {
         named
     };
-    let handle = proud.iter().fold(None::<Aabb>, |acc, b| {
+    let color = proud.iter().find_map(|p| p.color);
+    let handle = proud.iter().map(|p| &p.aabb).fold(None::<Aabb>, |acc, b| {
         let mut merged = acc.unwrap_or_else(Aabb::empty);
         merged.merge(b);
         Some(merged)
@@ -463,7 +494,7 @@ fn front_handle(frame: &UnitFrame, slot: &PanelSlot, boxes: &[(Aabb, PartName)])
             v: ((centre.z - panel.lo.z) / panel.size().z.max(1e-6)).clamp(0.0, 1.0),
             material: Material {
                 kind: MaterialKind::Metal,
-                color: [0.7, 0.7, 0.72],
+                color: color.unwrap_or([0.7, 0.7, 0.72]),
             },
         }
     })
@@ -476,7 +507,7 @@ fn import_front(
     id: &str,
     k: usize,
     j: usize,
-    boxes: &[(Aabb, PartName)],
+    boxes: &[LinkPart],
 ) -> Result<(Front, Vec<String>)> {
     let (tree, robot) = (&object.tree, &object.robot);
     let joint = &tree.joints()[j];
@@ -537,7 +568,7 @@ fn import_front(
         thickness: slot.thickness,
         material: Material {
             kind: MaterialKind::Paint,
-            color: [0.8, 0.78, 0.72],
+            color: slot.color.unwrap_or([0.8, 0.78, 0.72]),
         },
         handle,
         joint: FrontJoint {
