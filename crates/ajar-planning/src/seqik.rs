@@ -340,7 +340,17 @@ impl Problem<'_> {
         let at_limit = (2..6)
             .filter(|&k| lim.upper[k] - lim.lower[k] > 1e-9)
             .find(|&k| (v[k] - lim.lower[k]).abs() < 1e-9 || (v[k] - lim.upper[k]).abs() < 1e-9)
-            .map(|k| names[k]);
+            .map(|k| {
+                // The first waypoint's arm stops short of its reach by the touch reserve: say
+                // so, or an arm at 0.44 m reads as a limit it is not.
+                let reserved =
+                    k == 3 && self.arm_reserve() > 0.0 && (v[k] - lim.upper[k]).abs() < 1e-9;
+                if reserved {
+                    "joint_arm, less the extension kept for touch"
+                } else {
+                    names[k]
+                }
+            });
         Solution {
             vars: v,
             base,

@@ -272,3 +272,44 @@ fn malformed_articulations_name_the_field() {
         .contains("handle_base"));
     let _: Option<Articulation> = None;
 }
+
+#[test]
+fn a_first_waypoint_short_by_the_touch_reserve_says_so() {
+    // The base fixed where it stands, a drawer handle (facing the arm, which points along -y)
+    // 0.48 m of extension out: within the arm's 0.52 m, beyond the 0.44 m the first waypoint
+    // may use (the rest is kept for touch).
+    let model = StretchModel::builtin();
+    let q = ajar_robot::Configuration {
+        lift: 0.5,
+        arm: 0.48,
+        ..Default::default()
+    };
+    let grasp = model.grasp_center(&q).translation.vector;
+    let drawer = ArticulationFile {
+        kind: ArticulationKind::Drawer,
+        handle_base: [grasp.x, grasp.y, grasp.z],
+        normal_base: [0.0, 1.0, 0.0],
+        handle_orientation: HandleOrientation::Horizontal,
+        axis_base: None,
+        radius: None,
+    }
+    .to_articulation()
+    .unwrap();
+    let mut settings = PlanSettings {
+        fixed_navigation: Some(ajar_core::BasePose::default()),
+        ..PlanSettings::default()
+    };
+    settings.seqik.base_fixed = true;
+    let result = plan(&model, &drawer, &[], &settings).unwrap();
+    let first = &result.waypoints[0];
+    assert!(!first.reached);
+    let reason = first.reason.as_deref().unwrap_or("");
+    assert!(
+        reason.starts_with("joint limit: joint_arm, less the extension kept for touch"),
+        "{reason}"
+    );
+    // With no reserve it is reached.
+    settings.seqik.touch_reserve_m = 0.0;
+    let result = plan(&model, &drawer, &[], &settings).unwrap();
+    assert!(result.waypoints[0].reached, "{:?}", result.waypoints[0]);
+}
