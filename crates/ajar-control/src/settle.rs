@@ -159,26 +159,19 @@ pub fn arrive(
         // stamps nothing (0) is judged per poll.
         let (stamp_0, stamp_1) = (last.0.stamp_s, now.0.stamp_s);
         let unstamped = stamp_0 == 0.0 && stamp_1 == 0.0;
-        if !unstamped && stamp_1 == stamp_0 {
-            if there {
-                return Ok(Settled {
-                    waited_s: k as f64 * poll.as_secs_f64(),
-                    at_rest: true,
-                });
+        if unstamped || stamp_1 != stamp_0 {
+            let dt_s = if unstamped || stamp_1 < stamp_0 {
+                poll.as_secs_f64()
+            } else {
+                stamp_1 - stamp_0
+            };
+            if moved((&last.0, &last.1), (&now.0, &now.1), dt_s, settings) {
+                still = 0;
+            } else {
+                still += 1;
             }
-            continue;
+            last = now;
         }
-        let dt_s = if unstamped || stamp_1 < stamp_0 {
-            poll.as_secs_f64()
-        } else {
-            stamp_1 - stamp_0
-        };
-        if moved((&last.0, &last.1), (&now.0, &now.1), dt_s, settings) {
-            still = 0;
-        } else {
-            still += 1;
-        }
-        last = now;
         if there || still >= settings.still_polls {
             return Ok(Settled {
                 waited_s: k as f64 * poll.as_secs_f64(),

@@ -1,7 +1,7 @@
 //! The bodies of the physical world and what can be asked of them: fronts on their joints (with
 //! their dynamics and collision parts), the robot as collision spheres (the arm and gripper, and
-//! the rest of its body: base, mast, lift carriage, head), the fixed geometry they can touch, the grasp, and the motor model's efforts. One step of the world
-//! is `step.rs`; the model itself is described in [`crate::physics`].
+//! the rest of its body: base, mast, lift carriage, head), the fixed geometry they can touch,
+//! the grasp, and the motor model's efforts. One step of the world is `step.rs`; the model itself is described in [`crate::physics`].
 
 use nalgebra::{Isometry3, Point3, Translation3, Unit, UnitQuaternion, Vector3};
 

@@ -80,7 +80,8 @@ impl Default for UrdfImport {
 impl UrdfImport {
     /// How to read the URDF at `path`: from `NAME.import.toml` beside `NAME.urdf` where there is
     /// one (`up = "y"`, `scale = 0.8`, `elevation = 1.4`; any may be left out), else the default
-    /// (z up, scale 1, mounted where the file puts it). A folder of objects in several conventions is run as one `dir:` suite so.
+    /// (z up, scale 1, mounted where the file puts it). So one `dir:` suite runs a folder of
+    /// objects in several conventions.
     pub fn beside(path: &Path) -> Result<UrdfImport> {
         let sidecar = path.with_extension("import.toml");
         if !sidecar.is_file() {
@@ -139,7 +140,7 @@ pub fn import_urdf_unit_noted(
     pose: UnitPose,
     how: &UrdfImport,
 ) -> Result<(Unit, Vec<String>)> {
-    how.validate("--scale")?;
+    how.validate("--scale and --elevation")?;
     let object = UrdfObject::read(path, how)?;
     let folder = path.parent().unwrap_or(Path::new("."));
     let Parts {
