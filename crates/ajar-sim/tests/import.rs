@@ -292,8 +292,17 @@ fn a_ros_package_layout_with_package_uris_and_limits_without_velocity_imports_as
     let text = std::fs::read_to_string(&packaged).unwrap();
     assert!(text.contains("package://test_cabinet_description/meshes/handle.obj"));
     assert!(text.contains(r#"<limit lower="0" upper="0.35" effort="10"/>"#));
-    let scene = Scene::load(&packaged).unwrap();
-    let plain = Scene::load(&cabinet()).unwrap();
+    // The same object, but for where its meshes were read from.
+    let unsourced = |path: &std::path::Path| {
+        let mut scene = Scene::load(path).unwrap();
+        for front in &mut scene.units[0].fronts {
+            for mesh in &mut front.visuals {
+                std::sync::Arc::make_mut(mesh).source.clear();
+            }
+        }
+        scene
+    };
+    let (scene, plain) = (unsourced(&packaged), unsourced(&cabinet()));
     assert_eq!(scene.units[0].fronts, plain.units[0].fronts);
     assert_eq!(scene.units[0].width, plain.units[0].width);
 }

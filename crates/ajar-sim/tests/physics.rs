@@ -58,6 +58,7 @@ fn test_scene(drawer_spring: Option<f64>, drawer_friction: f64) -> Scene {
             mass: 2.0,
         },
         drawer_depth: Some(0.45),
+        visuals: Vec::new(),
     };
     let door = Front {
         id: "unit/door".into(),
@@ -87,6 +88,7 @@ fn test_scene(drawer_spring: Option<f64>, drawer_friction: f64) -> Scene {
             mass: 3.0,
         },
         drawer_depth: None,
+        visuals: Vec::new(),
     };
     Scene {
         schema_version: SCHEMA_VERSION,
@@ -114,6 +116,7 @@ fn test_scene(drawer_spring: Option<f64>, drawer_friction: f64) -> Scene {
             plinth: 0.05,
             countertop: None,
             fronts: vec![drawer, door],
+            visuals: Vec::new(),
         }],
         clutter: vec![],
     }

@@ -203,6 +203,7 @@ fn place(parts: Parts, wall: &Wall, t: f64) -> Item {
             room_from_shape: room_from_item * pose,
             material: *material,
             part: Part::Clutter,
+            mesh: None,
         })
         .collect();
     Item {

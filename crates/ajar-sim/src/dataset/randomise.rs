@@ -354,6 +354,7 @@ pub(super) fn front_panels(
                 room_from_shape: truth.room_from_panel * Isometry3::translation(c[0], c[1], c[2]),
                 material,
                 part: Part::Front(truth.index),
+                mesh: None,
             })
         };
         add([proud / 2.0, 0.0, (h - rail) / 2.0], [proud, w, rail], m);

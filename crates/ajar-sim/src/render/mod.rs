@@ -2,8 +2,8 @@
 //! the labels of what it sees, and one view of a scene from a placed robot.
 //!
 //! * `raster.rs` — a z-buffer rasteriser: colour, depth and a solid id per pixel, shaded with
-//!   `texture.rs` (procedural surfaces), `mesh.rs` (primitives to triangles) and `shadow.rs`
-//!   (the main light's shadow map).
+//!   `texture.rs` (procedural surfaces), the scene's `tessellate.rs` (primitives to triangles;
+//!   imported meshes come as triangles already) and `shadow.rs` (the main light's shadow map).
 //! * `camera.rs` — the D435i as a sensor: intrinsics with per-unit jitter, depth noise, holes,
 //!   colour noise and exposure. `camera_effects.rs` — what a colour camera's image pipeline
 //!   adds (white balance, vignetting, blur, noise, JPEG blocks), for dataset views.
@@ -20,7 +20,6 @@
 mod camera;
 mod camera_effects;
 mod labels;
-mod mesh;
 mod raster;
 mod shadow;
 mod texture;

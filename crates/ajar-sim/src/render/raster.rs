@@ -18,10 +18,9 @@ use rayon::prelude::*;
 
 use ajar_core::{CameraIntrinsics, Shape};
 
-use super::mesh::{tessellate, Triangle};
 use super::shadow::ShadowMap;
 use super::texture::surface;
-use crate::scene::{Light, MaterialKind, Solid};
+use crate::scene::{tessellate, Light, MaterialKind, Solid, Triangle, VisualMesh};
 
 /// Marks a pixel that sees no solid.
 pub const NO_SOLID: u32 = u32::MAX;
@@ -72,6 +71,8 @@ struct ScreenTriangle {
     v: [f32; 3],
     inv_z: [f32; 3],
     solid: u32,
+    /// Which of the solid's mesh triangles this is (0 for primitives, which need no index).
+    triangle: u32,
     v_min: i32,
     v_max: i32,
 }
@@ -84,6 +85,8 @@ struct ShadeSolid {
     /// camera_from_shape rotation, for normals.
     to_camera: Matrix3<f32>,
     shape: Shape,
+    /// A mesh solid's face normals (shape frame), indexed by triangle.
+    mesh_normals: Option<Vec<Vector3<f32>>>,
     color: [f32; 3],
     kind: MaterialKind,
     grain: [usize; 3],
@@ -111,7 +114,8 @@ pub fn render(
 ) -> Rendered {
     let (width, height) = (intrinsics.width as usize, intrinsics.height as usize);
     let camera_from_room = room_from_camera.inverse();
-    let (inv_depth, solid_ids) = depth_buffer(solids, intrinsics, &camera_from_room, settings.near);
+    let (inv_depth, solid_ids, triangle_ids) =
+        depth_buffer(solids, intrinsics, &camera_from_room, settings.near);
     // Shadows of the first light, only when asked (dataset views).
     let shadow = (settings.shadows && !lights.is_empty())
         .then(|| ShadowMap::build(solids, &lights[0], room_from_camera));
@@ -135,6 +139,7 @@ pub fn render(
                     .into_inner()
                     .cast(),
                 shape: s.shape,
+                mesh_normals: s.mesh.as_ref().map(|m| face_normals(m)),
                 color: s.material.color.map(|c| c as f32),
                 kind: s.material.kind,
                 grain: grain_axes(&s.shape),
@@ -177,8 +182,13 @@ pub fn render(
                 depth_row[u] = z;
                 let p = Vector3::new((u as f32 - cx) / fx * z, (v as f32 - cy) / fy * z, z);
                 let shadowed = shadow.as_ref().is_some_and(|m| m.occluded(&p));
-                let colour =
-                    shade_point(&shade[id as usize], &p, &lights_camera, settings, shadowed);
+                let colour = shade_point(
+                    &shade[id as usize],
+                    (&p, triangle_ids[i]),
+                    &lights_camera,
+                    settings,
+                    shadowed,
+                );
                 for c in 0..3 {
                     rgb_row[u * 3 + c] = to_srgb8(table, colour[c] * settings.exposure);
                 }
@@ -193,29 +203,32 @@ pub fn render(
     }
 }
 
-/// Per pixel: the nearest solid's 1/z (0 where none) and its index ([`NO_SOLID`] where none),
-/// rasterised in parallel bands of rows.
+/// Per pixel: the nearest solid's 1/z (0 where none), its index ([`NO_SOLID`] where none) and
+/// which of its mesh triangles it is (0 for primitives), rasterised in parallel bands of rows.
 pub(super) fn depth_buffer(
     solids: &[Solid],
     intrinsics: &CameraIntrinsics,
     camera_from_room: &Isometry3<f64>,
     near: f64,
-) -> (Vec<f32>, Vec<u32>) {
+) -> (Vec<f32>, Vec<u32>, Vec<u32>) {
     let (width, height) = (intrinsics.width as usize, intrinsics.height as usize);
     let triangles = project(solids, intrinsics, camera_from_room, near);
     let band_rows = 16usize;
     let mut inv_depth = vec![0f32; width * height];
     let mut solid_ids = vec![NO_SOLID; width * height];
+    let mut triangle_ids = vec![0u32; width * height];
     inv_depth
         .par_chunks_mut(width * band_rows)
         .zip(solid_ids.par_chunks_mut(width * band_rows))
+        .zip(triangle_ids.par_chunks_mut(width * band_rows))
         .enumerate()
-        .for_each(|(band, (depth_band, solid_band))| {
+        .for_each(|(band, ((depth_band, solid_band), triangle_band))| {
             let v0 = (band * band_rows) as i32;
             let v1 = v0 + (depth_band.len() / width) as i32;
-            rasterise_band(&triangles, width, v0, v1, depth_band, solid_band);
+            let buffers = (depth_band, solid_band, triangle_band);
+            rasterise_band(&triangles, width, v0, v1, buffers);
         });
-    (inv_depth, solid_ids)
+    (inv_depth, solid_ids, triangle_ids)
 }
 
 /// Moves, culls, tessellates, clips and projects every solid.
@@ -243,26 +256,59 @@ fn project(
             continue;
         }
         tris.clear();
-        tessellate(&solid.shape, &camera_from_shape, &mut tris);
-        for t in &tris {
+        match &solid.mesh {
+            Some(mesh) => mesh_triangles(mesh, &camera_from_shape, &mut tris),
+            None => tessellate(&solid.shape, &camera_from_shape, &mut tris),
+        }
+        for (triangle, t) in tris.iter().enumerate() {
             let [a, b, c] = t.vertices;
             let normal = (b - a).cross(&(c - a));
-            // Back faces look away from the camera at the origin.
-            if normal.dot(&a.coords) >= 0.0 {
+            // Back faces look away from the camera at the origin. A mesh's triangles are
+            // drawn from both sides: published meshes are often open or wound either way.
+            if solid.mesh.is_none() && normal.dot(&a.coords) >= 0.0 {
                 continue;
             }
-            clip_and_emit(&t.vertices, near, k, index as u32, &mut out);
+            let ids = (index as u32, triangle as u32);
+            clip_and_emit(&t.vertices, near, k, ids, &mut out);
         }
     }
     out
 }
 
-/// Clips a camera-frame triangle against z >= near and projects the pieces.
+/// A mesh's triangles placed by `camera_from_shape` (normals unused: meshes shade by face).
+fn mesh_triangles(mesh: &VisualMesh, camera_from_shape: &Isometry3<f64>, out: &mut Vec<Triangle>) {
+    let place = |i: u32| {
+        let [x, y, z] = mesh.vertices[i as usize];
+        camera_from_shape * Point3::new(x as f64, y as f64, z as f64)
+    };
+    out.extend(mesh.triangles.iter().map(|t| Triangle {
+        vertices: t.map(place),
+        normals: [Vector3::zeros(); 3],
+    }));
+}
+
+/// A mesh's face normals in its own frame (zero for a degenerate triangle).
+fn face_normals(mesh: &VisualMesh) -> Vec<Vector3<f32>> {
+    let vertex = |i: u32| Vector3::from(mesh.vertices[i as usize]);
+    mesh.triangles
+        .iter()
+        .map(|t| {
+            let [a, b, c] = t.map(vertex);
+            (b - a)
+                .cross(&(c - a))
+                .try_normalize(1e-12)
+                .unwrap_or_default()
+        })
+        .collect()
+}
+
+/// Clips a camera-frame triangle against z >= near and projects the pieces; `ids` are the
+/// solid's index and the triangle's within its mesh.
 fn clip_and_emit(
     vertices: &[Point3<f64>; 3],
     near: f64,
     k: &CameraIntrinsics,
-    solid: u32,
+    (solid, triangle): (u32, u32),
     out: &mut Vec<ScreenTriangle>,
 ) {
     let mut polygon: [Point3<f64>; 4] = [Point3::origin(); 4];
@@ -311,11 +357,15 @@ fn clip_and_emit(
             v: corners.map(|c| c.1),
             inv_z: corners.map(|c| c.2),
             solid,
+            triangle,
             v_min,
             v_max,
         });
     }
 }
+
+/// One band's depth, solid and triangle buffers.
+type BandBuffers<'a> = (&'a mut [f32], &'a mut [u32], &'a mut [u32]);
 
 /// Rasterises every triangle that touches the rows [v0, v1) into that band.
 #[inline(never)]
@@ -324,23 +374,22 @@ fn rasterise_band(
     width: usize,
     v0: i32,
     v1: i32,
-    depth: &mut [f32],
-    solid: &mut [u32],
+    (depth, solid, triangle): BandBuffers,
 ) {
     for tri in triangles.iter().filter(|t| t.v_max >= v0 && t.v_min < v1) {
-        rasterise(tri, width, v0, v1, depth, solid);
+        rasterise(
+            tri,
+            width,
+            v0,
+            v1,
+            (&mut *depth, &mut *solid, &mut *triangle),
+        );
     }
 }
 
 /// Rasterises one triangle into the rows [v0, v1) of a band.
-fn rasterise(
-    t: &ScreenTriangle,
-    width: usize,
-    v0: i32,
-    v1: i32,
-    depth: &mut [f32],
-    solid: &mut [u32],
-) {
+fn rasterise(t: &ScreenTriangle, width: usize, v0: i32, v1: i32, buffers: BandBuffers) {
+    let (depth, solid, triangle) = buffers;
     let (u, v) = (t.u, t.v);
     let mut area = (u[1] - u[0]) * (v[2] - v[0]) - (u[2] - u[0]) * (v[1] - v[0]);
     if area.abs() < 1e-9 {
@@ -404,6 +453,7 @@ fn rasterise(
             if inv_z > depth[i] {
                 depth[i] = inv_z;
                 solid[i] = t.solid;
+                triangle[i] = t.triangle;
             }
         }
     }
@@ -443,13 +493,24 @@ fn shape_normal(shape: &Shape, p: &Vector3<f32>) -> Vector3<f32> {
 #[inline]
 fn shade_point(
     s: &ShadeSolid,
-    p_camera: &Vector3<f32>,
+    (p_camera, triangle): (&Vector3<f32>, u32),
     lights: &[(Vector3<f32>, f32, [f32; 3])],
     settings: &RenderSettings,
     shadowed: bool,
 ) -> [f32; 3] {
     let local = s.rotation * p_camera + s.translation;
-    let normal = s.to_camera * shape_normal(&s.shape, &local);
+    let normal = match &s.mesh_normals {
+        // A mesh's face seen from behind is lit as its front (drawn from both sides).
+        Some(normals) => {
+            let n = s.to_camera * normals[triangle as usize];
+            if n.dot(p_camera) > 0.0 {
+                -n
+            } else {
+                n
+            }
+        }
+        None => s.to_camera * shape_normal(&s.shape, &local),
+    };
     let surf = surface(
         s.kind,
         s.color,
@@ -532,6 +593,7 @@ mod tests {
                 color: [0.6, 0.6, 0.6],
             },
             part: Part::Wall,
+            mesh: None,
         }
     }
 
@@ -571,6 +633,7 @@ mod tests {
                 color: [0.9, 0.1, 0.1],
             },
             part: Part::Clutter,
+            mesh: None,
         };
         let out = render(
             &[wall_at(2.0), small],

@@ -47,7 +47,7 @@ impl ShadowMap {
             Translation3::from(Vector3::from(light.position)),
             UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI),
         );
-        let (inv_depth, _) = depth_buffer(solids, &map, &room_from_light.inverse(), 0.05);
+        let (inv_depth, _, _) = depth_buffer(solids, &map, &room_from_light.inverse(), 0.05);
         let light_from_camera = room_from_light.inverse() * room_from_camera;
         Self {
             inv_depth,
@@ -103,6 +103,7 @@ mod tests {
                 color: [0.5; 3],
             },
             part: Part::Clutter,
+            mesh: None,
         }
     }
 

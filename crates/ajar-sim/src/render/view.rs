@@ -19,8 +19,8 @@ use super::camera::{capture, d435_intrinsics, SensorNoise};
 use super::labels::{label_view, Labels};
 use super::raster::{render, RenderSettings, Rendered};
 use crate::scene::{
-    front_truths, initial_joints, room_from_unit, solids, FrontTruth, Material, MaterialKind, Part,
-    Scene, Solid,
+    front_truths, initial_joints, room_from_unit, visible_solids, FrontTruth, Material,
+    MaterialKind, Part, Scene, Solid,
 };
 
 /// Where the robot is and how it holds itself for a view.
@@ -177,6 +177,7 @@ pub(super) fn robot_solids(model: &StretchModel, placement: &Placement) -> Vec<S
             room_from_shape: room_from_base * p.frame_from_shape,
             material: robot_material,
             part: Part::Robot(links.iter().position(|l| l.name == p.name).unwrap_or(0)),
+            mesh: None,
         })
         .collect()
 }
@@ -225,7 +226,7 @@ pub fn render_view_with(request: ViewRequest<'_>, extra: Vec<Solid>) -> View {
         noise_seed: seed,
         target_front: target,
     } = request;
-    let mut all = solids(scene, front_joints);
+    let mut all = visible_solids(scene, front_joints);
     all.extend(robot_solids(true_model, placement));
     all.extend(extra);
     let room_from_base = placement.base.world_from_base();

@@ -18,6 +18,8 @@
 //! (`units[2].fronts[0].width: must be positive`). Reading a file of any kind, URDF included, is
 //! [`Scene::load`] (in `load.rs`), so this format knows nothing of the importer.
 
+use std::sync::Arc;
+
 use serde::{Deserialize, Serialize};
 
 use ajar_core::{Error, Result};
@@ -204,6 +206,11 @@ pub struct Unit {
     /// Drawers and doors.
     #[serde(default)]
     pub fronts: Vec<Front>,
+    /// What the carcass looks like where it came from a file (in the unit frame): drawn in
+    /// place of the carcass's boxes, which the physics and the planner keep. Empty for
+    /// generated units.
+    #[serde(default, skip_serializing_if = "Vec::is_empty", with = "shared_meshes")]
+    pub visuals: Vec<Arc<VisualMesh>>,
 }
 
 /// A worktop slab on a unit.
@@ -276,6 +283,55 @@ pub struct Front {
     /// For drawers: depth of the tray behind the front (m).
     #[serde(default)]
     pub drawer_depth: Option<f64>,
+    /// What the front looks like where it came from a file (in its panel frame at q = 0): drawn
+    /// in place of its panel, tray and handle boxes, which the physics and the planner keep.
+    #[serde(default, skip_serializing_if = "Vec::is_empty", with = "shared_meshes")]
+    pub visuals: Vec<Arc<VisualMesh>>,
+}
+
+/// A triangle mesh that stands for a part's boxes on camera: an imported file's own shapes.
+/// Shared (`Arc`) because a scene is cloned per episode and its solids rebuilt per frame.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VisualMesh {
+    /// Where it came from, for people (a mesh file, or a URDF primitive's link).
+    pub source: String,
+    /// Whether its pixels are the front's handle (else its panel, or the carcass).
+    #[serde(default)]
+    pub handle: bool,
+    /// Its surface.
+    pub material: Material,
+    /// Vertices in the owner's frame (m).
+    pub vertices: Vec<[f32; 3]>,
+    /// Vertex indices, counter-clockwise seen from outside where the file says so (triangles
+    /// are drawn from both sides, since published meshes are often open or wound either way).
+    pub triangles: Vec<[u32; 3]>,
+}
+
+/// Serde for `Vec<Arc<VisualMesh>>` (serde's `rc` feature is not enabled workspace-wide).
+mod shared_meshes {
+    use std::sync::Arc;
+
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    use super::VisualMesh;
+
+    pub(super) fn serialize<S: Serializer>(
+        meshes: &[Arc<VisualMesh>],
+        serializer: S,
+    ) -> Result<S::Ok, S::Error> {
+        let plain: Vec<&VisualMesh> = meshes.iter().map(|m| m.as_ref()).collect();
+        plain.serialize(serializer)
+    }
+
+    pub(super) fn deserialize<'de, D: Deserializer<'de>>(
+        deserializer: D,
+    ) -> Result<Vec<Arc<VisualMesh>>, D::Error> {
+        Ok(Vec::<VisualMesh>::deserialize(deserializer)?
+            .into_iter()
+            .map(Arc::new)
+            .collect())
+    }
 }
 
 fn default_gap() -> f64 {

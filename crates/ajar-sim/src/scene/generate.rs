@@ -287,6 +287,7 @@ fn fronts_from_rows(rng: &mut ChaCha8Rng, face: &FrontRows<'_>) -> Vec<Front> {
                     },
                 },
                 drawer_depth,
+                visuals: Vec::new(),
             });
             left += cell_width;
         }
@@ -791,6 +792,7 @@ fn build_unit(
             },
         }),
         fronts,
+        visuals: Vec::new(),
     }
 }
 

@@ -10,12 +10,15 @@
 //! doors turn about the hinge edge of the outer face, with the axis direction chosen so that a
 //! positive angle opens the door toward the room.
 
+use std::sync::Arc;
+
 use nalgebra::{Isometry3, Point3, Translation3, Unit as NUnit, UnitQuaternion, Vector3};
 
 use ajar_core::{ArticulationKind, HandleOrientation, HingeAxis, Primitive, Shape};
 
 use super::format::{
     BarOrientation, ClutterShape, Front, FrontKind, HandleKind, Hinge, Material, Scene, Unit,
+    VisualMesh,
 };
 
 /// What a solid belongs to.
@@ -58,6 +61,9 @@ pub struct Solid {
     pub material: Material,
     /// What it belongs to.
     pub part: Part,
+    /// Triangles drawn in place of the primitive (in its frame), which then only bounds them:
+    /// an imported file's own shapes, on camera only ([`visible_solids`]).
+    pub mesh: Option<Arc<VisualMesh>>,
 }
 
 /// Ground truth of one front at its current joint value, in the room frame.
@@ -270,6 +276,70 @@ pub fn solids(scene: &Scene, q: &[f64]) -> Vec<Solid> {
     out
 }
 
+/// The solids a camera sees: [`solids`], except that a unit or front with [`VisualMesh`]es (an
+/// imported file's own shapes) shows those in place of its boxes. The physics and the planner
+/// keep the boxes; only the picture, its depth and its labels follow the meshes.
+pub fn visible_solids(scene: &Scene, q: &[f64]) -> Vec<Solid> {
+    let mut out = solids(scene, q);
+    let drawn_as_mesh = |part: &Part| match *part {
+        Part::Carcass(u) => scene
+            .units
+            .get(u)
+            .is_some_and(|unit| !unit.visuals.is_empty()),
+        Part::Front(i) | Part::Handle(i) => scene
+            .fronts()
+            .nth(i)
+            .is_some_and(|(_, front)| !front.visuals.is_empty()),
+        _ => false,
+    };
+    if !scene
+        .units
+        .iter()
+        .any(|u| !u.visuals.is_empty() || u.fronts.iter().any(|f| !f.visuals.is_empty()))
+    {
+        return out;
+    }
+    out.retain(|s| !drawn_as_mesh(&s.part));
+    for (u, unit) in scene.units.iter().enumerate() {
+        let frame = room_from_unit(unit);
+        out.extend(
+            unit.visuals
+                .iter()
+                .map(|m| mesh_solid(m, &frame, Part::Carcass(u))),
+        );
+    }
+    for (index, (unit, front)) in scene.fronts().enumerate() {
+        let joint = q.get(index).copied().unwrap_or(front.joint.initial);
+        let frame = room_from_panel(unit, front, joint);
+        out.extend(front.visuals.iter().map(|m| {
+            let part = if m.handle {
+                Part::Handle(index)
+            } else {
+                Part::Front(index)
+            };
+            mesh_solid(m, &frame, part)
+        }));
+    }
+    out
+}
+
+/// A mesh as a solid at `frame`: its primitive is the box about the frame's origin that holds
+/// every vertex (what culling needs).
+fn mesh_solid(mesh: &Arc<VisualMesh>, frame: &Isometry3<f64>, part: Part) -> Solid {
+    let reach = mesh.vertices.iter().fold(Vector3::repeat(1e-4), |r, v| {
+        r.sup(&Vector3::new(v[0].abs(), v[1].abs(), v[2].abs()).cast())
+    });
+    Solid {
+        shape: Shape::Box {
+            half_extents: reach,
+        },
+        room_from_shape: *frame,
+        material: mesh.material,
+        part,
+        mesh: Some(Arc::clone(mesh)),
+    }
+}
+
 /// Appends a primitive placed at `frame * pose`.
 fn push_solid(
     out: &mut Vec<Solid>,
@@ -283,6 +353,7 @@ fn push_solid(
         room_from_shape: frame * pose,
         material,
         part,
+        mesh: None,
     })
 }
 

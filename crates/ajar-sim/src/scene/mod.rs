@@ -24,6 +24,8 @@ mod generate;
 mod geometry;
 mod import;
 mod load;
+mod mesh_file;
+mod tessellate;
 mod urdf_boxes;
 mod urdf_files;
 mod validate;
@@ -31,18 +33,21 @@ mod validate;
 pub use self::format::{
     BarOrientation, Clutter, ClutterShape, Countertop, Environment, FloorType, Front, FrontJoint,
     FrontKind, Handle, HandleKind, Hinge, Light, Material, MaterialKind, Recoil, Room, Scene, Unit,
-    UnitPose, SCHEMA_VERSION,
+    UnitPose, VisualMesh, SCHEMA_VERSION,
 };
 pub use self::generate::{
     generate, generated_environment, random_recoil, GenerateParams, RECOIL_PROBABILITY,
 };
 pub use self::geometry::{
     articulation_kind, front_truths, initial_joints, planning_scene, room_from_panel,
-    room_from_unit, solids, FrontTruth, Part, Solid,
+    room_from_unit, solids, visible_solids, FrontTruth, Part, Solid,
 };
 pub(crate) use self::geometry::{front_parts, handle_grip};
 pub use self::import::{
     import_urdf_unit, import_urdf_unit_noted, import_urdf_unit_with, scene_with_urdf_object,
     scene_with_urdf_object_noted, scene_with_urdf_object_with, UpAxis, UrdfImport,
 };
-pub use self::validate::{MAX_CLUTTER, MAX_FRONTS, MAX_LIGHTS, MAX_ROOM_SIDE_M, MAX_UNITS};
+pub(crate) use self::tessellate::{tessellate, Triangle};
+pub use self::validate::{
+    MAX_CLUTTER, MAX_FRONTS, MAX_LIGHTS, MAX_ROOM_SIDE_M, MAX_UNITS, MAX_VISUAL_TRIANGLES,
+};

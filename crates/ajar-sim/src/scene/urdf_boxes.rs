@@ -57,7 +57,7 @@ pub(super) enum PartName {
 }
 
 impl PartName {
-    fn of(element: Option<&str>, link: &str) -> PartName {
+    pub(super) fn of(element: Option<&str>, link: &str) -> PartName {
         let says = |name: &str, words: &[&str]| {
             let name = name.to_ascii_lowercase();
             words.iter().any(|w| name.contains(w))
@@ -83,7 +83,10 @@ pub(super) struct LinkPart {
 }
 
 /// A visual's colour: its material's own, else the file's material of that name.
-fn visual_color(visual: &urdf_rs::Visual, materials: &[urdf_rs::Material]) -> Option<[f64; 3]> {
+pub(super) fn visual_color(
+    visual: &urdf_rs::Visual,
+    materials: &[urdf_rs::Material],
+) -> Option<[f64; 3]> {
     let material = visual.material.as_ref()?;
     let color = material.color.as_ref().or_else(|| {
         materials
@@ -103,85 +106,11 @@ pub(super) fn outer(b: &Aabb, n: &Vector3<f64>) -> f64 {
     b.lo.dot(n).max(b.hi.dot(n))
 }
 
-/// The largest mesh file read (bytes): a detailed scanned cabinet is tens of MB.
-const MAX_MESH_BYTES: u64 = 256 << 20;
-
-/// Bounding box of a mesh file's vertices (OBJ `v` lines, ASCII or binary STL).
+/// Bounding box of a mesh file's vertices (OBJ or STL, [`super::mesh_file`]).
 fn mesh_bounds(path: &Path, scale: Vector3<f64>) -> Result<Aabb> {
-    let name = path.display().to_string();
-    let bytes = ajar_core::read_bounded(path, MAX_MESH_BYTES)
-        .map_err(|e| Error::invalid(&name, format!("cannot read the mesh: {e}")))?;
+    let mesh = super::mesh_file::read_mesh(path, scale)?;
     let mut bounds = Aabb::empty();
-    let extension = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase);
-    match extension.as_deref() {
-        Some("obj") => {
-            let text = String::from_utf8_lossy(&bytes);
-            for line in text.lines() {
-                let mut words = line.split_whitespace();
-                if words.next() != Some("v") {
-                    continue;
-                }
-                let v: Vec<f64> = words.take(3).filter_map(|w| w.parse().ok()).collect();
-                if v.len() == 3 && v.iter().all(|x| x.is_finite()) {
-                    bounds.add(&Vector3::new(v[0], v[1], v[2]).component_mul(&scale));
-                }
-            }
-        }
-        Some("stl") => {
-            let ascii =
-                bytes.starts_with(b"solid") && String::from_utf8_lossy(&bytes).contains("vertex");
-            if ascii {
-                for line in String::from_utf8_lossy(&bytes).lines() {
-                    let mut words = line.split_whitespace();
-                    if words.next() != Some("vertex") {
-                        continue;
-                    }
-                    let v: Vec<f64> = words.take(3).filter_map(|w| w.parse().ok()).collect();
-                    if v.len() == 3 {
-                        bounds.add(&Vector3::new(v[0], v[1], v[2]).component_mul(&scale));
-                    }
-                }
-            } else {
-                if bytes.len() < 84 {
-                    return Err(Error::invalid(name, "binary STL shorter than its header"));
-                }
-                let count =
-                    u32::from_le_bytes([bytes[80], bytes[81], bytes[82], bytes[83]]) as usize;
-                if bytes.len() < 84 + count * 50 {
-                    return Err(Error::invalid(
-                        name,
-                        format!("binary STL says {count} triangles but is truncated"),
-                    ));
-                }
-                for t in 0..count {
-                    for k in 0..3 {
-                        let at = 84 + t * 50 + 12 + k * 12;
-                        let f = |o: usize| {
-                            f32::from_le_bytes([
-                                bytes[at + o],
-                                bytes[at + o + 1],
-                                bytes[at + o + 2],
-                                bytes[at + o + 3],
-                            ]) as f64
-                        };
-                        bounds.add(&Vector3::new(f(0), f(4), f(8)).component_mul(&scale));
-                    }
-                }
-            }
-        }
-        other => {
-            return Err(Error::invalid(
-                name,
-                format!("mesh type {other:?} is not supported; use OBJ or STL"),
-            ))
-        }
-    }
-    if bounds.is_empty() {
-        return Err(Error::invalid(name, "the mesh has no vertices"));
-    }
+    mesh.positions.iter().for_each(|p| bounds.add(p));
     Ok(bounds)
 }
 

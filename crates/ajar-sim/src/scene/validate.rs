@@ -5,10 +5,11 @@
 //! check of whether a scene is sensible for the robot (reachability, clutter in the way).
 
 use std::collections::HashSet;
+use std::sync::Arc;
 
 use ajar_core::{Error, Result};
 
-use super::format::{Front, FrontKind, Scene, Unit, SCHEMA_VERSION};
+use super::format::{Front, FrontKind, Scene, Unit, VisualMesh, SCHEMA_VERSION};
 
 /// The longest side a room may have (m): far beyond any room a Stretch works in, and small
 /// enough that the renderer's and planner's grids stay bounded.
@@ -21,6 +22,9 @@ pub const MAX_UNITS: usize = 1_000;
 pub const MAX_FRONTS: usize = 10_000;
 /// See [`MAX_UNITS`].
 pub const MAX_CLUTTER: usize = 10_000;
+/// The most triangles a scene's meshes may have together (imported objects' visuals): about
+/// 100 MB of vertices, several detailed scanned cabinets.
+pub const MAX_VISUAL_TRIANGLES: usize = 4_000_000;
 
 impl Scene {
     /// Checks every value; the error names the field.
@@ -64,6 +68,7 @@ impl Scene {
             color(&format!("lights[{i}].color"), &light.color)?;
         }
         let mut ids: HashSet<&str> = HashSet::new();
+        let mut triangles = 0usize;
         for (i, unit) in self.units.iter().enumerate() {
             let at = format!("units[{i}]");
             unique(&mut ids, &unit.id, &format!("{at}.id"))?;
@@ -94,10 +99,12 @@ impl Scene {
                     &top.material.color,
                 )?;
             }
+            visual_meshes(&format!("{at}.visuals"), &unit.visuals, &mut triangles)?;
             for (k, front) in unit.fronts.iter().enumerate() {
                 let at = format!("{at}.fronts[{k}]");
                 unique(&mut ids, &front.id, &format!("{at}.id"))?;
                 validate_front(unit, front, &at)?;
+                visual_meshes(&format!("{at}.visuals"), &front.visuals, &mut triangles)?;
             }
         }
         for (i, item) in self.clutter.iter().enumerate() {
@@ -239,6 +246,44 @@ fn validate_front(unit: &Unit, front: &Front, at: &str) -> Result<()> {
             }
         }
         color(&format!("{h}.material.color"), &handle.material.color)?;
+    }
+    Ok(())
+}
+
+/// Every triangle names a vertex the mesh has, every vertex is finite, and the scene's meshes
+/// together stay under [`MAX_VISUAL_TRIANGLES`] (`total` counts across calls).
+fn visual_meshes(field: &str, meshes: &[Arc<VisualMesh>], total: &mut usize) -> Result<()> {
+    for (m, mesh) in meshes.iter().enumerate() {
+        let at = format!("{field}[{m}]");
+        color(&format!("{at}.material.color"), &mesh.material.color)?;
+        if let Some(v) = mesh
+            .vertices
+            .iter()
+            .position(|v| v.iter().any(|x| !x.is_finite()))
+        {
+            return Err(Error::invalid(
+                format!("{at}.vertices[{v}]"),
+                "is not finite",
+            ));
+        }
+        let n = mesh.vertices.len();
+        if let Some(t) = mesh
+            .triangles
+            .iter()
+            .position(|t| t.iter().any(|&i| i as usize >= n))
+        {
+            return Err(Error::invalid(
+                format!("{at}.triangles[{t}]"),
+                format!("names a vertex past the {n} the mesh has"),
+            ));
+        }
+        *total += mesh.triangles.len();
+        if *total > MAX_VISUAL_TRIANGLES {
+            return Err(Error::invalid(
+                at,
+                format!("the scene's meshes pass {MAX_VISUAL_TRIANGLES} triangles"),
+            ));
+        }
     }
     Ok(())
 }

@@ -38,6 +38,7 @@ use super::urdf_boxes::{link_boxes, outer, Aabb, LinkPart, PartName};
 use super::urdf_files::fill_missing_limit_velocity;
 
 mod opening;
+mod visuals;
 use opening::{opening, MIN_DOOR_OPENING_RAD, MIN_DRAWER_TRAVEL_M};
 
 /// Which axis of a URDF file points up.
@@ -147,15 +148,43 @@ pub fn import_urdf_unit_noted(
         carcass,
         carcass_color,
         moving: parts,
+        mut looks,
     } = carcass_and_moving_parts(&object, folder)?;
     let frame = UnitFrame::new(&carcass, outward_face(&carcass, &parts));
     let mut guessed = Vec::new();
     let mut fronts = Vec::new();
     for (k, (j, boxes)) in parts.iter().enumerate() {
-        let (front, notes) = import_front(&object, &frame, id, k, *j, boxes)?;
+        let front_looks = looks
+            .iter()
+            .position(|(joint, _)| *joint == Some(*j))
+            .map(|at| looks.swap_remove(at).1)
+            .unwrap_or_default();
+        let (front, notes) = import_front(&object, &frame, (id, k), (*j, boxes), &front_looks)?;
         fronts.push(front);
         guessed.extend(notes);
     }
+    let carcass_material = Material {
+        kind: MaterialKind::Wood,
+        color: carcass_color.unwrap_or([0.55, 0.4, 0.28]),
+    };
+    // Every link no moving joint moves (a moving link without collision geometry too: it
+    // formed no front, so it is drawn with the carcass).
+    let carcass_looks: Vec<visuals::VisualPart> =
+        looks.into_iter().flat_map(|(_, parts)| parts).collect();
+    let unit_owner = visuals::Owner {
+        axes: [frame.outward, frame.right, Vector3::z()],
+        origin: [
+            outer(&carcass, &frame.outward),
+            frame.carcass_left + frame.width / 2.0,
+            frame.bottom_z,
+        ],
+    };
+    let unit_visuals = visuals::owned_meshes(
+        &carcass_looks,
+        &unit_owner,
+        None,
+        (carcass_material, carcass_material),
+    )?;
     let unit = Unit {
         id: id.to_string(),
         pose,
@@ -163,13 +192,11 @@ pub fn import_urdf_unit_noted(
         depth: frame.depth,
         height: frame.height,
         elevation: how.elevation.unwrap_or(frame.bottom_z.max(0.0)),
-        carcass_material: Material {
-            kind: MaterialKind::Wood,
-            color: carcass_color.unwrap_or([0.55, 0.4, 0.28]),
-        },
+        carcass_material,
         plinth: 0.0,
         countertop: None,
         fronts,
+        visuals: unit_visuals,
     };
     Ok((unit, guessed))
 }
@@ -227,6 +254,8 @@ struct Parts {
     carcass: Aabb,
     carcass_color: Option<[f64; 3]>,
     moving: MovingParts,
+    /// Every link's visuals by the moving joint that moves it (`None`: the carcass's).
+    looks: Vec<(Option<usize>, Vec<visuals::VisualPart>)>,
 }
 
 /// The carcass's bounding box (every link no moving joint moves) and, per moving joint, the boxes
@@ -245,6 +274,7 @@ fn carcass_and_moving_parts(object: &UrdfObject, folder: &Path) -> Result<Parts>
     let mut carcass = Aabb::empty();
     let mut carcass_color = None;
     let mut parts: MovingParts = Vec::new();
+    let mut looks: Vec<(Option<usize>, Vec<visuals::VisualPart>)> = Vec::new();
     for (l, link) in tree.links().iter().enumerate() {
         let Some(urdf_link) = object.robot.links.iter().find(|u| u.name == link.name) else {
             continue;
@@ -262,6 +292,17 @@ fn carcass_and_moving_parts(object: &UrdfObject, folder: &Path) -> Result<Parts>
                     ..part
                 })
                 .collect();
+        let seen = visuals::link_visuals(
+            urdf_link,
+            &object.poses[l],
+            object.scale,
+            (folder, source),
+            materials,
+        )?;
+        match looks.iter_mut().find(|(joint, _)| *joint == mover[l]) {
+            Some((_, list)) => list.extend(seen),
+            None => looks.push((mover[l], seen)),
+        }
         match mover[l] {
             None => boxes.iter().for_each(|part| {
                 carcass.merge(&part.aabb);
@@ -290,6 +331,7 @@ fn carcass_and_moving_parts(object: &UrdfObject, folder: &Path) -> Result<Parts>
         carcass,
         carcass_color,
         moving: parts,
+        looks,
     })
 }
 
@@ -495,20 +537,19 @@ fn front_handle(frame: &UnitFrame, slot: &PanelSlot, boxes: &[LinkPart]) -> Opti
             v: ((centre.z - panel.lo.z) / panel.size().z.max(1e-6)).clamp(0.0, 1.0),
             material: Material {
                 kind: MaterialKind::Metal,
-                color: color.unwrap_or([0.7, 0.7, 0.72]),
+                color: color.unwrap_or(DEFAULT_HANDLE_MATERIAL.color),
             },
         }
     })
 }
 
-/// Front `k` of unit `id`: the links moving joint `j` moves, as boxes.
+/// Front `k` of unit `id`: the links moving joint `j` moves, as boxes, and what they look like.
 fn import_front(
     object: &UrdfObject,
     frame: &UnitFrame,
-    id: &str,
-    k: usize,
-    j: usize,
-    boxes: &[LinkPart],
+    (id, k): (&str, usize),
+    (j, boxes): (usize, &[LinkPart]),
+    looks: &[visuals::VisualPart],
 ) -> Result<(Front, Vec<String>)> {
     let (tree, robot) = (&object.tree, &object.robot);
     let joint = &tree.joints()[j];
@@ -557,6 +598,26 @@ fn import_front(
         ));
     }
     let mass = mass.unwrap_or(DEFAULT_FRONT_MASS_KG);
+    let material = Material {
+        kind: MaterialKind::Paint,
+        color: slot.color.unwrap_or([0.8, 0.78, 0.72]),
+    };
+    // Drawn where the scene puts the panel: the middle of its outer face.
+    let owner = visuals::Owner {
+        axes: [frame.outward, frame.right, Vector3::z()],
+        origin: [
+            slot.panel_outer,
+            frame.carcass_left + slot.left + slot.width / 2.0,
+            frame.bottom_z + slot.bottom + slot.height / 2.0,
+        ],
+    };
+    let handle_material = handle.map_or(DEFAULT_HANDLE_MATERIAL, |h| h.material);
+    let front_visuals = visuals::owned_meshes(
+        looks,
+        &owner,
+        Some(slot.panel_outer),
+        (material, handle_material),
+    )?;
     let front = Front {
         id: format!("{id}/{}_{k}", joint.name),
         kind: opens.kind,
@@ -567,10 +628,7 @@ fn import_front(
         height: slot.height,
         gap: 0.002,
         thickness: slot.thickness,
-        material: Material {
-            kind: MaterialKind::Paint,
-            color: slot.color.unwrap_or([0.8, 0.78, 0.72]),
-        },
+        material,
         handle,
         joint: FrontJoint {
             lower: 0.0,
@@ -586,6 +644,7 @@ fn import_front(
             mass,
         },
         drawer_depth: opens.drawer_depth,
+        visuals: front_visuals,
     };
     Ok((front, guessed))
 }
@@ -594,6 +653,11 @@ fn import_front(
 const DEFAULT_DAMPING: f64 = 2.0;
 /// A front's joint friction when the file gives no `<dynamics>` (N or N m).
 const DEFAULT_FRICTION: f64 = 0.5;
+/// A handle's surface when the file gives no colour.
+const DEFAULT_HANDLE_MATERIAL: Material = Material {
+    kind: MaterialKind::Metal,
+    color: [0.7, 0.7, 0.72],
+};
 /// A front's mass when its link has none (kg).
 const DEFAULT_FRONT_MASS_KG: f64 = 2.0;
 

@@ -1,4 +1,4 @@
-//! Primitives to triangles, for the rasteriser.
+//! Primitives to triangles: for the rasteriser, and for imported files' primitive visuals.
 //!
 //! Boxes give 12 triangles; cylinders a 16-sided prism with caps; spheres a 12 x 8 latitude-
 //! longitude ball. Each triangle carries its outward face normal so the rasteriser can cull back
@@ -10,11 +10,11 @@ use ajar_core::Shape;
 
 /// A triangle in some frame, with per-vertex normals.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(super) struct Triangle {
+pub(crate) struct Triangle {
     /// Vertices, counter-clockwise seen from outside.
-    pub(super) vertices: [Point3<f64>; 3],
+    pub(crate) vertices: [Point3<f64>; 3],
     /// Unit normals at the vertices.
-    pub(super) normals: [Vector3<f64>; 3],
+    pub(crate) normals: [Vector3<f64>; 3],
 }
 
 const CYLINDER_SIDES: usize = 16;
@@ -22,7 +22,7 @@ const SPHERE_RINGS: usize = 8;
 const SPHERE_SEGMENTS: usize = 12;
 
 /// Appends the triangles of `shape` placed by `frame_from_shape` to `out`.
-pub(super) fn tessellate(
+pub(crate) fn tessellate(
     shape: &Shape,
     frame_from_shape: &Isometry3<f64>,
     out: &mut Vec<Triangle>,

@@ -1,0 +1,367 @@
+//! Mesh files as other projects publish them: Wavefront OBJ (with its MTL colours) and STL
+//! (ASCII or binary), read into triangles.
+//!
+//! An OBJ file is a list of vertices (`v x y z`) and faces (`f a b c ...`, 1-based, negative
+//! counting back from the last vertex, `a/t/n` forms allowed); polygons are cut into fans.
+//! `usemtl NAME` switches the material the following faces take, and `mtllib FILE` names the
+//! MTL file (beside the OBJ) whose `newmtl NAME` blocks give each material's diffuse colour
+//! `Kd r g b`. Faces are grouped by material, so one file gives one [`MeshGroup`] per colour.
+//! STL has no materials: one group.
+//!
+//! Not read: textures (`map_Kd`: the group keeps its `Kd`, or none), normals and texture
+//! coordinates (the renderer shades each triangle flat), smoothing groups, lines and points.
+//! DAE (COLLADA) is refused with a reason: no maintained pure-Rust reader was found.
+
+use std::path::Path;
+
+use nalgebra::Vector3;
+
+use ajar_core::{Error, Result};
+
+/// The largest mesh file read (bytes): a detailed scanned cabinet is tens of MB.
+pub(super) const MAX_MESH_BYTES: u64 = 256 << 20;
+/// The most triangles one mesh file may give (about 50 MB of vertices in memory).
+pub(super) const MAX_MESH_TRIANGLES: usize = 2_000_000;
+/// The largest MTL file read (bytes).
+const MAX_MTL_BYTES: u64 = 16 << 20;
+
+/// A mesh file's triangles, vertices scaled by the URDF's `scale`, in the mesh's own frame.
+#[derive(Debug, Clone, PartialEq)]
+pub(super) struct MeshFile {
+    /// Every vertex the file lists.
+    pub(super) positions: Vec<Vector3<f64>>,
+    /// Triangles by material, in file order of first use.
+    pub(super) groups: Vec<MeshGroup>,
+}
+
+/// The triangles of one material.
+#[derive(Debug, Clone, PartialEq)]
+pub(super) struct MeshGroup {
+    /// The material's diffuse colour (linear RGB, 0 to 1) where the MTL file gives one.
+    pub(super) color: Option<[f64; 3]>,
+    /// Indices into [`MeshFile::positions`], counter-clockwise as the file lists them.
+    pub(super) triangles: Vec<[u32; 3]>,
+}
+
+impl MeshFile {
+    /// Whether the file gave no vertex.
+    pub(super) fn is_empty(&self) -> bool {
+        self.positions.is_empty()
+    }
+}
+
+/// Reads an OBJ or STL file (by its extension), scaling each vertex by `scale`.
+pub(super) fn read_mesh(path: &Path, scale: Vector3<f64>) -> Result<MeshFile> {
+    let name = path.display().to_string();
+    let extension = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    let bytes = ajar_core::read_bounded(path, MAX_MESH_BYTES)
+        .map_err(|e| Error::invalid(&name, format!("cannot read the mesh: {e}")))?;
+    if !matches!(extension.as_deref(), Some("obj" | "stl")) {
+        let hint = if extension.as_deref() == Some("dae") {
+            "; COLLADA is not read (convert it to OBJ, e.g. with Blender or assimp)"
+        } else {
+            ""
+        };
+        return Err(Error::invalid(
+            name,
+            format!("mesh type {extension:?} is not supported; use OBJ or STL{hint}"),
+        ));
+    }
+    let mut mesh = if extension.as_deref() == Some("obj") {
+        parse_obj(&String::from_utf8_lossy(&bytes), path)?
+    } else {
+        parse_stl(&bytes).map_err(|why| Error::invalid(&name, why))?
+    };
+    if mesh.is_empty() {
+        return Err(Error::invalid(name, "the mesh has no vertices"));
+    }
+    for p in &mut mesh.positions {
+        *p = p.component_mul(&scale);
+    }
+    Ok(mesh)
+}
+
+/// Parses OBJ text; `path` names the file in errors and locates its MTL files.
+fn parse_obj(text: &str, path: &Path) -> Result<MeshFile> {
+    let name = path.display().to_string();
+    let mut positions = Vec::new();
+    let mut colors: Vec<(String, [f64; 3])> = Vec::new();
+    let mut groups: Vec<(Option<String>, MeshGroup)> = Vec::new();
+    let mut current: Option<String> = None;
+    let mut triangles = 0usize;
+    for (number, line) in text.lines().enumerate() {
+        let mut words = line.split_whitespace();
+        match words.next() {
+            Some("v") => {
+                let v: Vec<f64> = words.take(3).filter_map(|w| w.parse().ok()).collect();
+                if v.len() != 3 || !v.iter().all(|x| x.is_finite()) {
+                    return Err(Error::invalid(
+                        &name,
+                        format!("line {}: a vertex needs three finite numbers", number + 1),
+                    ));
+                }
+                positions.push(Vector3::new(v[0], v[1], v[2]));
+            }
+            Some("f") => {
+                let mut corners = Vec::new();
+                for word in words {
+                    let index = word.split('/').next().unwrap_or("");
+                    let resolved = index.parse::<i64>().ok().and_then(|i| {
+                        let n = positions.len() as i64;
+                        let k = if i < 0 { n + i } else { i - 1 };
+                        (0..n).contains(&k).then_some(k as u32)
+                    });
+                    let Some(k) = resolved else {
+                        return Err(Error::invalid(
+                            &name,
+                            format!(
+                                "line {}: face corner {word:?} names no vertex listed before it \
+                                 ({} so far)",
+                                number + 1,
+                                positions.len()
+                            ),
+                        ));
+                    };
+                    corners.push(k);
+                }
+                if corners.len() < 3 {
+                    return Err(Error::invalid(
+                        &name,
+                        format!("line {}: a face needs at least three corners", number + 1),
+                    ));
+                }
+                triangles += corners.len() - 2;
+                if triangles > MAX_MESH_TRIANGLES {
+                    return Err(Error::invalid(
+                        &name,
+                        format!("more than {MAX_MESH_TRIANGLES} triangles"),
+                    ));
+                }
+                let group = match groups.iter().position(|(m, _)| *m == current) {
+                    Some(g) => g,
+                    None => {
+                        groups.push((
+                            current.clone(),
+                            MeshGroup {
+                                color: None,
+                                triangles: Vec::new(),
+                            },
+                        ));
+                        groups.len() - 1
+                    }
+                };
+                let fan = &mut groups[group].1.triangles;
+                for k in 1..corners.len() - 1 {
+                    fan.push([corners[0], corners[k], corners[k + 1]]);
+                }
+            }
+            Some("usemtl") => current = words.next().map(str::to_string),
+            Some("mtllib") => {
+                for file in words {
+                    let mtl = path.parent().unwrap_or(Path::new(".")).join(file);
+                    colors.extend(read_mtl_colors(&mtl)?);
+                }
+            }
+            _ => {}
+        }
+    }
+    let groups = groups
+        .into_iter()
+        .map(|(material, mut group)| {
+            group.color =
+                material.and_then(|m| colors.iter().find(|(n, _)| *n == m).map(|(_, c)| *c));
+            group
+        })
+        .collect();
+    Ok(MeshFile { positions, groups })
+}
+
+/// The `Kd` colour of each `newmtl` block of an MTL file. A file that is missing is no colour
+/// (exporters often name one they did not write); one that cannot be read is an error.
+fn read_mtl_colors(path: &Path) -> Result<Vec<(String, [f64; 3])>> {
+    if !path.exists() {
+        return Ok(Vec::new());
+    }
+    let text = ajar_core::read_text(path, MAX_MTL_BYTES)?;
+    let mut out = Vec::new();
+    let mut material: Option<String> = None;
+    for line in text.lines() {
+        let mut words = line.split_whitespace();
+        match words.next() {
+            Some("newmtl") => material = words.next().map(str::to_string),
+            Some("Kd") => {
+                let c: Vec<f64> = words.take(3).filter_map(|w| w.parse().ok()).collect();
+                if let (Some(m), [r, g, b]) = (&material, c.as_slice()) {
+                    if [r, g, b].iter().all(|x| x.is_finite()) {
+                        out.push((m.clone(), [*r, *g, *b].map(|x| x.clamp(0.0, 1.0))));
+                    }
+                }
+            }
+            _ => {}
+        }
+    }
+    Ok(out)
+}
+
+/// Parses ASCII or binary STL; the error says what is wrong.
+fn parse_stl(bytes: &[u8]) -> std::result::Result<MeshFile, String> {
+    let mut positions = Vec::new();
+    let ascii = bytes.starts_with(b"solid") && String::from_utf8_lossy(bytes).contains("vertex");
+    if ascii {
+        for line in String::from_utf8_lossy(bytes).lines() {
+            let mut words = line.split_whitespace();
+            if words.next() != Some("vertex") {
+                continue;
+            }
+            let v: Vec<f64> = words.take(3).filter_map(|w| w.parse().ok()).collect();
+            if v.len() != 3 || !v.iter().all(|x| x.is_finite()) {
+                return Err(format!("vertex line {line:?}: needs three finite numbers"));
+            }
+            positions.push(Vector3::new(v[0], v[1], v[2]));
+        }
+        if positions.len() % 3 != 0 {
+            return Err(format!(
+                "{} vertices do not make whole triangles",
+                positions.len()
+            ));
+        }
+    } else {
+        if bytes.len() < 84 {
+            return Err("binary STL shorter than its header".into());
+        }
+        let count = u32::from_le_bytes([bytes[80], bytes[81], bytes[82], bytes[83]]) as usize;
+        if count > MAX_MESH_TRIANGLES {
+            return Err(format!(
+                "binary STL says {count} triangles, over {MAX_MESH_TRIANGLES}"
+            ));
+        }
+        if bytes.len() < 84 + count * 50 {
+            return Err(format!(
+                "binary STL says {count} triangles but is truncated"
+            ));
+        }
+        let f = |at: usize| {
+            f32::from_le_bytes([bytes[at], bytes[at + 1], bytes[at + 2], bytes[at + 3]]) as f64
+        };
+        for t in 0..count {
+            for k in 0..3 {
+                let at = 84 + t * 50 + 12 + k * 12;
+                let v = Vector3::new(f(at), f(at + 4), f(at + 8));
+                if !v.iter().all(|x| x.is_finite()) {
+                    return Err(format!("triangle {t} has a vertex that is not finite"));
+                }
+                positions.push(v);
+            }
+        }
+    }
+    let n = positions.len() as u32;
+    let triangles = (0..n / 3).map(|t| [3 * t, 3 * t + 1, 3 * t + 2]).collect();
+    Ok(MeshFile {
+        positions,
+        groups: vec![MeshGroup {
+            color: None,
+            triangles,
+        }],
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn folder(tag: &str) -> std::path::PathBuf {
+        let dir = std::env::temp_dir().join(format!("ajar-mesh-file-{tag}-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        dir
+    }
+
+    #[test]
+    fn obj_faces_become_fans_grouped_by_their_mtl_colours() {
+        let dir = folder("obj");
+        std::fs::write(
+            dir.join("door.mtl"),
+            "newmtl oak\nKd 0.6 0.4 0.2\nmap_Kd oak.png\nnewmtl brass\nKd 0.8 0.7 0.3\n",
+        )
+        .unwrap();
+        let obj = dir.join("door.obj");
+        std::fs::write(
+            &obj,
+            "mtllib door.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nusemtl oak\nf 1/1/1 2/2/1 3 4\n\
+             usemtl brass\nv 0 0 1\nf -1 1 2\nusemtl oak\nf 1 3 4\n",
+        )
+        .unwrap();
+        let mesh = read_mesh(&obj, Vector3::new(2.0, 1.0, 1.0)).unwrap();
+        assert_eq!(mesh.positions.len(), 5);
+        assert_eq!(mesh.positions[1], Vector3::new(2.0, 0.0, 0.0));
+        assert_eq!(mesh.groups.len(), 2);
+        assert_eq!(mesh.groups[0].color, Some([0.6, 0.4, 0.2]));
+        assert_eq!(
+            mesh.groups[0].triangles,
+            vec![[0, 1, 2], [0, 2, 3], [0, 2, 3]]
+        );
+        assert_eq!(mesh.groups[1].color, Some([0.8, 0.7, 0.3]));
+        assert_eq!(mesh.groups[1].triangles, vec![[4, 0, 1]]);
+        std::fs::remove_dir_all(dir).ok();
+    }
+
+    #[test]
+    fn bad_meshes_are_refused_naming_the_file_and_the_fault() {
+        let dir = folder("bad");
+        let cases = [
+            ("a.obj", "v 0 0 0\nv 1 0 0\nf 1 2 3\n", "names no vertex"),
+            (
+                "b.obj",
+                "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2\n",
+                "three corners",
+            ),
+            ("c.obj", "v 0 nan 0\n", "three finite numbers"),
+            ("d.obj", "# nothing\n", "no vertices"),
+            (
+                "e.stl",
+                "solid x\nvertex 0 0 0\nvertex 1 0 0\nendsolid\n",
+                "whole triangles",
+            ),
+            ("f.dae", "<COLLADA/>", "COLLADA is not read"),
+        ];
+        for (file, text, fault) in cases {
+            let path = dir.join(file);
+            std::fs::write(&path, text).unwrap();
+            let err = read_mesh(&path, Vector3::repeat(1.0))
+                .unwrap_err()
+                .to_string();
+            assert!(err.contains(file) && err.contains(fault), "{file}: {err}");
+        }
+        std::fs::remove_dir_all(dir).ok();
+    }
+
+    #[test]
+    fn binary_and_ascii_stl_give_the_same_triangle() {
+        let dir = folder("stl");
+        let mut binary = vec![0u8; 80];
+        binary.extend(1u32.to_le_bytes());
+        binary.extend([0u8; 12]);
+        for v in [[0f32, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]] {
+            v.iter().for_each(|x| binary.extend(x.to_le_bytes()));
+        }
+        binary.extend([0u8; 2]);
+        std::fs::write(dir.join("b.stl"), &binary).unwrap();
+        std::fs::write(
+            dir.join("a.stl"),
+            "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n\
+             vertex 0 1 0\nendloop\nendfacet\nendsolid t\n",
+        )
+        .unwrap();
+        let a = read_mesh(&dir.join("a.stl"), Vector3::repeat(1.0)).unwrap();
+        let b = read_mesh(&dir.join("b.stl"), Vector3::repeat(1.0)).unwrap();
+        assert_eq!(a, b);
+        assert_eq!(a.groups[0].triangles, vec![[0, 1, 2]]);
+        binary.truncate(100);
+        std::fs::write(dir.join("c.stl"), &binary).unwrap();
+        let err = read_mesh(&dir.join("c.stl"), Vector3::repeat(1.0)).unwrap_err();
+        assert!(err.to_string().contains("truncated"), "{err}");
+        std::fs::remove_dir_all(dir).ok();
+    }
+}

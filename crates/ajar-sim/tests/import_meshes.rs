@@ -1,0 +1,149 @@
+//! Imported objects drawn from their own meshes (issue 19, fault 3 and 9): the example objects
+//! of `docs/examples/objects`, one per convention (ROS package with OBJ and MTL, PartNet-Mobility
+//! y-up with per-part OBJs, plain primitives).
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use ajar_core::ArticulationKind;
+use ajar_sim::{
+    sample_view, scene_with_urdf_object_with, solids, FrontKind, Part, Scene, UrdfImport,
+};
+
+fn example(relative: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../docs/examples/objects")
+        .join(relative)
+}
+
+fn kitchen_cabinet() -> PathBuf {
+    example("kitchen_cabinet_description/urdf/kitchen_cabinet.urdf")
+}
+
+/// The example read as its `NAME.import.toml` says (up axis, scale), as `dir:` suites read it.
+fn load(path: &Path) -> Scene {
+    let how = UrdfImport::beside(path).unwrap();
+    scene_with_urdf_object_with(path, &how).unwrap()
+}
+
+#[test]
+fn a_ros_packages_obj_meshes_are_drawn_as_triangles_in_their_mtl_colours() {
+    let scene = load(&kitchen_cabinet());
+    let unit = &scene.units[0];
+    assert_eq!(unit.fronts.len(), 2);
+    assert!(!unit.visuals.is_empty());
+    let (view, _) = sample_view(&scene, 3).unwrap();
+    // Every pixel of the cabinet comes from a mesh: the boxes it was measured by are not drawn.
+    let mut colours_on_doors = Vec::new();
+    let mut handle_pixels = 0;
+    let mut cabinet_pixels = 0;
+    for &id in &view.rendered.solid {
+        let Some(solid) = view.solids.get(id as usize) else {
+            continue;
+        };
+        if let Part::Carcass(_) | Part::Front(_) | Part::Handle(_) = solid.part {
+            cabinet_pixels += 1;
+            assert!(solid.mesh.is_some(), "{:?} drawn as a box", solid.part);
+            match solid.part {
+                Part::Front(_) if !colours_on_doors.contains(&solid.material.color) => {
+                    colours_on_doors.push(solid.material.color)
+                }
+                Part::Handle(_) => handle_pixels += 1,
+                _ => {}
+            }
+        }
+    }
+    assert!(cabinet_pixels > 20_000, "{cabinet_pixels}");
+    // The raised panel's two MTL colours (sage_paint, sage_dark), not the default cream.
+    colours_on_doors.sort_by(|a, b| a[0].total_cmp(&b[0]));
+    assert_eq!(
+        colours_on_doors,
+        vec![[0.26, 0.35, 0.27], [0.32, 0.42, 0.33]]
+    );
+    assert!(handle_pixels > 30, "the D-pulls: {handle_pixels} pixels");
+    // The labels follow the meshes: both doors are seen, as the pair they are.
+    let mut kinds: Vec<ArticulationKind> = view.labels.objects.iter().map(|o| o.kind).collect();
+    kinds.sort_by_key(|k| format!("{k:?}"));
+    assert_eq!(
+        kinds,
+        vec![ArticulationKind::LeftHinged, ArticulationKind::RightHinged]
+    );
+    // The physics and the planner keep the boxes.
+    assert!(solids(&scene, &[]).iter().all(|s| s.mesh.is_none()));
+}
+
+#[test]
+fn an_open_door_carries_its_mesh_with_it() {
+    let scene = load(&kitchen_cabinet());
+    let shut = ajar_sim::visible_solids(&scene, &[0.0, 0.0]);
+    let open = ajar_sim::visible_solids(&scene, &[1.2, 0.0]);
+    let door = |all: &[ajar_sim::Solid]| {
+        all.iter()
+            .find(|s| s.part == Part::Front(0) && s.mesh.is_some())
+            .map(|s| s.room_from_shape)
+            .unwrap()
+    };
+    let turned = (door(&shut).rotation.inverse() * door(&open).rotation).angle();
+    assert!((turned - 1.2).abs() < 1e-9, "{turned}");
+    // The carcass stays where it was.
+    let carcass = |all: &[ajar_sim::Solid]| {
+        all.iter()
+            .find(|s| s.part == Part::Carcass(0))
+            .map(|s| s.room_from_shape)
+            .unwrap()
+    };
+    assert_eq!(carcass(&shut), carcass(&open));
+}
+
+#[test]
+fn a_partnet_layout_read_y_up_and_scaled_by_its_import_toml_gives_drawers_with_knobs() {
+    let path = example("partnet_dresser/mobility.urdf");
+    let scene = load(&path);
+    let unit = &scene.units[0];
+    assert!((unit.height - 0.85).abs() < 1e-3, "{}", unit.height);
+    assert_eq!(unit.fronts.len(), 3);
+    for front in &unit.fronts {
+        assert_eq!(front.kind, FrontKind::Drawer);
+        // Panel, tray and knob meshes; the knob's (named handle-N) labels the handle.
+        assert!(front.visuals.iter().any(|m| m.handle));
+        assert!(front.visuals.iter().any(|m| !m.handle));
+        let handle = front.handle.unwrap();
+        assert!(handle.length < 0.05, "a knob: {}", handle.length);
+    }
+    // Read as z-up the same file stands on its back: its drawers would slide upward.
+    let as_z = scene_with_urdf_object_with(&path, &UrdfImport::default());
+    assert!(as_z.map_or(true, |s| s.units[0].height < 0.6));
+}
+
+#[test]
+fn plain_primitives_are_drawn_as_the_file_gives_them() {
+    let scene = load(&example("cupboard.urdf"));
+    let unit = &scene.units[0];
+    // Five boards for the carcass; a door's panel and its cylinder knob; a drawer's panel and
+    // its bar (a cylinder: 16 sides and two caps, not a box's 12 triangles).
+    assert_eq!(unit.visuals.len(), 5);
+    let knob = unit.fronts[0].visuals.iter().find(|m| m.handle).unwrap();
+    assert!(knob.triangles.len() > 12, "{}", knob.triangles.len());
+    assert_eq!(knob.material.color, [0.08, 0.08, 0.08]);
+    let (view, _) = sample_view(&scene, 1).unwrap();
+    assert!(!view.labels.objects.is_empty());
+}
+
+#[test]
+fn a_scene_file_with_meshes_round_trips_and_a_broken_mesh_is_named() {
+    let scene = load(&kitchen_cabinet());
+    let json = scene.to_json();
+    assert_eq!(Scene::from_json_str(&json, "kitchen.json").unwrap(), scene);
+    let mut broken = scene.clone();
+    let mesh = Arc::make_mut(&mut broken.units[0].fronts[1].visuals[0]);
+    mesh.triangles[3][1] = mesh.vertices.len() as u32;
+    let err = broken.validate().unwrap_err().to_string();
+    assert!(
+        err.contains("units[0].fronts[1].visuals[0].triangles[3]") && err.contains("past the"),
+        "{err}"
+    );
+    let mut infinite = scene;
+    Arc::make_mut(&mut infinite.units[0].visuals[0]).vertices[0][2] = f32::NAN;
+    let err = infinite.validate().unwrap_err().to_string();
+    assert!(err.contains("units[0].visuals[0].vertices[0]"), "{err}");
+}
