@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Regenerates every report committed under docs/study and docs/eval (about 35 minutes on a
-# 2-core machine). Records are the same on any machine and thread count; wall times are not.
+# Regenerates every report committed under docs/study and docs/eval, and the imported objects'
+# renders under docs/renders (about 35 minutes on a 2-core machine). Records are the same on any
+# machine and thread count; wall times are not.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo build --release -p ajar-cli
@@ -33,3 +34,18 @@ evaluate baseline --seed 0 --perception gt2d --planner baseline --frames none
 evaluate no_look --seed 0 --perception gt2d --no-look-again --frames none
 evaluate gt2d_heldout --seed 1000000 --perception gt2d --frames none
 evaluate model_heldout --seed 1000000 --frames none
+
+# Other people's cabinets: the example objects of docs/examples/objects (a ROS package, a
+# PartNet-Mobility folder read y-up, plain primitives), each in 10 generated rooms, and how
+# each looks on camera (drawn from its own meshes).
+study objects_gt2d --suite dir:docs/examples/objects --episodes 10 --perception gt2d --frames none
+study objects_model --suite dir:docs/examples/objects --episodes 10 --frames none
+for object in docs/examples/objects/cupboard.urdf \
+    docs/examples/objects/kitchen_cabinet_description/urdf/kitchen_cabinet.urdf \
+    docs/examples/objects/partnet_dresser/mobility.urdf; do
+  name=$(basename "$(dirname "$object")")
+  [ "$name" = objects ] && name=$(basename "$object" .urdf)
+  [ "$name" = urdf ] && name=$(basename "$(dirname "$(dirname "$object")")")
+  rm -rf "docs/renders/imported_$name"
+  "$ajar" scene show --scene "$object" --out "docs/renders/imported_$name"
+done

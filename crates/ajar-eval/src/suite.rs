@@ -399,19 +399,7 @@ pub(crate) fn urdf_in_generated_room(path: &Path, seed: u64) -> Result<Scene> {
 
 /// Every scene and URDF object in `dir`, sorted by file name.
 fn dir_suite(dir: &Path, seed: u64, repeats: usize) -> Result<(Vec<EpisodeSpec>, Vec<String>)> {
-    let entries = std::fs::read_dir(dir)
-        .with_context(|| format!("--suite dir:{}: cannot read the folder", dir.display()))?;
-    let mut files: Vec<PathBuf> = entries
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| {
-            p.is_file()
-                && matches!(
-                    p.extension().and_then(|e| e.to_str()),
-                    Some("json" | "toml" | "urdf")
-                )
-        })
-        .collect();
-    files.sort();
+    let files = dir_files(dir)?;
     if files.is_empty() {
         bail!(
             "--suite dir:{}: no scenes (.json, .toml) or URDF objects (.urdf) in the folder",
@@ -449,6 +437,48 @@ fn dir_suite(dir: &Path, seed: u64, repeats: usize) -> Result<(Vec<EpisodeSpec>,
     Ok((specs, skipped))
 }
 
+/// The files a `dir:` suite runs, sorted: scene files (`.json`, `.toml`) and URDF objects in the
+/// folder, and URDF objects laid out as other projects publish them one or two folders down
+/// (PartNet-Mobility's `ID/mobility.urdf`, a ROS package's `PKG/urdf/NAME.urdf`).
+/// `NAME.import.toml` says how `NAME.urdf` is read; it is not a scene.
+fn dir_files(dir: &Path) -> Result<Vec<PathBuf>> {
+    let listing = |folder: &Path| -> Result<Vec<PathBuf>> {
+        let entries = std::fs::read_dir(folder)
+            .with_context(|| format!("--suite dir:{}: cannot read the folder", folder.display()))?;
+        let mut paths: Vec<PathBuf> = entries.filter_map(|e| e.ok().map(|e| e.path())).collect();
+        paths.sort();
+        Ok(paths)
+    };
+    let extension = |p: &Path| p.extension().and_then(|e| e.to_str()).map(str::to_string);
+    let is_sidecar = |p: &Path| {
+        p.file_name()
+            .and_then(|n| n.to_str())
+            .is_some_and(|n| n.ends_with(".import.toml"))
+    };
+    let mut files = Vec::new();
+    for path in listing(dir)? {
+        if path.is_file() {
+            if matches!(extension(&path).as_deref(), Some("json" | "toml" | "urdf"))
+                && !is_sidecar(&path)
+            {
+                files.push(path);
+            }
+        } else if path.is_dir() {
+            // One object's folder: its URDFs, or its package's urdf/ folder's.
+            for inner in [path.clone(), path.join("urdf")] {
+                if inner.is_dir() {
+                    files.extend(
+                        listing(&inner)?
+                            .into_iter()
+                            .filter(|p| p.is_file() && extension(p).as_deref() == Some("urdf")),
+                    );
+                }
+            }
+        }
+    }
+    Ok(files)
+}
+
 /// The episode of file `path` (the `k`-th of its folder), repeat `repeat` of `repeats`.
 fn dir_spec(
     path: &Path,
@@ -471,8 +501,12 @@ fn dir_spec(
             handle_height_range(&StretchModel::builtin()).1
         );
     }
-    let stem = path
-        .file_stem()
+    // PartNet-Mobility names every object `mobility.urdf`: its folder names it.
+    let named = match path.file_stem().and_then(|s| s.to_str()) {
+        Some("mobility") => path.parent().and_then(|p| p.file_name()),
+        _ => path.file_stem(),
+    };
+    let stem = named
         .and_then(|s| s.to_str())
         .unwrap_or("scene")
         .chars()
@@ -578,6 +612,20 @@ mod tests {
             .iter()
             .zip(&again)
             .all(|(a, b)| a.target == b.target && a.scene == b.scene));
+    }
+
+    #[test]
+    fn a_folder_of_objects_in_three_conventions_runs_each_once_and_its_import_toml_is_no_scene() {
+        let examples = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/examples/objects");
+        let suite = Suite::build(&format!("dir:{}", examples.display()), None, None).unwrap();
+        let ids: Vec<&str> = suite.specs.iter().map(|s| s.id.as_str()).collect();
+        // cupboard.urdf; kitchen_cabinet_description/urdf/kitchen_cabinet.urdf (a ROS
+        // package); partnet_dresser/mobility.urdf (named by its folder).
+        assert_eq!(
+            ids,
+            vec!["001-cupboard", "002-kitchen_cabinet", "003-partnet_dresser"]
+        );
+        assert!(suite.skipped.is_empty(), "{:?}", suite.skipped);
     }
 
     #[test]

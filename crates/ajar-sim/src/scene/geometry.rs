@@ -3,7 +3,8 @@
 //! Everything becomes boxes, cylinders and spheres ([`Solid`]) placed in the room frame: the room's
 //! floor and walls, each unit's hollow carcass (sides, top, bottom, back: open at the face so an
 //! open door shows the inside), plinths, countertops, fronts with their handles and drawer trays,
-//! and clutter. The same list feeds the renderer, the physics and the planner's scene.
+//! and clutter. The same list feeds the physics and the planner's scene; the renderer draws it
+//! too, with an imported file's own meshes in place of its boxes ([`visible_solids`]).
 //!
 //! A front's *panel frame* has its origin at the centre of the panel's outer face, x along the
 //! outward normal, z up at q = 0, y = z x x. The joint moves it: drawers slide along the unit's x;

@@ -6,8 +6,9 @@
 //! * `generate.rs` — procedural rooms from a seed (kitchens, offices, bedrooms, lounges,
 //!   classrooms), byte for byte the same for the same seed.
 //! * `import/` — a URDF articulated object (PartNet-Mobility style) read as a unit of the
-//!   format, from its links' bounding boxes (`urdf_boxes.rs`) and its joints (`opening.rs`); `load.rs` reads a scene file of
-//!   any of these kinds.
+//!   format, from its links' bounding boxes (`urdf_boxes.rs`), its joints (`opening.rs`) and its
+//!   visuals as triangles (`visuals.rs`, mesh files read by `mesh_file.rs`, primitives cut by
+//!   `tessellate.rs`); `load.rs` reads a scene file of any of these kinds.
 //! * `geometry.rs` — a scene at given front joint values as solids (boxes, cylinders, spheres in
 //!   the room frame) and the ground truth of every front: what the renderer draws, the physics
 //!   touches and the planner avoids.

@@ -16,13 +16,12 @@
 //! * `<dynamics>` gives each front's damping and friction; URDF has no spring, so an imported
 //!   front has none (the `dir:` suite draws the generator's recoil for it, per room).
 //!
-//! Appearance: the colours of the file's `<material>`s (the panel's, the handle's, the
-//! carcass's first), else cream paint, metal and wood; textures are not read.
-//!
-//! Geometry: boxes, cylinders and spheres are used as they are; meshes (OBJ or STL, relative to
-//! the URDF's folder, or `package://` through the ROS package's `package.xml`: see
-//! `urdf_files`) are reduced to their bounding boxes. Imported objects therefore render as
-//! boxes, which keeps sizes, positions, joints and dynamics but not the exact shape.
+//! Two geometries. What the robot touches and plans around: boxes, cylinders and spheres as
+//! they are, meshes (OBJ or STL, relative to the URDF's folder, or `package://` through the ROS
+//! package's `package.xml`: see `urdf_files`) reduced to their bounding boxes, then formed into
+//! the carcass and fronts above. What the camera sees: every `<visual>` as triangles
+//! (`visuals.rs`), in its MTL or `<material>` colour, else cream paint, metal and wood; textures
+//! are not read. A door's mesh is drawn where its panel box is, so the two move together.
 
 use std::path::Path;
 
