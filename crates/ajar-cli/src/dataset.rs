@@ -24,6 +24,10 @@ pub(crate) struct DatasetArgs {
     /// Output folder (rgb/, depth/, annotations.json).
     #[arg(long)]
     out: Option<PathBuf>,
+    /// A URDF object (read as its NAME.import.toml says) shown in one view of five, in turn with
+    /// the others given, against a wall of the view's generated room; repeat for several.
+    #[arg(long = "object")]
+    objects: Vec<PathBuf>,
 }
 
 #[derive(clap::Subcommand)]
@@ -75,7 +79,7 @@ pub(crate) fn run(args: DatasetArgs) -> Result<String> {
             kind_from_handle,
         }) => import(&coco, &images, &out, map.as_deref(), kind_from_handle),
         None => match args.out {
-            Some(out) => generate(args.n, args.seed, &out),
+            Some(out) => generate(args.n, args.seed, &args.objects, &out),
             None => Err(anyhow::anyhow!("ajar dataset: --out DIR is required")),
         },
     }
@@ -95,12 +99,12 @@ fn describe(summary: &DatasetSummary) -> String {
     )
 }
 
-/// Renders `n` views from `seed` into `out`.
-fn generate(n: usize, seed: u64, out: &Path) -> Result<String> {
+/// Renders `n` views from `seed` into `out`, `objects` in one view of five.
+fn generate(n: usize, seed: u64, objects: &[PathBuf], out: &Path) -> Result<String> {
     anyhow::ensure!(n > 0, "--n: must be at least 1");
     let bar = progress_bar(n, "views")?;
     let start = std::time::Instant::now();
-    let dataset = ajar_sim::write_dataset(n, seed, out, &|| bar.inc(1))
+    let dataset = ajar_sim::write_dataset_among(n, seed, objects, out, &|| bar.inc(1))
         .with_context(|| format!("writing the dataset to {}", out.display()))?;
     bar.finish_and_clear();
     let summary = ajar_core::validate_dataset(&dataset, "the dataset just written")?;

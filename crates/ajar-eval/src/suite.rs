@@ -25,7 +25,7 @@ use ajar_core::ArticulationKind;
 use ajar_robot::StretchModel;
 use ajar_sim::{
     front_truths, generate, generated_environment, handle_height_range, initial_joints,
-    place_facing, Environment, FrontTruth, GenerateParams, Scene, UnitPose,
+    place_facing, Environment, FrontTruth, GenerateParams, Scene,
 };
 
 use crate::condition::Injection;
@@ -341,60 +341,9 @@ pub(crate) fn paper31() -> Result<Vec<EpisodeSpec>> {
     Ok(specs)
 }
 
-/// The random stream of imported fronts' recoil springs, apart from the room's own draws.
-const IMPORTED_RECOIL_STREAM: u64 = 0x7265_636f_696c;
-
-/// A URDF object against the wall y = 0 of the room generated from `seed` (its furniture and
-/// clutter removed; its size, floor, walls and lights kept), read as its `NAME.import.toml`
-/// says (up axis, scale), its fronts sprung as the generator's are (URDF gives no spring).
+/// A URDF object in the room generated from `seed` ([`ajar_sim::urdf_in_generated_room`]).
 pub(crate) fn urdf_in_generated_room(path: &Path, seed: u64) -> Result<Scene> {
-    let id = path
-        .file_stem()
-        .and_then(|s| s.to_str())
-        .unwrap_or("object")
-        .to_string();
-    let mut scene = generate(seed, &GenerateParams::default());
-    let how = ajar_sim::UrdfImport::beside(path)?;
-    let mut unit = ajar_sim::import_urdf_unit_with(
-        path,
-        &id,
-        UnitPose {
-            x: scene.room.size[0] / 2.0,
-            y: 0.0,
-            yaw: std::f64::consts::FRAC_PI_2,
-        },
-        &how,
-    )
-    .with_context(|| format!("importing {}", path.display()))?;
-    unit.pose.y = unit.depth;
-    // URDF's <dynamics> has damping and friction but no spring: the room's seed draws each
-    // front's recoil as the generator does for its own fronts (`--no-recoil` removes it later).
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed ^ IMPORTED_RECOIL_STREAM);
-    for front in &mut unit.fronts {
-        if front.joint.recoil.is_none() {
-            front.joint.recoil = ajar_sim::random_recoil(
-                &mut rng,
-                front.kind == ajar_sim::FrontKind::Drawer,
-                ajar_sim::RECOIL_PROBABILITY,
-            );
-        }
-    }
-    if unit.width > scene.room.size[0] - 0.2 {
-        bail!(
-            "{}: the object is {:.2} m wide, wider than the generated room ({:.2} m)",
-            path.display(),
-            unit.width,
-            scene.room.size[0]
-        );
-    }
-    scene.units = vec![unit];
-    scene.clutter.clear();
-    scene.environment = Environment::Custom;
-    scene.name = format!("{id} in generated room {seed}");
-    scene
-        .validate()
-        .with_context(|| format!("{} placed in generated room {seed}", path.display()))?;
-    Ok(scene)
+    Ok(ajar_sim::urdf_in_generated_room(path, seed)?)
 }
 
 /// Every scene and URDF object in `dir`, sorted by file name.

@@ -33,11 +33,12 @@ pub use scene::{
     articulation_kind, front_truths, generate, generated_environment, import_urdf_unit,
     import_urdf_unit_noted, import_urdf_unit_with, initial_joints, planning_scene, random_recoil,
     room_from_panel, room_from_unit, scene_with_urdf_object, scene_with_urdf_object_noted,
-    scene_with_urdf_object_with, solids, visible_solids, BarOrientation, Clutter, ClutterShape,
-    Countertop, Environment, FloorType, Front, FrontJoint, FrontKind, FrontTruth, GenerateParams,
-    Handle, HandleKind, Hinge, Light, Material, MaterialKind, Part, Recoil, Room, Scene, Solid,
-    Unit, UnitPose, UpAxis, UrdfImport, VisualMesh, MAX_CLUTTER, MAX_FRONTS, MAX_LIGHTS,
-    MAX_ROOM_SIDE_M, MAX_UNITS, MAX_VISUAL_TRIANGLES, RECOIL_PROBABILITY, SCHEMA_VERSION,
+    scene_with_urdf_object_with, solids, urdf_in_generated_room, visible_solids, BarOrientation,
+    Clutter, ClutterShape, Countertop, Environment, FloorType, Front, FrontJoint, FrontKind,
+    FrontTruth, GenerateParams, Handle, HandleKind, Hinge, Light, Material, MaterialKind, Part,
+    Recoil, Room, Scene, Solid, Unit, UnitPose, UpAxis, UrdfImport, VisualMesh, MAX_CLUTTER,
+    MAX_FRONTS, MAX_LIGHTS, MAX_ROOM_SIDE_M, MAX_UNITS, MAX_VISUAL_TRIANGLES, RECOIL_PROBABILITY,
+    SCHEMA_VERSION,
 };
 
 // The camera: rendering, the sensor, labels and views.
@@ -58,5 +59,6 @@ pub use physics::{
 
 // Detector training data.
 pub use dataset::{
-    dataset_view, dataset_view_with, write_dataset, Aim, DatasetLook, EVALUATION_SEEDS_FROM,
+    dataset_view, dataset_view_among, dataset_view_with, write_dataset, write_dataset_among, Aim,
+    DatasetLook, EVALUATION_SEEDS_FROM, OBJECT_VIEW_EVERY,
 };

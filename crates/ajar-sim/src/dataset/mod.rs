@@ -21,4 +21,7 @@ mod randomise;
 mod views;
 
 pub use self::randomise::{Aim, DatasetLook};
-pub use self::views::{dataset_view, dataset_view_with, write_dataset, EVALUATION_SEEDS_FROM};
+pub use self::views::{
+    dataset_view, dataset_view_among, dataset_view_with, write_dataset, write_dataset_among,
+    EVALUATION_SEEDS_FROM, OBJECT_VIEW_EVERY,
+};

@@ -24,7 +24,7 @@
 //! Not yet: handle designs beyond the generator's (cup, ring, recessed, handle-less push-open
 //! fronts), top- and bottom-hinged flaps, soft shadows and shadows of the other lights.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use nalgebra::Point3;
 use rand::{Rng, SeedableRng};
@@ -46,7 +46,9 @@ use crate::render::{
     render_view_with, travel_posture, Placement, RenderSettings, SensorNoise, View, ViewRequest,
     FOOTPRINT_RADIUS,
 };
-use crate::scene::{front_truths, generate, initial_joints, GenerateParams, Light, Scene};
+use crate::scene::{
+    front_truths, generate, initial_joints, urdf_in_generated_room, GenerateParams, Light, Scene,
+};
 
 /// First seed reserved for evaluation data.
 pub const EVALUATION_SEEDS_FROM: u64 = 1_000_000;
@@ -59,7 +61,36 @@ pub fn dataset_view(seed: u64) -> Result<View> {
 /// One dataset view from `seed` with the given look. [`DatasetLook::PLAIN`] gives the view
 /// without domain randomisation.
 pub fn dataset_view_with(seed: u64, look: &DatasetLook) -> Result<View> {
-    let mut scene = generate(seed, &GenerateParams::default());
+    dataset_view_of(generate(seed, &GenerateParams::default()), seed, look)
+}
+
+/// How often a dataset with imported objects shows one: every view whose seed is a multiple
+/// of this (one in five).
+pub const OBJECT_VIEW_EVERY: u64 = 5;
+
+/// One dataset view from `seed`: of an imported object (one of `objects`, in turn) in the
+/// room generated from the seed when the seed is a multiple of [`OBJECT_VIEW_EVERY`], else of
+/// the generated room. An object view keeps the object's own looks (its meshes and colours:
+/// no restyling, no added panels); lights, distractors and camera effects are drawn as for any
+/// view.
+pub fn dataset_view_among(seed: u64, objects: &[PathBuf]) -> Result<View> {
+    let look = DatasetLook::draw(seed);
+    if objects.is_empty() || !seed.is_multiple_of(OBJECT_VIEW_EVERY) {
+        return dataset_view_with(seed, &look);
+    }
+    let object = &objects[((seed / OBJECT_VIEW_EVERY) % objects.len() as u64) as usize];
+    let scene = urdf_in_generated_room(object, seed)?;
+    let own_looks = DatasetLook {
+        restyle: false,
+        panels: 0.0,
+        ..look
+    };
+    dataset_view_of(scene, seed, &own_looks)
+        .map_err(|e| e.within(&format!("a view of {}", object.display())))
+}
+
+/// One dataset view of `scene` (seed `seed`) with the given look.
+fn dataset_view_of(mut scene: Scene, seed: u64, look: &DatasetLook) -> Result<View> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x6461_7461);
     // The look's own draws, so a plain look leaves the view's draws as they were.
     let mut look_rng = ChaCha8Rng::seed_from_u64(look.seed ^ 0x7261_6e64);
@@ -287,6 +318,21 @@ pub fn write_dataset(
     out: &Path,
     progress: &(dyn Fn() + Sync),
 ) -> Result<CocoDataset> {
+    write_dataset_among(n, seed, &[], out, progress)
+}
+
+/// [`write_dataset`] with imported URDF objects in one view of five ([`dataset_view_among`]).
+/// Each object is imported once first, so a file that does not import fails before any view.
+pub fn write_dataset_among(
+    n: usize,
+    seed: u64,
+    objects: &[PathBuf],
+    out: &Path,
+    progress: &(dyn Fn() + Sync),
+) -> Result<CocoDataset> {
+    for object in objects {
+        urdf_in_generated_room(object, seed)?;
+    }
     let last = seed
         .checked_add(n as u64)
         .ok_or_else(|| Error::invalid("dataset seed", format!("{seed} + {n} overflows")))?;
@@ -305,7 +351,7 @@ pub fn write_dataset(
     let results: Vec<Result<(CocoImage, Vec<CocoAnnotation>)>> = (0..n as u64)
         .into_par_iter()
         .map(|k| {
-            let view = dataset_view(seed + k)?;
+            let view = dataset_view_among(seed + k, objects)?;
             // Ids are unique without coordination: 1,000 annotations per image at most.
             let (image, annotations) = annotate(&view, k, seed + k, k * 1000)?;
             let (w, h) = (view.rendered.width, view.rendered.height);
@@ -328,7 +374,19 @@ pub fn write_dataset(
     let mut dataset = CocoDataset {
         info: CocoInfo {
             version: DATASET_VERSION.into(),
-            description: format!("ajar simulated views, seeds {seed}..{last}"),
+            description: if objects.is_empty() {
+                format!("ajar simulated views, seeds {seed}..{last}")
+            } else {
+                format!(
+                    "ajar simulated views, seeds {seed}..{last}, imported objects in one view of \
+                     {OBJECT_VIEW_EVERY}: {}",
+                    objects
+                        .iter()
+                        .map(|p| p.display().to_string())
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                )
+            },
         },
         images: Vec::with_capacity(n),
         annotations: Vec::new(),
@@ -443,6 +501,40 @@ mod tests {
                 .fold(f64::INFINITY, f64::min);
             assert!(nearest < 1.1, "seed {seed}: nearest handle {nearest} m");
         }
+    }
+
+    #[test]
+    fn imported_objects_are_in_one_view_of_five_drawn_from_their_meshes() {
+        let objects =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/examples/objects");
+        let objects = vec![
+            objects.join("cupboard.urdf"),
+            objects.join("partnet_dresser/mobility.urdf"),
+        ];
+        let dir = std::env::temp_dir().join(format!("ajar-objects-{}", std::process::id()));
+        // Seeds 40..46: 40 and 45 show the cupboard and the dresser, in turn.
+        let dataset = write_dataset_among(6, 40, &objects, &dir, &|| {}).unwrap();
+        let fronts_of = |image: u64| -> Vec<String> {
+            dataset
+                .annotations
+                .iter()
+                .filter(|a| a.image_id == dataset.images[image as usize].id)
+                .filter_map(|a| a.front.clone())
+                .collect()
+        };
+        assert!(fronts_of(0).iter().all(|f| f.starts_with("cupboard/")));
+        assert!(!fronts_of(0).is_empty());
+        assert!(fronts_of(5).iter().all(|f| f.starts_with("mobility/")));
+        assert!(!fronts_of(5).is_empty());
+        assert!(fronts_of(1).iter().all(|f| !f.starts_with("cupboard/")));
+        assert!(dataset.info.description.contains("cupboard.urdf"));
+        // The object's meshes are what the camera saw.
+        let view = dataset_view_among(45, &objects).unwrap();
+        assert!(view.solids.iter().any(|s| s.mesh.is_some()));
+        // A file that does not import fails before any view is drawn.
+        let err = write_dataset_among(1, 41, &[dir.join("none.urdf")], &dir, &|| {}).unwrap_err();
+        assert!(err.to_string().contains("none.urdf"), "{err}");
+        std::fs::remove_dir_all(&dir).ok();
     }
 
     #[test]

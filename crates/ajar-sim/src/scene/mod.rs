@@ -46,7 +46,8 @@ pub use self::geometry::{
 pub(crate) use self::geometry::{front_parts, handle_grip};
 pub use self::import::{
     import_urdf_unit, import_urdf_unit_noted, import_urdf_unit_with, scene_with_urdf_object,
-    scene_with_urdf_object_noted, scene_with_urdf_object_with, UpAxis, UrdfImport,
+    scene_with_urdf_object_noted, scene_with_urdf_object_with, urdf_in_generated_room, UpAxis,
+    UrdfImport,
 };
 pub(crate) use self::tessellate::{tessellate, Triangle};
 pub use self::validate::{
