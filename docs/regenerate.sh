@@ -48,4 +48,7 @@ for object in docs/examples/objects/cupboard.urdf \
   [ "$name" = urdf ] && name=$(basename "$(dirname "$(dirname "$object")")")
   rm -rf "docs/renders/imported_$name"
   "$ajar" scene show --scene "$object" --out "docs/renders/imported_$name"
+  # Only the pictures the README shows.
+  find "docs/renders/imported_$name" -type f ! -name rgb_upright.png ! -name depth_upright.png \
+    ! -name overlay.png -delete
 done
