@@ -46,11 +46,12 @@ pub(crate) fn run(args: EvalArgs) -> Result<String> {
 /// The command line's description of a run.
 #[derive(clap::Args)]
 struct StudyArgs {
-    /// `paper31` (31 objects in 13 rooms, the paper's study), `large` (N generated rooms)
-    /// or `dir:PATH` (every scene file or URDF object in a folder).
+    /// `paper31` (31 objects in 13 rooms, the paper's study), `large` (N generated rooms),
+    /// `wide` (the same rooms with wider front designs: bars along door edges, corner knobs,
+    /// tall pull-outs) or `dir:PATH` (every scene file or URDF object in a folder).
     #[arg(long, default_value = "paper31")]
     suite: String,
-    /// Episodes of `large` (default 300; episode k uses the room of seed S + k).
+    /// Episodes of `large` or `wide` (default 300; episode k uses the room of seed S + k).
     #[arg(long)]
     episodes: Option<usize>,
     /// First seed S of `large` (default 1000000, rooms the detector never saw) or of the

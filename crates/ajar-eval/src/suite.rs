@@ -7,6 +7,8 @@
 //!   training refuses); nothing was tuned on them.
 //! - `large`: `N` generated rooms from a first seed (default: the first evaluation seed), the
 //!   target and the robot's placement drawn from each seed (as `ajar scene render` does).
+//! - `wide`: the rooms of `large` with the wider front designs of real furniture
+//!   ([`GenerateParams::wider_designs`]: bars along door edges, corner knobs, tall pull-outs).
 //! - `dir:PATH`: every scene file (`.json`, `.toml`) in a folder as it is, and every URDF object
 //!   (`.urdf`) placed against a wall of a generated room.
 //!
@@ -94,6 +96,8 @@ pub enum SceneSource {
     Held(Arc<Scene>),
     /// The generated room of this seed, built on demand.
     Generated(u64),
+    /// The same room with the wider front designs ([`GenerateParams::wider_designs`]).
+    GeneratedWide(u64),
 }
 
 impl SceneSource {
@@ -102,6 +106,13 @@ impl SceneSource {
         match self {
             SceneSource::Held(scene) => Scene::clone(scene),
             SceneSource::Generated(seed) => generate(*seed, &GenerateParams::default()),
+            SceneSource::GeneratedWide(seed) => generate(
+                *seed,
+                &GenerateParams {
+                    wider_designs: true,
+                    ..GenerateParams::default()
+                },
+            ),
         }
     }
 }
@@ -170,7 +181,7 @@ impl Suite {
                     skipped: Vec::new(),
                 })
             }
-            "large" => {
+            "large" | "wide" => {
                 let n = episodes.unwrap_or(300);
                 if n == 0 {
                     bail!("--episodes: must be at least 1");
@@ -190,12 +201,15 @@ impl Suite {
                 Ok(Suite {
                     name: name.into(),
                     seed,
-                    specs: (0..n as u64).map(|k| large_spec(seed + k)).collect(),
+                    specs: (0..n as u64)
+                        .map(|k| large_spec(seed + k, name == "wide"))
+                        .collect(),
                     skipped: Vec::new(),
                 })
             }
             other => bail!(
-                "--suite: unknown suite {other:?}; use paper31, large (with --episodes N) or dir:PATH"
+                "--suite: unknown suite {other:?}; use paper31, large or wide (with --episodes N) \
+                 or dir:PATH"
             ),
         }
     }
@@ -255,15 +269,24 @@ fn environment_name(environment: Environment) -> String {
     }
 }
 
-/// An episode of `large`: everything from the seed, as `ajar eval` always did.
-fn large_spec(seed: u64) -> EpisodeSpec {
+/// An episode of `large` (or `wide`, its rooms with the wider front designs): everything from
+/// the seed, as `ajar eval` always did.
+fn large_spec(seed: u64, wide: bool) -> EpisodeSpec {
     let environment = generated_environment(seed, &GenerateParams::default());
     EpisodeSpec {
         id: format!("seed-{seed}"),
         seed,
         environment: environment_name(environment),
-        source: format!("generated room {seed}"),
-        scene: SceneSource::Generated(seed),
+        source: if wide {
+            format!("generated room {seed}, wider designs")
+        } else {
+            format!("generated room {seed}")
+        },
+        scene: if wide {
+            SceneSource::GeneratedWide(seed)
+        } else {
+            SceneSource::Generated(seed)
+        },
         target: None,
         placement: None,
     }
@@ -628,6 +651,24 @@ mod tests {
             generate(41, &GenerateParams::default())
         );
         assert_eq!(suite.info().scenes, 3);
+    }
+
+    #[test]
+    fn wide_is_large_with_the_wider_designs() {
+        let (large, wide) = (
+            Suite::build("large", Some(40), Some(0)).unwrap(),
+            Suite::build("wide", Some(40), Some(0)).unwrap(),
+        );
+        let mut restyled = 0;
+        for (a, b) in large.specs.iter().zip(&wide.specs) {
+            assert_eq!((a.seed, &a.environment), (b.seed, &b.environment));
+            assert!(matches!(b.scene, SceneSource::GeneratedWide(seed) if seed == b.seed));
+            let (classic, widened) = (a.scene.build(), b.scene.build());
+            assert_eq!(classic.units.len(), widened.units.len());
+            restyled += usize::from(classic != widened);
+        }
+        // Rooms of drawers only (filing cabinets, dressers) have no door to restyle.
+        assert!(restyled > 10, "{restyled} of 40 rooms restyled");
     }
 
     #[test]

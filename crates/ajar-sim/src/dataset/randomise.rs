@@ -45,6 +45,9 @@ pub struct DatasetLook {
     pub distractors: bool,
     /// Whether materials are re-drawn from the wide palettes.
     pub restyle: bool,
+    /// Whether the room is generated with the wider front designs (edge bars, corner knobs,
+    /// tall pull-outs: [`crate::GenerateParams::wider_designs`]).
+    pub wider_designs: bool,
     /// Probability that a unit's fronts get panels (shaker, raised, glass).
     pub panels: f64,
     /// Probability that a front is left ajar (a few degrees or centimetres open).
@@ -68,6 +71,7 @@ impl DatasetLook {
         aim: Aim::Front,
         distractors: false,
         restyle: false,
+        wider_designs: false,
         panels: 0.0,
         ajar: 0.0,
         lights: false,
@@ -97,6 +101,8 @@ impl DatasetLook {
             },
             distractors: rng.random_bool(0.9),
             restyle: rng.random_bool(0.8),
+            // Not a draw: the designs pass draws per unit from a stream of its own.
+            wider_designs: true,
             panels: if rng.random_bool(0.5) {
                 rng.random_range(0.3..1.0)
             } else {

@@ -61,7 +61,11 @@ pub fn dataset_view(seed: u64) -> Result<View> {
 /// One dataset view from `seed` with the given look. [`DatasetLook::PLAIN`] gives the view
 /// without domain randomisation.
 pub fn dataset_view_with(seed: u64, look: &DatasetLook) -> Result<View> {
-    dataset_view_of(generate(seed, &GenerateParams::default()), seed, look)
+    let params = GenerateParams {
+        wider_designs: look.wider_designs,
+        ..GenerateParams::default()
+    };
+    dataset_view_of(generate(seed, &params), seed, look)
 }
 
 /// How often a dataset with imported objects shows one: every view whose seed is a multiple

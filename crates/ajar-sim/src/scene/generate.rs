@@ -27,6 +27,10 @@ pub struct GenerateParams {
     pub floor: Option<FloorType>,
     /// Probability that a front has a recoil spring (default 0.75: most real cabinets swing shut).
     pub recoil_probability: Option<f64>,
+    /// Also front designs of real furniture the classic generator does not make (bars along a
+    /// door's edge, corner knobs, tall pull-outs: see `designs.rs`). Off by default, so the
+    /// study's rooms stay as published; detector training views turn it on.
+    pub wider_designs: bool,
 }
 
 /// What a grid cell of a unit holds.
@@ -703,7 +707,7 @@ pub fn generate(seed: u64, params: &GenerateParams) -> Scene {
             }
         }
     }
-    Scene {
+    let mut scene = Scene {
         schema_version: SCHEMA_VERSION,
         name: format!("{environment:?} {seed}").to_lowercase(),
         environment,
@@ -716,7 +720,11 @@ pub fn generate(seed: u64, params: &GenerateParams) -> Scene {
         lights,
         units,
         clutter,
+    };
+    if params.wider_designs {
+        super::designs::widen(&mut scene, seed, recoil_p);
     }
+    scene
 }
 
 /// A front's recoil spring as the generator draws it: with probability `probability`, a spring
@@ -864,6 +872,7 @@ mod tests {
                     environment: Some(environment),
                     floor: Some(FloorType::Carpet),
                     recoil_probability: Some(0.0),
+                    wider_designs: false,
                 },
             );
             assert_eq!(scene.environment, environment);

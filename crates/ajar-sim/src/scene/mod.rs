@@ -4,7 +4,8 @@
 //!   versioned; JSON or TOML), with its frames documented; `validate.rs` checks every value and
 //!   names the field of a wrong one.
 //! * `generate.rs` — procedural rooms from a seed (kitchens, offices, bedrooms, lounges,
-//!   classrooms), byte for byte the same for the same seed.
+//!   classrooms), byte for byte the same for the same seed; `designs.rs` — the wider front
+//!   designs of real furniture it adds when asked.
 //! * `import/` — a URDF articulated object (PartNet-Mobility style) read as a unit of the
 //!   format, from its links' bounding boxes (`urdf_boxes.rs`), its joints (`opening.rs`) and its
 //!   visuals as triangles (`visuals.rs`, mesh files read by `mesh_file.rs`, primitives cut by
@@ -20,6 +21,7 @@
 //! ([`crate::physics`]), and the distractors and restyling that only detector training views get
 //! ([`crate::dataset`]): those never change the scene itself.
 
+mod designs;
 mod format;
 mod generate;
 mod geometry;
