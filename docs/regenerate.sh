@@ -23,6 +23,10 @@ study no_map --scene none --frames none
 study radius --radius-error 0,0.025,0.05,0.075,0.1,0.125,0.15 --frames none
 study large_radius --suite large --episodes 100 --radius-error 0,0.05,0.1,0.15 --frames none
 study large300 --suite large --episodes 300 --frames none
+# The same 100 unseen rooms as docs/eval/*_heldout, with the wider front designs (bars along
+# door edges, corner knobs, tall pull-outs).
+study wide_gt2d --suite wide --episodes 100 --seed 1000000 --perception gt2d --frames none
+study wide_model --suite wide --episodes 100 --seed 1000000 --frames none
 
 # Conditions on the 100 rooms of seeds 0-99 (the detector trained on other views of them),
 # and on 100 rooms it never saw.
