@@ -147,3 +147,41 @@ fn a_scene_file_with_meshes_round_trips_and_a_broken_mesh_is_named() {
     let err = infinite.validate().unwrap_err().to_string();
     assert!(err.contains("units[0].visuals[0].vertices[0]"), "{err}");
 }
+
+#[test]
+fn an_object_whose_visuals_cannot_be_read_is_drawn_as_its_boxes_and_says_so() {
+    // Many ROS packages draw with COLLADA and collide with STL or primitives: the object still
+    // imports from its collision geometry.
+    let dir = std::env::temp_dir().join(format!("ajar-dae-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("body.dae"), "<COLLADA/>").unwrap();
+    let urdf = dir.join("dae_cabinet.urdf");
+    std::fs::write(
+        &urdf,
+        r#"<robot name="dae_cabinet">
+  <link name="body">
+    <visual><geometry><mesh filename="body.dae"/></geometry></visual>
+    <collision><origin xyz="-0.25 0 0.4"/><geometry><box size="0.5 0.6 0.8"/></geometry></collision>
+  </link>
+  <link name="drawer">
+    <visual><origin xyz="0.01 0 0"/><geometry><box size="0.02 0.56 0.18"/></geometry></visual>
+    <visual name="handle"><origin xyz="0.035 0 0" rpy="1.5708 0 0"/><geometry><cylinder radius="0.006" length="0.2"/></geometry></visual>
+  </link>
+  <joint name="slide" type="prismatic"><origin xyz="0 0 0.6"/><parent link="body"/>
+    <child link="drawer"/><axis xyz="1 0 0"/><limit lower="0" upper="0.3" effort="1" velocity="1"/></joint>
+</robot>"#,
+    )
+    .unwrap();
+    let (scene, guessed) =
+        ajar_sim::scene_with_urdf_object_noted(&urdf, &UrdfImport::default()).unwrap();
+    let unit = &scene.units[0];
+    assert!(unit.visuals.is_empty() && unit.fronts.iter().all(|f| f.visuals.is_empty()));
+    assert_eq!(unit.fronts.len(), 1);
+    assert!(
+        guessed
+            .iter()
+            .any(|g| g.contains("not drawn") && g.contains("body.dae")),
+        "{guessed:?}"
+    );
+    std::fs::remove_dir_all(dir).ok();
+}

@@ -153,9 +153,13 @@ pub fn import_urdf_unit_noted(
         carcass_color,
         moving: parts,
         mut looks,
+        looks_unread,
     } = carcass_and_moving_parts(&object, folder)?;
     let frame = UnitFrame::new(&carcass, outward_face(&carcass, &parts));
-    let mut guessed = Vec::new();
+    let mut guessed: Vec<String> = looks_unread
+        .map(|why| format!("the visuals are not drawn (the object is drawn as its boxes): {why}"))
+        .into_iter()
+        .collect();
     let mut fronts = Vec::new();
     for (k, (j, boxes)) in parts.iter().enumerate() {
         let front_looks = looks
@@ -260,6 +264,8 @@ struct Parts {
     moving: MovingParts,
     /// Every link's visuals by the moving joint that moves it (`None`: the carcass's).
     looks: Vec<(Option<usize>, Vec<visuals::VisualPart>)>,
+    /// Why the visuals could not be read, if they could not (then `looks` is empty).
+    looks_unread: Option<String>,
 }
 
 /// The carcass's bounding box (every link no moving joint moves) and, per moving joint, the boxes
@@ -279,6 +285,7 @@ fn carcass_and_moving_parts(object: &UrdfObject, folder: &Path) -> Result<Parts>
     let mut carcass_color = None;
     let mut parts: MovingParts = Vec::new();
     let mut looks: Vec<(Option<usize>, Vec<visuals::VisualPart>)> = Vec::new();
+    let mut looks_unread: Option<String> = None;
     for (l, link) in tree.links().iter().enumerate() {
         let Some(urdf_link) = object.robot.links.iter().find(|u| u.name == link.name) else {
             continue;
@@ -296,16 +303,23 @@ fn carcass_and_moving_parts(object: &UrdfObject, folder: &Path) -> Result<Parts>
                     ..part
                 })
                 .collect();
-        let seen = visuals::link_visuals(
-            urdf_link,
-            &object.poses[l],
-            object.scale,
-            (folder, source),
-            materials,
-        )?;
-        match looks.iter_mut().find(|(joint, _)| *joint == mover[l]) {
-            Some((_, list)) => list.extend(seen),
-            None => looks.push((mover[l], seen)),
+        // A visual that cannot be read (a DAE, a missing file) leaves the whole object drawn
+        // as its boxes: half an object's meshes would look worse than none. What it touches
+        // comes from the collision geometry, which must read.
+        if looks_unread.is_none() {
+            match visuals::link_visuals(
+                urdf_link,
+                &object.poses[l],
+                object.scale,
+                (folder, source),
+                materials,
+            ) {
+                Ok(seen) => match looks.iter_mut().find(|(joint, _)| *joint == mover[l]) {
+                    Some((_, list)) => list.extend(seen),
+                    None => looks.push((mover[l], seen)),
+                },
+                Err(e) => looks_unread = Some(e.to_string()),
+            }
         }
         match mover[l] {
             None => boxes.iter().for_each(|part| {
@@ -331,11 +345,15 @@ fn carcass_and_moving_parts(object: &UrdfObject, folder: &Path) -> Result<Parts>
             "no revolute or prismatic joint moves a link with geometry",
         ));
     }
+    if looks_unread.is_some() {
+        looks.clear();
+    }
     Ok(Parts {
         carcass,
         carcass_color,
         moving: parts,
         looks,
+        looks_unread,
     })
 }
 
