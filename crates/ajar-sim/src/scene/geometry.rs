@@ -282,24 +282,17 @@ pub fn solids(scene: &Scene, q: &[f64]) -> Vec<Solid> {
 /// keep the boxes; only the picture, its depth and its labels follow the meshes.
 pub fn visible_solids(scene: &Scene, q: &[f64]) -> Vec<Solid> {
     let mut out = solids(scene, q);
-    let drawn_as_mesh = |part: &Part| match *part {
-        Part::Carcass(u) => scene
-            .units
-            .get(u)
-            .is_some_and(|unit| !unit.visuals.is_empty()),
-        Part::Front(i) | Part::Handle(i) => scene
-            .fronts()
-            .nth(i)
-            .is_some_and(|(_, front)| !front.visuals.is_empty()),
-        _ => false,
-    };
-    if !scene
-        .units
-        .iter()
-        .any(|u| !u.visuals.is_empty() || u.fronts.iter().any(|f| !f.visuals.is_empty()))
-    {
+    // Which units and fronts (in `Scene::fronts` order) are drawn from meshes, looked up once.
+    let unit_meshed: Vec<bool> = scene.units.iter().map(|u| !u.visuals.is_empty()).collect();
+    let front_meshed: Vec<bool> = scene.fronts().map(|(_, f)| !f.visuals.is_empty()).collect();
+    if !unit_meshed.iter().chain(&front_meshed).any(|&m| m) {
         return out;
     }
+    let drawn_as_mesh = |part: &Part| match *part {
+        Part::Carcass(u) => unit_meshed.get(u).copied().unwrap_or(false),
+        Part::Front(i) | Part::Handle(i) => front_meshed.get(i).copied().unwrap_or(false),
+        _ => false,
+    };
     out.retain(|s| !drawn_as_mesh(&s.part));
     for (u, unit) in scene.units.iter().enumerate() {
         let frame = room_from_unit(unit);
