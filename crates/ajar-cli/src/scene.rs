@@ -24,6 +24,10 @@ enum SceneCommand {
         /// Scene seed (the same seed gives the same files).
         #[arg(long)]
         seed: u64,
+        /// Generate with the wider front designs of real furniture (edge bars, corner knobs,
+        /// tall pull-outs, glass doors, centre stiles), as `ajar eval --suite wide` does.
+        #[arg(long)]
+        wide: bool,
         /// Output folder.
         #[arg(long)]
         out: PathBuf,
@@ -54,7 +58,7 @@ enum SceneCommand {
 /// Runs `ajar scene ...`.
 pub(crate) fn run(args: SceneArgs) -> Result<String> {
     match args.command {
-        SceneCommand::Render { seed, out } => render(seed, &out),
+        SceneCommand::Render { seed, wide, out } => render(seed, wide, &out),
         SceneCommand::Show {
             scene,
             up,
@@ -147,8 +151,12 @@ fn write_view(
     ))
 }
 
-fn render(seed: u64, out: &Path) -> Result<String> {
-    let scene = generate(seed, &GenerateParams::default());
+fn render(seed: u64, wide: bool, out: &Path) -> Result<String> {
+    let params = GenerateParams {
+        wider_designs: wide,
+        ..GenerateParams::default()
+    };
+    let scene = generate(seed, &params);
     let (view, calibration) = sample_view(&scene, seed)?;
     write_view(&scene, &view, &calibration, seed, out)
 }

@@ -58,6 +58,7 @@ fn test_scene(drawer_spring: Option<f64>, drawer_friction: f64) -> Scene {
             mass: 2.0,
         },
         drawer_depth: Some(0.45),
+        panel: None,
         visuals: Vec::new(),
     };
     let door = Front {
@@ -88,6 +89,7 @@ fn test_scene(drawer_spring: Option<f64>, drawer_friction: f64) -> Scene {
             mass: 3.0,
         },
         drawer_depth: None,
+        panel: None,
         visuals: Vec::new(),
     };
     Scene {
@@ -116,6 +118,7 @@ fn test_scene(drawer_spring: Option<f64>, drawer_friction: f64) -> Scene {
             plinth: 0.05,
             countertop: None,
             fronts: vec![drawer, door],
+            stiles: Vec::new(),
             visuals: Vec::new(),
         }],
         clutter: vec![],

@@ -3,22 +3,22 @@
 //!
 //! A look is drawn from the dataset view's seed ([`DatasetLook::draw`]) and touches only that
 //! view: it re-draws the scene's materials from wider palettes (dark fronts, white on white,
-//! lacquer, glass, oak, brushed steel), adds shaker, raised and glass panels to fronts as extra
-//! solids of the front (so they move with it and belong to its mask), replaces the lights by
+//! lacquer, glass, oak, brushed steel), frames fronts as shaker, raised or glass panels
+//! ([`crate::FramedPanel`] on the view's copy of the scene, so they move with the front and
+//! belong to its mask), replaces the lights by
 //! several of random colour temperature and brightness plus daylight from windows, turns on the
 //! main light's shadows, adds distractors (`distractors.rs`), and picks camera effects
 //! ([`CameraEffects`]). [`DatasetLook::PLAIN`] changes nothing. The study renders
 //! through the same generator and renderer with their defaults, which none of this alters.
 
-use nalgebra::{Isometry3, Vector3};
 use rand::seq::IndexedRandom;
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 
-use ajar_core::Shape;
-
 use crate::render::CameraEffects;
-use crate::scene::{FrontKind, FrontTruth, Light, Material, MaterialKind, Part, Scene, Solid};
+use crate::scene::{
+    FramedPanel, FrontKind, FrontTruth, Light, Material, MaterialKind, PanelStyle, Scene,
+};
 
 /// Where a dataset view looks.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -316,24 +316,30 @@ pub(super) fn random_lights(scene: &Scene, rng: &mut ChaCha8Rng, extra: &[Light]
     lights
 }
 
-/// Panels on fronts (shaker frames, raised centre panels, glass inserts) as extra solids of each
-/// front, placed by its truth's panel frame, so they move with it and belong to its mask.
-pub(super) fn front_panels(
-    scene: &Scene,
+/// Frames on fronts (shaker, raised, glass: [`FramedPanel`]), one style per unit with
+/// `probability`, set on the scene's fronts so they move with them and belong to their masks.
+/// `truths` are the fronts' truths at the view's joints (their panel sizes decide what fits).
+pub(super) fn frame_fronts(
+    scene: &mut Scene,
     truths: &[FrontTruth],
     probability: f64,
     rng: &mut ChaCha8Rng,
-) -> Vec<Solid> {
-    let mut out = Vec::new();
-    let fronts: Vec<_> = scene.fronts().collect();
+) {
+    // (unit, front) of each front in `Scene::fronts` order.
+    let slots: Vec<(usize, usize)> = scene
+        .units
+        .iter()
+        .enumerate()
+        .flat_map(|(u, unit)| (0..unit.fronts.len()).map(move |k| (u, k)))
+        .collect();
     let mut unit_style = None;
     let mut last_unit = None;
     for truth in truths {
-        let Some(&(unit, front)) = fronts.get(truth.index) else {
+        let Some(&(u, k)) = slots.get(truth.index) else {
             continue;
         };
-        if last_unit != Some(unit.id.as_str()) {
-            last_unit = Some(unit.id.as_str());
+        if last_unit != Some(u) {
+            last_unit = Some(u);
             // One style per unit: 0 = plain, 1 = shaker, 2 = raised, 3 = glass (doors).
             unit_style = rng.random_bool(probability).then(|| {
                 (
@@ -347,51 +353,26 @@ pub(super) fn front_panels(
             continue;
         };
         let (w, h) = (truth.panel_size.y, truth.panel_size.z);
-        let rail = rail.min(0.22 * w.min(h));
-        if w - 2.0 * rail < 0.05 || h - 2.0 * rail < 0.03 {
+        let fitted_rail = rail.min(0.22 * w.min(h));
+        if w - 2.0 * fitted_rail < 0.05 || h - 2.0 * fitted_rail < 0.03 {
             continue;
         }
-        let m = front.material;
-        let mut add = |c: [f64; 3], size: [f64; 3], material: Material| {
-            out.push(Solid {
-                shape: Shape::Box {
-                    half_extents: Vector3::from(size) / 2.0,
-                },
-                room_from_shape: truth.room_from_panel * Isometry3::translation(c[0], c[1], c[2]),
-                material,
-                part: Part::Front(truth.index),
-                mesh: None,
-            })
+        let front = &mut scene.units[u].fronts[k];
+        let (style, glass) = match style {
+            2 => (PanelStyle::Raised, None),
+            3 if front.kind == FrontKind::Door && h > 0.4 => (
+                PanelStyle::Glass,
+                Some(mat(MaterialKind::Glass, [rng.random_range(0.15..0.6); 3])),
+            ),
+            _ => (PanelStyle::Shaker, None),
         };
-        add([proud / 2.0, 0.0, (h - rail) / 2.0], [proud, w, rail], m);
-        add([proud / 2.0, 0.0, -(h - rail) / 2.0], [proud, w, rail], m);
-        add(
-            [proud / 2.0, -(w - rail) / 2.0, 0.0],
-            [proud, rail, h - 2.0 * rail],
-            m,
-        );
-        add(
-            [proud / 2.0, (w - rail) / 2.0, 0.0],
-            [proud, rail, h - 2.0 * rail],
-            m,
-        );
-        let (iw, ih) = (w - 2.0 * rail - 0.03, h - 2.0 * rail - 0.03);
-        match style {
-            2 if iw > 0.04 && ih > 0.04 => {
-                add([proud * 0.4, 0.0, 0.0], [proud * 0.8, iw, ih], m);
-            }
-            3 if front.kind == FrontKind::Door && h > 0.4 => {
-                let glass = mat(MaterialKind::Glass, [rng.random_range(0.15..0.6); 3]);
-                add(
-                    [0.001, 0.0, 0.0],
-                    [0.002, w - 2.0 * rail + 0.004, h - 2.0 * rail + 0.004],
-                    glass,
-                );
-            }
-            _ => {}
-        }
+        front.panel = Some(FramedPanel {
+            style,
+            rail,
+            proud,
+            glass,
+        });
     }
-    out
 }
 
 /// Joint values with some fronts left ajar (each with `probability`): doors a few degrees,
@@ -421,7 +402,7 @@ pub(super) fn ajar_joints(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scene::{front_truths, generate, initial_joints, GenerateParams};
+    use crate::scene::{front_truths, generate, initial_joints, solids, GenerateParams, Part};
     use rand::SeedableRng;
 
     #[test]
@@ -456,17 +437,31 @@ mod tests {
             ajar.validate()
                 .unwrap_or_else(|e| panic!("seed {seed}: ajar {e}"));
             let truths = front_truths(&scene, &joints);
-            for solid in front_panels(&scene, &truths, 1.0, &mut rng) {
+            frame_fronts(&mut scene, &truths, 1.0, &mut rng);
+            scene
+                .validate()
+                .unwrap_or_else(|e| panic!("seed {seed}: framed {e}"));
+            let framed: Vec<usize> = scene
+                .fronts()
+                .enumerate()
+                .filter(|(_, (_, f))| f.panel.is_some())
+                .map(|(i, _)| i)
+                .collect();
+            assert!(!framed.is_empty(), "seed {seed}: no front framed");
+            for solid in solids(&scene, &joints) {
                 let Part::Front(i) = solid.part else {
-                    panic!("a panel outside a front");
+                    continue;
                 };
-                // On the front's face, within its outline.
+                if !framed.contains(&i) {
+                    continue;
+                }
+                // On the front's face or behind it (panel, tray), never beside it.
                 let local = truths[i].room_from_panel.inverse() * solid.room_from_shape;
                 let c = local.translation.vector;
                 let size = truths[i].panel_size;
-                assert!(c.x >= 0.0 && c.x < 0.013, "{c:?}");
+                assert!(c.x < 0.013, "{c:?}");
                 assert!(
-                    c.y.abs() <= size.y / 2.0 && c.z.abs() <= size.z / 2.0,
+                    c.y.abs() <= size.y / 2.0 && c.z.abs() <= size.z / 2.0 + 0.02,
                     "{c:?}"
                 );
             }

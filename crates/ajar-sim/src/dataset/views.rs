@@ -40,7 +40,7 @@ use ajar_image::{upright, upright_from_raw, write_png_gray16, write_png_rgb8};
 use ajar_robot::StretchModel;
 
 use super::distractors::{clear_around, distractors, Item};
-use super::randomise::{ajar_joints, front_panels, random_lights, restyle, Aim, DatasetLook};
+use super::randomise::{ajar_joints, frame_fronts, random_lights, restyle, Aim, DatasetLook};
 use crate::render::{
     base_fits, d435_intrinsics, handle_height_range, place_facing, random_calibration_error,
     render_view_with, travel_posture, Placement, RenderSettings, SensorNoise, View, ViewRequest,
@@ -116,7 +116,7 @@ fn dataset_view_of(mut scene: Scene, seed: u64, look: &DatasetLook) -> Result<Vi
     let true_model = believed.with_calibration(&calibration)?;
     let joints = ajar_joints(&scene, &initial_joints(&scene), look.ajar, &mut look_rng);
     let truths = front_truths(&scene, &joints);
-    let panels = front_panels(&scene, &truths, look.panels, &mut look_rng);
+    frame_fronts(&mut scene, &truths, look.panels, &mut look_rng);
     let (low, high) = handle_height_range(&believed);
     let candidates: Vec<usize> = truths
         .iter()
@@ -172,8 +172,7 @@ fn dataset_view_of(mut scene: Scene, seed: u64, look: &DatasetLook) -> Result<Vi
             shadows: look.shadows,
             ..RenderSettings::default()
         };
-        let mut extra = panels;
-        extra.extend(items.into_iter().flat_map(|i| i.solids));
+        let extra: Vec<_> = items.into_iter().flat_map(|i| i.solids).collect();
         let request = ViewRequest {
             scene: &scene,
             front_joints: &joints,

@@ -206,11 +206,30 @@ pub struct Unit {
     /// Drawers and doors.
     #[serde(default)]
     pub fronts: Vec<Front>,
+    /// Fixed boards in the face between fronts (centre stiles of door pairs): carcass.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub stiles: Vec<Stile>,
     /// What the carcass looks like where it came from a file (in the unit frame): drawn in
     /// place of the carcass's boxes, which the physics and the planner keep. Empty for
     /// generated units.
     #[serde(default, skip_serializing_if = "Vec::is_empty", with = "shared_meshes")]
     pub visuals: Vec<Arc<VisualMesh>>,
+}
+
+/// A fixed upright board in a unit's face, flush with the fronts' slots (a door pair's centre
+/// stile), placed like a front's slot: `left` and `bottom` from the unit's left edge and bottom,
+/// `width` and `height` (m). It belongs to the carcass: it neither moves nor has a handle.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Stile {
+    /// Left edge, from the unit's left edge as seen from the room (m).
+    pub left: f64,
+    /// Bottom edge, above the unit's bottom (m).
+    pub bottom: f64,
+    /// Width (m).
+    pub width: f64,
+    /// Height (m).
+    pub height: f64,
 }
 
 /// A worktop slab on a unit.
@@ -283,10 +302,50 @@ pub struct Front {
     /// For drawers: depth of the tray behind the front (m).
     #[serde(default)]
     pub drawer_depth: Option<f64>,
+    /// A frame on the panel's face (shaker, raised or glass panel); `None` for a flat slab.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub panel: Option<FramedPanel>,
     /// What the front looks like where it came from a file (in its panel frame at q = 0): drawn
     /// in place of its panel, tray and handle boxes, which the physics and the planner keep.
     #[serde(default, skip_serializing_if = "Vec::is_empty", with = "shared_meshes")]
     pub visuals: Vec<Arc<VisualMesh>>,
+}
+
+/// A frame of four rails standing `proud` of a front's panel, `rail` wide, in the front's own
+/// material, and what fills it: part of the front (it moves with it and is in its mask).
+///
+/// ```text
+///   +--------------+
+///   | +----------+ |   shaker: the centre is the flat panel itself
+///   | |          | |   raised: a centre board stands out by 0.8 x proud
+///   | |          | |   glass:  a glass sheet fills the frame (`glass`, else dark glass)
+///   | +----------+ |
+///   +--------------+   <- rails `rail` wide
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FramedPanel {
+    /// What fills the frame.
+    pub style: PanelStyle,
+    /// Rail width (m).
+    pub rail: f64,
+    /// How far the rails stand out of the panel's face (m).
+    pub proud: f64,
+    /// The glass of a [`PanelStyle::Glass`] panel.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub glass: Option<Material>,
+}
+
+/// What fills a [`FramedPanel`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PanelStyle {
+    /// Flat centre (a shaker door).
+    Shaker,
+    /// A raised centre board.
+    Raised,
+    /// A glass sheet (doors of display cabinets).
+    Glass,
 }
 
 /// A triangle mesh that stands for a part's boxes on camera: an imported file's own shapes.

@@ -291,6 +291,7 @@ fn fronts_from_rows(rng: &mut ChaCha8Rng, face: &FrontRows<'_>) -> Vec<Front> {
                     },
                 },
                 drawer_depth,
+                panel: None,
                 visuals: Vec::new(),
             });
             left += cell_width;
@@ -800,6 +801,7 @@ fn build_unit(
             },
         }),
         fronts,
+        stiles: Vec::new(),
         visuals: Vec::new(),
     }
 }

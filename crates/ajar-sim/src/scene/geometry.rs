@@ -21,6 +21,7 @@ use super::format::{
     BarOrientation, ClutterShape, Front, FrontKind, HandleKind, Hinge, Material, Scene, Unit,
     VisualMesh,
 };
+use super::panels::{framed_panel_pieces, stile_box};
 
 /// What a solid belongs to.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -468,6 +469,9 @@ fn push_carcass(out: &mut Vec<Solid>, u: usize, unit: &Unit) {
         m,
         part,
     );
+    for stile in &unit.stiles {
+        push_solid(out, stile_box(unit, stile, BOARD), &frame, m, part);
+    }
     if unit.plinth > 0.0 {
         let plinth = Material {
             color: m.color.map(|c| c * 0.5),
@@ -543,6 +547,11 @@ pub(crate) fn front_parts(
     let mut parts = Vec::new();
     let (shape, pose) = cuboid(Vector3::new(-size.x / 2.0, 0.0, 0.0), size);
     parts.push((shape, pose, front.material, Part::Front(index)));
+    if let Some(panel) = &front.panel {
+        for (shape, pose, material) in framed_panel_pieces(panel, &size, front.material) {
+            parts.push((shape, pose, material, Part::Front(index)));
+        }
+    }
     if let Some(depth) = front.drawer_depth {
         let tray = unit.carcass_material;
         let (tw, th) = (size.y - 0.04, (size.z - 0.04).max(0.04));

@@ -12,7 +12,8 @@
 //!   `tessellate.rs`); `load.rs` reads a scene file of any of these kinds.
 //! * `geometry.rs` — a scene at given front joint values as solids (boxes, cylinders, spheres in
 //!   the room frame) and the ground truth of every front: what the renderer draws, the physics
-//!   touches and the planner avoids.
+//!   touches and the planner avoids; `panels.rs` the rails and fills of framed fronts (shaker,
+//!   raised, glass).
 //!
 //! Dependencies run one way: the format depends on nothing here; generation, import and
 //! geometry build on the format; loading builds on the format and the importer.
@@ -28,15 +29,16 @@ mod geometry;
 mod import;
 mod load;
 mod mesh_file;
+mod panels;
 mod tessellate;
 mod urdf_boxes;
 mod urdf_files;
 mod validate;
 
 pub use self::format::{
-    BarOrientation, Clutter, ClutterShape, Countertop, Environment, FloorType, Front, FrontJoint,
-    FrontKind, Handle, HandleKind, Hinge, Light, Material, MaterialKind, Recoil, Room, Scene, Unit,
-    UnitPose, VisualMesh, SCHEMA_VERSION,
+    BarOrientation, Clutter, ClutterShape, Countertop, Environment, FloorType, FramedPanel, Front,
+    FrontJoint, FrontKind, Handle, HandleKind, Hinge, Light, Material, MaterialKind, PanelStyle,
+    Recoil, Room, Scene, Stile, Unit, UnitPose, VisualMesh, SCHEMA_VERSION,
 };
 pub use self::generate::{
     generate, generated_environment, random_recoil, GenerateParams, RECOIL_PROBABILITY,

@@ -9,7 +9,9 @@ use std::sync::Arc;
 
 use ajar_core::{Error, Result};
 
-use super::format::{Front, FrontKind, Scene, Unit, VisualMesh, SCHEMA_VERSION};
+use super::format::{
+    FramedPanel, Front, FrontKind, PanelStyle, Scene, Stile, Unit, VisualMesh, SCHEMA_VERSION,
+};
 
 /// The longest side a room may have (m): far beyond any room a Stretch works in, and small
 /// enough that the renderer's and planner's grids stay bounded.
@@ -100,6 +102,9 @@ impl Scene {
                 )?;
             }
             visual_meshes(&format!("{at}.visuals"), &unit.visuals, &mut triangles)?;
+            for (k, stile) in unit.stiles.iter().enumerate() {
+                validate_stile(unit, stile, &format!("{at}.stiles[{k}]"))?;
+            }
             for (k, front) in unit.fronts.iter().enumerate() {
                 let at = format!("{at}.fronts[{k}]");
                 unique(&mut ids, &front.id, &format!("{at}.id"))?;
@@ -246,6 +251,54 @@ fn validate_front(unit: &Unit, front: &Front, at: &str) -> Result<()> {
             }
         }
         color(&format!("{h}.material.color"), &handle.material.color)?;
+    }
+    if let Some(panel) = &front.panel {
+        validate_panel(panel, &format!("{at}.panel"))?;
+    }
+    Ok(())
+}
+
+/// A stile lies within the unit's face.
+fn validate_stile(unit: &Unit, stile: &Stile, at: &str) -> Result<()> {
+    non_negative(&format!("{at}.left"), stile.left)?;
+    non_negative(&format!("{at}.bottom"), stile.bottom)?;
+    positive(&format!("{at}.width"), stile.width)?;
+    positive(&format!("{at}.height"), stile.height)?;
+    if stile.left + stile.width > unit.width + 1e-9
+        || stile.bottom + stile.height > unit.height + 1e-9
+    {
+        return Err(Error::invalid(at, "runs past the unit's face"));
+    }
+    Ok(())
+}
+
+/// A frame's rails are at most a fifth of a metre wide and stand at most 5 cm proud.
+fn validate_panel(panel: &FramedPanel, at: &str) -> Result<()> {
+    positive(&format!("{at}.rail"), panel.rail)?;
+    positive(&format!("{at}.proud"), panel.proud)?;
+    if panel.rail > 0.2 {
+        return Err(Error::invalid(
+            format!("{at}.rail"),
+            format!("{} m is wider than a rail (at most 0.2 m)", panel.rail),
+        ));
+    }
+    if panel.proud > 0.05 {
+        return Err(Error::invalid(
+            format!("{at}.proud"),
+            format!(
+                "{} m stands out more than a frame (at most 0.05 m)",
+                panel.proud
+            ),
+        ));
+    }
+    if let Some(glass) = &panel.glass {
+        if panel.style != PanelStyle::Glass {
+            return Err(Error::invalid(
+                format!("{at}.glass"),
+                format!("only a glass panel has glass (style is {:?})", panel.style),
+            ));
+        }
+        color(&format!("{at}.glass.color"), &glass.color)?;
     }
     Ok(())
 }
@@ -455,5 +508,35 @@ mod tests {
             .unwrap_err()
             .to_string()
             .contains("used twice"));
+
+        let mut framed = sample();
+        framed.units[0].fronts[0].panel = Some(FramedPanel {
+            style: PanelStyle::Shaker,
+            rail: 0.06,
+            proud: 0.2,
+            glass: None,
+        });
+        let err = framed.validate().unwrap_err().to_string();
+        assert!(err.contains("units[0].fronts[0].panel.proud"), "{err}");
+        // Round trip through JSON keeps the frame; a good one passes.
+        if let Some(panel) = framed.units[0].fronts[0].panel.as_mut() {
+            panel.proud = 0.01;
+        }
+        let back = Scene::from_json_str(&framed.to_json(), "framed.json").unwrap();
+        assert_eq!(back, framed);
+
+        let mut stile = sample();
+        let width = stile.units[0].width;
+        stile.units[0].stiles.push(Stile {
+            left: width - 0.02,
+            bottom: 0.1,
+            width: 0.04,
+            height: 0.5,
+        });
+        let err = stile.validate().unwrap_err().to_string();
+        assert!(
+            err.contains("units[0].stiles[0]") && err.contains("face"),
+            "{err}"
+        );
     }
 }

@@ -204,6 +204,7 @@ pub fn import_urdf_unit_noted(
         plinth: 0.0,
         countertop: None,
         fronts,
+        stiles: Vec::new(),
         visuals: unit_visuals,
     };
     Ok((unit, guessed))
@@ -666,6 +667,7 @@ fn import_front(
             mass,
         },
         drawer_depth: opens.drawer_depth,
+        panel: None,
         visuals: front_visuals,
     };
     Ok((front, guessed))
