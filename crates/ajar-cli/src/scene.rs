@@ -219,6 +219,21 @@ fn imported(scene: &Scene, how: &ajar_sim::UrdfImport) -> String {
             unit.height,
             unit.fronts.len()
         );
+        let textured = unit
+            .visuals
+            .iter()
+            .chain(unit.fronts.iter().flat_map(|f| &f.visuals))
+            .filter(|m| m.texture.is_some())
+            .count();
+        text += &format!(
+            "  carcass touches as {}; {} of its meshes textured\n",
+            if unit.collision.is_empty() {
+                "a box of boards".to_string()
+            } else {
+                format!("{} boxes from its collision geometry", unit.collision.len())
+            },
+            textured
+        );
         for front in &unit.fronts {
             let motion = match (front.kind, front.hinge) {
                 (FrontKind::Drawer, _) => {

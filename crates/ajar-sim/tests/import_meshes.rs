@@ -115,6 +115,72 @@ fn a_partnet_layout_read_y_up_and_scaled_by_its_import_toml_gives_drawers_with_k
     assert!(as_z.map_or(true, |s| s.units[0].height < 0.6));
 }
 
+/// The mean difference in red between vertically neighbouring pixels that both see a drawer
+/// front, and how many such pairs a view from seed 3 has.
+fn mean_vertical_step_on_fronts(scene: &Scene) -> (f64, u64) {
+    let (view, _) = sample_view(scene, 3).unwrap();
+    let width = view.rendered.width;
+    let on_front = |i: usize| {
+        view.solids
+            .get(view.rendered.solid[i] as usize)
+            .is_some_and(|s| matches!(s.part, Part::Front(_)))
+    };
+    let (mut steps, mut pairs) = (0u64, 0u64);
+    for i in 0..view.rendered.solid.len() - width {
+        if on_front(i) && on_front(i + width) {
+            let (a, b) = (view.rendered.rgb[i * 3], view.rendered.rgb[(i + width) * 3]);
+            steps += u64::from(a.abs_diff(b));
+            pairs += 1;
+        }
+    }
+    (steps as f64 / pairs.max(1) as f64, pairs)
+}
+
+#[test]
+fn a_partnet_texture_named_by_the_mtl_is_painted_on_the_drawer_fronts() {
+    let scene = load(&example("partnet_dresser/mobility.urdf"));
+    for front in &scene.units[0].fronts {
+        let textured: Vec<_> = front
+            .visuals
+            .iter()
+            .filter(|m| m.texture.is_some())
+            .collect();
+        assert_eq!(
+            textured.len(),
+            1,
+            "{}: the front's walnut_light face",
+            front.id
+        );
+        let mesh = textured[0];
+        assert_eq!(mesh.uvs.len(), mesh.triangles.len());
+        let texture = mesh.texture.as_ref().unwrap();
+        assert_eq!((texture.width, texture.height), (64, 64));
+        assert!(texture.source.ends_with("images/texture_0.png"));
+    }
+    // On camera the fronts show the grain, lines across the drawer: pixels differ from the one
+    // below them far more than where the same fronts are drawn in their flat MTL colour.
+    let mut flat = scene.clone();
+    for front in &mut flat.units[0].fronts {
+        for mesh in &mut front.visuals {
+            *mesh = Arc::new(ajar_sim::VisualMesh {
+                texture: None,
+                uvs: Vec::new(),
+                ..(**mesh).clone()
+            });
+        }
+    }
+    let (textured, textured_pairs) = mean_vertical_step_on_fronts(&scene);
+    let (untextured, flat_pairs) = mean_vertical_step_on_fronts(&flat);
+    assert!(textured_pairs > 5_000 && flat_pairs > 5_000);
+    assert!(
+        textured > 2.0 * untextured,
+        "mean step {textured:.2} textured, {untextured:.2} flat"
+    );
+    // The scene keeps the image through a file round trip.
+    let back = Scene::from_json_str(&scene.to_json(), "dresser.json").unwrap();
+    assert_eq!(back, scene);
+}
+
 #[test]
 fn plain_primitives_are_drawn_as_the_file_gives_them() {
     let scene = load(&example("cupboard.urdf"));
@@ -183,5 +249,74 @@ fn an_object_whose_visuals_cannot_be_read_is_drawn_as_its_boxes_and_says_so() {
             .any(|g| g.contains("not drawn") && g.contains("body.dae")),
         "{guessed:?}"
     );
+    std::fs::remove_dir_all(dir).ok();
+}
+
+/// Whether room point `p` lies inside one of `unit`'s carcass solids (the physics' statics).
+fn in_carcass(scene: &Scene, p: nalgebra::Point3<f64>) -> bool {
+    solids(scene, &[]).iter().any(|s| {
+        let (Part::Carcass(_), ajar_core::Shape::Box { half_extents }) = (s.part, s.shape) else {
+            return false;
+        };
+        let local = s.room_from_shape.inverse() * p;
+        (0..3).all(|k| local[k].abs() <= half_extents[k])
+    })
+}
+
+#[test]
+fn the_carcass_touches_as_its_collision_geometry_says() {
+    // A side table of primitives: a top on four legs with a drawer under the top. Its bounding
+    // box made a hollow box of boards, with a bottom board on the floor between the legs.
+    let urdf = r#"<?xml version="1.0"?>
+<robot name="side_table">
+  <link name="base"/>
+  <link name="frame">
+    <collision><origin xyz="-0.25 0 0.71"/><geometry><box size="0.5 0.6 0.03"/></geometry></collision>
+    <collision><origin xyz="-0.03 -0.27 0.35"/><geometry><box size="0.04 0.04 0.7"/></geometry></collision>
+    <collision><origin xyz="-0.03 0.27 0.35"/><geometry><box size="0.04 0.04 0.7"/></geometry></collision>
+    <collision><origin xyz="-0.47 -0.27 0.35"/><geometry><box size="0.04 0.04 0.7"/></geometry></collision>
+    <collision><origin xyz="-0.47 0.27 0.35"/><geometry><box size="0.04 0.04 0.7"/></geometry></collision>
+  </link>
+  <joint name="fixed" type="fixed"><parent link="base"/><child link="frame"/></joint>
+  <link name="drawer">
+    <collision><origin xyz="0.01 0 0.6"/><geometry><box size="0.02 0.5 0.14"/></geometry></collision>
+    <collision><origin xyz="0.035 0 0.6"/><geometry><box size="0.03 0.12 0.02"/></geometry></collision>
+  </link>
+  <joint name="slide" type="prismatic">
+    <parent link="frame"/><child link="drawer"/><axis xyz="1 0 0"/>
+    <limit lower="0" upper="0.3" effort="10"/>
+  </joint>
+</robot>
+"#;
+    let dir = std::env::temp_dir().join(format!("ajar-side-table-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("side_table.urdf");
+    std::fs::write(&path, urdf).unwrap();
+    let scene = scene_with_urdf_object_with(&path, &UrdfImport::default()).unwrap();
+    let unit = &scene.units[0];
+    assert!(
+        (1..=60).contains(&unit.collision.len()),
+        "{} boxes",
+        unit.collision.len()
+    );
+    let frame = ajar_sim::room_from_unit(unit);
+    // (outward, right, up) in the unit frame, about its face's bottom centre.
+    let at = |x: f64, y: f64, z: f64| frame * nalgebra::Point3::new(x, y, z);
+    // Legs and top are solid to the robot; the floor between the legs is free.
+    assert!(in_carcass(&scene, at(-0.03, -0.27, 0.3)), "a front leg");
+    assert!(in_carcass(&scene, at(-0.25, 0.0, 0.71)), "the top");
+    assert!(
+        !in_carcass(&scene, at(-0.25, 0.0, 0.01)),
+        "a bottom board on the floor"
+    );
+    assert!(
+        !in_carcass(&scene, at(-0.25, -0.29, 0.3)),
+        "a side board between the legs"
+    );
+    // Nothing of the carcass stands in front of its face, where the drawer is.
+    assert!(!in_carcass(&scene, at(0.01, 0.0, 0.6)));
+    // A scene file keeps the boxes.
+    let back = Scene::from_json_str(&scene.to_json(), "side_table.json").unwrap();
+    assert_eq!(back.units[0].collision, unit.collision);
     std::fs::remove_dir_all(dir).ok();
 }

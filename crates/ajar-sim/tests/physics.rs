@@ -119,6 +119,7 @@ fn test_scene(drawer_spring: Option<f64>, drawer_friction: f64) -> Scene {
             countertop: None,
             fronts: vec![drawer, door],
             stiles: Vec::new(),
+            collision: Vec::new(),
             visuals: Vec::new(),
         }],
         clutter: vec![],

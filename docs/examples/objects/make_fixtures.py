@@ -7,12 +7,15 @@ other projects publish cabinets in. Run it from this folder; it overwrites the f
   with raised panels and D-pulls near the middle.
 * partnet_dresser/: PartNet-Mobility's layout (mobility.urdf, textured_objs/original-N.obj one
   per part, semantics.txt), y-up, normalised size (mobility.import.toml says up = "y" and the
-  scale), limits without velocity, visuals named by part (drawer_front-N, handle-N).
+  scale), limits without velocity, visuals named by part (drawer_front-N, handle-N), drawer fronts
+  textured (images/texture_0.png through the MTL's map_Kd, as PartNet ships its textures).
 * cupboard.urdf: plain URDF primitives (boxes and cylinders): a door with a knob near its top
   corner and a drawer with a bar along its top edge, layouts the room generator does not make.
 """
 import math
 import os
+import struct
+import zlib
 
 
 def box(c, s):
@@ -44,28 +47,63 @@ def prism(c, radius, length, axis, sides=12):
     return v, f
 
 
-def write_obj(path, parts, mtllib=None):
-    """parts: [(material or None, (vertices, faces))]."""
+def write_obj(path, parts, mtllib=None, textured=()):
+    """parts: [(material or None, (vertices, faces))]; faces of a material in `textured` get
+    texture coordinates, each face's corners mapped over the whole image."""
     os.makedirs(os.path.dirname(path) or ".", exist_ok=True)
     with open(path, "w") as out:
         out.write("# ajar example object (CC0), written by make_fixtures.py\n")
         if mtllib:
             out.write(f"mtllib {mtllib}\n")
-        base = 0
+        base, base_t = 0, 0
         for material, (v, f) in parts:
             if material:
                 out.write(f"usemtl {material}\n")
             for p in v:
                 out.write("v %.5f %.5f %.5f\n" % p)
             for face in f:
-                out.write("f " + " ".join(str(base + i + 1) for i in face) + "\n")
+                if material in textured and len(face) == 4:
+                    for uv in ((0, 0), (1, 0), (1, 1), (0, 1)):
+                        out.write("vt %d %d\n" % uv)
+                    out.write("f " + " ".join(f"{base + i + 1}/{base_t + k + 1}"
+                                              for k, i in enumerate(face)) + "\n")
+                    base_t += 4
+                else:
+                    out.write("f " + " ".join(str(base + i + 1) for i in face) + "\n")
             base += len(v)
 
 
-def write_mtl(path, colours):
+def write_png(path, width, height, pixel):
+    """An 8-bit RGB PNG of pixel(x, y) -> (r, g, b), with the standard library only."""
+    os.makedirs(os.path.dirname(path) or ".", exist_ok=True)
+    rows = b"".join(b"\x00" + bytes(c for x in range(width) for c in pixel(x, y))
+                    for y in range(height))
+
+    def chunk(kind, data):
+        return (struct.pack(">I", len(data)) + kind + data
+                + struct.pack(">I", zlib.crc32(kind + data) & 0xFFFFFFFF))
+
+    with open(path, "wb") as out:
+        out.write(b"\x89PNG\r\n\x1a\n")
+        out.write(chunk(b"IHDR", struct.pack(">IIBBBBB", width, height, 8, 2, 0, 0, 0)))
+        out.write(chunk(b"IDAT", zlib.compress(rows, 9)))
+        out.write(chunk(b"IEND", b""))
+
+
+def walnut_grain(x, y):
+    """Light walnut with dark grain lines running along the image's width."""
+    wave = math.sin(0.45 * y + 1.7 * math.sin(0.09 * x) + 0.6 * math.sin(0.31 * x + y * 0.05))
+    dark = 0.5 + 0.5 * wave ** 9 if wave > 0 else 0.5
+    shade = 0.78 + 0.22 * (dark - 0.5) * 2 - 0.12 * ((x * 7 + y * 13) % 5) / 5
+    return tuple(max(0, min(255, int(c * shade))) for c in (176, 124, 82))
+
+
+def write_mtl(path, colours, textures=None):
     with open(path, "w") as out:
         for name, (r, g, b) in colours.items():
             out.write(f"newmtl {name}\nKd {r} {g} {b}\n")
+            if textures and name in textures:
+                out.write(f"map_Kd {textures[name]}\n")
 
 
 def carcass_boards(w, d, h, t, front_x):
@@ -157,8 +195,11 @@ def partnet_dresser():
     root = "partnet_dresser"
     objs = f"{root}/textured_objs"
     os.makedirs(objs, exist_ok=True)
+    # As PartNet-Mobility ships its textures: images/ beside textured_objs/, named by the MTL.
+    write_png(f"{root}/images/texture_0.png", 64, 64, walnut_grain)
     write_mtl(f"{objs}/dresser.mtl", {"walnut": (0.36, 0.22, 0.13), "walnut_light": (0.48, 0.31, 0.18),
-                                       "pine": (0.75, 0.6, 0.42), "brass": (0.75, 0.6, 0.28)})
+                                       "pine": (0.75, 0.6, 0.42), "brass": (0.75, 0.6, 0.28)},
+              {"walnut_light": "../images/texture_0.png"})
     w, d, h, t = 0.9, 0.5, 1.0, 0.02
 
     def yup(c):
@@ -192,7 +233,7 @@ def partnet_dresser():
         # One knob in the middle (two would be merged into one wide "handle" by the importer).
         knobs = [("brass", yup_prism((0.04, 0.0, 0.0), 0.018, 0.02, 0)),
                  ("brass", yup_prism((0.025, 0.0, 0.0), 0.006, 0.012, 0))]
-        write_obj(f"{objs}/original-{n}.obj", front, "dresser.mtl")
+        write_obj(f"{objs}/original-{n}.obj", front, "dresser.mtl", textured=("walnut_light",))
         write_obj(f"{objs}/original-{n + 1}.obj", tray, "dresser.mtl")
         write_obj(f"{objs}/original-{n + 2}.obj", knobs, "dresser.mtl")
         links += f"""

@@ -6,12 +6,14 @@
 //! depth buffer that keeps, per pixel, the nearest z and which solid it belongs to; the image is cut
 //! into horizontal bands rasterised in parallel. (3) A shading pass turns each pixel's (solid,
 //! depth) into a colour: the point's position in the solid's own frame gives the procedural texture
-//! and an exact normal (box face, cylinder side or cap, sphere), then Lambert and Blinn-Phong terms
+//! (or, on a mesh with an image, the texel its corners' coordinates point to) and an exact normal (box face, cylinder side or cap, sphere), then Lambert and Blinn-Phong terms
 //! from the room's point lights (the first one optionally shadowed, see `shadow.rs`), an
 //! ambient term, exposure and the sRGB curve.
 //!
 //! Pixel (u, v) samples the ray through u = fx x / z + cx, v = fy y / z + cy at integer u, v (pixel
 //! centres), the convention of [`ajar_core::CameraIntrinsics`].
+
+use std::sync::Arc;
 
 use nalgebra::{Isometry3, Matrix3, Point3, Vector3};
 use rayon::prelude::*;
@@ -87,6 +89,8 @@ struct ShadeSolid {
     shape: Shape,
     /// A mesh solid's face normals (shape frame), indexed by triangle.
     mesh_normals: Option<Vec<Vector3<f32>>>,
+    /// A mesh with a texture and its coordinates: its image gives the colour.
+    painted: Option<Arc<VisualMesh>>,
     color: [f32; 3],
     kind: MaterialKind,
     grain: [usize; 3],
@@ -140,6 +144,11 @@ pub fn render(
                     .cast(),
                 shape: s.shape,
                 mesh_normals: s.mesh.as_ref().map(|m| face_normals(m)),
+                painted: s
+                    .mesh
+                    .as_ref()
+                    .filter(|m| m.texture.is_some() && m.uvs.len() == m.triangles.len())
+                    .map(Arc::clone),
                 color: s.material.color.map(|c| c as f32),
                 kind: s.material.kind,
                 grain: grain_axes(&s.shape),
@@ -511,13 +520,12 @@ fn shade_point(
         }
         None => s.to_camera * shape_normal(&s.shape, &local),
     };
-    let surf = surface(
-        s.kind,
-        s.color,
-        [local.x, local.y, local.z],
-        s.grain,
-        s.seed,
-    );
+    let color = s
+        .painted
+        .as_ref()
+        .and_then(|mesh| texel(mesh, triangle, &local))
+        .unwrap_or(s.color);
+    let surf = surface(s.kind, color, [local.x, local.y, local.z], s.grain, s.seed);
     let view = -p_camera.normalize();
     let mut diffuse = [settings.ambient; 3];
     let mut specular = [0f32; 3];
@@ -547,6 +555,49 @@ fn shade_point(
         }
     }
     [0, 1, 2].map(|c| surf.albedo[c] * diffuse[c] + specular[c])
+}
+
+/// The linear colour of `mesh`'s texture at `p` (shape frame) on its triangle `triangle`: the
+/// corners' texture coordinates weighted by `p`'s barycentric coordinates, the nearest texel,
+/// repeating outside `[0, 1]` (v = 0 is the image's bottom row, as OBJ has it).
+fn texel(mesh: &VisualMesh, triangle: u32, p: &Vector3<f32>) -> Option<[f32; 3]> {
+    let texture = mesh.texture.as_ref()?;
+    let uv = mesh.uvs.get(triangle as usize)?;
+    let corners = mesh.triangles.get(triangle as usize)?;
+    let [a, b, c] = corners.map(|i| Vector3::from(mesh.vertices[i as usize]));
+    let (e0, e1, e2) = (b - a, c - a, p - a);
+    let (d00, d01, d11) = (e0.dot(&e0), e0.dot(&e1), e1.dot(&e1));
+    let (d20, d21) = (e2.dot(&e0), e2.dot(&e1));
+    let den = d00 * d11 - d01 * d01;
+    let (wb, wc) = if den.abs() > 1e-12 {
+        ((d11 * d20 - d01 * d21) / den, (d00 * d21 - d01 * d20) / den)
+    } else {
+        (1.0 / 3.0, 1.0 / 3.0)
+    };
+    let wa = 1.0 - wb - wc;
+    let at = |k: usize| wa * uv[0][k] + wb * uv[1][k] + wc * uv[2][k];
+    let (w, h) = (texture.width as usize, texture.height as usize);
+    let x = ((at(0).rem_euclid(1.0) * w as f32) as usize).min(w.saturating_sub(1));
+    let y = (((1.0 - at(1).rem_euclid(1.0)) * h as f32) as usize).min(h.saturating_sub(1));
+    let i = (y * w + x) * 3;
+    let rgb = texture.rgb.get(i..i + 3)?;
+    let linear = srgb_to_linear_table();
+    Some([0, 1, 2].map(|c| linear[rgb[c] as usize]))
+}
+
+/// 8-bit sRGB to linear [0, 1].
+fn srgb_to_linear_table() -> &'static [f32; 256] {
+    static TABLE: std::sync::OnceLock<[f32; 256]> = std::sync::OnceLock::new();
+    TABLE.get_or_init(|| {
+        std::array::from_fn(|i| {
+            let c = i as f32 / 255.0;
+            if c <= 0.04045 {
+                c / 12.92
+            } else {
+                ((c + 0.055) / 1.055).powf(2.4)
+            }
+        })
+    })
 }
 
 /// Entries of the linear-to-sRGB table over [0, 1].
@@ -656,5 +707,63 @@ mod tests {
         assert_eq!(at(63, 22).0, 1);
         assert_eq!(at(64, 22).0, 0);
         assert_eq!(at(10, 50).0, 0);
+    }
+
+    #[test]
+    fn a_textured_mesh_shows_its_image_where_its_coordinates_say() {
+        use crate::scene::Texture;
+        // A square 1 m ahead facing the camera (camera frame: x right, y down), textured with a
+        // 2 x 2 image: top row red | green, bottom row blue | white (v = 0 is the bottom row).
+        let quad = VisualMesh {
+            source: "test".into(),
+            handle: false,
+            material: Material {
+                kind: MaterialKind::Paint,
+                color: [0.5, 0.5, 0.5],
+            },
+            vertices: vec![
+                [-0.5, 0.5, 0.0],
+                [0.5, 0.5, 0.0],
+                [0.5, -0.5, 0.0],
+                [-0.5, -0.5, 0.0],
+            ],
+            triangles: vec![[0, 1, 2], [0, 2, 3]],
+            uvs: vec![
+                [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0]],
+                [[0.0, 0.0], [1.0, 1.0], [0.0, 1.0]],
+            ],
+            texture: Some(Texture {
+                source: "test.png".into(),
+                width: 2,
+                height: 2,
+                rgb: vec![255, 0, 0, 0, 255, 0, 0, 0, 255, 255, 255, 255],
+            }),
+        };
+        let k = CameraIntrinsics::pinhole(40, 40, 40.0, 40.0, 19.5, 19.5);
+        let solid = Solid {
+            shape: Shape::Box {
+                half_extents: Vector3::new(0.5, 0.5, 0.01),
+            },
+            room_from_shape: Isometry3::translation(0.0, 0.0, 1.0),
+            material: quad.material,
+            part: Part::Clutter,
+            mesh: Some(Arc::new(quad)),
+        };
+        let settings = RenderSettings {
+            ambient: 1.0,
+            ..RenderSettings::default()
+        };
+        let out = render(&[solid], &[], &k, &Isometry3::identity(), &settings);
+        let rgb = |u: usize, v: usize| {
+            let i = (v * 40 + u) * 3;
+            [out.rgb[i], out.rgb[i + 1], out.rgb[i + 2]]
+        };
+        let dominant = |c: [u8; 3]| (0..3).max_by_key(|&k| c[k]).unwrap_or(0);
+        // The corners at y = +0.5 (low in the picture, y down) have v = 0, the image's bottom
+        // row: the image appears upright.
+        assert_eq!(dominant(rgb(12, 12)), 0, "{:?}", rgb(12, 12));
+        assert_eq!(dominant(rgb(28, 12)), 1, "{:?}", rgb(28, 12));
+        assert_eq!(dominant(rgb(12, 28)), 2, "{:?}", rgb(12, 28));
+        assert!(rgb(28, 28).iter().all(|&c| c > 100), "{:?}", rgb(28, 28));
     }
 }

@@ -209,6 +209,11 @@ pub struct Unit {
     /// Fixed boards in the face between fronts (centre stiles of door pairs): carcass.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub stiles: Vec<Stile>,
+    /// What the carcass is to touch where it came from a file: boxes (in the unit frame)
+    /// computed from its collision geometry, in place of the hollow box of boards that
+    /// `width`, `depth` and `height` give. Empty for generated units.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub collision: Vec<CollisionBox>,
     /// What the carcass looks like where it came from a file (in the unit frame): drawn in
     /// place of the carcass's boxes, which the physics and the planner keep. Empty for
     /// generated units.
@@ -230,6 +235,16 @@ pub struct Stile {
     pub width: f64,
     /// Height (m).
     pub height: f64,
+}
+
+/// An axis-aligned box in a unit's frame (m).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CollisionBox {
+    /// Centre.
+    pub centre: [f64; 3],
+    /// Extent along x, y and z.
+    pub size: [f64; 3],
 }
 
 /// A worktop slab on a unit.
@@ -365,6 +380,28 @@ pub struct VisualMesh {
     /// Vertex indices, counter-clockwise seen from outside where the file says so (triangles
     /// are drawn from both sides, since published meshes are often open or wound either way).
     pub triangles: Vec<[u32; 3]>,
+    /// Texture coordinates of each triangle's corners (`[0, 0]` at the image's bottom left,
+    /// repeating outside `[0, 1]`), where the mesh has a `texture`; else empty.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub uvs: Vec<[[f32; 2]; 3]>,
+    /// The diffuse texture, whose colours take the place of `material.color`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub texture: Option<Texture>,
+}
+
+/// An image painted on a mesh: 8-bit sRGB, rows from the top, as read from the file (at most
+/// [`crate::MAX_TEXTURE_SIDE`] on a side: larger images are shrunk when imported).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Texture {
+    /// The image file it came from, for people.
+    pub source: String,
+    /// Width (px).
+    pub width: u32,
+    /// Height (px).
+    pub height: u32,
+    /// `width x height x 3` bytes, row-major from the top row.
+    pub rgb: Vec<u8>,
 }
 
 /// Serde for `Vec<Arc<VisualMesh>>` (serde's `rc` feature is not enabled workspace-wide).

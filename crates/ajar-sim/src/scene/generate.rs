@@ -802,6 +802,7 @@ fn build_unit(
         }),
         fronts,
         stiles: Vec::new(),
+        collision: Vec::new(),
         visuals: Vec::new(),
     }
 }

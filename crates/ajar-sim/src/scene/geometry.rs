@@ -409,12 +409,21 @@ fn push_room_shell(out: &mut Vec<Solid>, scene: &Scene) {
 }
 
 /// Unit `u`'s hollow carcass (sides, top, bottom and back: a box open at the face), its plinth
-/// and its countertop.
+/// and its countertop; an imported unit's computed collision boxes in place of the boards.
 fn push_carcass(out: &mut Vec<Solid>, u: usize, unit: &Unit) {
     let frame = room_from_unit(unit);
     let (w, d, h) = (unit.width, unit.depth, unit.height);
     let m = unit.carcass_material;
     let part = Part::Carcass(u);
+    if !unit.collision.is_empty() {
+        // An imported carcass: the boxes computed from its file's collision geometry.
+        for b in &unit.collision {
+            let (centre, size) = (Vector3::from(b.centre), Vector3::from(b.size));
+            push_solid(out, cuboid(centre, size), &frame, m, part);
+        }
+        push_countertop(out, unit, &frame, part);
+        return;
+    }
     let body_bottom = unit.plinth;
     let body_h = h - body_bottom;
     let zc = body_bottom + body_h / 2.0;
@@ -488,6 +497,12 @@ fn push_carcass(out: &mut Vec<Solid>, u: usize, unit: &Unit) {
             part,
         );
     }
+    push_countertop(out, unit, &frame, part);
+}
+
+/// A unit's worktop, if it has one.
+fn push_countertop(out: &mut Vec<Solid>, unit: &Unit, frame: &Isometry3<f64>, part: Part) {
+    let (w, d, h) = (unit.width, unit.depth, unit.height);
     if let Some(top) = unit.countertop {
         let depth = d + top.overhang;
         push_solid(
@@ -496,7 +511,7 @@ fn push_carcass(out: &mut Vec<Solid>, u: usize, unit: &Unit) {
                 Vector3::new(-d + depth / 2.0, 0.0, h + top.thickness / 2.0),
                 Vector3::new(depth, w + 0.01, top.thickness),
             ),
-            &frame,
+            frame,
             top.material,
             part,
         );

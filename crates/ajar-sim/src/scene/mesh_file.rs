@@ -5,18 +5,24 @@
 //! counting back from the last vertex, `a/t/n` forms allowed); polygons are cut into fans.
 //! `usemtl NAME` switches the material the following faces take, and `mtllib FILE` names the
 //! MTL file (beside the OBJ) whose `newmtl NAME` blocks give each material's diffuse colour
-//! `Kd r g b`. Faces are grouped by material, so one file gives one [`MeshGroup`] per colour.
-//! STL has no materials: one group.
+//! `Kd r g b` and diffuse texture `map_Kd FILE` (beside the MTL; options before the name are
+//! skipped). Texture coordinates (`vt u v`, the `t` of `a/t/n`) are kept per triangle corner
+//! where a group has a texture. Faces are grouped by material, so one file gives one
+//! [`MeshGroup`] per material. STL has no materials: one group.
 //!
-//! Not read: textures (`map_Kd`: the group keeps its `Kd`, or none), normals and texture
-//! coordinates (the renderer shades each triangle flat), smoothing groups, lines and points.
+//! Not read: normals (the renderer shades each triangle flat), other texture maps (specular,
+//! bump), texture options (`-o`, `-s`: the image is mapped once over `[0, 1]`, repeating
+//! outside it), smoothing groups, lines and points.
 //! DAE (COLLADA) is refused with a reason: no maintained pure-Rust reader was found.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use nalgebra::Vector3;
 
 use ajar_core::{Error, Result};
+
+use super::format::Texture;
+use super::validate::MAX_TEXTURE_SIDE;
 
 /// The largest mesh file read (bytes): a detailed scanned cabinet is tens of MB.
 pub(super) const MAX_MESH_BYTES: u64 = 256 << 20;
@@ -41,6 +47,19 @@ pub(super) struct MeshGroup {
     pub(super) color: Option<[f64; 3]>,
     /// Indices into [`MeshFile::positions`], counter-clockwise as the file lists them.
     pub(super) triangles: Vec<[u32; 3]>,
+    /// The material's diffuse texture file (`map_Kd`), where it names one that exists.
+    pub(super) texture: Option<PathBuf>,
+    /// Texture coordinates of each triangle's corners (`[0, 0]` where a corner has none); empty
+    /// where the group has no texture.
+    pub(super) uvs: Vec<[[f32; 2]; 3]>,
+}
+
+/// What an MTL file says of one material.
+#[derive(Debug, Clone, PartialEq)]
+struct MtlMaterial {
+    name: String,
+    color: Option<[f64; 3]>,
+    texture: Option<PathBuf>,
 }
 
 impl MeshFile {
@@ -88,10 +107,21 @@ pub(super) fn read_mesh(path: &Path, scale: Vector3<f64>) -> Result<MeshFile> {
 fn parse_obj(text: &str, path: &Path) -> Result<MeshFile> {
     let name = path.display().to_string();
     let mut positions = Vec::new();
-    let mut colors: Vec<(String, [f64; 3])> = Vec::new();
-    let mut groups: Vec<(Option<String>, MeshGroup)> = Vec::new();
+    let mut texture_coords: Vec<[f32; 2]> = Vec::new();
+    let mut materials: Vec<MtlMaterial> = Vec::new();
+    // Per group: its material name, triangles and their corners' texture coordinates.
+    type Group = (Option<String>, Vec<[u32; 3]>, Vec<[[f32; 2]; 3]>);
+    let mut groups: Vec<Group> = Vec::new();
     let mut current: Option<String> = None;
     let mut triangles = 0usize;
+    // 1-based or negative OBJ index into a list of `n` items.
+    let resolve = |word: &str, n: usize| {
+        word.parse::<i64>().ok().and_then(|i| {
+            let n = n as i64;
+            let k = if i < 0 { n + i } else { i - 1 };
+            (0..n).contains(&k).then_some(k as usize)
+        })
+    };
     for (number, line) in text.lines().enumerate() {
         let mut words = line.split_whitespace();
         match words.next() {
@@ -105,16 +135,28 @@ fn parse_obj(text: &str, path: &Path) -> Result<MeshFile> {
                 }
                 positions.push(Vector3::new(v[0], v[1], v[2]));
             }
+            Some("vt") => {
+                let t: Vec<f32> = words.take(2).filter_map(|w| w.parse().ok()).collect();
+                let uv = match t.as_slice() {
+                    [u, v] if u.is_finite() && v.is_finite() => [*u, *v],
+                    [u] if u.is_finite() => [*u, 0.0],
+                    _ => {
+                        return Err(Error::invalid(
+                            &name,
+                            format!(
+                                "line {}: a texture coordinate needs finite numbers",
+                                number + 1
+                            ),
+                        ))
+                    }
+                };
+                texture_coords.push(uv);
+            }
             Some("f") => {
                 let mut corners = Vec::new();
                 for word in words {
-                    let index = word.split('/').next().unwrap_or("");
-                    let resolved = index.parse::<i64>().ok().and_then(|i| {
-                        let n = positions.len() as i64;
-                        let k = if i < 0 { n + i } else { i - 1 };
-                        (0..n).contains(&k).then_some(k as u32)
-                    });
-                    let Some(k) = resolved else {
+                    let mut parts = word.split('/');
+                    let Some(k) = resolve(parts.next().unwrap_or(""), positions.len()) else {
                         return Err(Error::invalid(
                             &name,
                             format!(
@@ -125,7 +167,28 @@ fn parse_obj(text: &str, path: &Path) -> Result<MeshFile> {
                             ),
                         ));
                     };
-                    corners.push(k);
+                    // A file without any `vt` that still writes `a/t/n` loses nothing.
+                    let t = parts
+                        .next()
+                        .filter(|t| !t.is_empty() && !texture_coords.is_empty());
+                    let uv = match t {
+                        None => [0.0, 0.0],
+                        Some(t) => match resolve(t, texture_coords.len()) {
+                            Some(i) => texture_coords[i],
+                            None => {
+                                return Err(Error::invalid(
+                                    &name,
+                                    format!(
+                                        "line {}: face corner {word:?} names no texture \
+                                         coordinate listed before it ({} so far)",
+                                        number + 1,
+                                        texture_coords.len()
+                                    ),
+                                ))
+                            }
+                        },
+                    };
+                    corners.push((k as u32, uv));
                 }
                 if corners.len() < 3 {
                     return Err(Error::invalid(
@@ -140,29 +203,25 @@ fn parse_obj(text: &str, path: &Path) -> Result<MeshFile> {
                         format!("more than {MAX_MESH_TRIANGLES} triangles"),
                     ));
                 }
-                let group = match groups.iter().position(|(m, _)| *m == current) {
+                let group = match groups.iter().position(|(m, _, _)| *m == current) {
                     Some(g) => g,
                     None => {
-                        groups.push((
-                            current.clone(),
-                            MeshGroup {
-                                color: None,
-                                triangles: Vec::new(),
-                            },
-                        ));
+                        groups.push((current.clone(), Vec::new(), Vec::new()));
                         groups.len() - 1
                     }
                 };
-                let fan = &mut groups[group].1.triangles;
+                let (_, fan, uvs) = &mut groups[group];
                 for k in 1..corners.len() - 1 {
-                    fan.push([corners[0], corners[k], corners[k + 1]]);
+                    let [a, b, c] = [corners[0], corners[k], corners[k + 1]];
+                    fan.push([a.0, b.0, c.0]);
+                    uvs.push([a.1, b.1, c.1]);
                 }
             }
             Some("usemtl") => current = words.next().map(str::to_string),
             Some("mtllib") => {
                 for file in words {
                     let mtl = path.parent().unwrap_or(Path::new(".")).join(file);
-                    colors.extend(read_mtl_colors(&mtl)?);
+                    materials.extend(read_mtl(&mtl)?);
                 }
             }
             _ => {}
@@ -170,40 +229,93 @@ fn parse_obj(text: &str, path: &Path) -> Result<MeshFile> {
     }
     let groups = groups
         .into_iter()
-        .map(|(material, mut group)| {
-            group.color =
-                material.and_then(|m| colors.iter().find(|(n, _)| *n == m).map(|(_, c)| *c));
-            group
+        .map(|(material, triangles, uvs)| {
+            let described = material.and_then(|m| materials.iter().find(|d| d.name == m));
+            let texture = described.and_then(|d| d.texture.clone());
+            MeshGroup {
+                color: described.and_then(|d| d.color),
+                triangles,
+                uvs: if texture.is_some() { uvs } else { Vec::new() },
+                texture,
+            }
         })
         .collect();
     Ok(MeshFile { positions, groups })
 }
 
-/// The `Kd` colour of each `newmtl` block of an MTL file. A file that is missing is no colour
-/// (exporters often name one they did not write); one that cannot be read is an error.
-fn read_mtl_colors(path: &Path) -> Result<Vec<(String, [f64; 3])>> {
+/// The `Kd` colour and `map_Kd` texture of each `newmtl` block of an MTL file. A file that is
+/// missing gives nothing, and so does a texture file that is missing (exporters often name
+/// files they did not write); an MTL file that cannot be read is an error.
+fn read_mtl(path: &Path) -> Result<Vec<MtlMaterial>> {
     if !path.exists() {
         return Ok(Vec::new());
     }
     let text = ajar_core::read_text(path, MAX_MTL_BYTES)?;
-    let mut out = Vec::new();
-    let mut material: Option<String> = None;
+    let folder = path.parent().unwrap_or(Path::new("."));
+    let mut out: Vec<MtlMaterial> = Vec::new();
     for line in text.lines() {
         let mut words = line.split_whitespace();
-        match words.next() {
-            Some("newmtl") => material = words.next().map(str::to_string),
-            Some("Kd") => {
+        match (words.next(), out.last_mut()) {
+            (Some("newmtl"), _) => {
+                if let Some(name) = words.next() {
+                    out.push(MtlMaterial {
+                        name: name.to_string(),
+                        color: None,
+                        texture: None,
+                    });
+                }
+            }
+            (Some("Kd"), Some(material)) => {
                 let c: Vec<f64> = words.take(3).filter_map(|w| w.parse().ok()).collect();
-                if let (Some(m), [r, g, b]) = (&material, c.as_slice()) {
+                if let [r, g, b] = c.as_slice() {
                     if [r, g, b].iter().all(|x| x.is_finite()) {
-                        out.push((m.clone(), [*r, *g, *b].map(|x| x.clamp(0.0, 1.0))));
+                        material.color = Some([*r, *g, *b].map(|x| x.clamp(0.0, 1.0)));
                     }
+                }
+            }
+            (Some("map_Kd"), Some(material)) => {
+                // Options (`-s 1 1 1`, `-bm 0.5`) come first; the file name is last.
+                if let Some(file) = words.last() {
+                    let image = folder.join(file.replace('\\', "/"));
+                    material.texture = image.exists().then_some(image);
                 }
             }
             _ => {}
         }
     }
     Ok(out)
+}
+
+/// Reads a texture image (PNG or JPEG), shrunk by whole factors (averaging blocks) until no side
+/// passes [`MAX_TEXTURE_SIDE`].
+pub(super) fn read_texture(path: &Path) -> Result<Texture> {
+    let (width, height, rgb) = ajar_image::read_image_rgb8(path)?;
+    let side = MAX_TEXTURE_SIDE as usize;
+    let factor = width.max(height).div_ceil(side).max(1);
+    let (w, h) = (width.div_ceil(factor), height.div_ceil(factor));
+    let mut shrunk = Vec::with_capacity(w * h * 3);
+    for y in 0..h {
+        for x in 0..w {
+            let mut sum = [0u32; 3];
+            let mut count = 0u32;
+            for yy in y * factor..((y + 1) * factor).min(height) {
+                for xx in x * factor..((x + 1) * factor).min(width) {
+                    let at = (yy * width + xx) * 3;
+                    for c in 0..3 {
+                        sum[c] += u32::from(rgb[at + c]);
+                    }
+                    count += 1;
+                }
+            }
+            shrunk.extend(sum.map(|v| (v / count.max(1)) as u8));
+        }
+    }
+    Ok(Texture {
+        source: path.display().to_string(),
+        width: w as u32,
+        height: h as u32,
+        rgb: shrunk,
+    })
 }
 
 /// Parses ASCII or binary STL; the error says what is wrong.
@@ -264,6 +376,8 @@ fn parse_stl(bytes: &[u8]) -> std::result::Result<MeshFile, String> {
         groups: vec![MeshGroup {
             color: None,
             triangles,
+            texture: None,
+            uvs: Vec::new(),
         }],
     })
 }
@@ -304,6 +418,57 @@ mod tests {
         );
         assert_eq!(mesh.groups[1].color, Some([0.8, 0.7, 0.3]));
         assert_eq!(mesh.groups[1].triangles, vec![[4, 0, 1]]);
+        std::fs::remove_dir_all(dir).ok();
+    }
+
+    #[test]
+    fn textured_groups_keep_their_image_and_corner_coordinates() {
+        let dir = folder("textured");
+        std::fs::create_dir_all(dir.join("images")).unwrap();
+        ajar_image::write_png_rgb8(
+            &dir.join("images/grain.png"),
+            2,
+            1,
+            &[200, 150, 100, 90, 60, 30],
+        )
+        .unwrap();
+        std::fs::write(
+            dir.join("front.mtl"),
+            "newmtl oak\nKd 0.6 0.4 0.2\nmap_Kd -s 1 1 1 images/grain.png\n\
+             newmtl lost\nmap_Kd images/missing.png\n",
+        )
+        .unwrap();
+        let obj = dir.join("front.obj");
+        std::fs::write(
+            &obj,
+            "mtllib front.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\n\
+             vt 0 1\nusemtl oak\nf 1/1 2/2 3/3 4/4\nusemtl lost\nf 1/1 2/2 3/3\n",
+        )
+        .unwrap();
+        let mesh = read_mesh(&obj, Vector3::repeat(1.0)).unwrap();
+        let oak = &mesh.groups[0];
+        assert_eq!(
+            oak.texture.as_deref(),
+            Some(dir.join("images/grain.png").as_path())
+        );
+        assert_eq!(
+            oak.uvs,
+            vec![
+                [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0]],
+                [[0.0, 0.0], [1.0, 1.0], [0.0, 1.0]]
+            ]
+        );
+        // A texture that is missing leaves the group untextured.
+        assert_eq!(mesh.groups[1].texture, None);
+        assert!(mesh.groups[1].uvs.is_empty());
+        std::fs::write(&obj, "v 0 0 0\nv 1 0 0\nv 1 1 0\nvt 0 0\nf 1/1 2/2 3/3\n").unwrap();
+        let err = read_mesh(&obj, Vector3::repeat(1.0))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("front.obj") && err.contains("texture coordinate"),
+            "{err}"
+        );
         std::fs::remove_dir_all(dir).ok();
     }
 

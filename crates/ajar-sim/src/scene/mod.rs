@@ -36,9 +36,10 @@ mod urdf_files;
 mod validate;
 
 pub use self::format::{
-    BarOrientation, Clutter, ClutterShape, Countertop, Environment, FloorType, FramedPanel, Front,
-    FrontJoint, FrontKind, Handle, HandleKind, Hinge, Light, Material, MaterialKind, PanelStyle,
-    Recoil, Room, Scene, Stile, Unit, UnitPose, VisualMesh, SCHEMA_VERSION,
+    BarOrientation, Clutter, ClutterShape, CollisionBox, Countertop, Environment, FloorType,
+    FramedPanel, Front, FrontJoint, FrontKind, Handle, HandleKind, Hinge, Light, Material,
+    MaterialKind, PanelStyle, Recoil, Room, Scene, Stile, Texture, Unit, UnitPose, VisualMesh,
+    SCHEMA_VERSION,
 };
 pub use self::generate::{
     generate, generated_environment, random_recoil, GenerateParams, RECOIL_PROBABILITY,
@@ -55,5 +56,6 @@ pub use self::import::{
 };
 pub(crate) use self::tessellate::{tessellate, Triangle};
 pub use self::validate::{
-    MAX_CLUTTER, MAX_FRONTS, MAX_LIGHTS, MAX_ROOM_SIDE_M, MAX_UNITS, MAX_VISUAL_TRIANGLES,
+    MAX_CLUTTER, MAX_COLLISION_BOXES, MAX_FRONTS, MAX_LIGHTS, MAX_ROOM_SIDE_M, MAX_TEXTURE_SIDE,
+    MAX_UNITS, MAX_VISUAL_TRIANGLES,
 };

@@ -13,6 +13,13 @@ use super::format::{
     FramedPanel, Front, FrontKind, PanelStyle, Scene, Stile, Unit, VisualMesh, SCHEMA_VERSION,
 };
 
+/// The longest side of a mesh's texture (px): imported images are shrunk to it, which keeps a
+/// scene's size in bounds and is finer than the camera resolves a front from 0.5 m.
+pub const MAX_TEXTURE_SIDE: u32 = 512;
+
+/// The most collision boxes a unit may have (an imported carcass's computed decomposition).
+pub const MAX_COLLISION_BOXES: usize = 160;
+
 /// The longest side a room may have (m): far beyond any room a Stretch works in, and small
 /// enough that the renderer's and planner's grids stay bounded.
 pub const MAX_ROOM_SIDE_M: f64 = 100.0;
@@ -102,6 +109,19 @@ impl Scene {
                 )?;
             }
             visual_meshes(&format!("{at}.visuals"), &unit.visuals, &mut triangles)?;
+            if unit.collision.len() > MAX_COLLISION_BOXES {
+                return Err(Error::invalid(
+                    format!("{at}.collision"),
+                    format!(
+                        "{} boxes: at most {MAX_COLLISION_BOXES}",
+                        unit.collision.len()
+                    ),
+                ));
+            }
+            for (k, b) in unit.collision.iter().enumerate() {
+                finite_all(&format!("{at}.collision[{k}].centre"), &b.centre)?;
+                positive_all(&format!("{at}.collision[{k}].size"), &b.size)?;
+            }
             for (k, stile) in unit.stiles.iter().enumerate() {
                 validate_stile(unit, stile, &format!("{at}.stiles[{k}]"))?;
             }
@@ -329,6 +349,34 @@ fn visual_meshes(field: &str, meshes: &[Arc<VisualMesh>], total: &mut usize) -> 
                 format!("{at}.triangles[{t}]"),
                 format!("names a vertex past the {n} the mesh has"),
             ));
+        }
+        if !mesh.uvs.is_empty() && mesh.uvs.len() != mesh.triangles.len() {
+            return Err(Error::invalid(
+                format!("{at}.uvs"),
+                format!(
+                    "has {} triangles' coordinates for {} triangles",
+                    mesh.uvs.len(),
+                    mesh.triangles.len()
+                ),
+            ));
+        }
+        if mesh.uvs.iter().flatten().flatten().any(|x| !x.is_finite()) {
+            return Err(Error::invalid(format!("{at}.uvs"), "is not finite"));
+        }
+        if let Some(texture) = &mesh.texture {
+            let (w, h) = (texture.width as usize, texture.height as usize);
+            if w == 0 || h == 0 || w.max(h) > MAX_TEXTURE_SIDE as usize {
+                return Err(Error::invalid(
+                    format!("{at}.texture"),
+                    format!("{w} x {h} px: each side must be 1 to {MAX_TEXTURE_SIDE}"),
+                ));
+            }
+            if texture.rgb.len() != w * h * 3 {
+                return Err(Error::invalid(
+                    format!("{at}.texture.rgb"),
+                    format!("has {} bytes for {w} x {h} RGB pixels", texture.rgb.len()),
+                ));
+            }
         }
         *total += mesh.triangles.len();
         if *total > MAX_VISUAL_TRIANGLES {

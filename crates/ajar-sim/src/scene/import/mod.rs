@@ -16,12 +16,15 @@
 //! * `<dynamics>` gives each front's damping and friction; URDF has no spring, so an imported
 //!   front has none (the `dir:` suite draws the generator's recoil for it, per room).
 //!
-//! Two geometries. What the robot touches and plans around: boxes, cylinders and spheres as
-//! they are, meshes (OBJ or STL, relative to the URDF's folder, or `package://` through the ROS
-//! package's `package.xml`: see `urdf_files`) reduced to their bounding boxes, then formed into
-//! the carcass and fronts above. What the camera sees: every `<visual>` as triangles
-//! (`visuals.rs`), in its MTL or `<material>` colour, else cream paint, metal and wood; textures
-//! are not read. A door's mesh is drawn where its panel box is, so the two move together.
+//! Two geometries. What the robot touches and plans around: each front's panel, tray and handle
+//! as boxes measured from its links' shapes (boxes, cylinders and spheres as they are, meshes
+//! (OBJ or STL, relative to the URDF's folder, or `package://` through the ROS package's
+//! `package.xml`: see `urdf_files`) by their bounding boxes), and the carcass as boxes computed
+//! from its collision geometry's triangles (`collision.rs`: every piece of a decomposition the
+//! file gives, voxelised at 2 cm and merged). What the camera sees: every `<visual>` as
+//! triangles (`visuals.rs`), in its MTL or `<material>` colour or its MTL texture, else cream
+//! paint, metal and wood. A door's mesh is drawn where its panel box is, so the two move
+//! together.
 
 use std::path::Path;
 
@@ -36,6 +39,7 @@ use super::format::{
 use super::urdf_boxes::{link_boxes, outer, Aabb, LinkPart, PartName};
 use super::urdf_files::fill_missing_limit_velocity;
 
+mod collision;
 mod opening;
 mod placed;
 mod visuals;
@@ -154,6 +158,7 @@ pub fn import_urdf_unit_noted(
         moving: parts,
         mut looks,
         looks_unread,
+        carcass_shapes,
     } = carcass_and_moving_parts(&object, folder)?;
     let frame = UnitFrame::new(&carcass, outward_face(&carcass, &parts));
     let mut guessed: Vec<String> = looks_unread
@@ -193,6 +198,18 @@ pub fn import_urdf_unit_noted(
         None,
         (carcass_material, carcass_material),
     )?;
+    let carcass_triangles: Vec<_> = carcass_shapes
+        .iter()
+        .flat_map(|part| part.triangles_in(&unit_owner))
+        .collect();
+    let collision = collision::carcass_boxes(&carcass_triangles).unwrap_or_else(|| {
+        guessed.push(format!(
+            "the carcass's collision geometry needs more than {} boxes: it touches as a box \
+             of boards",
+            collision::MAX_COLLISION_BOXES
+        ));
+        Vec::new()
+    });
     let unit = Unit {
         id: id.to_string(),
         pose,
@@ -205,6 +222,7 @@ pub fn import_urdf_unit_noted(
         countertop: None,
         fronts,
         stiles: Vec::new(),
+        collision,
         visuals: unit_visuals,
     };
     Ok((unit, guessed))
@@ -267,6 +285,8 @@ struct Parts {
     looks: Vec<(Option<usize>, Vec<visuals::VisualPart>)>,
     /// Why the visuals could not be read, if they could not (then `looks` is empty).
     looks_unread: Option<String>,
+    /// The carcass links' collision geometry as triangles (root frame).
+    carcass_shapes: Vec<visuals::VisualPart>,
 }
 
 /// The carcass's bounding box (every link no moving joint moves) and, per moving joint, the boxes
@@ -287,6 +307,7 @@ fn carcass_and_moving_parts(object: &UrdfObject, folder: &Path) -> Result<Parts>
     let mut parts: MovingParts = Vec::new();
     let mut looks: Vec<(Option<usize>, Vec<visuals::VisualPart>)> = Vec::new();
     let mut looks_unread: Option<String> = None;
+    let mut carcass_shapes = Vec::new();
     for (l, link) in tree.links().iter().enumerate() {
         let Some(urdf_link) = object.robot.links.iter().find(|u| u.name == link.name) else {
             continue;
@@ -322,6 +343,14 @@ fn carcass_and_moving_parts(object: &UrdfObject, folder: &Path) -> Result<Parts>
                 Err(e) => looks_unread = Some(e.to_string()),
             }
         }
+        if mover[l].is_none() {
+            carcass_shapes.extend(visuals::link_collision_shapes(
+                urdf_link,
+                &object.poses[l],
+                object.scale,
+                (folder, source),
+            )?);
+        }
         match mover[l] {
             None => boxes.iter().for_each(|part| {
                 carcass.merge(&part.aabb);
@@ -355,6 +384,7 @@ fn carcass_and_moving_parts(object: &UrdfObject, folder: &Path) -> Result<Parts>
         moving: parts,
         looks,
         looks_unread,
+        carcass_shapes,
     })
 }
 

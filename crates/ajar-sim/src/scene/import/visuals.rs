@@ -17,7 +17,9 @@
 //!
 //! A visual is the handle's (its pixels label the handle) when its name says so, or, where no
 //! element of the front is named a handle, when it stands proud of the panel's outer face.
-//! Colours: the MTL's `Kd`, else the visual's `<material>`, else the part's default.
+//! Colours: the MTL's `Kd`, else the visual's `<material>`, else the part's default; a material
+//! with a `map_Kd` image carries it (shrunk to at most 512 px) and its corners' texture
+//! coordinates, and the renderer paints the image in place of the colour.
 
 use std::path::Path;
 use std::sync::Arc;
@@ -26,8 +28,8 @@ use nalgebra::{Isometry3, Point3, Vector3};
 
 use ajar_core::{isometry_from_xyz_rpy, Error, Result, Shape};
 
-use super::super::format::{Material, VisualMesh};
-use super::super::mesh_file::{read_mesh, MAX_MESH_TRIANGLES};
+use super::super::format::{Material, MaterialKind, Texture, VisualMesh};
+use super::super::mesh_file::{read_mesh, read_texture, MAX_MESH_TRIANGLES};
 use super::super::tessellate::{tessellate, Triangle};
 use super::super::urdf_boxes::{visual_color, PartName};
 
@@ -38,9 +40,26 @@ pub(super) struct VisualPart {
     color: Option<[f64; 3]>,
     points: Vec<Vector3<f64>>,
     triangles: Vec<[u32; 3]>,
+    /// Corner texture coordinates per triangle, where `texture` is some.
+    uvs: Vec<[[f32; 2]; 3]>,
+    texture: Option<Texture>,
 }
 
 impl VisualPart {
+    /// Its triangles' corners in `owner`'s frame.
+    pub(super) fn triangles_in(&self, owner: &Owner) -> Vec<[Vector3<f64>; 3]> {
+        let [outward, right, up] = owner.axes;
+        let at = |i: u32| {
+            let p = self.points[i as usize];
+            Vector3::new(
+                p.dot(&outward) - owner.origin[0],
+                p.dot(&right) - owner.origin[1],
+                p.dot(&up) - owner.origin[2],
+            )
+        };
+        self.triangles.iter().map(|t| t.map(at)).collect()
+    }
+
     /// How far it reaches along `n`.
     fn outer(&self, n: &Vector3<f64>) -> f64 {
         self.points
@@ -59,64 +78,154 @@ pub(super) fn link_visuals(
     (folder, source): (&Path, &str),
     materials: &[urdf_rs::Material],
 ) -> Result<Vec<VisualPart>> {
-    let mut out = Vec::new();
     let within = format!("{source}: link {:?}", link.name);
+    let mut out = Vec::new();
     for visual in &link.visual {
-        let root_from_element =
-            root_from_link * isometry_from_xyz_rpy(visual.origin.xyz.0, visual.origin.rpy.0);
-        let to_root = |p: Point3<f64>| (root_from_element * p).coords * scale;
-        let name = PartName::of(visual.name.as_deref(), &link.name);
-        let color = visual_color(visual, materials);
-        let primitive = match &visual.geometry {
-            urdf_rs::Geometry::Box { size } => Shape::Box {
-                half_extents: Vector3::from(size.0) / 2.0,
-            },
-            urdf_rs::Geometry::Cylinder { radius, length }
-            | urdf_rs::Geometry::Capsule { radius, length } => Shape::Cylinder {
-                radius: *radius,
-                half_height: length / 2.0,
-            },
-            urdf_rs::Geometry::Sphere { radius } => Shape::Sphere { radius: *radius },
-            urdf_rs::Geometry::Mesh { filename, scale } => {
-                let path = super::super::urdf_files::resolve_mesh(filename, folder)
-                    .map_err(|why| Error::invalid(&within, why))?;
-                let mesh_scale = scale
-                    .as_ref()
-                    .map_or(Vector3::repeat(1.0), |s| Vector3::from(s.0));
-                let mesh = read_mesh(&path, mesh_scale).map_err(|e| e.within(&within))?;
-                let points: Vec<Vector3<f64>> = mesh
-                    .positions
-                    .iter()
-                    .map(|p| to_root(Point3::from(*p)))
-                    .collect();
-                for group in mesh.groups {
-                    out.push(VisualPart {
-                        source: path.display().to_string(),
-                        name,
-                        color: group.color.or(color),
-                        points: points.clone(),
-                        triangles: group.triangles,
-                    });
-                }
-                continue;
-            }
+        let element = Element {
+            origin: &visual.origin,
+            geometry: &visual.geometry,
+            name: PartName::of(visual.name.as_deref(), &link.name),
+            color: visual_color(visual, materials),
+            textured: true,
         };
-        let mut triangles: Vec<Triangle> = Vec::new();
-        tessellate(&primitive, &Isometry3::identity(), &mut triangles);
-        let points: Vec<Vector3<f64>> = triangles
-            .iter()
-            .flat_map(|t| t.vertices.map(to_root))
-            .collect();
-        let n = triangles.len() as u32;
-        out.push(VisualPart {
-            source: format!("{within} {primitive:?}"),
-            name,
-            color,
-            points,
-            triangles: (0..n).map(|t| [3 * t, 3 * t + 1, 3 * t + 2]).collect(),
-        });
+        out.extend(element_parts(
+            &element,
+            root_from_link,
+            scale,
+            folder,
+            &within,
+        )?);
     }
     Ok(out)
+}
+
+/// The triangles of what a link touches, in the object's root frame: its `<collision>`
+/// elements (each piece of a decomposition the file gives is one), else its visuals.
+pub(super) fn link_collision_shapes(
+    link: &urdf_rs::Link,
+    root_from_link: &Isometry3<f64>,
+    scale: f64,
+    (folder, source): (&Path, &str),
+) -> Result<Vec<VisualPart>> {
+    let within = format!("{source}: link {:?} (collision)", link.name);
+    let elements: Vec<Element> = if link.collision.is_empty() {
+        link.visual
+            .iter()
+            .map(|v| Element {
+                origin: &v.origin,
+                geometry: &v.geometry,
+                name: PartName::Unnamed,
+                color: None,
+                textured: false,
+            })
+            .collect()
+    } else {
+        link.collision
+            .iter()
+            .map(|c| Element {
+                origin: &c.origin,
+                geometry: &c.geometry,
+                name: PartName::Unnamed,
+                color: None,
+                textured: false,
+            })
+            .collect()
+    };
+    let mut out = Vec::new();
+    for element in &elements {
+        out.extend(element_parts(
+            element,
+            root_from_link,
+            scale,
+            folder,
+            &within,
+        )?);
+    }
+    Ok(out)
+}
+
+/// One `<visual>` or `<collision>` element of a link.
+struct Element<'a> {
+    origin: &'a urdf_rs::Pose,
+    geometry: &'a urdf_rs::Geometry,
+    name: PartName,
+    color: Option<[f64; 3]>,
+    /// Whether its MTL textures are read (a visual's), or only its shape (a collision's).
+    textured: bool,
+}
+
+/// An element's triangles in the root frame: a mesh file's (one part per material) or a
+/// primitive's.
+fn element_parts(
+    element: &Element,
+    root_from_link: &Isometry3<f64>,
+    scale: f64,
+    folder: &Path,
+    within: &str,
+) -> Result<Vec<VisualPart>> {
+    let root_from_element =
+        root_from_link * isometry_from_xyz_rpy(element.origin.xyz.0, element.origin.rpy.0);
+    let to_root = |p: Point3<f64>| (root_from_element * p).coords * scale;
+    let (name, color) = (element.name, element.color);
+    let primitive = match element.geometry {
+        urdf_rs::Geometry::Box { size } => Shape::Box {
+            half_extents: Vector3::from(size.0) / 2.0,
+        },
+        urdf_rs::Geometry::Cylinder { radius, length }
+        | urdf_rs::Geometry::Capsule { radius, length } => Shape::Cylinder {
+            radius: *radius,
+            half_height: length / 2.0,
+        },
+        urdf_rs::Geometry::Sphere { radius } => Shape::Sphere { radius: *radius },
+        urdf_rs::Geometry::Mesh { filename, scale } => {
+            let path = super::super::urdf_files::resolve_mesh(filename, folder)
+                .map_err(|why| Error::invalid(within, why))?;
+            let mesh_scale = scale
+                .as_ref()
+                .map_or(Vector3::repeat(1.0), |s| Vector3::from(s.0));
+            let mesh = read_mesh(&path, mesh_scale).map_err(|e| e.within(within))?;
+            let points: Vec<Vector3<f64>> = mesh
+                .positions
+                .iter()
+                .map(|p| to_root(Point3::from(*p)))
+                .collect();
+            let mut out = Vec::new();
+            for group in mesh.groups {
+                let texture = match &group.texture {
+                    Some(image) if element.textured => {
+                        Some(read_texture(image).map_err(|e| e.within(within))?)
+                    }
+                    _ => None,
+                };
+                out.push(VisualPart {
+                    source: path.display().to_string(),
+                    name,
+                    color: group.color.or(color),
+                    points: points.clone(),
+                    triangles: group.triangles,
+                    uvs: group.uvs,
+                    texture,
+                });
+            }
+            return Ok(out);
+        }
+    };
+    let mut triangles: Vec<Triangle> = Vec::new();
+    tessellate(&primitive, &Isometry3::identity(), &mut triangles);
+    let points: Vec<Vector3<f64>> = triangles
+        .iter()
+        .flat_map(|t| t.vertices.map(to_root))
+        .collect();
+    let n = triangles.len() as u32;
+    Ok(vec![VisualPart {
+        source: format!("{within} {primitive:?}"),
+        name,
+        color,
+        points,
+        triangles: (0..n).map(|t| [3 * t, 3 * t + 1, 3 * t + 2]).collect(),
+        uvs: Vec::new(),
+        texture: None,
+    }])
 }
 
 /// Where a set of visuals is drawn: the owner's frame as seen from the root frame.
@@ -177,11 +286,18 @@ pub(super) fn owned_meshes(
             source: part.source.clone(),
             handle,
             material: Material {
-                kind: base.kind,
+                // A painted image is the whole look: no procedural grain over it.
+                kind: if part.texture.is_some() {
+                    MaterialKind::Paint
+                } else {
+                    base.kind
+                },
                 color: part.color.unwrap_or(base.color),
             },
             vertices,
             triangles,
+            uvs: part.uvs.clone(),
+            texture: part.texture.clone(),
         }));
     }
     Ok(meshes)
