@@ -24,7 +24,7 @@ study radius --radius-error 0,0.025,0.05,0.075,0.1,0.125,0.15 --frames none
 study large_radius --suite large --episodes 100 --radius-error 0,0.05,0.1,0.15 --frames none
 study large300 --suite large --episodes 300 --frames none
 # The same 100 unseen rooms as docs/eval/*_heldout, with the wider front designs (bars along
-# door edges, corner knobs, tall pull-outs).
+# door edges, corner knobs, tall pull-outs, glass doors, centre stiles).
 study wide_gt2d --suite wide --episodes 100 --seed 1000000 --perception gt2d --frames none
 study wide_model --suite wide --episodes 100 --seed 1000000 --frames none
 
@@ -55,4 +55,12 @@ for object in docs/examples/objects/cupboard.urdf \
   # Only the pictures the README shows.
   find "docs/renders/imported_$name" -type f ! -name rgb_upright.png ! -name depth_upright.png \
     ! -name overlay.png -delete
+done
+
+# Two generated rooms with the wider designs: glass doors (seed 16), a door pair with a centre
+# stile (seed 44).
+for seed in 16 44; do
+  rm -rf "docs/renders/wide_$seed"
+  "$ajar" scene render --seed "$seed" --wide --out "docs/renders/wide_$seed"
+  find "docs/renders/wide_$seed" -type f ! -name rgb_upright.png ! -name overlay.png -delete
 done

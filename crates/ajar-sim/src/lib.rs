@@ -5,8 +5,10 @@
 //! joint value, an RGB-D renderer of the Stretch's head camera with the D435's noise and holes, and
 //! the labels perception trains and is scored on. It produces data; perception never imports it.
 //!
-//! What it is not: a general-purpose simulator or a renderer for people. Textures are procedural,
-//! shading is Lambert plus a highlight, and geometry is boxes, cylinders and spheres.
+//! What it is not: a general-purpose simulator or a renderer for people. Textures are procedural
+//! (an imported mesh may carry its own image), shading is Lambert plus a highlight, and what
+//! touches is boxes, cylinders and spheres (imported meshes are drawn, and their collision
+//! geometry cut into boxes).
 //!
 //! The code lives in four folders, each described in its `mod.rs`, and everything public is
 //! re-exported here, so users write `ajar_sim::Scene`, `ajar_sim::sample_view`:

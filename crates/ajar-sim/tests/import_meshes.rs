@@ -216,11 +216,11 @@ fn a_scene_file_with_meshes_round_trips_and_a_broken_mesh_is_named() {
 
 #[test]
 fn an_object_whose_visuals_cannot_be_read_is_drawn_as_its_boxes_and_says_so() {
-    // Many ROS packages draw with COLLADA and collide with STL or primitives: the object still
-    // imports from its collision geometry.
+    // A visual mesh that is broken (here a truncated COLLADA file; a missing file does the
+    // same): the object still imports from its collision geometry.
     let dir = std::env::temp_dir().join(format!("ajar-dae-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    std::fs::write(dir.join("body.dae"), "<COLLADA/>").unwrap();
+    std::fs::write(dir.join("body.dae"), "<COLLADA><library_geometries>").unwrap();
     let urdf = dir.join("dae_cabinet.urdf");
     std::fs::write(
         &urdf,

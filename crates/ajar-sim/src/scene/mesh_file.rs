@@ -1,5 +1,6 @@
-//! Mesh files as other projects publish them: Wavefront OBJ (with its MTL colours) and STL
-//! (ASCII or binary), read into triangles.
+//! Mesh files as other projects publish them: Wavefront OBJ (with its MTL colours and
+//! textures), STL (ASCII or binary) and COLLADA (`.dae`, through the `mesh-loader` crate), read
+//! into triangles.
 //!
 //! An OBJ file is a list of vertices (`v x y z`) and faces (`f a b c ...`, 1-based, negative
 //! counting back from the last vertex, `a/t/n` forms allowed); polygons are cut into fans.
@@ -12,8 +13,8 @@
 //!
 //! Not read: normals (the renderer shades each triangle flat), other texture maps (specular,
 //! bump), texture options (`-o`, `-s`: the image is mapped once over `[0, 1]`, repeating
-//! outside it), smoothing groups, lines and points.
-//! DAE (COLLADA) is refused with a reason: no maintained pure-Rust reader was found.
+//! outside it), smoothing groups, lines and points. Of COLLADA: each geometry's first
+//! material, its diffuse colour and texture; not its `<up_axis>` (the import's `--up` says it).
 
 use std::path::{Path, PathBuf};
 
@@ -78,21 +79,16 @@ pub(super) fn read_mesh(path: &Path, scale: Vector3<f64>) -> Result<MeshFile> {
         .map(str::to_ascii_lowercase);
     let bytes = ajar_core::read_bounded(path, MAX_MESH_BYTES)
         .map_err(|e| Error::invalid(&name, format!("cannot read the mesh: {e}")))?;
-    if !matches!(extension.as_deref(), Some("obj" | "stl")) {
-        let hint = if extension.as_deref() == Some("dae") {
-            "; COLLADA is not read (convert it to OBJ, e.g. with Blender or assimp)"
-        } else {
-            ""
-        };
-        return Err(Error::invalid(
-            name,
-            format!("mesh type {extension:?} is not supported; use OBJ or STL{hint}"),
-        ));
-    }
-    let mut mesh = if extension.as_deref() == Some("obj") {
-        parse_obj(&String::from_utf8_lossy(&bytes), path)?
-    } else {
-        parse_stl(&bytes).map_err(|why| Error::invalid(&name, why))?
+    let mut mesh = match extension.as_deref() {
+        Some("obj") => parse_obj(&String::from_utf8_lossy(&bytes), path)?,
+        Some("stl") => parse_stl(&bytes).map_err(|why| Error::invalid(&name, why))?,
+        Some("dae") => parse_collada(&bytes, path)?,
+        _ => {
+            return Err(Error::invalid(
+                name,
+                format!("mesh type {extension:?} is not supported; use OBJ, STL or DAE"),
+            ))
+        }
     };
     if mesh.is_empty() {
         return Err(Error::invalid(name, "the mesh has no vertices"));
@@ -318,6 +314,69 @@ pub(super) fn read_texture(path: &Path) -> Result<Texture> {
     })
 }
 
+/// Parses COLLADA with `mesh-loader` (its `<unit>` and node transforms applied; not its
+/// `<up_axis>`, which the import's `--up` stands for): one group per geometry, in its
+/// material's diffuse colour and texture.
+fn parse_collada(bytes: &[u8], path: &Path) -> Result<MeshFile> {
+    let name = path.display().to_string();
+    let scene = mesh_loader::Loader::default()
+        .load_collada_from_slice(bytes, path)
+        .map_err(|e| Error::invalid(&name, format!("COLLADA: {e}")))?;
+    let mut positions = Vec::new();
+    let mut groups = Vec::new();
+    let mut triangles = 0usize;
+    for (k, mesh) in scene.meshes.iter().enumerate() {
+        let material = scene.materials.get(k);
+        let offset = positions.len();
+        triangles += mesh.faces.len();
+        if triangles > MAX_MESH_TRIANGLES {
+            return Err(Error::invalid(
+                &name,
+                format!("more than {MAX_MESH_TRIANGLES} triangles"),
+            ));
+        }
+        for v in &mesh.vertices {
+            let p = Vector3::new(f64::from(v[0]), f64::from(v[1]), f64::from(v[2]));
+            if !p.iter().all(|x| x.is_finite()) {
+                return Err(Error::invalid(&name, "a vertex is not finite"));
+            }
+            positions.push(p);
+        }
+        let n = mesh.vertices.len();
+        let mut group_triangles = Vec::with_capacity(mesh.faces.len());
+        for face in &mesh.faces {
+            if face.iter().any(|&i| i as usize >= n) {
+                return Err(Error::invalid(
+                    &name,
+                    format!("geometry {:?} has a face past its {n} vertices", mesh.name),
+                ));
+            }
+            group_triangles.push(face.map(|i| i + offset as u32));
+        }
+        let texture = material
+            .and_then(|m| m.texture.diffuse.clone())
+            .filter(|image| image.exists());
+        let coords = &mesh.texcoords[0];
+        let uvs = if texture.is_some() && coords.len() == n {
+            mesh.faces
+                .iter()
+                .map(|f| f.map(|i| coords[i as usize]))
+                .collect()
+        } else {
+            Vec::new()
+        };
+        groups.push(MeshGroup {
+            color: material
+                .and_then(|m| m.color.diffuse)
+                .map(|c| [c[0], c[1], c[2]].map(|x| f64::from(x).clamp(0.0, 1.0))),
+            triangles: group_triangles,
+            texture: if uvs.is_empty() { None } else { texture },
+            uvs,
+        });
+    }
+    Ok(MeshFile { positions, groups })
+}
+
 /// Parses ASCII or binary STL; the error says what is wrong.
 fn parse_stl(bytes: &[u8]) -> std::result::Result<MeshFile, String> {
     let mut positions = Vec::new();
@@ -472,6 +531,67 @@ mod tests {
         std::fs::remove_dir_all(dir).ok();
     }
 
+    /// A COLLADA file as ROS packages ship them: a square in centimetres in a painted material.
+    const SQUARE_DAE: &str = r##"<?xml version="1.0" encoding="utf-8"?>
+<COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
+  <asset><unit name="centimeter" meter="0.01"/><up_axis>Z_UP</up_axis></asset>
+  <library_effects>
+    <effect id="sage-effect"><profile_COMMON><technique sid="common"><lambert>
+      <diffuse><color sid="diffuse">0.3 0.4 0.3 1</color></diffuse>
+    </lambert></technique></profile_COMMON></effect>
+  </library_effects>
+  <library_materials>
+    <material id="sage-material" name="sage"><instance_effect url="#sage-effect"/></material>
+  </library_materials>
+  <library_geometries>
+    <geometry id="square-mesh" name="square"><mesh>
+      <source id="square-positions">
+        <float_array id="square-positions-array" count="12">0 0 0 50 0 0 50 50 0 0 50 0</float_array>
+        <technique_common><accessor source="#square-positions-array" count="4" stride="3">
+          <param name="X" type="float"/><param name="Y" type="float"/><param name="Z" type="float"/>
+        </accessor></technique_common>
+      </source>
+      <vertices id="square-vertices"><input semantic="POSITION" source="#square-positions"/></vertices>
+      <triangles material="sage-material" count="2">
+        <input semantic="VERTEX" source="#square-vertices" offset="0"/>
+        <p>0 1 2 0 2 3</p>
+      </triangles>
+    </mesh></geometry>
+  </library_geometries>
+  <library_visual_scenes>
+    <visual_scene id="Scene" name="Scene">
+      <node id="square" name="square" type="NODE">
+        <instance_geometry url="#square-mesh" name="square">
+          <bind_material><technique_common>
+            <instance_material symbol="sage-material" target="#sage-material"/>
+          </technique_common></bind_material>
+        </instance_geometry>
+      </node>
+    </visual_scene>
+  </library_visual_scenes>
+  <scene><instance_visual_scene url="#Scene"/></scene>
+</COLLADA>
+"##;
+
+    #[test]
+    fn collada_is_read_in_metres_in_its_material_colour() {
+        let dir = folder("dae");
+        let path = dir.join("square.dae");
+        std::fs::write(&path, SQUARE_DAE).unwrap();
+        let mesh = read_mesh(&path, Vector3::repeat(1.0)).unwrap();
+        assert_eq!(mesh.groups.len(), 1);
+        let group = &mesh.groups[0];
+        assert_eq!(group.triangles.len(), 2);
+        let far = mesh
+            .positions
+            .iter()
+            .fold(0.0f64, |m, p| m.max(p.x).max(p.y));
+        assert!((far - 0.5).abs() < 1e-6, "50 cm is 0.5 m: {far}");
+        let color = group.color.unwrap();
+        assert!((color[1] - 0.4).abs() < 1e-6, "{color:?}");
+        std::fs::remove_dir_all(dir).ok();
+    }
+
     #[test]
     fn bad_meshes_are_refused_naming_the_file_and_the_fault() {
         let dir = folder("bad");
@@ -489,7 +609,8 @@ mod tests {
                 "solid x\nvertex 0 0 0\nvertex 1 0 0\nendsolid\n",
                 "whole triangles",
             ),
-            ("f.dae", "<COLLADA/>", "COLLADA is not read"),
+            ("f.dae", "<COLLADA", "COLLADA:"),
+            ("g.ply", "ply", "not supported"),
         ];
         for (file, text, fault) in cases {
             let path = dir.join(file);

@@ -325,7 +325,7 @@ fn carcass_and_moving_parts(object: &UrdfObject, folder: &Path) -> Result<Parts>
                     ..part
                 })
                 .collect();
-        // A visual that cannot be read (a DAE, a missing file) leaves the whole object drawn
+        // A visual that cannot be read (a broken or missing file) leaves the whole object drawn
         // as its boxes: half an object's meshes would look worse than none. What it touches
         // comes from the collision geometry, which must read.
         if looks_unread.is_none() {
