@@ -27,6 +27,19 @@ enum ModelCommand {
         #[arg(long)]
         out: PathBuf,
     },
+    /// Write a copy of a model with the mirror test-time augmentation on or off (off: half
+    /// the time per frame; on: steadier keypoints), keeping its weights and training log.
+    SetMirrorTest {
+        /// The model (weights file).
+        #[arg(long)]
+        model: PathBuf,
+        /// `on` or `off`.
+        #[arg(long, value_parser = ["on", "off"])]
+        mirror: String,
+        /// Where to write the copy (may be --model itself).
+        #[arg(long)]
+        out: PathBuf,
+    },
 }
 
 /// Runs `ajar model ...`.
@@ -38,6 +51,14 @@ pub(crate) fn run(args: ModelArgs) -> Result<String> {
                 "wrote {} with accept_score {:.2}\n",
                 out.display(),
                 config.accept_score
+            ))
+        }
+        ModelCommand::SetMirrorTest { model, mirror, out } => {
+            let config = ajar_detector::set_mirror_test(&model, &out, mirror == "on")?;
+            Ok(format!(
+                "wrote {} with the mirror test {}\n",
+                out.display(),
+                if config.flip_test { "on" } else { "off" }
             ))
         }
     }

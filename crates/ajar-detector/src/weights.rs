@@ -262,20 +262,42 @@ pub fn set_accept_score(path: &Path, out: &Path, score: f32) -> Result<DetectorC
             format!("{score} is outside [0, 1]"),
         ));
     }
+    rewrite_config(path, out, |config| {
+        if score <= config.score_threshold {
+            return Err(Error::invalid(
+                "accept score",
+                format!(
+                    "{score} is not above the model's score_threshold {}: nothing below that is detected",
+                    config.score_threshold
+                ),
+            ));
+        }
+        config.accept_score = score;
+        Ok(())
+    })
+}
+
+/// Copies the model at `path` to `out` with the mirror test-time augmentation (config key
+/// `flip_test`) on or off, keeping every tensor and the training log: off halves the time per
+/// frame, on gives steadier keypoints and scores.
+pub fn set_mirror_test(path: &Path, out: &Path, on: bool) -> Result<DetectorConfig> {
+    rewrite_config(path, out, |config| {
+        config.flip_test = on;
+        Ok(())
+    })
+}
+
+/// Copies the model at `path` to `out` with its post-processing changed by `edit`.
+fn rewrite_config(
+    path: &Path,
+    out: &Path,
+    edit: impl FnOnce(&mut DetectorConfig) -> Result<()>,
+) -> Result<DetectorConfig> {
     let source = path.display().to_string();
     let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
     let header = read_header(&bytes, &source)?;
     let mut detector = load_bytes(bytes, &source, &Device::flex())?;
-    if score <= detector.config.score_threshold {
-        return Err(Error::invalid(
-            "accept score",
-            format!(
-                "{score} is not above the model's score_threshold {}: nothing below that is detected",
-                detector.config.score_threshold
-            ),
-        ));
-    }
-    detector.config.accept_score = score;
+    edit(&mut detector.config)?;
     let mut metadata = header.metadata;
     metadata.remove("ajar_format");
     metadata.remove("ajar_config");

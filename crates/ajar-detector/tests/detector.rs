@@ -197,6 +197,39 @@ fn the_accept_score_is_rewritten_and_nothing_else() {
 }
 
 #[test]
+fn the_mirror_test_is_switched_and_nothing_else() {
+    let dir = temp_dir("mirror");
+    let (path, detector, device) = saved_tiny(&dir);
+    let out = dir.join("mirror.safetensors");
+    let flipped = !detector.config.flip_test;
+    let config = ajar_detector::set_mirror_test(&path, &out, flipped).unwrap();
+    assert_eq!(config.flip_test, flipped);
+    let loaded = ajar_detector::load_weights(&out, &device).unwrap();
+    assert_eq!(
+        loaded.config,
+        DetectorConfig {
+            flip_test: flipped,
+            ..detector.config.clone()
+        }
+    );
+    // Switched back, it detects exactly as the original.
+    let back = dir.join("back.safetensors");
+    ajar_detector::set_mirror_test(&out, &back, !flipped).unwrap();
+    let restored = ajar_detector::load_weights(&back, &device).unwrap();
+    let view = ajar_sim::dataset_view(41).unwrap();
+    let (w, h) = (
+        view.intrinsics.width as usize,
+        view.intrinsics.height as usize,
+    );
+    let rgb = ajar_image::upright(&view.rgb, w, h, 3);
+    assert_eq!(
+        detector.detect(&rgb, h, w, &device),
+        restored.detect(&rgb, h, w, &device)
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
 fn bad_weights_files_are_refused_with_the_fault_named() {
     let dir = temp_dir("bad");
     let (path, _, device) = saved_tiny(&dir);
