@@ -164,6 +164,17 @@ fn weights_round_trip_and_inference_is_deterministic() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// Both models find the same in a simulated view.
+fn assert_same_detections(a: &Detector, b: &Detector, device: &Device) {
+    let view = ajar_sim::dataset_view(41).unwrap();
+    let (w, h) = (
+        view.intrinsics.width as usize,
+        view.intrinsics.height as usize,
+    );
+    let rgb = ajar_image::upright(&view.rgb, w, h, 3);
+    assert_eq!(a.detect(&rgb, h, w, device), b.detect(&rgb, h, w, device));
+}
+
 #[test]
 fn the_accept_score_is_rewritten_and_nothing_else() {
     let dir = temp_dir("accept");
@@ -179,16 +190,7 @@ fn the_accept_score_is_rewritten_and_nothing_else() {
             ..detector.config.clone()
         }
     );
-    let view = ajar_sim::dataset_view(41).unwrap();
-    let (w, h) = (
-        view.intrinsics.width as usize,
-        view.intrinsics.height as usize,
-    );
-    let rgb = ajar_image::upright(&view.rgb, w, h, 3);
-    assert_eq!(
-        detector.detect(&rgb, h, w, &device),
-        loaded.detect(&rgb, h, w, &device)
-    );
+    assert_same_detections(&detector, &loaded, &device);
     for bad in [0.1, 1.5, f32::NAN] {
         let err = ajar_detector::set_accept_score(&path, &out, bad).unwrap_err();
         assert!(err.to_string().contains("accept score"), "{err}");
@@ -216,16 +218,7 @@ fn the_mirror_test_is_switched_and_nothing_else() {
     let back = dir.join("back.safetensors");
     ajar_detector::set_mirror_test(&out, &back, !flipped).unwrap();
     let restored = ajar_detector::load_weights(&back, &device).unwrap();
-    let view = ajar_sim::dataset_view(41).unwrap();
-    let (w, h) = (
-        view.intrinsics.width as usize,
-        view.intrinsics.height as usize,
-    );
-    let rgb = ajar_image::upright(&view.rgb, w, h, 3);
-    assert_eq!(
-        detector.detect(&rgb, h, w, &device),
-        restored.detect(&rgb, h, w, &device)
-    );
+    assert_same_detections(&detector, &restored, &device);
     let _ = std::fs::remove_dir_all(&dir);
 }
 

@@ -79,24 +79,20 @@ pub(super) fn link_visuals(
     materials: &[urdf_rs::Material],
 ) -> Result<Vec<VisualPart>> {
     let within = format!("{source}: link {:?}", link.name);
-    let mut out = Vec::new();
-    for visual in &link.visual {
-        let element = Element {
-            origin: &visual.origin,
-            geometry: &visual.geometry,
-            name: PartName::of(visual.name.as_deref(), &link.name),
-            color: visual_color(visual, materials),
-            textured: true,
-        };
-        out.extend(element_parts(
-            &element,
-            root_from_link,
-            scale,
-            folder,
-            &within,
-        )?);
-    }
-    Ok(out)
+    link.visual
+        .iter()
+        .map(|visual| {
+            let element = Element {
+                origin: &visual.origin,
+                geometry: &visual.geometry,
+                name: PartName::of(visual.name.as_deref(), &link.name),
+                color: visual_color(visual, materials),
+                textured: true,
+            };
+            element_parts(&element, root_from_link, scale, folder, &within)
+        })
+        .collect::<Result<Vec<_>>>()
+        .map(|parts| parts.into_iter().flatten().collect())
 }
 
 /// The triangles of what a link touches, in the object's root frame: its `<collision>`
@@ -108,40 +104,29 @@ pub(super) fn link_collision_shapes(
     (folder, source): (&Path, &str),
 ) -> Result<Vec<VisualPart>> {
     let within = format!("{source}: link {:?} (collision)", link.name);
+    let shape_only = |origin, geometry| Element {
+        origin,
+        geometry,
+        name: PartName::Unnamed,
+        color: None,
+        textured: false,
+    };
     let elements: Vec<Element> = if link.collision.is_empty() {
         link.visual
             .iter()
-            .map(|v| Element {
-                origin: &v.origin,
-                geometry: &v.geometry,
-                name: PartName::Unnamed,
-                color: None,
-                textured: false,
-            })
+            .map(|v| shape_only(&v.origin, &v.geometry))
             .collect()
     } else {
         link.collision
             .iter()
-            .map(|c| Element {
-                origin: &c.origin,
-                geometry: &c.geometry,
-                name: PartName::Unnamed,
-                color: None,
-                textured: false,
-            })
+            .map(|c| shape_only(&c.origin, &c.geometry))
             .collect()
     };
-    let mut out = Vec::new();
-    for element in &elements {
-        out.extend(element_parts(
-            element,
-            root_from_link,
-            scale,
-            folder,
-            &within,
-        )?);
-    }
-    Ok(out)
+    elements
+        .iter()
+        .map(|element| element_parts(element, root_from_link, scale, folder, &within))
+        .collect::<Result<Vec<_>>>()
+        .map(|parts| parts.into_iter().flatten().collect())
 }
 
 /// One `<visual>` or `<collision>` element of a link.
