@@ -27,15 +27,20 @@ enum ModelCommand {
         #[arg(long)]
         out: PathBuf,
     },
-    /// Write a copy of a model with the mirror test-time augmentation on or off (off: half
-    /// the time per frame; on: steadier keypoints), keeping its weights and training log.
-    SetMirrorTest {
+    /// Write a copy of a model with post-processing switched (the weights and training log
+    /// stay): `--mirror-test off` halves the time per frame (on: steadier keypoints);
+    /// `--hinge-from-handle on` types each door by its handle's side (a door turns about the
+    /// edge away from its handle). Choose on held-out views, never on the images you report.
+    Set {
         /// The model (weights file).
         #[arg(long)]
         model: PathBuf,
-        /// `on` or `off`.
+        /// The mirror test-time augmentation: `on` or `off` (unchanged when not given).
         #[arg(long, value_parser = ["on", "off"])]
-        mirror: String,
+        mirror_test: Option<String>,
+        /// Doors typed by their handle's side: `on` or `off` (unchanged when not given).
+        #[arg(long, value_parser = ["on", "off"])]
+        hinge_from_handle: Option<String>,
         /// Where to write the copy (may be --model itself).
         #[arg(long)]
         out: PathBuf,
@@ -53,12 +58,24 @@ pub(crate) fn run(args: ModelArgs) -> Result<String> {
                 config.accept_score
             ))
         }
-        ModelCommand::SetMirrorTest { model, mirror, out } => {
-            let config = ajar_detector::set_mirror_test(&model, &out, mirror == "on")?;
+        ModelCommand::Set {
+            model,
+            mirror_test,
+            hinge_from_handle,
+            out,
+        } => {
+            let on = |s: Option<String>| s.map(|s| s == "on");
+            let switches = ajar_detector::Switches {
+                mirror_test: on(mirror_test),
+                hinge_from_handle: on(hinge_from_handle),
+            };
+            let config = ajar_detector::set_switches(&model, &out, switches)?;
+            let word = |on: bool| if on { "on" } else { "off" };
             Ok(format!(
-                "wrote {} with the mirror test {}\n",
+                "wrote {}: mirror test {}, hinge from handle {}\n",
                 out.display(),
-                if config.flip_test { "on" } else { "off" }
+                word(config.flip_test),
+                word(config.hinge_from_handle)
             ))
         }
     }

@@ -97,6 +97,12 @@ pub struct DetectorConfig {
     /// time, steadier keypoints. The key keeps its first name, `flip_test`, in config files and
     /// weights.
     pub flip_test: bool,
+    /// Re-type each door by where its handle keypoint sits across its box, by the rule that
+    /// types box-only real labels ([`crate::kind_from_handle`]): in the right 30% the hinge is
+    /// on the left, in the left 30% on the right (a door turns about the edge away from its
+    /// handle); a handle in the middle keeps the classifier's side. Off in models
+    /// trained before it came; `ajar model set --hinge-from-handle on` turns it on.
+    pub hinge_from_handle: bool,
     /// NMS across classes after the class-wise one: a front has one articulation type, so of
     /// two boxes of different types overlapping this much only the better stays.
     pub agnostic_nms: f32,
@@ -127,6 +133,7 @@ impl Default for DetectorConfig {
             max_detections: 20,
             agnostic_nms: 0.7,
             flip_test: true,
+            hinge_from_handle: false,
         }
     }
 }

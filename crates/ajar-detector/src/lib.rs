@@ -53,8 +53,8 @@ pub use train::{
 };
 pub use weights::{
     load as load_weights, load_bytes as load_weights_bytes, load_mobilenet_v2,
-    read_header as read_weights_header, save as save_weights, set_accept_score, set_mirror_test,
-    Header as WeightsHeader,
+    read_header as read_weights_header, save as save_weights, set_accept_score, set_switches,
+    Header as WeightsHeader, Switches,
 };
 
 /// The shipped model's weights (`models/ajar-detector.safetensors`, see its model card in

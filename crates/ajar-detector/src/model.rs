@@ -11,6 +11,8 @@
 use burn::tensor::activation::softmax;
 use burn::tensor::{Device, Tensor, TensorData};
 
+use ajar_core::{ArticulationKind, HandleOrientation};
+
 use crate::boxes::{nms, Box2};
 use crate::config::{DetectorConfig, BOX_POOL, CLASSES, MASK_POOL, MASK_SIDE, ORIENTATIONS};
 use crate::input::{canvas_side, fit_scale, render_input, ColourJitter, ViewTransform};
@@ -38,6 +40,35 @@ pub struct RawDetection {
     pub keypoint: [f32; 2],
     /// Probabilities of none, knob, vertical, horizontal.
     pub orientation: [f32; ORIENTATIONS],
+}
+
+/// A door's hinge side from its handle keypoint ([`DetectorConfig::hinge_from_handle`]), by
+/// the rule that types box-only real labels ([`crate::kind_from_handle`]): left-hinged where
+/// the handle is in the right 30% of the box, right-hinged in the left 30% (unless it is a
+/// horizontal bar on a wide front). Drawers, and doors whose handle says nothing, keep their
+/// class.
+pub(crate) fn hinge_from_handle(detection: &mut RawDetection) {
+    const LEFT_HINGED: usize = 1;
+    const RIGHT_HINGED: usize = 2;
+    if !matches!(detection.class, LEFT_HINGED | RIGHT_HINGED) {
+        return;
+    }
+    let [x0, y0, x1, y1] = detection.bbox.map(f64::from);
+    // The orientation head's order: none, knob, vertical, horizontal.
+    let orientation = match (0..ORIENTATIONS)
+        .max_by(|&a, &b| detection.orientation[a].total_cmp(&detection.orientation[b]))
+    {
+        Some(1) => Some(HandleOrientation::Knob),
+        Some(2) => Some(HandleOrientation::Vertical),
+        Some(3) => Some(HandleOrientation::Horizontal),
+        _ => None,
+    };
+    let bbox = [x0, y0, x1 - x0, y1 - y0];
+    match crate::kind_from_handle(bbox, f64::from(detection.keypoint[0]), orientation) {
+        Some(ArticulationKind::LeftHinged) => detection.class = LEFT_HINGED,
+        Some(ArticulationKind::RightHinged) => detection.class = RIGHT_HINGED,
+        _ => {}
+    }
 }
 
 /// The network with its config.
@@ -138,11 +169,16 @@ impl Detector {
         device: &Device,
     ) -> Vec<RawDetection> {
         let plain = self.detect_view(rgb, width, height, device, false);
-        if !self.config.flip_test {
-            return plain;
+        let mut detections = if self.config.flip_test {
+            let mirrored = self.detect_view(rgb, width, height, device, true);
+            crate::mirror_tta::merge_twins(plain, mirrored)
+        } else {
+            plain
+        };
+        if self.config.hinge_from_handle {
+            detections.iter_mut().for_each(hinge_from_handle);
         }
-        let mirrored = self.detect_view(rgb, width, height, device, true);
-        crate::mirror_tta::merge_twins(plain, mirrored)
+        detections
     }
 
     /// One pass of the network over the image, mirrored or not; results in the image's pixels
@@ -299,4 +335,41 @@ fn paste_mask(
         }
     }
     mask
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn door(class: usize, keypoint_u: f32) -> RawDetection {
+        RawDetection {
+            bbox: [100.0, 50.0, 300.0, 400.0],
+            class,
+            score: 0.9,
+            mask: Vec::new(),
+            keypoint: [keypoint_u, 200.0],
+            orientation: [0.0, 0.0, 1.0, 0.0],
+        }
+    }
+
+    #[test]
+    fn a_doors_hinge_is_the_edge_away_from_its_handle() {
+        // Handle at 90% across: hinge on the left, whatever the classifier said.
+        for class in [1, 2] {
+            let mut d = door(class, 280.0);
+            hinge_from_handle(&mut d);
+            assert_eq!(d.class, 1);
+            let mut d = door(class, 120.0);
+            hinge_from_handle(&mut d);
+            assert_eq!(d.class, 2);
+            // In the middle (a bar along the top edge): the classifier's side stays.
+            let mut d = door(class, 200.0);
+            hinge_from_handle(&mut d);
+            assert_eq!(d.class, class);
+        }
+        // Drawers are never re-typed.
+        let mut d = door(0, 280.0);
+        hinge_from_handle(&mut d);
+        assert_eq!(d.class, 0);
+    }
 }

@@ -277,12 +277,26 @@ pub fn set_accept_score(path: &Path, out: &Path, score: f32) -> Result<DetectorC
     })
 }
 
-/// Copies the model at `path` to `out` with the mirror test-time augmentation (config key
-/// `flip_test`) on or off, keeping every tensor and the training log: off halves the time per
-/// frame, on gives steadier keypoints and scores.
-pub fn set_mirror_test(path: &Path, out: &Path, on: bool) -> Result<DetectorConfig> {
+/// Post-processing switches of a model: each `Some` is set, each `None` kept.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Switches {
+    /// The mirror test-time augmentation (config key `flip_test`): off halves the time per
+    /// frame, on gives steadier keypoints and scores.
+    pub mirror_test: Option<bool>,
+    /// Doors re-typed by their handle's side ([`DetectorConfig::hinge_from_handle`]).
+    pub hinge_from_handle: Option<bool>,
+}
+
+/// Copies the model at `path` to `out` with `switches` set, keeping every tensor and the
+/// training log.
+pub fn set_switches(path: &Path, out: &Path, switches: Switches) -> Result<DetectorConfig> {
     rewrite_config(path, out, |config| {
-        config.flip_test = on;
+        if let Some(on) = switches.mirror_test {
+            config.flip_test = on;
+        }
+        if let Some(on) = switches.hinge_from_handle {
+            config.hinge_from_handle = on;
+        }
         Ok(())
     })
 }

@@ -199,24 +199,33 @@ fn the_accept_score_is_rewritten_and_nothing_else() {
 }
 
 #[test]
-fn the_mirror_test_is_switched_and_nothing_else() {
+fn post_processing_is_switched_and_nothing_else() {
     let dir = temp_dir("mirror");
     let (path, detector, device) = saved_tiny(&dir);
     let out = dir.join("mirror.safetensors");
     let flipped = !detector.config.flip_test;
-    let config = ajar_detector::set_mirror_test(&path, &out, flipped).unwrap();
+    let switch = |mirror_test| ajar_detector::Switches {
+        mirror_test: Some(mirror_test),
+        hinge_from_handle: Some(true),
+    };
+    let config = ajar_detector::set_switches(&path, &out, switch(flipped)).unwrap();
     assert_eq!(config.flip_test, flipped);
     let loaded = ajar_detector::load_weights(&out, &device).unwrap();
     assert_eq!(
         loaded.config,
         DetectorConfig {
             flip_test: flipped,
+            hinge_from_handle: true,
             ..detector.config.clone()
         }
     );
     // Switched back, it detects exactly as the original.
     let back = dir.join("back.safetensors");
-    ajar_detector::set_mirror_test(&out, &back, !flipped).unwrap();
+    let undo = ajar_detector::Switches {
+        mirror_test: Some(!flipped),
+        hinge_from_handle: Some(false),
+    };
+    ajar_detector::set_switches(&out, &back, undo).unwrap();
     let restored = ajar_detector::load_weights(&back, &device).unwrap();
     assert_same_detections(&detector, &restored, &device);
     let _ = std::fs::remove_dir_all(&dir);
