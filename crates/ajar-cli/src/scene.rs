@@ -230,7 +230,11 @@ fn imported(scene: &Scene, how: &ajar_sim::UrdfImport) -> String {
             if unit.collision.is_empty() {
                 "a box of boards".to_string()
             } else {
-                format!("{} boxes from its collision geometry", unit.collision.len())
+                let n = unit.collision.len();
+                format!(
+                    "{n} box{} from its collision geometry",
+                    if n == 1 { "" } else { "es" }
+                )
             },
             textured
         );
