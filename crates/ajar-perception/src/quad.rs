@@ -332,9 +332,12 @@ mod tests {
         #![proptest_config(ProptestConfig::with_cases(60))]
         #[test]
         fn any_convex_quadrilateral_comes_back_within_two_pixels(
-            cx in 60.0..100.0f64, cy in 50.0..70.0f64, w in 25.0..50.0f64, h in 20.0..40.0f64,
+            cx in 72.0..128.0f64, cy in 64.0..76.0f64, w in 25.0..50.0f64, h in 20.0..40.0f64,
             skew in -8.0..8.0f64, taper in -6.0..6.0f64, tilt in -0.3..0.3f64,
         ) {
+            // Centres keep the whole quadrilateral inside the 200 x 140 raster: it reaches at
+            // most w + taper + (h + skew) sin(tilt) = 70 px across and h + skew + w sin(tilt) =
+            // 63 px up or down from its centre (a corner outside the image cannot come back).
             // A perspective-like quadrilateral: a rectangle with a tapered, skewed top edge, turned.
             let raw = [[-w, -h + skew], [w, -h - skew], [w + taper, h], [-w - taper, h]];
             let (s, c) = tilt.sin_cos();
