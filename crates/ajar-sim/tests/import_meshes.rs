@@ -157,6 +157,15 @@ fn a_partnet_texture_named_by_the_mtl_is_painted_on_the_drawer_fronts() {
         assert_eq!((texture.width, texture.height), (64, 64));
         assert!(texture.source.ends_with("images/texture_0.png"));
     }
+    // One image, read once, shared by the three fronts' meshes.
+    let textures: Vec<_> = scene.units[0]
+        .fronts
+        .iter()
+        .flat_map(|f| &f.visuals)
+        .filter_map(|m| m.texture.clone())
+        .collect();
+    assert_eq!(textures.len(), 3);
+    assert!(textures.iter().all(|t| Arc::ptr_eq(t, &textures[0])));
     // On camera the fronts show the grain, lines across the drawer: pixels differ from the one
     // below them far more than where the same fronts are drawn in their flat MTL colour.
     let mut flat = scene.clone();

@@ -732,12 +732,12 @@ mod tests {
                 [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0]],
                 [[0.0, 0.0], [1.0, 1.0], [0.0, 1.0]],
             ],
-            texture: Some(Texture {
+            texture: Some(Arc::new(Texture {
                 source: "test.png".into(),
                 width: 2,
                 height: 2,
                 rgb: vec![255, 0, 0, 0, 255, 0, 0, 0, 255, 255, 255, 255],
-            }),
+            })),
         };
         let k = CameraIntrinsics::pinhole(40, 40, 40.0, 40.0, 19.5, 19.5);
         let solid = Solid {

@@ -384,9 +384,14 @@ pub struct VisualMesh {
     /// repeating outside `[0, 1]`), where the mesh has a `texture`; else empty.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub uvs: Vec<[[f32; 2]; 3]>,
-    /// The diffuse texture, whose colours take the place of `material.color`.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub texture: Option<Texture>,
+    /// The diffuse texture, whose colours take the place of `material.color` (shared by every
+    /// mesh the same image is painted on).
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        with = "shared_texture"
+    )]
+    pub texture: Option<Arc<Texture>>,
 }
 
 /// An image painted on a mesh: 8-bit sRGB, rows from the top, as read from the file (at most
@@ -427,6 +432,28 @@ mod shared_meshes {
             .into_iter()
             .map(Arc::new)
             .collect())
+    }
+}
+
+/// Serde for `Option<Arc<Texture>>` (as [`shared_meshes`]).
+mod shared_texture {
+    use std::sync::Arc;
+
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    use super::Texture;
+
+    pub(super) fn serialize<S: Serializer>(
+        texture: &Option<Arc<Texture>>,
+        serializer: S,
+    ) -> Result<S::Ok, S::Error> {
+        texture.as_deref().serialize(serializer)
+    }
+
+    pub(super) fn deserialize<'de, D: Deserializer<'de>>(
+        deserializer: D,
+    ) -> Result<Option<Arc<Texture>>, D::Error> {
+        Ok(Option::<Texture>::deserialize(deserializer)?.map(Arc::new))
     }
 }
 

@@ -16,7 +16,9 @@
 //! outside it), smoothing groups, lines and points. Of COLLADA: each geometry's first
 //! material, its diffuse colour and texture; not its `<up_axis>` (the import's `--up` says it).
 
+use std::collections::HashMap;
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 use nalgebra::Vector3;
 
@@ -70,7 +72,44 @@ impl MeshFile {
     }
 }
 
-/// Reads an OBJ or STL file (by its extension), scaling each vertex by `scale`.
+/// Mesh files and textures read once per import: a file several elements name (a PartNet
+/// part's visual and its collision, one texture on every drawer front) is read and parsed once,
+/// and its texture shared by every mesh that shows it. Failures are not kept.
+#[derive(Debug, Default)]
+pub(super) struct MeshFiles {
+    /// By path and the scale's bits.
+    meshes: HashMap<(PathBuf, [u64; 3]), Arc<MeshFile>>,
+    textures: HashMap<PathBuf, Arc<Texture>>,
+}
+
+impl MeshFiles {
+    /// [`read_mesh`], once per path and scale.
+    pub(super) fn mesh(&mut self, path: &Path, scale: Vector3<f64>) -> Result<Arc<MeshFile>> {
+        let key = (
+            path.to_path_buf(),
+            [scale.x, scale.y, scale.z].map(f64::to_bits),
+        );
+        if let Some(mesh) = self.meshes.get(&key) {
+            return Ok(Arc::clone(mesh));
+        }
+        let mesh = Arc::new(read_mesh(path, scale)?);
+        self.meshes.insert(key, Arc::clone(&mesh));
+        Ok(mesh)
+    }
+
+    /// [`read_texture`], once per path.
+    pub(super) fn texture(&mut self, path: &Path) -> Result<Arc<Texture>> {
+        if let Some(texture) = self.textures.get(path) {
+            return Ok(Arc::clone(texture));
+        }
+        let texture = Arc::new(read_texture(path)?);
+        self.textures
+            .insert(path.to_path_buf(), Arc::clone(&texture));
+        Ok(texture)
+    }
+}
+
+/// Reads an OBJ, STL or DAE file (by its extension), scaling each vertex by `scale`.
 pub(super) fn read_mesh(path: &Path, scale: Vector3<f64>) -> Result<MeshFile> {
     let name = path.display().to_string();
     let extension = path
@@ -284,7 +323,7 @@ fn read_mtl(path: &Path) -> Result<Vec<MtlMaterial>> {
 
 /// Reads a texture image (PNG or JPEG), shrunk by whole factors (averaging blocks) until no side
 /// passes [`MAX_TEXTURE_SIDE`].
-pub(super) fn read_texture(path: &Path) -> Result<Texture> {
+fn read_texture(path: &Path) -> Result<Texture> {
     let (width, height, rgb) = ajar_image::read_image_rgb8(path)?;
     let side = MAX_TEXTURE_SIDE as usize;
     let factor = width.max(height).div_ceil(side).max(1);

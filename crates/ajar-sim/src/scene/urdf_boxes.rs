@@ -11,6 +11,8 @@ use nalgebra::{Isometry3, Point3, Vector3};
 use ajar_core::isometry_from_xyz_rpy;
 use ajar_core::{Error, Result};
 
+use super::mesh_file::MeshFiles;
+
 /// An axis-aligned box (in the object's root frame).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(super) struct Aabb {
@@ -106,22 +108,23 @@ pub(super) fn outer(b: &Aabb, n: &Vector3<f64>) -> f64 {
     b.lo.dot(n).max(b.hi.dot(n))
 }
 
-/// Bounding box of a mesh file's vertices (OBJ or STL, [`super::mesh_file`]).
-fn mesh_bounds(path: &Path, scale: Vector3<f64>) -> Result<Aabb> {
-    let mesh = super::mesh_file::read_mesh(path, scale)?;
+/// Bounding box of a mesh file's vertices (OBJ, STL or DAE, [`super::mesh_file`]).
+fn mesh_bounds(files: &mut MeshFiles, path: &Path, scale: Vector3<f64>) -> Result<Aabb> {
+    let mesh = files.mesh(path, scale)?;
     let mut bounds = Aabb::empty();
     mesh.positions.iter().for_each(|p| bounds.add(p));
     Ok(bounds)
 }
 
 /// Bounding boxes (object root frame) of one link's geometry, one per element, each with what
-/// its name says it is and its colour (`materials`: the file's named ones).
+/// its name says it is and its colour (`materials`: the file's named ones); mesh files through
+/// `files`.
 pub(super) fn link_boxes(
     link: &urdf_rs::Link,
     root_from_link: &Isometry3<f64>,
-    folder: &Path,
-    source: &str,
+    (folder, source): (&Path, &str),
     materials: &[urdf_rs::Material],
+    files: &mut MeshFiles,
 ) -> Result<Vec<LinkPart>> {
     let mut out = Vec::new();
     // Collision geometry when present (what a robot touches), else the visuals. Unnamed
@@ -188,7 +191,7 @@ pub(super) fn link_boxes(
                 let scale = scale
                     .as_ref()
                     .map_or(Vector3::repeat(1.0), |s| Vector3::from(s.0));
-                mesh_bounds(&path, scale)
+                mesh_bounds(files, &path, scale)
                     .map_err(|e| e.within(&format!("{source}: link {:?}", link.name)))?
             }
         };
@@ -230,7 +233,9 @@ mod tests {
 
     #[test]
     fn a_mesh_that_is_a_device_or_too_long_is_refused_before_reading() {
-        let err = mesh_bounds(Path::new("/dev/zero"), Vector3::repeat(1.0)).unwrap_err();
+        let mut files = MeshFiles::default();
+        let err =
+            mesh_bounds(&mut files, Path::new("/dev/zero"), Vector3::repeat(1.0)).unwrap_err();
         assert!(err.to_string().contains("not a regular file"), "{err}");
         let dir = std::env::temp_dir().join(format!("ajar-mesh-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();

@@ -36,6 +36,7 @@ use super::format::{
     BarOrientation, Front, FrontJoint, FrontKind, Handle, HandleKind, Material, MaterialKind, Unit,
     UnitPose,
 };
+use super::mesh_file::MeshFiles;
 use super::urdf_boxes::{link_boxes, outer, Aabb, LinkPart, PartName};
 use super::urdf_files::fill_missing_limit_velocity;
 
@@ -308,23 +309,30 @@ fn carcass_and_moving_parts(object: &UrdfObject, folder: &Path) -> Result<Parts>
     let mut looks: Vec<(Option<usize>, Vec<visuals::VisualPart>)> = Vec::new();
     let mut looks_unread: Option<String> = None;
     let mut carcass_shapes = Vec::new();
+    // Each mesh file and texture is read once, however many elements name it.
+    let mut files = MeshFiles::default();
     for (l, link) in tree.links().iter().enumerate() {
         let Some(urdf_link) = object.robot.links.iter().find(|u| u.name == link.name) else {
             continue;
         };
         // Scaled about the root: a uniform scale of the root-frame boxes is exact.
         let materials = &object.robot.materials;
-        let boxes: Vec<LinkPart> =
-            link_boxes(urdf_link, &object.poses[l], folder, source, materials)?
-                .into_iter()
-                .map(|part| LinkPart {
-                    aabb: Aabb {
-                        lo: part.aabb.lo * object.scale,
-                        hi: part.aabb.hi * object.scale,
-                    },
-                    ..part
-                })
-                .collect();
+        let boxes: Vec<LinkPart> = link_boxes(
+            urdf_link,
+            &object.poses[l],
+            (folder, source),
+            materials,
+            &mut files,
+        )?
+        .into_iter()
+        .map(|part| LinkPart {
+            aabb: Aabb {
+                lo: part.aabb.lo * object.scale,
+                hi: part.aabb.hi * object.scale,
+            },
+            ..part
+        })
+        .collect();
         // A visual that cannot be read (a broken or missing file) leaves the whole object drawn
         // as its boxes: half an object's meshes would look worse than none. What it touches
         // comes from the collision geometry, which must read.
@@ -335,6 +343,7 @@ fn carcass_and_moving_parts(object: &UrdfObject, folder: &Path) -> Result<Parts>
                 object.scale,
                 (folder, source),
                 materials,
+                &mut files,
             ) {
                 Ok(seen) => match looks.iter_mut().find(|(joint, _)| *joint == mover[l]) {
                     Some((_, list)) => list.extend(seen),
@@ -349,6 +358,7 @@ fn carcass_and_moving_parts(object: &UrdfObject, folder: &Path) -> Result<Parts>
                 &object.poses[l],
                 object.scale,
                 (folder, source),
+                &mut files,
             )?);
         }
         match mover[l] {

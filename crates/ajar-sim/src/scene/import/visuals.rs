@@ -29,7 +29,7 @@ use nalgebra::{Isometry3, Point3, Vector3};
 use ajar_core::{isometry_from_xyz_rpy, Error, Result, Shape};
 
 use super::super::format::{Material, MaterialKind, Texture, VisualMesh};
-use super::super::mesh_file::{read_mesh, read_texture, MAX_MESH_TRIANGLES};
+use super::super::mesh_file::{MeshFiles, MAX_MESH_TRIANGLES};
 use super::super::tessellate::{tessellate, Triangle};
 use super::super::urdf_boxes::{visual_color, PartName};
 
@@ -42,7 +42,7 @@ pub(super) struct VisualPart {
     triangles: Vec<[u32; 3]>,
     /// Corner texture coordinates per triangle, where `texture` is some.
     uvs: Vec<[[f32; 2]; 3]>,
-    texture: Option<Texture>,
+    texture: Option<Arc<Texture>>,
 }
 
 impl VisualPart {
@@ -77,6 +77,7 @@ pub(super) fn link_visuals(
     scale: f64,
     (folder, source): (&Path, &str),
     materials: &[urdf_rs::Material],
+    files: &mut MeshFiles,
 ) -> Result<Vec<VisualPart>> {
     let within = format!("{source}: link {:?}", link.name);
     link.visual
@@ -89,7 +90,7 @@ pub(super) fn link_visuals(
                 color: visual_color(visual, materials),
                 textured: true,
             };
-            element_parts(&element, root_from_link, scale, folder, &within)
+            element_parts(&element, root_from_link, scale, (folder, &within), files)
         })
         .collect::<Result<Vec<_>>>()
         .map(|parts| parts.into_iter().flatten().collect())
@@ -102,6 +103,7 @@ pub(super) fn link_collision_shapes(
     root_from_link: &Isometry3<f64>,
     scale: f64,
     (folder, source): (&Path, &str),
+    files: &mut MeshFiles,
 ) -> Result<Vec<VisualPart>> {
     let within = format!("{source}: link {:?} (collision)", link.name);
     let shape_only = |origin, geometry| Element {
@@ -124,7 +126,7 @@ pub(super) fn link_collision_shapes(
     };
     elements
         .iter()
-        .map(|element| element_parts(element, root_from_link, scale, folder, &within))
+        .map(|element| element_parts(element, root_from_link, scale, (folder, &within), files))
         .collect::<Result<Vec<_>>>()
         .map(|parts| parts.into_iter().flatten().collect())
 }
@@ -145,8 +147,8 @@ fn element_parts(
     element: &Element,
     root_from_link: &Isometry3<f64>,
     scale: f64,
-    folder: &Path,
-    within: &str,
+    (folder, within): (&Path, &str),
+    files: &mut MeshFiles,
 ) -> Result<Vec<VisualPart>> {
     let root_from_element =
         root_from_link * isometry_from_xyz_rpy(element.origin.xyz.0, element.origin.rpy.0);
@@ -168,17 +170,19 @@ fn element_parts(
             let mesh_scale = scale
                 .as_ref()
                 .map_or(Vector3::repeat(1.0), |s| Vector3::from(s.0));
-            let mesh = read_mesh(&path, mesh_scale).map_err(|e| e.within(within))?;
+            let mesh = files
+                .mesh(&path, mesh_scale)
+                .map_err(|e| e.within(within))?;
             let points: Vec<Vector3<f64>> = mesh
                 .positions
                 .iter()
                 .map(|p| to_root(Point3::from(*p)))
                 .collect();
             let mut out = Vec::new();
-            for group in mesh.groups {
+            for group in &mesh.groups {
                 let texture = match &group.texture {
                     Some(image) if element.textured => {
-                        Some(read_texture(image).map_err(|e| e.within(within))?)
+                        Some(files.texture(image).map_err(|e| e.within(within))?)
                     }
                     _ => None,
                 };
@@ -187,8 +191,8 @@ fn element_parts(
                     name,
                     color: group.color.or(color),
                     points: points.clone(),
-                    triangles: group.triangles,
-                    uvs: group.uvs,
+                    triangles: group.triangles.clone(),
+                    uvs: group.uvs.clone(),
                     texture,
                 });
             }
