@@ -16,6 +16,7 @@ use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 
 use crate::render::CameraEffects;
+use crate::scene::fitted_rail;
 use crate::scene::{
     FramedPanel, FrontKind, FrontTruth, Light, Material, MaterialKind, PanelStyle, Scene,
 };
@@ -353,8 +354,8 @@ pub(super) fn frame_fronts(
             continue;
         };
         let (w, h) = (truth.panel_size.y, truth.panel_size.z);
-        let fitted_rail = rail.min(0.22 * w.min(h));
-        if w - 2.0 * fitted_rail < 0.05 || h - 2.0 * fitted_rail < 0.03 {
+        // A frame that does not fit draws nothing more (as the frame would not be drawn).
+        if fitted_rail(rail, w, h).is_none() {
             continue;
         }
         let front = &mut scene.units[u].fronts[k];

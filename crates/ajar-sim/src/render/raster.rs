@@ -6,8 +6,9 @@
 //! depth buffer that keeps, per pixel, the nearest z and which solid it belongs to; the image is cut
 //! into horizontal bands rasterised in parallel. (3) A shading pass turns each pixel's (solid,
 //! depth) into a colour: the point's position in the solid's own frame gives the procedural texture
-//! (or, on a mesh with an image, the texel its corners' coordinates point to) and an exact normal (box face, cylinder side or cap, sphere), then Lambert and Blinn-Phong terms
-//! from the room's point lights (the first one optionally shadowed, see `shadow.rs`), an
+//! (or, on a mesh with an image, the texel its corners' coordinates point to) and an exact normal
+//! (box face, cylinder side or cap, sphere), then Lambert and Blinn-Phong terms from the room's
+//! point lights (the first one optionally shadowed, see `shadow.rs`), an
 //! ambient term, exposure and the sRGB curve.
 //!
 //! Pixel (u, v) samples the ray through u = fx x / z + cx, v = fy y / z + cy at integer u, v (pixel

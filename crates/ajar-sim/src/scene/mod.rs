@@ -54,6 +54,7 @@ pub use self::import::{
     scene_with_urdf_object_noted, scene_with_urdf_object_with, urdf_in_generated_room, UpAxis,
     UrdfImport,
 };
+pub(crate) use self::panels::fitted_rail;
 pub(crate) use self::tessellate::{tessellate, Triangle};
 pub use self::validate::{
     MAX_CLUTTER, MAX_COLLISION_BOXES, MAX_FRONTS, MAX_LIGHTS, MAX_ROOM_SIDE_M, MAX_TEXTURE_SIDE,

@@ -38,11 +38,10 @@ pub(crate) fn framed_panel_pieces(
     material: Material,
 ) -> Vec<(Shape, Isometry3<f64>, Material)> {
     let (w, h) = (size.y, size.z);
-    let rail = panel.rail.min(0.22 * w.min(h));
-    let proud = panel.proud;
-    if w - 2.0 * rail < 0.05 || h - 2.0 * rail < 0.03 {
+    let Some(rail) = fitted_rail(panel.rail, w, h) else {
         return Vec::new();
-    }
+    };
+    let proud = panel.proud;
     let mut pieces = Vec::new();
     let mut add = |centre: [f64; 3], extent: [f64; 3], material: Material| {
         pieces.push((
@@ -92,6 +91,13 @@ pub(crate) fn framed_panel_pieces(
         ),
     }
     pieces
+}
+
+/// The rail width a frame of `rail` takes on a `width x height` panel (at most 22% of its
+/// shorter side), or `None` where the rails would leave less than 5 cm x 3 cm inside.
+pub(crate) fn fitted_rail(rail: f64, width: f64, height: f64) -> Option<f64> {
+    let rail = rail.min(0.22 * width.min(height));
+    (width - 2.0 * rail >= 0.05 && height - 2.0 * rail >= 0.03).then_some(rail)
 }
 
 /// A stile's box in its unit's frame: flush with the carcass's open face (x in `[-0.018, 0]`),
