@@ -28,6 +28,32 @@ pub(crate) struct DatasetArgs {
     /// the others given, against a wall of the view's generated room; repeat for several.
     #[arg(long = "object")]
     objects: Vec<PathBuf>,
+    /// Generate every room as this kind instead of the kind each seed draws (kitchen: the only
+    /// rooms with wall cabinets, which one view in five then looks up at).
+    #[arg(long, value_enum)]
+    environment: Option<RoomKind>,
+}
+
+/// The kinds of generated room (`--environment`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum RoomKind {
+    Kitchen,
+    Office,
+    Bedroom,
+    Lounge,
+    Classroom,
+}
+
+impl From<RoomKind> for ajar_sim::Environment {
+    fn from(kind: RoomKind) -> Self {
+        match kind {
+            RoomKind::Kitchen => ajar_sim::Environment::Kitchen,
+            RoomKind::Office => ajar_sim::Environment::Office,
+            RoomKind::Bedroom => ajar_sim::Environment::Bedroom,
+            RoomKind::Lounge => ajar_sim::Environment::Lounge,
+            RoomKind::Classroom => ajar_sim::Environment::Classroom,
+        }
+    }
 }
 
 #[derive(clap::Subcommand)]
@@ -79,7 +105,13 @@ pub(crate) fn run(args: DatasetArgs) -> Result<String> {
             kind_from_handle,
         }) => import(&coco, &images, &out, map.as_deref(), kind_from_handle),
         None => match args.out {
-            Some(out) => generate(args.n, args.seed, &args.objects, &out),
+            Some(out) => generate(
+                args.n,
+                args.seed,
+                &args.objects,
+                args.environment.map(Into::into),
+                &out,
+            ),
             None => Err(anyhow::anyhow!("ajar dataset: --out DIR is required")),
         },
     }
@@ -99,12 +131,19 @@ fn describe(summary: &DatasetSummary) -> String {
     )
 }
 
-/// Renders `n` views from `seed` into `out`, `objects` in one view of five.
-fn generate(n: usize, seed: u64, objects: &[PathBuf], out: &Path) -> Result<String> {
+/// Renders `n` views from `seed` into `out`, `objects` in one view of five, every generated room
+/// of kind `environment` where given.
+fn generate(
+    n: usize,
+    seed: u64,
+    objects: &[PathBuf],
+    environment: Option<ajar_sim::Environment>,
+    out: &Path,
+) -> Result<String> {
     anyhow::ensure!(n > 0, "--n: must be at least 1");
     let bar = progress_bar(n, "views")?;
     let start = std::time::Instant::now();
-    let dataset = ajar_sim::write_dataset_among(n, seed, objects, out, &|| bar.inc(1))
+    let dataset = ajar_sim::write_dataset_among(n, seed, objects, environment, out, &|| bar.inc(1))
         .with_context(|| format!("writing the dataset to {}", out.display()))?;
     bar.finish_and_clear();
     let summary = ajar_core::validate_dataset(&dataset, "the dataset just written")?;

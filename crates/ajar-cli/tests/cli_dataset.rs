@@ -55,3 +55,45 @@ fn a_rendered_dataset_checks_and_damage_is_named() {
     assert!(!ok && stderr.contains("evaluation seeds"), "{stderr}");
     let _ = std::fs::remove_dir_all(dir);
 }
+
+#[test]
+fn environment_makes_every_room_that_kind_and_says_so() {
+    let dir = std::env::temp_dir().join(format!("ajar-cli-dataset-env-{}", std::process::id()));
+    let out = dir.to_str().unwrap();
+    let (ok, _, stderr) = ajar(&[
+        "dataset",
+        "--n",
+        "2",
+        "--seed",
+        "7",
+        "--environment",
+        "kitchen",
+        "--out",
+        out,
+    ]);
+    assert!(ok, "{stderr}");
+    let text = std::fs::read_to_string(dir.join("annotations.json")).unwrap();
+    let json: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let description = json["info"]["description"].as_str().unwrap();
+    assert!(
+        description.ends_with("every generated room a kitchen"),
+        "{description}"
+    );
+    // Kitchens are built of base and wall units; an office has neither.
+    let fronts: Vec<&str> = json["annotations"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter_map(|a| a["front"].as_str())
+        .collect();
+    assert!(
+        !fronts.is_empty()
+            && fronts
+                .iter()
+                .all(|f| f.starts_with("base_") || f.starts_with("wall_")),
+        "{fronts:?}"
+    );
+    let (ok, _, stderr) = ajar(&["dataset", "--environment", "garage", "--out", out]);
+    assert!(!ok && stderr.contains("garage"), "{stderr}");
+    let _ = std::fs::remove_dir_all(dir);
+}

@@ -33,6 +33,11 @@ pub enum Aim {
     Room,
     /// At a distractor or a bare wall: views with no front, or fronts only at the edge.
     Away,
+    /// Up at a wall unit's front (its handle above the arm's reach), 1-3 m away, the head
+    /// tilted to it. Real kitchens put wall cabinets over the counter, handles by their bottom
+    /// edge; the other aims choose fronts within reach and leave those cabinets, if at all, at
+    /// the top of the image. Rooms without wall units fall back to [`Aim::Front`].
+    Up,
 }
 
 /// What randomisation a dataset view gets. Every field off is [`DatasetLook::PLAIN`].
@@ -92,7 +97,7 @@ impl DatasetLook {
                 ..DatasetLook::PLAIN
             };
         }
-        DatasetLook {
+        let look = DatasetLook {
             seed,
             aim: match rng.random_range(0..20) {
                 0..=9 => Aim::Front,
@@ -119,9 +124,22 @@ impl DatasetLook {
             ambient: rng.random_range(0.12..0.4),
             exposure: (0.55, 1.5),
             camera: CameraEffects::random(&mut rng),
+        };
+        // Drawn last, so every other field is what it was before this aim existed.
+        let up = rng.random_bool(UP_SHARE);
+        match look.aim {
+            Aim::Front | Aim::Room if up => DatasetLook {
+                aim: Aim::Up,
+                ..look
+            },
+            _ => look,
         }
     }
 }
+
+/// Share of the [`Aim::Front`] and [`Aim::Room`] looks turned to [`Aim::Up`] (about a fifth of
+/// all views; in the rooms without wall units, four in five of the generator's, they fall back).
+const UP_SHARE: f64 = 0.3;
 
 /// A material of `kind` and `color`.
 fn mat(kind: MaterialKind, color: [f64; 3]) -> Material {
@@ -410,7 +428,7 @@ mod tests {
     fn looks_are_deterministic_and_varied() {
         assert_eq!(DatasetLook::draw(7), DatasetLook::draw(7));
         let looks: Vec<DatasetLook> = (0..200).map(DatasetLook::draw).collect();
-        for aim in [Aim::Front, Aim::Close, Aim::Room, Aim::Away] {
+        for aim in [Aim::Front, Aim::Close, Aim::Room, Aim::Away, Aim::Up] {
             assert!(
                 looks.iter().filter(|l| l.aim == aim).count() >= 10,
                 "{aim:?}"

@@ -17,7 +17,11 @@
 //! image border; or (one view in ten) 0.45-0.9 m away with the head on the handle, as the look
 //! again after navigating sees it; or (one in four) 0.8-4 m away with the head aimed loosely; or
 //! (one in ten) anywhere in the room looking at a distractor or a bare wall, so some views hold no
-//! front and are written with no annotations. One view in ten is plain ([`DatasetLook::PLAIN`]: no
+//! front and are written with no annotations. About one view in five of the first and third kinds
+//! looks up instead, 1-3 m from a wall cabinet, at a handle above the arm's reach (`Aim::Up`:
+//! real kitchens are photographed with their wall cabinets, handles by the bottom edge); rooms
+//! without wall units, all but kitchens, look as before. `ajar dataset --environment kitchen`
+//! makes every room a kitchen. One view in ten is plain ([`DatasetLook::PLAIN`]: no
 //! randomisation). Seeds of 1,000,000 and above are reserved for evaluation; [`write_dataset`]
 //! refuses to mix the two ranges.
 //!
@@ -37,7 +41,7 @@ use ajar_core::{
 use ajar_core::{decode_rle, encode_rle};
 use ajar_core::{BasePose, Error, Result};
 use ajar_image::{upright, upright_from_raw, write_png_gray16, write_png_rgb8};
-use ajar_robot::StretchModel;
+use ajar_robot::{DriverJoint, StretchModel};
 
 use super::distractors::{clear_around, distractors, Item};
 use super::randomise::{ajar_joints, frame_fronts, random_lights, restyle, Aim, DatasetLook};
@@ -47,7 +51,8 @@ use crate::render::{
     FOOTPRINT_RADIUS,
 };
 use crate::scene::{
-    front_truths, generate, initial_joints, urdf_in_generated_room, GenerateParams, Light, Scene,
+    front_truths, generate, initial_joints, urdf_in_generated_room, Environment, GenerateParams,
+    Light, Scene,
 };
 
 /// First seed reserved for evaluation data.
@@ -61,8 +66,15 @@ pub fn dataset_view(seed: u64) -> Result<View> {
 /// One dataset view from `seed` with the given look. [`DatasetLook::PLAIN`] gives the view
 /// without domain randomisation.
 pub fn dataset_view_with(seed: u64, look: &DatasetLook) -> Result<View> {
+    generated_view(seed, look, None)
+}
+
+/// A view of the room generated from `seed`, of the kind `environment` where given, else of the
+/// kind the seed draws.
+fn generated_view(seed: u64, look: &DatasetLook, environment: Option<Environment>) -> Result<View> {
     let params = GenerateParams {
         wider_designs: look.wider_designs,
+        environment,
         ..GenerateParams::default()
     };
     dataset_view_of(generate(seed, &params), seed, look)
@@ -76,11 +88,16 @@ pub const OBJECT_VIEW_EVERY: u64 = 5;
 /// room generated from the seed when the seed is a multiple of [`OBJECT_VIEW_EVERY`], else of
 /// the generated room. An object view keeps the object's own looks (its meshes and colours:
 /// no restyling, no added panels); lights, distractors and camera effects are drawn as for any
-/// view.
-pub fn dataset_view_among(seed: u64, objects: &[PathBuf]) -> Result<View> {
+/// view. `environment`, where given, is the kind of every generated room shown for itself (an
+/// object's room is drawn as `urdf_in_generated_room` draws it).
+pub fn dataset_view_among(
+    seed: u64,
+    objects: &[PathBuf],
+    environment: Option<Environment>,
+) -> Result<View> {
     let look = DatasetLook::draw(seed);
     if objects.is_empty() || !seed.is_multiple_of(OBJECT_VIEW_EVERY) {
-        return dataset_view_with(seed, &look);
+        return generated_view(seed, &look, environment);
     }
     let object = &objects[((seed / OBJECT_VIEW_EVERY) % objects.len() as u64) as usize];
     let scene = urdf_in_generated_room(object, seed)?;
@@ -118,15 +135,27 @@ fn dataset_view_of(mut scene: Scene, seed: u64, look: &DatasetLook) -> Result<Vi
     let truths = front_truths(&scene, &joints);
     frame_fronts(&mut scene, &truths, look.panels, &mut look_rng);
     let (low, high) = handle_height_range(&believed);
-    let candidates: Vec<usize> = truths
-        .iter()
-        .filter(|t| t.handle_orientation.is_some())
-        .filter(|t| (low - 0.3..=high + 0.3).contains(&t.handle_room.z))
-        .map(|t| t.index)
-        .collect();
+    let with_handle_where = |keep: &dyn Fn(f64) -> bool| -> Vec<usize> {
+        truths
+            .iter()
+            .filter(|t| t.handle_orientation.is_some() && keep(t.handle_room.z))
+            .map(|t| t.index)
+            .collect()
+    };
+    let within_reach = with_handle_where(&|z| (low - 0.3..=high + 0.3).contains(&z));
+    let above_reach = with_handle_where(&|z| z > high + 0.3);
+    let aim = match look.aim {
+        Aim::Up if above_reach.is_empty() => Aim::Front,
+        aim => aim,
+    };
+    let candidates = if aim == Aim::Up {
+        above_reach
+    } else {
+        within_reach
+    };
     let mut last_error = None;
     for attempt in 0..12 {
-        let (placement, target) = if look.aim == Aim::Away && attempt < 8 {
+        let (placement, target) = if aim == Aim::Away && attempt < 8 {
             match place_away(&scene, &items, &believed, &mut look_rng) {
                 Ok(placement) => (placement, None),
                 Err(e) => {
@@ -138,9 +167,10 @@ fn dataset_view_of(mut scene: Scene, seed: u64, look: &DatasetLook) -> Result<Vi
             let Some(&target) = candidates.get(rng.random_range(0..candidates.len().max(1))) else {
                 break;
             };
-            let distance = match look.aim {
+            let distance = match aim {
                 Aim::Room => rng.random_range(0.8..4.0),
                 Aim::Close => rng.random_range(0.45..0.9),
+                Aim::Up => rng.random_range(1.0..3.0),
                 _ => rng.random_range(0.8..2.5),
             };
             let yaw = rng.random_range(-0.6..0.6);
@@ -149,13 +179,21 @@ fn dataset_view_of(mut scene: Scene, seed: u64, look: &DatasetLook) -> Result<Vi
                 Ok(mut placement) => {
                     // Aim near the handle, not at it: fronts cut by the border, the target off
                     // centre (from further away, more loosely).
-                    let (pan, tilt) = match look.aim {
+                    let (pan, tilt) = match aim {
                         Aim::Room => (0.45, 0.25),
                         Aim::Close => (0.1, 0.08),
+                        Aim::Up => (0.3, 0.12),
                         _ => (0.25, 0.15),
                     };
-                    placement.joints.head_pan += rng.random_range(-pan..pan);
-                    placement.joints.head_tilt += rng.random_range(-tilt..tilt);
+                    let joints = &mut placement.joints;
+                    joints.head_pan += rng.random_range(-pan..pan);
+                    joints.head_tilt += rng.random_range(-tilt..tilt);
+                    // As the driver would: the head stops at its limits.
+                    let limits = |j| believed.joint(j).limits;
+                    let (pan_limits, tilt_limits) =
+                        (limits(DriverJoint::HeadPan), limits(DriverJoint::HeadTilt));
+                    joints.head_pan = joints.head_pan.clamp(pan_limits.lower, pan_limits.upper);
+                    joints.head_tilt = joints.head_tilt.clamp(tilt_limits.lower, tilt_limits.upper);
                     (placement, Some(target))
                 }
                 Err(e) => {
@@ -321,7 +359,7 @@ pub fn write_dataset(
     out: &Path,
     progress: &(dyn Fn() + Sync),
 ) -> Result<CocoDataset> {
-    write_dataset_among(n, seed, &[], out, progress)
+    write_dataset_among(n, seed, &[], None, out, progress)
 }
 
 /// [`write_dataset`] with imported URDF objects in one view of five ([`dataset_view_among`]).
@@ -330,6 +368,7 @@ pub fn write_dataset_among(
     n: usize,
     seed: u64,
     objects: &[PathBuf],
+    environment: Option<Environment>,
     out: &Path,
     progress: &(dyn Fn() + Sync),
 ) -> Result<CocoDataset> {
@@ -354,7 +393,7 @@ pub fn write_dataset_among(
     let results: Vec<Result<(CocoImage, Vec<CocoAnnotation>)>> = (0..n as u64)
         .into_par_iter()
         .map(|k| {
-            let view = dataset_view_among(seed + k, objects)?;
+            let view = dataset_view_among(seed + k, objects, environment)?;
             // Ids are unique without coordination: 1,000 annotations per image at most.
             let (image, annotations) = annotate(&view, k, seed + k, k * 1000)?;
             let (w, h) = (view.rendered.width, view.rendered.height);
@@ -377,18 +416,20 @@ pub fn write_dataset_among(
     let mut dataset = CocoDataset {
         info: CocoInfo {
             version: DATASET_VERSION.into(),
-            description: if objects.is_empty() {
-                format!("ajar simulated views, seeds {seed}..{last}")
-            } else {
-                format!(
-                    "ajar simulated views, seeds {seed}..{last}, imported objects in one view of \
-                     {OBJECT_VIEW_EVERY}: {}",
-                    objects
-                        .iter()
-                        .map(|p| p.display().to_string())
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                )
+            description: {
+                let mut text = format!("ajar simulated views, seeds {seed}..{last}");
+                if let Some(environment) = environment {
+                    text += &format!(", every generated room a {environment:?}").to_lowercase();
+                }
+                if !objects.is_empty() {
+                    let names: Vec<String> =
+                        objects.iter().map(|p| p.display().to_string()).collect();
+                    text += &format!(
+                        ", imported objects in one view of {OBJECT_VIEW_EVERY}: {}",
+                        names.join(", ")
+                    );
+                }
+                text
             },
         },
         images: Vec::with_capacity(n),
@@ -516,7 +557,7 @@ mod tests {
         ];
         let dir = std::env::temp_dir().join(format!("ajar-objects-{}", std::process::id()));
         // Seeds 40..46: 40 and 45 show the cupboard and the dresser, in turn.
-        let dataset = write_dataset_among(6, 40, &objects, &dir, &|| {}).unwrap();
+        let dataset = write_dataset_among(6, 40, &objects, None, &dir, &|| {}).unwrap();
         let fronts_of = |image: u64| -> Vec<String> {
             dataset
                 .annotations
@@ -532,10 +573,11 @@ mod tests {
         assert!(fronts_of(1).iter().all(|f| !f.starts_with("cupboard/")));
         assert!(dataset.info.description.contains("cupboard.urdf"));
         // The object's meshes are what the camera saw.
-        let view = dataset_view_among(45, &objects).unwrap();
+        let view = dataset_view_among(45, &objects, None).unwrap();
         assert!(view.solids.iter().any(|s| s.mesh.is_some()));
         // A file that does not import fails before any view is drawn.
-        let err = write_dataset_among(1, 41, &[dir.join("none.urdf")], &dir, &|| {}).unwrap_err();
+        let err =
+            write_dataset_among(1, 41, &[dir.join("none.urdf")], None, &dir, &|| {}).unwrap_err();
         assert!(err.to_string().contains("none.urdf"), "{err}");
         std::fs::remove_dir_all(&dir).ok();
     }
@@ -590,5 +632,47 @@ mod tests {
         let dir = std::env::temp_dir().join("ajar-dataset-mixed");
         let err = write_dataset(10, EVALUATION_SEEDS_FROM - 5, &dir, &|| {}).unwrap_err();
         assert!(err.to_string().contains("evaluation seeds"), "{err}");
+    }
+
+    #[test]
+    fn up_views_of_kitchens_show_wall_cabinets_with_their_handles() {
+        let believed = StretchModel::builtin();
+        let (_, high) = handle_height_range(&believed);
+        let up_seeds: Vec<u64> = (0..200)
+            .filter(|&s| DatasetLook::draw(s).aim == Aim::Up)
+            .take(3)
+            .collect();
+        assert_eq!(up_seeds.len(), 3, "one look in five or so is Up");
+        for seed in up_seeds {
+            let look = DatasetLook::draw(seed);
+            let view = generated_view(seed, &look, Some(Environment::Kitchen)).unwrap();
+            let (w, h) = (view.rendered.width as f64, view.rendered.height as f64);
+            let wall_handles_seen = view
+                .labels
+                .objects
+                .iter()
+                .filter(|o| o.id.starts_with("wall_") && o.handle_visible)
+                .filter(|o| o.handle_base[2] > high + 0.3)
+                .filter(|o| {
+                    (0.0..w).contains(&o.handle_px[0]) && (0.0..h).contains(&o.handle_px[1])
+                })
+                .count();
+            assert!(
+                wall_handles_seen >= 1,
+                "seed {seed}: no wall cabinet handle in view: {:?}",
+                view.labels
+                    .objects
+                    .iter()
+                    .map(|o| &o.id)
+                    .collect::<Vec<_>>()
+            );
+        }
+        // A room without wall units falls back to a front within reach.
+        let seed = (0..200)
+            .find(|&s| DatasetLook::draw(s).aim == Aim::Up)
+            .unwrap();
+        let look = DatasetLook::draw(seed);
+        let view = generated_view(seed, &look, Some(Environment::Office)).unwrap();
+        assert!(!view.labels.objects.is_empty());
     }
 }
