@@ -41,6 +41,14 @@ enum ModelCommand {
         /// Doors typed by their handle's side: `on` or `off` (unchanged when not given).
         #[arg(long, value_parser = ["on", "off"])]
         hinge_from_handle: Option<String>,
+        /// Proposals the RPN hands the heads after NMS (config key `test_proposals`;
+        /// unchanged when not given). More find fronts the RPN ranks low, at about the heads'
+        /// time per proposal.
+        #[arg(long)]
+        proposals: Option<usize>,
+        /// Detections kept per image (config key `max_detections`; unchanged when not given).
+        #[arg(long)]
+        max_detections: Option<usize>,
         /// Where to write the copy (may be --model itself).
         #[arg(long)]
         out: PathBuf,
@@ -62,20 +70,27 @@ pub(crate) fn run(args: ModelArgs) -> Result<String> {
             model,
             mirror_test,
             hinge_from_handle,
+            proposals,
+            max_detections,
             out,
         } => {
             let on = |s: Option<String>| s.map(|s| s == "on");
             let switches = ajar_detector::Switches {
                 mirror_test: on(mirror_test),
                 hinge_from_handle: on(hinge_from_handle),
+                test_proposals: proposals,
+                max_detections,
             };
             let config = ajar_detector::set_switches(&model, &out, switches)?;
             let word = |on: bool| if on { "on" } else { "off" };
             Ok(format!(
-                "wrote {}: mirror test {}, hinge from handle {}\n",
+                "wrote {}: mirror test {}, hinge from handle {}, {} proposals, at most {} \
+                 detections\n",
                 out.display(),
                 word(config.flip_test),
-                word(config.hinge_from_handle)
+                word(config.hinge_from_handle),
+                config.test_proposals,
+                config.max_detections
             ))
         }
     }

@@ -285,6 +285,12 @@ pub struct Switches {
     pub mirror_test: Option<bool>,
     /// Doors re-typed by their handle's side ([`DetectorConfig::hinge_from_handle`]).
     pub hinge_from_handle: Option<bool>,
+    /// Proposals the RPN hands the heads after NMS ([`DetectorConfig::test_proposals`]): more
+    /// find fronts the RPN ranks low (a cluttered photo, a wall of thirty fronts) at the heads'
+    /// cost per proposal.
+    pub test_proposals: Option<usize>,
+    /// Detections kept per image ([`DetectorConfig::max_detections`]).
+    pub max_detections: Option<usize>,
 }
 
 /// Copies the model at `path` to `out` with `switches` set, keeping every tensor and the
@@ -297,7 +303,13 @@ pub fn set_switches(path: &Path, out: &Path, switches: Switches) -> Result<Detec
         if let Some(on) = switches.hinge_from_handle {
             config.hinge_from_handle = on;
         }
-        Ok(())
+        if let Some(n) = switches.test_proposals {
+            config.test_proposals = n;
+        }
+        if let Some(n) = switches.max_detections {
+            config.max_detections = n;
+        }
+        config.validate(&path.display().to_string())
     })
 }
 

@@ -207,6 +207,8 @@ fn post_processing_is_switched_and_nothing_else() {
     let switch = |mirror_test| ajar_detector::Switches {
         mirror_test: Some(mirror_test),
         hinge_from_handle: Some(true),
+        test_proposals: Some(detector.config.test_proposals + 7),
+        max_detections: Some(detector.config.max_detections + 3),
     };
     let config = ajar_detector::set_switches(&path, &out, switch(flipped)).unwrap();
     assert_eq!(config.flip_test, flipped);
@@ -216,14 +218,35 @@ fn post_processing_is_switched_and_nothing_else() {
         DetectorConfig {
             flip_test: flipped,
             hinge_from_handle: true,
+            test_proposals: detector.config.test_proposals + 7,
+            max_detections: detector.config.max_detections + 3,
             ..detector.config.clone()
         }
     );
+    // Counts out of bounds are refused, naming the key.
+    let zero = ajar_detector::Switches {
+        test_proposals: Some(0),
+        ..Default::default()
+    };
+    let e = ajar_detector::set_switches(&path, &dir.join("zero.safetensors"), zero)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("proposal"), "{e}");
+    let many = ajar_detector::Switches {
+        max_detections: Some(ajar_detector::MAX_ROIS + 1),
+        ..Default::default()
+    };
+    let e = ajar_detector::set_switches(&path, &dir.join("many.safetensors"), many)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("max_detections"), "{e}");
     // Switched back, it detects exactly as the original.
     let back = dir.join("back.safetensors");
     let undo = ajar_detector::Switches {
         mirror_test: Some(!flipped),
         hinge_from_handle: Some(false),
+        test_proposals: Some(detector.config.test_proposals),
+        max_detections: Some(detector.config.max_detections),
     };
     ajar_detector::set_switches(&out, &back, undo).unwrap();
     let restored = ajar_detector::load_weights(&back, &device).unwrap();
