@@ -123,14 +123,17 @@ impl Default for DetectorConfig {
             box_head_width: 256,
             mask_head_channels: 48,
             mask_head_convs: 2,
-            test_proposals: 100,
+            // Detectron2 keeps 1,000; 100 cost the MobileNetV2 candidates 2 points of held-out
+            // mask AP50 and 6 of paper31 (fronts the RPN ranks low in clutter).
+            test_proposals: 300,
             train_proposals: 300,
             rois_per_image: 64,
             mask_rois_per_image: 8,
             score_threshold: 0.2,
             accept_score: 0.7,
             detection_nms: 0.5,
-            max_detections: 20,
+            // A whole kitchen wall holds 30 fronts and more.
+            max_detections: 100,
             agnostic_nms: 0.7,
             flip_test: true,
             hinge_from_handle: false,
@@ -317,6 +320,10 @@ impl DetectorConfig {
             input_long_side: 320,
             fpn_lowest_level: 3,
             anchor_sizes: vec![32.0, 64.0, 128.0, 256.0],
+            // As the shipped ResNet was trained and measured (300 proposals: held-out randomised
+            // sim 0.683 against 0.682, target_ok 79.9% against 80.6%).
+            test_proposals: 100,
+            max_detections: 20,
             ..Self::default()
         }
     }
