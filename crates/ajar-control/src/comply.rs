@@ -134,7 +134,7 @@ impl JointCompliance {
         let go = |robot: &mut _, to: f64| {
             move_joints_arrived(
                 robot,
-                &[JointGoal::to(joint, to.clamp(limits.lower, limits.upper))],
+                &[JointGoal::to(joint, limits.clamp(to))],
                 timeout,
                 settle,
             )
@@ -239,10 +239,7 @@ impl PullCompliance {
         let mut q = *q;
         if let Some(c) = &self.wrist_yaw {
             let limits = model.joint(c.joint).limits;
-            q.set(
-                c.joint,
-                (q.get(c.joint) + c.offset()).clamp(limits.lower, limits.upper),
-            );
+            q.set(c.joint, limits.clamp(q.get(c.joint) + c.offset()));
         }
         q
     }

@@ -46,6 +46,11 @@ impl PositionLimits {
     pub fn contains(&self, q: f64) -> bool {
         q >= self.lower - 1e-9 && q <= self.upper + 1e-9
     }
+
+    /// `q` moved to the nearest position inside, where the joint would stop.
+    pub fn clamp(&self, q: f64) -> f64 {
+        q.clamp(self.lower, self.upper)
+    }
 }
 
 /// A collision primitive attached to a link, placed by `link_from_shape`.

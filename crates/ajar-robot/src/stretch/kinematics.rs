@@ -6,7 +6,6 @@ use nalgebra::{Isometry3, Matrix3, Rotation3, SMatrix, Translation3, UnitQuatern
 use ajar_core::BasePose;
 
 use super::{Configuration, DriverJoint, StretchModel};
-use crate::tree::PositionLimits;
 
 /// Whole-body degrees of freedom, in Jacobian column order.
 pub const WHOLE_BODY_DOFS: [&str; 7] = [
@@ -124,12 +123,11 @@ impl StretchModel {
     pub fn head_angles_to_look_at(&self, target_base: &nalgebra::Point3<f64>) -> (f64, f64) {
         let pan_limits = self.joint(DriverJoint::HeadPan).limits;
         let tilt_limits = self.joint(DriverJoint::HeadTilt).limits;
-        let clamp = |v: f64, l: PositionLimits| v.clamp(l.lower, l.upper);
         let residual = |pan: f64, tilt: f64| {
             let p = self.base_from_camera(pan, tilt).inverse() * target_base;
             nalgebra::Vector2::new(p.x.atan2(p.z), p.y.atan2(p.z))
         };
-        let mut pan = clamp(target_base.y.atan2(target_base.x), pan_limits);
+        let mut pan = pan_limits.clamp(target_base.y.atan2(target_base.x));
         let mut tilt = 0.0;
         for _ in 0..30 {
             let r = residual(pan, tilt);
@@ -143,8 +141,8 @@ impl StretchModel {
             let Some(step) = jacobian.try_inverse().map(|inv| inv * r) else {
                 break;
             };
-            pan = clamp(pan - step.x, pan_limits);
-            tilt = clamp(tilt - step.y, tilt_limits);
+            pan = pan_limits.clamp(pan - step.x);
+            tilt = tilt_limits.clamp(tilt - step.y);
         }
         (pan, tilt)
     }

@@ -41,7 +41,7 @@ use ajar_core::{
 use ajar_core::{decode_rle, encode_rle};
 use ajar_core::{BasePose, Error, Result};
 use ajar_image::{upright, upright_from_raw, write_png_gray16, write_png_rgb8};
-use ajar_robot::{DriverJoint, StretchModel};
+use ajar_robot::{Configuration, DriverJoint, StretchModel};
 
 use super::distractors::{clear_around, distractors, Item};
 use super::randomise::{ajar_joints, frame_fronts, random_lights, restyle, Aim, DatasetLook};
@@ -54,6 +54,10 @@ use crate::scene::{
     front_truths, generate, initial_joints, urdf_in_generated_room, Environment, GenerateParams,
     Light, Scene,
 };
+
+/// How far outside the arm's reach (below the lowest, above the highest grasp) a handle still
+/// counts as a front to aim at (m); handles higher than that are wall cabinets' (`Aim::Up`).
+const REACH_MARGIN_M: f64 = 0.3;
 
 /// First seed reserved for evaluation data.
 pub const EVALUATION_SEEDS_FROM: u64 = 1_000_000;
@@ -142,8 +146,9 @@ fn dataset_view_of(mut scene: Scene, seed: u64, look: &DatasetLook) -> Result<Vi
             .map(|t| t.index)
             .collect()
     };
-    let within_reach = with_handle_where(&|z| (low - 0.3..=high + 0.3).contains(&z));
-    let above_reach = with_handle_where(&|z| z > high + 0.3);
+    let within_reach =
+        with_handle_where(&|z| (low - REACH_MARGIN_M..=high + REACH_MARGIN_M).contains(&z));
+    let above_reach = with_handle_where(&|z| z > high + REACH_MARGIN_M);
     let aim = match look.aim {
         Aim::Up if above_reach.is_empty() => Aim::Front,
         aim => aim,
@@ -185,15 +190,7 @@ fn dataset_view_of(mut scene: Scene, seed: u64, look: &DatasetLook) -> Result<Vi
                         Aim::Up => (0.3, 0.12),
                         _ => (0.25, 0.15),
                     };
-                    let joints = &mut placement.joints;
-                    joints.head_pan += rng.random_range(-pan..pan);
-                    joints.head_tilt += rng.random_range(-tilt..tilt);
-                    // As the driver would: the head stops at its limits.
-                    let limits = |j| believed.joint(j).limits;
-                    let (pan_limits, tilt_limits) =
-                        (limits(DriverJoint::HeadPan), limits(DriverJoint::HeadTilt));
-                    joints.head_pan = joints.head_pan.clamp(pan_limits.lower, pan_limits.upper);
-                    joints.head_tilt = joints.head_tilt.clamp(tilt_limits.lower, tilt_limits.upper);
+                    jitter_head(&mut placement.joints, (pan, tilt), &believed, &mut rng);
                     (placement, Some(target))
                 }
                 Err(e) => {
@@ -272,14 +269,28 @@ fn place_away(
         let mut joints = travel_posture();
         let target = base.world_from_base().inverse() * look_at;
         (joints.head_pan, joints.head_tilt) = believed.head_angles_to_look_at(&target);
-        joints.head_pan += rng.random_range(-0.2..0.2);
-        joints.head_tilt += rng.random_range(-0.15..0.15);
+        jitter_head(&mut joints, (0.2, 0.15), believed, rng);
         return Ok(Placement { base, joints });
     }
     Err(Error::Infeasible {
         what: format!("a view away from the fronts in {:?}", scene.name),
         why: "no free spot 0.8-4 m from what to look at".into(),
     })
+}
+
+/// Turns the head by up to `(pan, tilt)` radians either way from where it looks, stopping at
+/// its limits as the driver would.
+fn jitter_head(
+    joints: &mut Configuration,
+    (pan, tilt): (f64, f64),
+    believed: &StretchModel,
+    rng: &mut ChaCha8Rng,
+) {
+    let limits = |joint| believed.joint(joint).limits;
+    joints.head_pan =
+        limits(DriverJoint::HeadPan).clamp(joints.head_pan + rng.random_range(-pan..pan));
+    joints.head_tilt =
+        limits(DriverJoint::HeadTilt).clamp(joints.head_tilt + rng.random_range(-tilt..tilt));
 }
 
 fn depth_file_name(id: u64) -> String {
@@ -652,7 +663,7 @@ mod tests {
                 .objects
                 .iter()
                 .filter(|o| o.id.starts_with("wall_") && o.handle_visible)
-                .filter(|o| o.handle_base[2] > high + 0.3)
+                .filter(|o| o.handle_base[2] > high + REACH_MARGIN_M)
                 .filter(|o| {
                     (0.0..w).contains(&o.handle_px[0]) && (0.0..h).contains(&o.handle_px[1])
                 })
