@@ -403,3 +403,35 @@ fn training_refuses_bad_settings_and_outputs_before_a_step_and_keeps_an_earlier_
     let _ = std::fs::remove_dir_all(&dir);
     let _ = std::fs::remove_dir_all(&data);
 }
+
+/// The model card (`models/README.md`) describes the files as they are: the shipped model is the
+/// MobileNetV2 detector with 300 proposals, 100 detections, no mirror pass and accept score 0.7,
+/// under the 30 MB; the ResNet kept for comparison keeps the 100 and 20 it was measured
+/// with.
+#[test]
+fn the_shipped_and_comparison_models_are_what_the_card_says() {
+    let config_of = |bytes: &[u8], source: &str| {
+        let header = ajar_detector::read_weights_header(bytes, source).unwrap();
+        DetectorConfig::parse_stored(
+            &header.metadata["ajar_config"],
+            &format!("{source}: ajar_config.json"),
+        )
+        .unwrap()
+    };
+    let shipped = config_of(ajar_detector::SHIPPED_WEIGHTS, "shipped");
+    assert_eq!(shipped.backbone, ajar_detector::Backbone::MobilenetV2);
+    assert_eq!(shipped.input_long_side, 384);
+    assert_eq!((shipped.test_proposals, shipped.max_detections), (300, 100));
+    assert!(!shipped.flip_test && !shipped.hinge_from_handle);
+    assert_eq!(shipped.accept_score, 0.7);
+    assert!(ajar_detector::SHIPPED_WEIGHTS.len() <= 30_000_000);
+
+    let path =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../models/ajar-detector-resnet.safetensors");
+    let resnet = config_of(&std::fs::read(&path).unwrap(), "resnet");
+    assert_eq!(resnet.backbone, ajar_detector::Backbone::Resnet);
+    assert_eq!((resnet.test_proposals, resnet.max_detections), (100, 20));
+    assert!(resnet.flip_test);
+    // A detector loads from it, as `--model` would.
+    ajar_detector::from_file(&path).unwrap();
+}

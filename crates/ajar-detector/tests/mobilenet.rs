@@ -92,16 +92,17 @@ fn trunk_head_and_logits_match_the_published_network() {
 fn a_file_that_is_not_mobilenet_is_refused_by_name() {
     let device = Device::flex();
     let mut net = MobileNetV2Classifier::new(&device);
-    let shipped =
-        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../models/ajar-detector.safetensors");
-    let err = load_mobilenet_v2(&mut net, &shipped, "trunk.").unwrap_err();
+    // The ResNet detector kept for comparison: a safetensors file with other tensors.
+    let resnet = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../models/ajar-detector-resnet.safetensors");
+    let err = load_mobilenet_v2(&mut net, &resnet, "trunk.").unwrap_err();
     assert!(
         err.to_string().contains("not the published MobileNetV2"),
         "{err}"
     );
     let err = load_mobilenet_v2(
         &mut net,
-        &shipped.with_file_name("missing.safetensors"),
+        &resnet.with_file_name("missing.safetensors"),
         "trunk.",
     )
     .unwrap_err();
