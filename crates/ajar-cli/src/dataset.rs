@@ -1,6 +1,7 @@
 //! `ajar dataset`: render simulated views as a COCO dataset; `ajar dataset check`: validate one;
 //! `ajar dataset import`: convert a COCO export of labelled photographs to ajar's schema (the
-//! conversion is `ajar_detector::coco_import`; this prints its summary).
+//! conversion is `ajar_detector::coco_import`; this prints its summary); `ajar dataset split`:
+//! keep part of a dataset back for measuring.
 
 use std::path::{Path, PathBuf};
 
@@ -10,7 +11,7 @@ use ajar_core::DatasetSummary;
 
 use crate::common::progress_bar;
 
-/// What `ajar dataset` was asked: render views, or `check` or `import` a dataset.
+/// What `ajar dataset` was asked: render views, or `check`, `import` or `split` a dataset.
 #[derive(clap::Args)]
 pub(crate) struct DatasetArgs {
     #[command(subcommand)]
@@ -91,6 +92,24 @@ enum DatasetCommand {
         #[arg(long)]
         kind_from_handle: bool,
     },
+    /// Split a dataset by image into a part to train on and a part kept back for measuring
+    /// (`ajar detect-eval`); each part's annotations.json refers to the images where they lie.
+    Split {
+        /// The dataset folder.
+        dir: PathBuf,
+        /// Share of the images for --train (the rest go to --heldout).
+        #[arg(long, default_value_t = 0.5)]
+        share: f64,
+        /// Seed of the draw (the same seed splits the same way).
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// Output folder of the part to train on.
+        #[arg(long)]
+        train: PathBuf,
+        /// Output folder of the part kept back.
+        #[arg(long)]
+        heldout: PathBuf,
+    },
 }
 
 /// Runs `ajar dataset ...`.
@@ -104,6 +123,13 @@ pub(crate) fn run(args: DatasetArgs) -> Result<String> {
             map,
             kind_from_handle,
         }) => import(&coco, &images, &out, map.as_deref(), kind_from_handle),
+        Some(DatasetCommand::Split {
+            dir,
+            share,
+            seed,
+            train,
+            heldout,
+        }) => split(&dir, share, seed, &train, &heldout),
         None => match args.out {
             Some(out) => generate(
                 args.n,
@@ -163,6 +189,30 @@ fn check(dir: &Path) -> Result<String> {
         dir.display(),
         describe(&summary)
     ))
+}
+
+/// Splits the dataset in `dir` into `train` (`share` of its images) and `heldout`.
+fn split(dir: &Path, share: f64, seed: u64, train: &Path, heldout: &Path) -> Result<String> {
+    anyhow::ensure!(
+        train != heldout && train != dir && heldout != dir,
+        "--train {} and --heldout {} must be two folders other than {}",
+        train.display(),
+        heldout.display(),
+        dir.display()
+    );
+    let (first, rest) = ajar_detector::split_dataset(dir, share, seed)?;
+    let mut text = String::new();
+    for (out, part) in [(train, &first), (heldout, &rest)] {
+        ajar_detector::write_dataset(out, part)
+            .with_context(|| format!("writing the split to {}", out.display()))?;
+        let summary = ajar_core::validate_dataset(part, &out.display().to_string())?;
+        text += &format!(
+            "{}: {}\n",
+            out.join("annotations.json").display(),
+            describe(&summary)
+        );
+    }
+    Ok(text)
 }
 
 /// Imports `coco` (file names relative to `images`) into `out/annotations.json`.

@@ -97,3 +97,82 @@ fn environment_makes_every_room_that_kind_and_says_so() {
     assert!(!ok && stderr.contains("garage"), "{stderr}");
     let _ = std::fs::remove_dir_all(dir);
 }
+
+/// The README's path for one's own photos: import, keep a part back, check both parts. On
+/// `../shared/real-dev` (skipped where absent): its 33 photos and 195 fronts in two parts.
+#[test]
+fn real_photos_split_into_a_part_to_train_on_and_one_kept_back() {
+    let real_dev =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/real-dev");
+    if !real_dev.join("annotations.coco.json").is_file() {
+        println!("skipped: ../shared/real-dev absent");
+        return;
+    }
+    let dir = std::env::temp_dir().join(format!("ajar-cli-split-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let path = |name: &str| dir.join(name).to_str().unwrap().to_string();
+    let (ok, _, stderr) = ajar(&[
+        "dataset",
+        "import",
+        "--coco",
+        real_dev.join("annotations.coco.json").to_str().unwrap(),
+        "--images",
+        real_dev.join("images").to_str().unwrap(),
+        "--out",
+        &path("all"),
+    ]);
+    assert!(ok, "{stderr}");
+    let split = |seed: &str| {
+        ajar(&[
+            "dataset",
+            "split",
+            &path("all"),
+            "--share",
+            "0.5",
+            "--seed",
+            seed,
+            "--train",
+            &path("train"),
+            "--heldout",
+            &path("heldout"),
+        ])
+    };
+    let (ok, stdout, stderr) = split("1");
+    assert!(ok, "{stderr}");
+    let mut images = 0;
+    let mut fronts = 0;
+    for part in ["train", "heldout"] {
+        let (ok, stdout, stderr) = ajar(&["dataset", "check", &path(part)]);
+        assert!(ok && stdout.contains("valid"), "{stdout}{stderr}");
+        let json: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(dir.join(part).join("annotations.json")).unwrap(),
+        )
+        .unwrap();
+        images += json["images"].as_array().unwrap().len();
+        fronts += json["annotations"].as_array().unwrap().len();
+    }
+    assert!(
+        stdout.contains("17 images") && stdout.contains("16 images"),
+        "{stdout}"
+    );
+    assert_eq!((images, fronts), (33, 195));
+    // The same seed, the same split.
+    let before = std::fs::read(dir.join("heldout/annotations.json")).unwrap();
+    assert!(split("1").0);
+    assert_eq!(
+        std::fs::read(dir.join("heldout/annotations.json")).unwrap(),
+        before
+    );
+    // A part may not overwrite the dataset it comes from.
+    let (ok, _, stderr) = ajar(&[
+        "dataset",
+        "split",
+        &path("all"),
+        "--train",
+        &path("all"),
+        "--heldout",
+        &path("heldout"),
+    ]);
+    assert!(!ok && stderr.contains("two folders other than"), "{stderr}");
+    let _ = std::fs::remove_dir_all(dir);
+}
