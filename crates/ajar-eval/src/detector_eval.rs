@@ -17,8 +17,8 @@ use ajar_core::median;
 use ajar_core::HandleOrientation;
 use ajar_core::{CocoAnnotation, CocoDataset};
 use ajar_detector::metrics::{
-    choose_accept_score, evaluate, AcceptedFigures, BoxMask, DetectionMetrics, Figures,
-    ImageResult, Instance,
+    choose_accept_score, evaluate, front_outcomes, AcceptedFigures, BoxMask, DetectionMetrics,
+    Figures, ImageResult, Instance,
 };
 use ajar_detector::{kind_of, orientation_of};
 use ajar_detector::{Detector, Device};
@@ -91,8 +91,8 @@ impl DetectorEvaluation {
         Ok(value)
     }
 
-    /// Writes `metrics.json` (with each image's errors) and overlays of the `worst` images
-    /// into `dir`; `data` is the dataset's folder, `model` the detector's name.
+    /// Writes `metrics.json` (with each image's errors), `fronts.jsonl` (what became of each
+    /// true front) and overlays of the `worst` images into `dir`; `data` is the dataset's folder, `model` the detector's name.
     pub fn write(&self, dir: &Path, data: &Path, model: &str, worst: usize) -> Result<()> {
         std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
         write_worst(
@@ -108,7 +108,29 @@ impl DetectorEvaluation {
             &dir.join("metrics.json"),
             serde_json::to_string_pretty(&value)?,
         )?;
+        ajar_core::write_atomic(&dir.join("fronts.jsonl"), self.fronts_jsonl()?)?;
         Ok(())
+    }
+
+    /// One JSON line per true front at the model's accept score
+    /// ([`ajar_detector::metrics::FrontOutcome`], with its image's id and file name): error
+    /// analysis in numbers, which can be shared where a dataset's photos cannot.
+    pub fn fronts_jsonl(&self) -> Result<String> {
+        let mut text = String::new();
+        for (image, result) in self.dataset.images.iter().zip(&self.results) {
+            let file = Path::new(&image.file_name).file_name().map_or_else(
+                || image.file_name.clone(),
+                |f| f.to_string_lossy().into_owned(),
+            );
+            for outcome in front_outcomes(result, self.metrics.accepted.accept_score) {
+                let mut row = serde_json::to_value(&outcome)?;
+                row["image_id"] = image.id.into();
+                row["file_name"] = file.clone().into();
+                text += &serde_json::to_string(&row)?;
+                text.push('\n');
+            }
+        }
+        Ok(text)
     }
 
     /// The figures as text tables, with the accept-score sweep; `model` and `data` name the

@@ -257,6 +257,67 @@ pub fn evaluate_accepted(images: &[ImageResult], accept_score: f32) -> AcceptedF
     }
 }
 
+/// What became of one true front (a row of `fronts.jsonl`, for error analysis in numbers: by
+/// size, shape or handle place, which fronts are missed).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FrontOutcome {
+    /// True class (`front`: of unknown type).
+    pub kind: String,
+    /// Box `[x0, y0, x1, y1]` as shares of the image's width and height.
+    pub bbox: [f32; 4],
+    /// Width over height of the box, in pixels.
+    pub aspect: f32,
+    /// The labelled handle within the box (0 left or top, 1 right or bottom), where labelled.
+    pub handle_in_box: Option<[f32; 2]>,
+    /// The best overlap (mask IoU where both have masks, else box IoU) of any detection at any
+    /// score, and that detection's score.
+    pub best_overlap: f32,
+    /// Score of the detection of `best_overlap` (0 without any detection).
+    pub best_score: f32,
+    /// Found by an accepted detection, matched one to one as the recall counts it.
+    pub found_accepted: bool,
+    /// ... and that detection has the front's type (false for a front of unknown type).
+    pub typed_accepted: bool,
+}
+
+/// What became of each true front of `image` at `accept_score` (see [`FrontOutcome`]).
+pub fn front_outcomes(image: &ImageResult, accept_score: f32) -> Vec<FrontOutcome> {
+    let acc = accepted(&image.predicted, image.width, image.height, accept_score);
+    let truth: Vec<&Instance> = image.truth.iter().collect();
+    let matches = greedy(&acc, &truth, &overlap);
+    let mut matched_by: Vec<Option<&Instance>> = vec![None; truth.len()];
+    for (p, m) in acc.iter().zip(&matches) {
+        if let Some(t) = m {
+            matched_by[*t] = Some(p);
+        }
+    }
+    let (w, h) = (image.width.max(1) as f32, image.height.max(1) as f32);
+    truth
+        .iter()
+        .zip(&matched_by)
+        .map(|(t, by)| {
+            let [x0, y0, x1, y1] = t.bbox;
+            let (bw, bh) = ((x1 - x0).max(1e-6), (y1 - y0).max(1e-6));
+            let (best_overlap, best_score) = image
+                .predicted
+                .iter()
+                .map(|p| (overlap(p, t), p.score))
+                .max_by(|a, b| a.0.total_cmp(&b.0))
+                .unwrap_or((0.0, 0.0));
+            FrontOutcome {
+                kind: kind_name(t.kind).to_string(),
+                bbox: [x0 / w, y0 / h, x1 / w, y1 / h],
+                aspect: bw / bh,
+                handle_in_box: t.keypoint.map(|[u, v]| [(u - x0) / bw, (v - y0) / bh]),
+                best_overlap,
+                best_score,
+                found_accepted: by.is_some(),
+                typed_accepted: by.is_some_and(|p| t.kind.is_some() && p.kind == t.kind),
+            }
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::super::tests::{box_only_front, instance};
@@ -389,6 +450,47 @@ mod tests {
         assert_eq!((empty.recall_iou50, empty.target_ok), (None, None));
         let json = serde_json::to_value(&empty).unwrap();
         assert!(json["target_ok"].is_null());
+    }
+
+    #[test]
+    fn each_front_says_whether_it_was_found_typed_or_only_seen_below_the_score() {
+        let (w, h) = (100, 50);
+        let drawer = instance(ArticulationKind::Drawer, [0, 0, 20, 10], 1.0, w, h);
+        let door = instance(ArticulationKind::LeftHinged, [50, 0, 70, 50], 1.0, w, h);
+        let missed = box_only_front([80, 40, 90, 50]);
+        let image = ImageResult {
+            width: w,
+            height: h,
+            truth: vec![drawer.clone(), door.clone(), missed],
+            predicted: vec![
+                // The drawer, found but taken for a right door.
+                instance(ArticulationKind::RightHinged, [0, 0, 20, 10], 0.9, w, h),
+                // The door, seen only under the accept score.
+                instance(ArticulationKind::LeftHinged, [50, 0, 70, 40], 0.5, w, h),
+            ],
+        };
+        let rows = front_outcomes(&image, 0.7);
+        assert_eq!(rows.len(), 3);
+        assert_eq!(rows[0].kind, "drawer");
+        assert!(rows[0].found_accepted && !rows[0].typed_accepted);
+        assert_eq!(rows[0].bbox, [0.0, 0.0, 0.2, 0.2]);
+        assert_eq!(rows[0].aspect, 2.0);
+        assert_eq!(rows[0].handle_in_box, Some([0.5, 0.5]));
+        assert!(!rows[1].found_accepted && !rows[1].typed_accepted);
+        assert!((rows[1].best_overlap - 0.8).abs() < 1e-6 && rows[1].best_score == 0.5);
+        assert_eq!(
+            (rows[2].kind.as_str(), rows[2].best_overlap),
+            ("front", 0.0)
+        );
+        assert_eq!(rows[2].handle_in_box, None);
+        // At a lower score the door is found with its type, as the recall counts it.
+        let low = front_outcomes(&image, 0.4);
+        assert!(low[1].found_accepted && low[1].typed_accepted);
+        let found = low.iter().filter(|r| r.found_accepted).count();
+        assert_eq!(
+            evaluate_accepted(&[image], 0.4).recall_iou50,
+            Some(found as f64 / 3.0)
+        );
     }
 
     #[test]

@@ -44,8 +44,8 @@ use crate::boxes::{iou, Box2};
 
 mod accepted;
 pub use accepted::{
-    accepted, choose_accept_score, evaluate_accepted, skill_target, target_is_ok, AcceptedClass,
-    AcceptedFigures, ACCEPT_CANDIDATES, TARGET_HANDLE_FRACTION,
+    accepted, choose_accept_score, evaluate_accepted, front_outcomes, skill_target, target_is_ok,
+    AcceptedClass, AcceptedFigures, FrontOutcome, ACCEPT_CANDIDATES, TARGET_HANDLE_FRACTION,
 };
 
 /// A binary mask kept inside its tight box (image pixel coordinates).
