@@ -153,7 +153,12 @@ fn the_shipped_model_finds_fronts_in_held_out_views() {
     assert_eq!(rows.len() as u64, m["accepted"]["truths"].as_u64().unwrap());
     let found = rows.iter().filter(|r| r["found_accepted"] == true).count();
     let recall = m["accepted"]["recall_iou50"].as_f64().unwrap();
-    assert!((found as f64 / rows.len() as f64 - recall).abs() < 1e-9, "{found} {recall}");
-    assert!(rows.iter().all(|r| r["file_name"].as_str().unwrap().ends_with(".png")));
+    assert!(
+        (found as f64 / rows.len() as f64 - recall).abs() < 1e-9,
+        "{found} {recall}"
+    );
+    assert!(rows
+        .iter()
+        .all(|r| r["file_name"].as_str().unwrap().ends_with(".png")));
     let _ = std::fs::remove_dir_all(&dir);
 }
