@@ -92,7 +92,8 @@ impl DetectorEvaluation {
     }
 
     /// Writes `metrics.json` (with each image's errors), `fronts.jsonl` (what became of each
-    /// true front) and overlays of the `worst` images into `dir`; `data` is the dataset's folder, `model` the detector's name.
+    /// true front) and overlays of the `worst` images into `dir`; `data` is the dataset's
+    /// folder, `model` the detector's name.
     pub fn write(&self, dir: &Path, data: &Path, model: &str, worst: usize) -> Result<()> {
         std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
         write_worst(

@@ -185,6 +185,19 @@ pub fn target_is_ok(target: &Instance, truth: &[Instance], width: usize) -> bool
     }
 }
 
+/// The detections of `image` accepted at `accept_score`, its true fronts, and for each accepted
+/// detection the front it is matched to, one to one (greedy, best score first, IoU >= 0.5): how
+/// the recall and [`front_outcomes`] both count a front found.
+fn accepted_matches(
+    image: &ImageResult,
+    accept_score: f32,
+) -> (Vec<&Instance>, Vec<&Instance>, Vec<Option<usize>>) {
+    let acc = accepted(&image.predicted, image.width, image.height, accept_score);
+    let truth: Vec<&Instance> = image.truth.iter().collect();
+    let matches = greedy(&acc, &truth, &overlap);
+    (acc, truth, matches)
+}
+
 /// The figures at `accept_score` (see [`AcceptedFigures`]).
 pub fn evaluate_accepted(images: &[ImageResult], accept_score: f32) -> AcceptedFigures {
     // Per class name: truths, found, found by its own type, detections, detections that hit.
@@ -194,9 +207,7 @@ pub fn evaluate_accepted(images: &[ImageResult], accept_score: f32) -> AcceptedF
     let (mut negative_images, mut negative_detections) = (0, 0);
     let (mut target_images, mut chosen, mut ok) = (0, 0, 0);
     for image in images {
-        let acc = accepted(&image.predicted, image.width, image.height, accept_score);
-        let truth: Vec<&Instance> = image.truth.iter().collect();
-        let matches = greedy(&acc, &truth, &overlap);
+        let (acc, truth, matches) = accepted_matches(image, accept_score);
         detections += acc.len();
         truths += truth.len();
         found += matches.iter().flatten().count();
@@ -270,7 +281,7 @@ pub struct FrontOutcome {
     /// The labelled handle within the box (0 left or top, 1 right or bottom), where labelled.
     pub handle_in_box: Option<[f32; 2]>,
     /// The best overlap (mask IoU where both have masks, else box IoU) of any detection at any
-    /// score, and that detection's score.
+    /// score.
     pub best_overlap: f32,
     /// Score of the detection of `best_overlap` (0 without any detection).
     pub best_score: f32,
@@ -282,9 +293,7 @@ pub struct FrontOutcome {
 
 /// What became of each true front of `image` at `accept_score` (see [`FrontOutcome`]).
 pub fn front_outcomes(image: &ImageResult, accept_score: f32) -> Vec<FrontOutcome> {
-    let acc = accepted(&image.predicted, image.width, image.height, accept_score);
-    let truth: Vec<&Instance> = image.truth.iter().collect();
-    let matches = greedy(&acc, &truth, &overlap);
+    let (acc, truth, matches) = accepted_matches(image, accept_score);
     let mut matched_by: Vec<Option<&Instance>> = vec![None; truth.len()];
     for (p, m) in acc.iter().zip(&matches) {
         if let Some(t) = m {
@@ -461,7 +470,7 @@ mod tests {
         let image = ImageResult {
             width: w,
             height: h,
-            truth: vec![drawer.clone(), door.clone(), missed],
+            truth: vec![drawer, door, missed],
             predicted: vec![
                 // The drawer, found but taken for a right door.
                 instance(ArticulationKind::RightHinged, [0, 0, 20, 10], 0.9, w, h),
