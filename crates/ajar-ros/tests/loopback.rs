@@ -89,10 +89,19 @@ fn the_simulated_stretch_moves_senses_and_feels_contact_over_dds() {
     // A frame now shows the lift where it went on to, not where the goal's end left it: the
     // camera keeps streaming while joints settle (a frame from a goal's end once placed the
     // map's view of the gripper centimetres off, cli_ros seed 8).
-    let settled = robot.camera_frame().unwrap().stamp_s;
+    // The driver renders at its own pace: on a starved machine the next frame may take longer
+    // than the second of settling, so wait for it (bounded), but it must come.
+    let mut settled = robot.camera_frame().unwrap().stamp_s;
+    for _ in 0..50 {
+        if settled > at_the_goals_end {
+            break;
+        }
+        robot.wait(Duration::from_millis(200)).unwrap();
+        settled = robot.camera_frame().unwrap().stamp_s;
+    }
     assert!(
         settled > at_the_goals_end,
-        "the frame after settling was taken at {settled} s, as the one at the goal's end"
+        "no frame after the goal's end ({at_the_goals_end} s) within 11 s of settling: the last was taken at {settled} s"
     );
     // The arm pushes the drawer's panel: a guarded extension ends in contact (code 100).
     let arm = robot
