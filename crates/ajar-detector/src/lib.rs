@@ -49,7 +49,8 @@ pub use model::{Detector, RawDetection};
 pub use network::Network;
 pub use roi::roi_align_levels;
 pub use train::{
-    dataset_samples, train, Start, StepLog, TrainData, TrainLog, TrainSettings, MAX_BATCH,
+    dataset_samples, train, Augmentation, Start, StepLog, TrainData, TrainLog, TrainSettings,
+    MAX_BATCH,
 };
 pub use weights::{
     load as load_weights, load_bytes as load_weights_bytes, load_mobilenet_v2,

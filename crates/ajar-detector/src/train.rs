@@ -1,8 +1,10 @@
 //! Training on one or more COCO datasets of this project's schema (simulated views with every
 //! label, real photographs with boxes only, or anything between), each drawn from with its own
 //! weight: images read from disk as needed (PNG or JPEG), augmented (horizontal flip that
-//! swaps left- and right-hinged, scale 0.8-1.25 with a random crop or pad, colour gain, bias
-//! and saturation), batched on one canvas, AdamW with warm-up and cosine decay, gradient-norm
+//! swaps left- and right-hinged, scale 0.8-1.25 with a random crop or pad, or, for a share set
+//! by `zoom_out`, scaled down to as little as `zoom_out_smallest` on a padded canvas, so that
+//! fronts appear as small as a photo of a whole kitchen shows them; colour gain, bias and
+//! saturation), batched on one canvas, AdamW with warm-up and cosine decay, gradient-norm
 //! clipping, checkpoints that resume. A run starts from a fresh network (its MobileNetV2 trunk
 //! from the published ImageNet weights, where given), from a trained model (`--init`,
 //! fine-tuning), or from a checkpoint (`--resume`).
@@ -59,6 +61,13 @@ pub struct TrainSettings {
     pub checkpoint_minutes: f64,
     /// Augment (off for the tiny-batch tests).
     pub augment: bool,
+    /// Share of augmented images drawn smaller than the input, at a scale of
+    /// `zoom_out_smallest`-0.8 of it on a padded canvas, instead of 0.8-1.25 (0: none, as the
+    /// runs before this setting). The head camera seldom shows a door narrower than a tenth of
+    /// the image; photos of whole kitchens often do (27 of real-dev's 70 doors).
+    pub zoom_out: f64,
+    /// The smallest scale of a zoomed-out image, relative to the input.
+    pub zoom_out_smallest: f32,
     /// The published MobileNetV2 weights (`pretrained/mobilenetv2/mobilenetv2_1.0_224_imagenet.safetensors`)
     /// a fresh MobileNetV2 network's trunk starts from; `None`: random initialisation.
     pub backbone_weights: Option<PathBuf>,
@@ -77,6 +86,8 @@ impl Default for TrainSettings {
             checkpoint_every: 250,
             checkpoint_minutes: 5.0,
             augment: true,
+            zoom_out: 0.0,
+            zoom_out_smallest: 0.4,
             backbone_weights: None,
         }
     }
@@ -172,13 +183,43 @@ fn orientation_label(o: HandleOrientation) -> usize {
     }
 }
 
+/// How training images are varied (see [`TrainSettings`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Augmentation {
+    /// Share of images scaled down to `zoom_out_smallest`-0.8 instead of 0.8-1.25.
+    pub zoom_out: f64,
+    /// The smallest zoomed-out scale.
+    pub zoom_out_smallest: f32,
+}
+
+impl Augmentation {
+    /// Flips, 0.8-1.25 scales and colour jitter, nothing zoomed out.
+    pub const PLAIN: Augmentation = Augmentation {
+        zoom_out: 0.0,
+        zoom_out_smallest: 0.4,
+    };
+
+    /// The scale factor of one image: the draw of the zoom-out share is made only where
+    /// there is a share, so runs without one draw the random numbers they always drew.
+    fn scale_factor(&self, rng: &mut impl Rng) -> f32 {
+        if self.zoom_out > 0.0 && rng.random_bool(self.zoom_out) {
+            rng.random_range(self.zoom_out_smallest..ZOOM_OUT_LARGEST)
+        } else {
+            rng.random_range(0.8..1.25)
+        }
+    }
+}
+
+/// The largest scale of a zoomed-out image (the smallest of the usual range).
+const ZOOM_OUT_LARGEST: f32 = 0.8;
+
 /// Reads one image and its instances and lays them on the canvas, augmented or not. With
 /// `canvas` given (the batch's, set by its first image) the image is scaled to fit inside it,
 /// so images of other sizes and shapes share one batch.
 fn sample(
     entry: &Entry,
     detector: &Detector,
-    augment: bool,
+    augment: Option<Augmentation>,
     rng: &mut impl Rng,
     canvas: Option<(usize, usize)>,
 ) -> Result<TrainSample> {
@@ -202,9 +243,9 @@ fn sample(
     };
     let mut view = base;
     let mut colour = ColourJitter::default();
-    if augment {
+    if let Some(augment) = augment {
         view.flip = rng.random_bool(0.5);
-        view.scale = base.scale * rng.random_range(0.8..1.25);
+        view.scale = base.scale * augment.scale_factor(rng);
         let content = [w as f32 * view.scale, h as f32 * view.scale];
         let room = [canvas.0 as f32 - content[0], canvas.1 as f32 - content[1]];
         for (offset, r) in view.offset.iter_mut().zip(room) {
@@ -288,12 +329,12 @@ fn sample(
 }
 
 /// The first `n` images of the dataset in `dir` as training samples (un-augmented when
-/// `augment` is false; `seed` drives the augmentation otherwise).
+/// `augment` is `None`; `seed` drives the augmentation otherwise).
 pub fn dataset_samples(
     dir: &Path,
     detector: &Detector,
     n: usize,
-    augment: bool,
+    augment: Option<Augmentation>,
     seed: u64,
 ) -> Result<Vec<TrainSample>> {
     let dataset = crate::dataset::read_dataset(dir)?;
@@ -438,7 +479,7 @@ pub fn train(
             batch.push(sample(
                 entry,
                 &detector,
-                settings.augment,
+                settings.augmentation(),
                 &mut rng,
                 canvas,
             )?);
@@ -474,6 +515,14 @@ pub fn train(
 }
 
 impl TrainSettings {
+    /// The augmentation these settings ask for (`None` with `augment` off).
+    pub fn augmentation(&self) -> Option<Augmentation> {
+        self.augment.then_some(Augmentation {
+            zoom_out: self.zoom_out,
+            zoom_out_smallest: self.zoom_out_smallest,
+        })
+    }
+
     /// Checks every number before a step is taken; the error names the setting.
     pub fn validate(&self) -> Result<()> {
         let fault = |what: String| Err(Error::invalid("training settings", what));
@@ -502,6 +551,18 @@ impl TrainSettings {
             return fault(format!(
                 "clip_norm {} must be positive and finite",
                 self.clip_norm
+            ));
+        }
+        if !(0.0..=1.0).contains(&self.zoom_out) {
+            return fault(format!(
+                "zoom_out {} is a share of images: it must be within 0..=1",
+                self.zoom_out
+            ));
+        }
+        if !(0.1..ZOOM_OUT_LARGEST).contains(&self.zoom_out_smallest) {
+            return fault(format!(
+                "zoom_out_smallest {} must be at least 0.1 and below {ZOOM_OUT_LARGEST}",
+                self.zoom_out_smallest
             ));
         }
         if !(self.checkpoint_minutes.is_finite() && self.checkpoint_minutes > 0.0) {

@@ -44,7 +44,7 @@ fn training_steps_reduce_the_loss_on_a_tiny_batch() {
     let device = Device::flex().autodiff();
     device.seed(3);
     let mut detector = Detector::new(tiny(), &device);
-    let batch = dataset_samples(&data, &detector, 2, false, 0).unwrap();
+    let batch = dataset_samples(&data, &detector, 2, None, 0).unwrap();
     assert!(batch.iter().any(|s| !s.instances.is_empty()));
     let mut optimizer = AdamWConfig::new().init();
     let mut first = None;
@@ -61,6 +61,50 @@ fn training_steps_reduce_the_loss_on_a_tiny_batch() {
     }
     let first = first.unwrap();
     assert!(last < 0.8 * first, "loss {first} -> {last}");
+    let _ = std::fs::remove_dir_all(&data);
+}
+
+#[test]
+fn zoomed_out_samples_show_every_front_smaller_and_whole() {
+    let data = rendered_dataset("zoom", 3, 40);
+    let detector = Detector::new(tiny(), &Device::flex());
+    let plain = dataset_samples(&data, &detector, 3, None, 0).unwrap();
+    let zoom = ajar_detector::Augmentation {
+        zoom_out: 1.0,
+        zoom_out_smallest: 0.4,
+    };
+    let width = |b: &[f32; 4]| b[2] - b[0];
+    let mut fronts = 0;
+    for seed in 0..4 {
+        let zoomed = dataset_samples(&data, &detector, 3, Some(zoom), seed).unwrap();
+        for (p, z) in plain.iter().zip(&zoomed) {
+            assert_eq!(p.canvas, z.canvas);
+            // Smaller than the canvas, so nothing is cropped away: every front stays.
+            assert_eq!(p.instances.len(), z.instances.len());
+            let ratios: Vec<f32> = p
+                .instances
+                .iter()
+                .zip(&z.instances)
+                .map(|(p, z)| width(&z.bbox) / width(&p.bbox))
+                .collect();
+            for r in &ratios {
+                assert!((0.39..0.81).contains(r), "front scaled by {r}");
+                assert!(
+                    (r - ratios[0]).abs() < 1e-3,
+                    "one scale per image: {ratios:?}"
+                );
+            }
+            fronts += ratios.len();
+            // The canvas around the smaller image (at most 0.8 x 0.8 of it) is padding, zero
+            // after normalisation.
+            let padding = z.input.iter().filter(|&&v| v == 0.0).count();
+            assert!(
+                padding as f32 >= 0.3 * z.input.len() as f32,
+                "{padding} padded values"
+            );
+        }
+    }
+    assert!(fronts > 0);
     let _ = std::fs::remove_dir_all(&data);
 }
 
@@ -103,7 +147,7 @@ fn box_only_fronts_of_unknown_type_train_only_what_they_have() {
     let device = Device::flex().autodiff();
     device.seed(3);
     let mut detector = Detector::new(tiny(), &device);
-    let batch = dataset_samples(&data, &detector, 2, false, 0).unwrap();
+    let batch = dataset_samples(&data, &detector, 2, None, 0).unwrap();
     assert_eq!(
         batch[0].negatives.len(),
         1,
@@ -366,6 +410,20 @@ fn training_refuses_bad_settings_and_outputs_before_a_step_and_keeps_an_earlier_
                 ..base.clone()
             },
             "checkpoint_minutes",
+        ),
+        (
+            ajar_detector::TrainSettings {
+                zoom_out: 1.5,
+                ..base.clone()
+            },
+            "zoom_out 1.5 is a share",
+        ),
+        (
+            ajar_detector::TrainSettings {
+                zoom_out_smallest: 0.9,
+                ..base.clone()
+            },
+            "zoom_out_smallest",
         ),
     ] {
         let e = train(&bad, &good);
