@@ -193,12 +193,6 @@ pub struct Augmentation {
 }
 
 impl Augmentation {
-    /// Flips, 0.8-1.25 scales and colour jitter, nothing zoomed out.
-    pub const PLAIN: Augmentation = Augmentation {
-        zoom_out: 0.0,
-        zoom_out_smallest: 0.4,
-    };
-
     /// The scale factor of one image: the draw of the zoom-out share is made only where
     /// there is a share, so runs without one draw the random numbers they always drew.
     fn scale_factor(&self, rng: &mut impl Rng) -> f32 {
