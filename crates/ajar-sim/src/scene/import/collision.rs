@@ -32,6 +32,8 @@ pub(super) use super::super::validate::MAX_COLLISION_BOXES;
 pub(super) const VOXEL_M: f64 = 0.02;
 /// The most cells along one axis: a 4 m object at 2 cm.
 const MAX_CELLS_PER_AXIS: usize = 200;
+/// The largest cell index a coordinate may have (exact in f64, far inside i64).
+const MAX_CELL_INDEX: f64 = 1e15;
 
 /// Boxes covering `triangles` (unit frame), or `None` where even the coarsest grid needs more
 /// than `MAX_COLLISION_BOXES` or there is nothing to cover.
@@ -81,7 +83,13 @@ fn boxes_at(triangles: &[[Vector3<f64>; 3]], voxel: f64) -> Option<Vec<Collision
         lo = lo.inf(p);
         hi = hi.sup(p);
     }
-    if !(lo.iter().chain(hi.iter()).all(|x| x.is_finite())) {
+    // Finite, and near enough to the origin that the cell indices below cannot overflow (a
+    // mesh far out, a damaged file's 1e300, would need a grid far past the bound anyway).
+    if !(lo
+        .iter()
+        .chain(hi.iter())
+        .all(|x| (x / voxel).abs() < MAX_CELL_INDEX))
+    {
         return None;
     }
     // One free cell of margin on every side, so that the outside surrounds the object.
@@ -335,5 +343,18 @@ mod tests {
         let boxes = carcass_boxes(&plate).unwrap();
         assert!(boxes.len() <= MAX_COLLISION_BOXES, "{}", boxes.len());
         assert!(carcass_boxes(&[]).is_none());
+    }
+
+    #[test]
+    fn a_mesh_at_a_damaged_files_coordinates_is_refused_not_overflowed() {
+        // Found by fuzz_parsers: a vertex at 1e300 m overflowed the cell arithmetic.
+        for far in [1e300, -1e300, 1e17, f64::NAN] {
+            let triangle = [
+                Vector3::new(far, 0.0, 0.0),
+                Vector3::new(far, 0.1, 0.0),
+                Vector3::new(far, 0.0, 0.1),
+            ];
+            assert!(carcass_boxes(&[triangle]).is_none(), "{far}");
+        }
     }
 }
