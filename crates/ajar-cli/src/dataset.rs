@@ -1,7 +1,8 @@
 //! `ajar dataset`: render simulated views as a COCO dataset; `ajar dataset check`: validate one;
 //! `ajar dataset import`: convert a COCO export of labelled photographs to ajar's schema (the
 //! conversion is `ajar_detector::coco_import`; this prints its summary); `ajar dataset split`:
-//! keep part of a dataset back for measuring.
+//! keep part of a dataset back for measuring; `ajar dataset select`: the views of datasets that
+//! hold a kind of front, to draw them more often in a training mix.
 
 use std::path::{Path, PathBuf};
 
@@ -11,7 +12,8 @@ use ajar_core::DatasetSummary;
 
 use crate::common::progress_bar;
 
-/// What `ajar dataset` was asked: render views, or `check`, `import` or `split` a dataset.
+/// What `ajar dataset` was asked: render views, or `check`, `import`, `split` or `select` from a
+/// dataset.
 #[derive(clap::Args)]
 pub(crate) struct DatasetArgs {
     #[command(subcommand)]
@@ -110,6 +112,48 @@ enum DatasetCommand {
         #[arg(long)]
         heldout: PathBuf,
     },
+    /// Select the images of one or more datasets that hold a front of a kind (with all their
+    /// annotations) into OUT/annotations.json, referring to the images where they lie: a
+    /// second dataset over the same views, so that `ajar train --data OUT:WEIGHT` draws them
+    /// more often. E.g. doors with the handle by the bottom edge (wall cabinets seen from below):
+    /// `--kind door --handle-below 0.75`.
+    Select {
+        /// A dataset folder to select from; repeat for several (image ids are renumbered).
+        #[arg(long = "from", required = true)]
+        from: Vec<PathBuf>,
+        /// Keep images holding a front of this kind (any front where not given).
+        #[arg(long, value_enum)]
+        kind: Option<SelectKind>,
+        /// Keep images holding a front whose handle keypoint lies at least this share of the
+        /// front's box height below the box top (0-1).
+        #[arg(long)]
+        handle_below: Option<f64>,
+        /// Output folder (annotations.json).
+        #[arg(long)]
+        out: PathBuf,
+    },
+}
+
+/// The kinds of front `ajar dataset select --kind` keeps.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum SelectKind {
+    Drawer,
+    /// A door hinged on either side.
+    Door,
+    LeftHinged,
+    RightHinged,
+}
+
+impl From<SelectKind> for ajar_detector::FrontKindFilter {
+    fn from(kind: SelectKind) -> Self {
+        use ajar_detector::FrontKindFilter as F;
+        match kind {
+            SelectKind::Drawer => F::Drawer,
+            SelectKind::Door => F::Door,
+            SelectKind::LeftHinged => F::LeftHinged,
+            SelectKind::RightHinged => F::RightHinged,
+        }
+    }
 }
 
 /// Runs `ajar dataset ...`.
@@ -130,6 +174,12 @@ pub(crate) fn run(args: DatasetArgs) -> Result<String> {
             train,
             heldout,
         }) => split(&dir, share, seed, &train, &heldout),
+        Some(DatasetCommand::Select {
+            from,
+            kind,
+            handle_below,
+            out,
+        }) => select(&from, kind, handle_below, &out),
         None => match args.out {
             Some(out) => generate(
                 args.n,
@@ -213,6 +263,37 @@ fn split(dir: &Path, share: f64, seed: u64, train: &Path, heldout: &Path) -> Res
         );
     }
     Ok(text)
+}
+
+/// Writes the images of `from` holding a front of `kind` (with its handle at least
+/// `handle_below` down its box) to `out`.
+fn select(
+    from: &[PathBuf],
+    kind: Option<SelectKind>,
+    handle_below: Option<f64>,
+    out: &Path,
+) -> Result<String> {
+    anyhow::ensure!(
+        from.iter().all(|dir| dir != out),
+        "--out {} must be a folder other than each --from (it would overwrite the views' own \
+         annotations.json)",
+        out.display()
+    );
+    let filter = ajar_detector::FrontFilter {
+        kind: kind.map(Into::into),
+        handle_below,
+    };
+    let dirs: Vec<&Path> = from.iter().map(PathBuf::as_path).collect();
+    let selected = ajar_detector::select_images(&dirs, &filter)?;
+    ajar_detector::write_dataset(out, &selected)
+        .with_context(|| format!("writing the selection to {}", out.display()))?;
+    let summary = ajar_core::validate_dataset(&selected, &out.display().to_string())?;
+    Ok(format!(
+        "{}: {}\n({})\n",
+        out.join("annotations.json").display(),
+        describe(&summary),
+        selected.info.description
+    ))
 }
 
 /// Imports `coco` (file names relative to `images`) into `out/annotations.json`.

@@ -176,3 +176,55 @@ fn real_photos_split_into_a_part_to_train_on_and_one_kept_back() {
     assert!(!ok && stderr.contains("two folders other than"), "{stderr}");
     let _ = std::fs::remove_dir_all(dir);
 }
+
+/// `ajar dataset select`: the views holding a kind of front, as a dataset `check` accepts, that
+/// may not overwrite its source.
+#[test]
+fn select_writes_the_views_holding_a_kind_of_front_and_guards_its_source() {
+    let dir = std::env::temp_dir().join(format!("ajar-cli-select-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let path = |name: &str| dir.join(name).to_str().unwrap().to_string();
+    let (ok, _, stderr) = ajar(&["dataset", "--n", "6", "--seed", "7", "--out", &path("all")]);
+    assert!(ok, "{stderr}");
+    let select = |out: &str| {
+        ajar(&[
+            "dataset",
+            "select",
+            "--from",
+            &path("all"),
+            "--kind",
+            "drawer",
+            "--out",
+            out,
+        ])
+    };
+    let (ok, stdout, stderr) = select(&path("drawers"));
+    assert!(ok, "{stderr}");
+    let read = |part: &str| -> serde_json::Value {
+        serde_json::from_str(
+            &std::fs::read_to_string(dir.join(part).join("annotations.json")).unwrap(),
+        )
+        .unwrap()
+    };
+    let all = read("all");
+    let with_drawer: std::collections::BTreeSet<u64> = all["annotations"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|a| a["category_id"] == 1)
+        .map(|a| a["image_id"].as_u64().unwrap())
+        .collect();
+    assert!(
+        stdout.contains(&format!("{} of the 6 images", with_drawer.len())),
+        "{stdout}"
+    );
+    assert_eq!(
+        read("drawers")["images"].as_array().unwrap().len(),
+        with_drawer.len()
+    );
+    let (ok, stdout, stderr) = ajar(&["dataset", "check", &path("drawers")]);
+    assert!(ok && stdout.contains("valid"), "{stdout}{stderr}");
+    let (ok, _, stderr) = select(&path("all"));
+    assert!(!ok && stderr.contains("other than each --from"), "{stderr}");
+    let _ = std::fs::remove_dir_all(dir);
+}

@@ -4,7 +4,9 @@
 //! elsewhere or imported ([`crate::coco_import`]: JPEGs, absolute file names, no depth).
 //!
 //! Also splits a dataset by image ([`split_dataset`]), so that photos labelled for fine-tuning
-//! keep a part back for measuring.
+//! keep a part back for measuring, and selects the images of one or more datasets that hold a
+//! kind of front ([`select_images`]), so that a training mix can draw those views more often
+//! with a recorded command rather than a hand-made filter.
 //!
 //! Not for: converting foreign formats (that is [`crate::coco_import`]).
 
@@ -79,15 +81,11 @@ pub fn split_dataset(dir: &Path, share: f64, seed: u64) -> Result<(CocoDataset, 
     ids.shuffle(&mut rand_chacha::ChaCha8Rng::seed_from_u64(seed));
     let first_count = ((n as f64 * share).round() as usize).clamp(1, n - 1);
     let first_ids: BTreeSet<u64> = ids[..first_count].iter().copied().collect();
-    let absolute = |name: &str| -> Result<String> {
-        let path = std::path::absolute(dir.join(name)).map_err(|e| Error::io(dir, e))?;
-        Ok(path.display().to_string())
-    };
     let mut images = dataset.images.clone();
     for image in &mut images {
-        image.file_name = absolute(&image.file_name)?;
+        image.file_name = absolute_in(dir, &image.file_name)?;
         if let Some(depth) = &image.depth_file {
-            image.depth_file = Some(absolute(depth)?);
+            image.depth_file = Some(absolute_in(dir, depth)?);
         }
     }
     let part = |first: bool, description: String| CocoDataset {
@@ -120,6 +118,179 @@ pub fn split_dataset(dir: &Path, share: f64, seed: u64) -> Result<(CocoDataset, 
             format!("the other {} images {whence}", n - first_count),
         ),
     ))
+}
+
+/// Which images [`select_images`] keeps: those holding at least one front that passes every
+/// given test.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct FrontFilter {
+    /// The front's kind, where given: a drawer, or a door (either hinge side), or one side.
+    pub kind: Option<FrontKindFilter>,
+    /// Where given, the front's handle keypoint must lie at least this share of its box's
+    /// height below the box's top (0.75: the bottom quarter, as on wall cabinets seen from
+    /// below). Fronts without a labelled handle fail it.
+    pub handle_below: Option<f64>,
+}
+
+/// The kinds of front [`FrontFilter::kind`] tells apart.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FrontKindFilter {
+    /// Drawers.
+    Drawer,
+    /// Doors hinged on either side.
+    Door,
+    /// Doors hinged on the left.
+    LeftHinged,
+    /// Doors hinged on the right.
+    RightHinged,
+}
+
+impl FrontFilter {
+    /// In words, as `ajar dataset select`'s options say it: "--kind door --handle-below 0.75".
+    pub fn describe(&self) -> String {
+        let mut words = Vec::new();
+        if let Some(kind) = self.kind {
+            let kind = match kind {
+                FrontKindFilter::Drawer => "drawer",
+                FrontKindFilter::Door => "door",
+                FrontKindFilter::LeftHinged => "left-hinged",
+                FrontKindFilter::RightHinged => "right-hinged",
+            };
+            words.push(format!("--kind {kind}"));
+        }
+        if let Some(share) = self.handle_below {
+            words.push(format!("--handle-below {share}"));
+        }
+        if words.is_empty() {
+            "any front".to_string()
+        } else {
+            words.join(" ")
+        }
+    }
+
+    /// Whether `annotation` is a front that passes every test.
+    pub fn passes(&self, annotation: &ajar_core::CocoAnnotation) -> bool {
+        use ajar_core::ArticulationKind as K;
+        if !annotation.is_front() {
+            return false;
+        }
+        let kind_ok = match self.kind {
+            None => true,
+            Some(wanted) => matches!(
+                (wanted, annotation.kind()),
+                (FrontKindFilter::Drawer, Some(K::Drawer))
+                    | (FrontKindFilter::Door, Some(K::LeftHinged | K::RightHinged))
+                    | (FrontKindFilter::LeftHinged, Some(K::LeftHinged))
+                    | (FrontKindFilter::RightHinged, Some(K::RightHinged))
+            ),
+        };
+        let handle_ok = match self.handle_below {
+            None => true,
+            Some(share) => {
+                let [_, top, _, height] = annotation.bbox;
+                annotation.keypoints[2] > 0.0
+                    && height > 0.0
+                    && (annotation.keypoints[1] - top) / height >= share
+            }
+        };
+        kind_ok && handle_ok
+    }
+}
+
+/// The images of the datasets in `dirs` (in that order) that hold a front passing `filter`,
+/// with all their annotations, as one dataset: ids renumbered from 1, file names absolute so it
+/// may be written to any folder (images are referred to, never copied). The datasets must share
+/// their categories. Fails naming the dataset where one is invalid, and where no image passes.
+pub fn select_images(dirs: &[&Path], filter: &FrontFilter) -> Result<CocoDataset> {
+    if let Some(share) = filter.handle_below {
+        if !(0.0..=1.0).contains(&share) {
+            return Err(Error::invalid(
+                "--handle-below",
+                format!("{share} is not a share of the box's height between 0 and 1"),
+            ));
+        }
+    }
+    let Some(first_dir) = dirs.first() else {
+        return Err(Error::invalid("--from", "no dataset given"));
+    };
+    let first = read_dataset(first_dir)?;
+    let mut selected = CocoDataset {
+        info: first.info,
+        images: Vec::new(),
+        annotations: Vec::new(),
+        categories: first.categories,
+    };
+    let mut kept_per_dir = Vec::new();
+    for dir in dirs {
+        let dataset = read_dataset(dir)?;
+        let source = dir.join("annotations.json").display().to_string();
+        validate_dataset(&dataset, &source)?;
+        if dataset.categories != selected.categories
+            || dataset.info.version != selected.info.version
+        {
+            return Err(Error::invalid(
+                source,
+                format!(
+                    "has another schema version or other categories than {}: datasets selected \
+                     together must share them",
+                    first_dir.join("annotations.json").display()
+                ),
+            ));
+        }
+        let keep: BTreeSet<u64> = dataset
+            .annotations
+            .iter()
+            .filter(|a| filter.passes(a))
+            .map(|a| a.image_id)
+            .collect();
+        let mut new_id = std::collections::BTreeMap::new();
+        for image in dataset.images.iter().filter(|i| keep.contains(&i.id)) {
+            let id = selected.images.len() as u64 + 1;
+            new_id.insert(image.id, id);
+            let mut image = image.clone();
+            image.id = id;
+            image.file_name = absolute_in(dir, &image.file_name)?;
+            if let Some(depth) = &image.depth_file {
+                image.depth_file = Some(absolute_in(dir, depth)?);
+            }
+            selected.images.push(image);
+        }
+        for annotation in &dataset.annotations {
+            if let Some(&image_id) = new_id.get(&annotation.image_id) {
+                let mut annotation = annotation.clone();
+                annotation.id = selected.annotations.len() as u64 + 1;
+                annotation.image_id = image_id;
+                selected.annotations.push(annotation);
+            }
+        }
+        kept_per_dir.push(format!(
+            "{} of the {} images of {}",
+            new_id.len(),
+            dataset.images.len(),
+            dir.display()
+        ));
+    }
+    if selected.images.is_empty() {
+        return Err(Error::invalid(
+            dirs.iter()
+                .map(|d| d.display().to_string())
+                .collect::<Vec<_>>()
+                .join(", "),
+            format!("no image holds a front that passes {}", filter.describe()),
+        ));
+    }
+    selected.info.description = format!(
+        "the images holding a front that passes `ajar dataset select {}`: {}",
+        filter.describe(),
+        kept_per_dir.join("; ")
+    );
+    Ok(selected)
+}
+
+/// `name` (relative to `dir`, or absolute) as an absolute path.
+fn absolute_in(dir: &Path, name: &str) -> Result<String> {
+    let path = std::path::absolute(dir.join(name)).map_err(|e| Error::io(dir, e))?;
+    Ok(path.display().to_string())
 }
 
 #[cfg(test)]
@@ -169,5 +340,145 @@ mod tests {
         let err = split_dataset(&single, 0.5, 0).unwrap_err().to_string();
         assert!(err.contains("a split needs at least 2"), "{err}");
         let _ = std::fs::remove_dir_all(&root);
+    }
+
+    #[test]
+    fn a_selection_keeps_whole_the_images_holding_a_passing_front_from_several_datasets() {
+        let root = std::env::temp_dir().join(format!("ajar-select-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&root);
+        let (a, b) = (root.join("a"), root.join("b"));
+        ajar_sim::write_dataset(12, 20, &a, &|| {}).unwrap();
+        ajar_sim::write_dataset(12, 40, &b, &|| {}).unwrap();
+        let doors = FrontFilter {
+            kind: Some(FrontKindFilter::Door),
+            handle_below: None,
+        };
+        let selected = select_images(&[&a, &b], &doors).unwrap();
+
+        // Exactly the source images with a door, each with all its annotations.
+        let mut expected_images = 0;
+        let mut expected_annotations = 0;
+        for dir in [&a, &b] {
+            let source = read_dataset(dir).unwrap();
+            for image in &source.images {
+                let of_image: Vec<_> = source
+                    .annotations
+                    .iter()
+                    .filter(|x| x.image_id == image.id)
+                    .collect();
+                if of_image.iter().any(|x| doors.passes(x)) {
+                    expected_images += 1;
+                    expected_annotations += of_image.len();
+                }
+            }
+        }
+        assert!(
+            expected_images > 0 && expected_images < 24,
+            "{expected_images}"
+        );
+        assert_eq!(selected.images.len(), expected_images);
+        assert_eq!(selected.annotations.len(), expected_annotations);
+        for image in &selected.images {
+            assert!(selected
+                .annotations
+                .iter()
+                .any(|x| x.image_id == image.id && doors.passes(x)));
+        }
+        let ids: BTreeSet<u64> = selected.images.iter().map(|i| i.id).collect();
+        assert_eq!(ids.len(), selected.images.len(), "image ids are unique");
+        let ids: BTreeSet<u64> = selected.annotations.iter().map(|x| x.id).collect();
+        assert_eq!(
+            ids.len(),
+            selected.annotations.len(),
+            "annotation ids are unique"
+        );
+        // Written elsewhere, it is a valid dataset that finds its images and depth.
+        let out = root.join("elsewhere");
+        crate::write_dataset(&out, &selected).unwrap();
+        check_dataset(&out).unwrap();
+        assert!(
+            selected
+                .info
+                .description
+                .contains("ajar dataset select --kind door`"),
+            "{}",
+            selected.info.description
+        );
+
+        // Handles by the bottom edge: a subset of the doors.
+        let low = FrontFilter {
+            handle_below: Some(0.5),
+            ..doors
+        };
+        match select_images(&[&a, &b], &low) {
+            Ok(low) => assert!(low.images.len() <= selected.images.len()),
+            Err(e) => assert!(e.to_string().contains("no image holds"), "{e}"),
+        }
+
+        // Faults name the input.
+        let err = select_images(
+            &[&a],
+            &FrontFilter {
+                handle_below: Some(1.5),
+                ..doors
+            },
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(
+            err.contains("--handle-below") && err.contains("1.5"),
+            "{err}"
+        );
+        let mut bare = read_dataset(&out).unwrap();
+        bare.annotations.clear();
+        let bare_dir = root.join("bare");
+        crate::write_dataset(&bare_dir, &bare).unwrap();
+        let err = select_images(&[&bare_dir], &doors).unwrap_err().to_string();
+        assert!(
+            err.contains("bare") && err.contains("no image holds"),
+            "{err}"
+        );
+        let mut other = read_dataset(&out).unwrap();
+        other.categories.extend(ajar_core::extra_categories());
+        let other_dir = root.join("other");
+        crate::write_dataset(&other_dir, &other).unwrap();
+        let err = select_images(&[&a, &other_dir], &doors)
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("other") && err.contains("categories"), "{err}");
+        let _ = std::fs::remove_dir_all(&root);
+    }
+
+    #[test]
+    fn the_handle_test_measures_from_the_box_top_and_fails_fronts_without_a_handle() {
+        let mut front = ajar_core::CocoAnnotation {
+            id: 1,
+            image_id: 1,
+            category_id: 2,
+            segmentation: None,
+            area: 100.0,
+            bbox: [10.0, 100.0, 50.0, 200.0],
+            iscrowd: 0,
+            keypoints: [30.0, 260.0, 2.0],
+            num_keypoints: 1,
+            handle_orientation: None,
+            truth: None,
+            front: None,
+        };
+        let low = FrontFilter {
+            kind: Some(FrontKindFilter::Door),
+            handle_below: Some(0.75),
+        };
+        assert!(low.passes(&front), "260 px is 0.8 of the box down");
+        front.keypoints[1] = 240.0;
+        assert!(!low.passes(&front), "0.7 of the box down");
+        front.keypoints = [0.0, 0.0, 0.0];
+        assert!(!low.passes(&front), "no handle labelled");
+        front.keypoints = [30.0, 260.0, 2.0];
+        front.category_id = 1;
+        assert!(!low.passes(&front), "a drawer is not a door");
+        assert!(FrontFilter::default().passes(&front));
+        front.category_id = ajar_core::NOT_A_FRONT;
+        assert!(!FrontFilter::default().passes(&front), "a hard negative");
     }
 }

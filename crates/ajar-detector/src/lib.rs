@@ -41,7 +41,9 @@ pub use coco_import::{
     ImportSummary, KindInference,
 };
 pub use config::{Backbone, DetectorConfig, MAX_ANCHOR_RATIOS, MAX_DEPTH, MAX_ROIS, MAX_WIDTH};
-pub use dataset::{check_dataset, read_dataset, split_dataset};
+pub use dataset::{
+    check_dataset, read_dataset, select_images, split_dataset, FrontFilter, FrontKindFilter,
+};
 pub use detections::{accept, detect_raw_frame, kind_of, orientation_of};
 pub use loss_plot::plot_losses;
 pub use mobilenet::{MobileNetV2, MobileNetV2Classifier};
