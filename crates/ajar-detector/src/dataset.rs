@@ -81,13 +81,11 @@ pub fn split_dataset(dir: &Path, share: f64, seed: u64) -> Result<(CocoDataset, 
     ids.shuffle(&mut rand_chacha::ChaCha8Rng::seed_from_u64(seed));
     let first_count = ((n as f64 * share).round() as usize).clamp(1, n - 1);
     let first_ids: BTreeSet<u64> = ids[..first_count].iter().copied().collect();
-    let mut images = dataset.images.clone();
-    for image in &mut images {
-        image.file_name = absolute_in(dir, &image.file_name)?;
-        if let Some(depth) = &image.depth_file {
-            image.depth_file = Some(absolute_in(dir, depth)?);
-        }
-    }
+    let images = dataset
+        .images
+        .iter()
+        .map(|image| with_absolute_paths(dir, image))
+        .collect::<Result<Vec<_>>>()?;
     let part = |first: bool, description: String| CocoDataset {
         info: ajar_core::CocoInfo {
             version: dataset.info.version.clone(),
@@ -146,7 +144,8 @@ pub enum FrontKindFilter {
 }
 
 impl FrontFilter {
-    /// In words, as `ajar dataset select`'s options say it: "--kind door --handle-below 0.75".
+    /// As `ajar dataset select`'s options say it ("--kind door --handle-below 0.75"), or "no
+    /// test" where none is given.
     pub fn describe(&self) -> String {
         let mut words = Vec::new();
         if let Some(kind) = self.kind {
@@ -162,7 +161,7 @@ impl FrontFilter {
             words.push(format!("--handle-below {share}"));
         }
         if words.is_empty() {
-            "any front".to_string()
+            "no test".to_string()
         } else {
             words.join(" ")
         }
@@ -213,18 +212,20 @@ pub fn select_images(dirs: &[&Path], filter: &FrontFilter) -> Result<CocoDataset
     let Some(first_dir) = dirs.first() else {
         return Err(Error::invalid("--from", "no dataset given"));
     };
-    let first = read_dataset(first_dir)?;
+    let datasets = dirs
+        .iter()
+        .map(|dir| read_dataset(dir))
+        .collect::<Result<Vec<_>>>()?;
     let mut selected = CocoDataset {
-        info: first.info,
+        info: datasets[0].info.clone(),
         images: Vec::new(),
         annotations: Vec::new(),
-        categories: first.categories,
+        categories: datasets[0].categories.clone(),
     };
     let mut kept_per_dir = Vec::new();
-    for dir in dirs {
-        let dataset = read_dataset(dir)?;
+    for (dir, dataset) in dirs.iter().zip(&datasets) {
         let source = dir.join("annotations.json").display().to_string();
-        validate_dataset(&dataset, &source)?;
+        validate_dataset(dataset, &source)?;
         if dataset.categories != selected.categories
             || dataset.info.version != selected.info.version
         {
@@ -247,12 +248,8 @@ pub fn select_images(dirs: &[&Path], filter: &FrontFilter) -> Result<CocoDataset
         for image in dataset.images.iter().filter(|i| keep.contains(&i.id)) {
             let id = selected.images.len() as u64 + 1;
             new_id.insert(image.id, id);
-            let mut image = image.clone();
+            let mut image = with_absolute_paths(dir, image)?;
             image.id = id;
-            image.file_name = absolute_in(dir, &image.file_name)?;
-            if let Some(depth) = &image.depth_file {
-                image.depth_file = Some(absolute_in(dir, depth)?);
-            }
             selected.images.push(image);
         }
         for annotation in &dataset.annotations {
@@ -280,17 +277,26 @@ pub fn select_images(dirs: &[&Path], filter: &FrontFilter) -> Result<CocoDataset
         ));
     }
     selected.info.description = format!(
-        "the images holding a front that passes `ajar dataset select {}`: {}",
+        "the images holding a front that passes {} (`ajar dataset select`): {}",
         filter.describe(),
         kept_per_dir.join("; ")
     );
     Ok(selected)
 }
 
-/// `name` (relative to `dir`, or absolute) as an absolute path.
-fn absolute_in(dir: &Path, name: &str) -> Result<String> {
-    let path = std::path::absolute(dir.join(name)).map_err(|e| Error::io(dir, e))?;
-    Ok(path.display().to_string())
+/// `image` of the dataset in `dir` with its colour and depth file names (relative to `dir`, or
+/// absolute) made absolute, so that it may be written into a dataset in any folder.
+fn with_absolute_paths(dir: &Path, image: &ajar_core::CocoImage) -> Result<ajar_core::CocoImage> {
+    let absolute = |name: &str| -> Result<String> {
+        let path = std::path::absolute(dir.join(name)).map_err(|e| Error::io(dir, e))?;
+        Ok(path.display().to_string())
+    };
+    let mut image = image.clone();
+    image.file_name = absolute(&image.file_name)?;
+    if let Some(depth) = &image.depth_file {
+        image.depth_file = Some(absolute(depth)?);
+    }
+    Ok(image)
 }
 
 #[cfg(test)]
@@ -400,7 +406,7 @@ mod tests {
             selected
                 .info
                 .description
-                .contains("ajar dataset select --kind door`"),
+                .contains("passes --kind door (`ajar dataset select`)"),
             "{}",
             selected.info.description
         );
@@ -411,7 +417,17 @@ mod tests {
             ..doors
         };
         match select_images(&[&a, &b], &low) {
-            Ok(low) => assert!(low.images.len() <= selected.images.len()),
+            Ok(low) => {
+                let door_files: BTreeSet<&str> = selected
+                    .images
+                    .iter()
+                    .map(|i| i.file_name.as_str())
+                    .collect();
+                assert!(low
+                    .images
+                    .iter()
+                    .all(|i| door_files.contains(i.file_name.as_str())));
+            }
             Err(e) => assert!(e.to_string().contains("no image holds"), "{e}"),
         }
 
