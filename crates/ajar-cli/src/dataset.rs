@@ -35,6 +35,11 @@ pub(crate) struct DatasetArgs {
     /// rooms with wall cabinets, which one view in five then looks up at).
     #[arg(long, value_enum)]
     environment: Option<RoomKind>,
+    /// Share (0-1) of views taken as photos of the room instead of head-camera views: landscape
+    /// 640 x 480 through a 62-77 degree lens from across the room, as stock and phone photos show
+    /// whole runs of cabinets (0: none, the views the seeds always drew).
+    #[arg(long, default_value_t = 0.0)]
+    photos: f64,
 }
 
 /// The kinds of generated room (`--environment`).
@@ -184,8 +189,11 @@ pub(crate) fn run(args: DatasetArgs) -> Result<String> {
             Some(out) => generate(
                 args.n,
                 args.seed,
-                &args.objects,
-                args.environment.map(Into::into),
+                &ajar_sim::DatasetParams {
+                    objects: args.objects,
+                    environment: args.environment.map(Into::into),
+                    photo_share: args.photos,
+                },
                 &out,
             ),
             None => Err(anyhow::anyhow!("ajar dataset: --out DIR is required")),
@@ -207,19 +215,18 @@ fn describe(summary: &DatasetSummary) -> String {
     )
 }
 
-/// Renders `n` views from `seed` into `out`, `objects` in one view of five, every generated room
-/// of kind `environment` where given.
-fn generate(
-    n: usize,
-    seed: u64,
-    objects: &[PathBuf],
-    environment: Option<ajar_sim::Environment>,
-    out: &Path,
-) -> Result<String> {
+/// Renders `n` views from `seed` into `out` as `params` asks (objects in one view of five, one
+/// kind of room, a share of photos).
+fn generate(n: usize, seed: u64, params: &ajar_sim::DatasetParams, out: &Path) -> Result<String> {
     anyhow::ensure!(n > 0, "--n: must be at least 1");
+    anyhow::ensure!(
+        (0.0..=1.0).contains(&params.photo_share),
+        "--photos: {} is not a share between 0 and 1",
+        params.photo_share
+    );
     let bar = progress_bar(n, "views")?;
     let start = std::time::Instant::now();
-    let dataset = ajar_sim::write_dataset_among(n, seed, objects, environment, out, &|| bar.inc(1))
+    let dataset = ajar_sim::write_dataset_among(n, seed, params, out, &|| bar.inc(1))
         .with_context(|| format!("writing the dataset to {}", out.display()))?;
     bar.finish_and_clear();
     let summary = ajar_core::validate_dataset(&dataset, "the dataset just written")?;

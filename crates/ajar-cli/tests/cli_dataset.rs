@@ -98,6 +98,37 @@ fn environment_makes_every_room_that_kind_and_says_so() {
     let _ = std::fs::remove_dir_all(dir);
 }
 
+#[test]
+fn photos_are_landscape_views_and_their_share_is_checked() {
+    let dir = std::env::temp_dir().join(format!("ajar-cli-dataset-photos-{}", std::process::id()));
+    let out = dir.to_str().unwrap();
+    let (ok, stdout, stderr) = ajar(&[
+        "dataset", "--n", "4", "--seed", "7", "--photos", "1", "--out", out,
+    ]);
+    assert!(ok, "{stderr}");
+    assert!(stdout.starts_with("4 images"), "{stdout}");
+    let (ok, stdout, stderr) = ajar(&["dataset", "check", out]);
+    assert!(ok && stdout.contains("valid"), "{stdout}{stderr}");
+    let text = std::fs::read_to_string(dir.join("annotations.json")).unwrap();
+    let json: serde_json::Value = serde_json::from_str(&text).unwrap();
+    for image in json["images"].as_array().unwrap() {
+        assert_eq!(
+            (image["width"].as_u64(), image["height"].as_u64()),
+            (Some(640), Some(480))
+        );
+    }
+    let description = json["info"]["description"].as_str().unwrap();
+    assert!(
+        description.contains("a share 1 of views photos"),
+        "{description}"
+    );
+    for bad in ["1.5", "-0.1", "NaN"] {
+        let (ok, _, stderr) = ajar(&["dataset", "--n", "1", "--photos", bad, "--out", out]);
+        assert!(!ok && stderr.contains("--photos"), "{bad}: {stderr}");
+    }
+    let _ = std::fs::remove_dir_all(dir);
+}
+
 /// The README's path for one's own photos: import, keep a part back, check both parts. On
 /// `../shared/real-dev` (skipped where absent): its 33 photos and 195 fronts in two parts.
 #[test]

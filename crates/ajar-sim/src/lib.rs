@@ -46,11 +46,11 @@ pub use scene::{
 
 // The camera: rendering, the sensor, labels and views.
 pub use render::{
-    base_fits, capture, d435_intrinsics, depth_picture, handle_height_range, overlay, place_facing,
-    random_calibration_error, render, render_view, render_view_with, sample_view, sample_view_with,
-    travel_posture, AxisLabel, CameraEffects, Labels, ObjectLabel, Placement, RenderSettings,
-    Rendered, SensorNoise, View, ViewOptions, ViewRequest, FOOTPRINT_RADIUS, MIN_VISIBLE_PIXELS,
-    NO_SOLID,
+    base_fits, capture, d435_intrinsics, depth_picture, handle_height_range, overlay,
+    photo_intrinsics, place_facing, random_calibration_error, render, render_view,
+    render_view_with, sample_view, sample_view_with, travel_posture, AxisLabel, CameraEffects,
+    Labels, ObjectLabel, Placement, RenderSettings, Rendered, SensorNoise, View, ViewOptions,
+    ViewRequest, FOOTPRINT_RADIUS, MIN_VISIBLE_PIXELS, NO_SOLID,
 };
 
 // Physics and the simulated robot.
@@ -63,5 +63,5 @@ pub use physics::{
 // Detector training data.
 pub use dataset::{
     dataset_view, dataset_view_among, dataset_view_with, write_dataset, write_dataset_among, Aim,
-    DatasetLook, EVALUATION_SEEDS_FROM, OBJECT_VIEW_EVERY,
+    DatasetLook, DatasetParams, EVALUATION_SEEDS_FROM, OBJECT_VIEW_EVERY,
 };

@@ -2,10 +2,13 @@
 //! domain randomisation so that simulated views cover what real rooms look like.
 //!
 //! * `views.rs` — view `k` of a dataset with seed `S` (a generated room, a placed robot, a
-//!   seeded sensor and calibration error), and [`write_dataset`], which writes them as COCO with
-//!   PNG images. Seeds from [`EVALUATION_SEEDS_FROM`] are reserved for evaluation.
+//!   seeded sensor and calibration error).
+//! * `write.rs` — [`write_dataset`], which writes views as COCO with PNG images. Seeds from
+//!   [`EVALUATION_SEEDS_FROM`] are reserved for evaluation.
 //! * `randomise.rs` — what a [`DatasetLook`] changes: materials from wide palettes, panels on
 //!   fronts, fronts left ajar, lights, shadows, distractors and camera effects.
+//! * `photos.rs` — photo views ([`Aim::Photo`]): a room as people photograph it, landscape
+//!   through a wider lens from across the room, for a share of a dataset's views.
 //! * `distractors.rs`, with `furniture.rs` and `furnishings.rs` — things in real rooms that look
 //!   like fronts but are never labelled (pictures, TVs, room doors, fridges, beds, sofas...),
 //!   built as solids in their own item frames.
@@ -17,11 +20,13 @@
 mod distractors;
 mod furnishings;
 mod furniture;
+mod photos;
 mod randomise;
 mod views;
+mod write;
 
 pub use self::randomise::{Aim, DatasetLook};
 pub use self::views::{
-    dataset_view, dataset_view_among, dataset_view_with, write_dataset, write_dataset_among,
-    EVALUATION_SEEDS_FROM, OBJECT_VIEW_EVERY,
+    dataset_view, dataset_view_among, dataset_view_with, DatasetParams, OBJECT_VIEW_EVERY,
 };
+pub use self::write::{write_dataset, write_dataset_among, EVALUATION_SEEDS_FROM};

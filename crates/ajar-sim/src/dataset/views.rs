@@ -1,5 +1,5 @@
-//! Detector training data: simulated head-camera views in ajar's COCO format
-//! ([`ajar_core::coco`]).
+//! Detector training data: the simulated views a dataset is made of (`write.rs` writes them in
+//! ajar's COCO format).
 //!
 //! View `k` of a dataset with seed `S` comes from seed `S + k`: a generated room (its own layout,
 //! materials, colours, clutter and front states), a seeded D435 sensor and a calibration error
@@ -21,34 +21,31 @@
 //! looks up instead, 1-3 m from a wall cabinet, at a handle above the arm's reach (`Aim::Up`:
 //! real kitchens are photographed with their wall cabinets, handles by the bottom edge); rooms
 //! without wall units, all but kitchens, look as before. `ajar dataset --environment kitchen`
-//! makes every room a kitchen. One view in ten is plain ([`DatasetLook::PLAIN`]: no
-//! randomisation). Seeds of 1,000,000 and above are reserved for evaluation; [`write_dataset`]
-//! refuses to mix the two ranges.
+//! makes every room a kitchen; `ajar dataset --photos SHARE` takes that share of views as photos
+//! instead (`photos.rs`: landscape, a wider lens, whole runs from across the room, as real
+//! photographs of kitchens show them). One view in ten is plain ([`DatasetLook::PLAIN`]: no
+//! randomisation). Seeds of 1,000,000 and above are reserved for evaluation
+//! ([`super::write_dataset`] refuses to mix the two ranges).
 //!
 //! Not yet: handle designs beyond the generator's (cup, ring, recessed, handle-less push-open
 //! fronts), top- and bottom-hinged flaps, soft shadows and shadows of the other lights.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use nalgebra::Point3;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use ajar_core::{
-    category_id, dataset_categories, CocoAnnotation, CocoDataset, CocoImage, CocoInfo, CocoTruth,
-    DATASET_VERSION,
-};
-use ajar_core::{decode_rle, encode_rle};
 use ajar_core::{BasePose, Error, Result};
-use ajar_image::{upright, upright_from_raw, write_png_gray16, write_png_rgb8};
 use ajar_robot::{Configuration, DriverJoint, StretchModel};
 
 use super::distractors::{clear_around, distractors, Item};
+use super::photos::{is_photo, place_for_photo};
 use super::randomise::{ajar_joints, frame_fronts, random_lights, restyle, Aim, DatasetLook};
 use crate::render::{
-    base_fits, d435_intrinsics, handle_height_range, place_facing, random_calibration_error,
-    render_view_with, travel_posture, Placement, RenderSettings, SensorNoise, View, ViewRequest,
-    FOOTPRINT_RADIUS,
+    base_fits, d435_intrinsics, handle_height_range, photo_intrinsics, place_facing,
+    random_calibration_error, render_view_with, travel_posture, Placement, RenderSettings,
+    SensorNoise, View, ViewRequest, FOOTPRINT_RADIUS,
 };
 use crate::scene::{
     front_truths, generate, initial_joints, urdf_in_generated_room, Environment, GenerateParams,
@@ -58,9 +55,6 @@ use crate::scene::{
 /// How far outside the arm's reach (below the lowest, above the highest grasp) a handle still
 /// counts as a front to aim at (m); handles higher than that are wall cabinets' (`Aim::Up`).
 const REACH_MARGIN_M: f64 = 0.3;
-
-/// First seed reserved for evaluation data.
-pub const EVALUATION_SEEDS_FROM: u64 = 1_000_000;
 
 /// One dataset view from `seed`, with the look drawn from it ([`DatasetLook::draw`]).
 pub fn dataset_view(seed: u64) -> Result<View> {
@@ -88,20 +82,33 @@ fn generated_view(seed: u64, look: &DatasetLook, environment: Option<Environment
 /// of this (one in five).
 pub const OBJECT_VIEW_EVERY: u64 = 5;
 
-/// One dataset view from `seed`: of an imported object (one of `objects`, in turn) in the
-/// room generated from the seed when the seed is a multiple of [`OBJECT_VIEW_EVERY`], else of
-/// the generated room. An object view keeps the object's own looks (its meshes and colours:
-/// no restyling, no added panels); lights, distractors and camera effects are drawn as for any
-/// view. `environment`, where given, is the kind of every generated room shown for itself (an
-/// object's room is drawn as `urdf_in_generated_room` draws it).
-pub fn dataset_view_among(
-    seed: u64,
-    objects: &[PathBuf],
-    environment: Option<Environment>,
-) -> Result<View> {
-    let look = DatasetLook::draw(seed);
+/// What a dataset shows besides what its seeds draw. The default is `ajar dataset` without
+/// options: generated rooms of every kind, head-camera views only.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct DatasetParams {
+    /// Imported objects (URDF files), one of them in turn in one view of [`OBJECT_VIEW_EVERY`].
+    pub objects: Vec<PathBuf>,
+    /// The kind of every generated room, where given.
+    pub environment: Option<Environment>,
+    /// Share (0-1) of views taken as photos instead of head-camera views ([`Aim::Photo`]).
+    pub photo_share: f64,
+}
+
+/// One dataset view from `seed`: of an imported object (one of `params.objects`, in turn) in
+/// the room generated from the seed when the seed is a multiple of [`OBJECT_VIEW_EVERY`], else
+/// of the generated room; a photo ([`Aim::Photo`]) at the share `params.photo_share`, drawn
+/// per seed. An object view keeps the object's own looks (its meshes and colours: no
+/// restyling, no added panels); lights, distractors and camera effects are drawn as for any
+/// view. `params.environment`, where given, is the kind of every generated room shown for
+/// itself (an object's room is drawn as `urdf_in_generated_room` draws it).
+pub fn dataset_view_among(seed: u64, params: &DatasetParams) -> Result<View> {
+    let mut look = DatasetLook::draw(seed);
+    if is_photo(seed, params.photo_share) {
+        look.aim = Aim::Photo;
+    }
+    let objects = &params.objects;
     if objects.is_empty() || !seed.is_multiple_of(OBJECT_VIEW_EVERY) {
-        return generated_view(seed, &look, environment);
+        return generated_view(seed, &look, params.environment);
     }
     let object = &objects[((seed / OBJECT_VIEW_EVERY) % objects.len() as u64) as usize];
     let scene = urdf_in_generated_room(object, seed)?;
@@ -131,7 +138,11 @@ fn dataset_view_of(mut scene: Scene, seed: u64, look: &DatasetLook) -> Result<Vi
         let daylight: Vec<Light> = items.iter().filter_map(|i| i.light).collect();
         scene.lights = random_lights(&scene, &mut look_rng, &daylight);
     }
-    let intrinsics = d435_intrinsics(&mut rng);
+    let intrinsics = if look.aim == Aim::Photo {
+        photo_intrinsics(&mut rng)
+    } else {
+        d435_intrinsics(&mut rng)
+    };
     let calibration = random_calibration_error(&mut rng, 1.0);
     let believed = StretchModel::builtin();
     let true_model = believed.with_calibration(&calibration)?;
@@ -153,10 +164,10 @@ fn dataset_view_of(mut scene: Scene, seed: u64, look: &DatasetLook) -> Result<Vi
         Aim::Up if above_reach.is_empty() => Aim::Front,
         aim => aim,
     };
-    let candidates = if aim == Aim::Up {
-        above_reach
-    } else {
-        within_reach
+    let candidates = match aim {
+        Aim::Up => above_reach,
+        Aim::Photo => with_handle_where(&|_| true),
+        _ => within_reach,
     };
     let mut last_error = None;
     for attempt in 0..12 {
@@ -172,30 +183,40 @@ fn dataset_view_of(mut scene: Scene, seed: u64, look: &DatasetLook) -> Result<Vi
             let Some(&target) = candidates.get(rng.random_range(0..candidates.len().max(1))) else {
                 break;
             };
-            let distance = match aim {
-                Aim::Room => rng.random_range(0.8..4.0),
-                Aim::Close => rng.random_range(0.45..0.9),
-                Aim::Up => rng.random_range(1.0..3.0),
-                _ => rng.random_range(0.8..2.5),
-            };
-            let yaw = rng.random_range(-0.6..0.6);
-            let lateral = rng.random_range(-0.3..0.3);
-            match place_facing(&scene, &truths, target, distance, yaw, lateral, &believed) {
-                Ok(mut placement) => {
-                    // Aim near the handle, not at it: fronts cut by the border, the target off
-                    // centre (from further away, more loosely).
-                    let (pan, tilt) = match aim {
-                        Aim::Room => (0.45, 0.25),
-                        Aim::Close => (0.1, 0.08),
-                        Aim::Up => (0.3, 0.12),
-                        _ => (0.25, 0.15),
-                    };
-                    jitter_head(&mut placement.joints, (pan, tilt), &believed, &mut rng);
-                    (placement, Some(target))
+            if aim == Aim::Photo {
+                match place_for_photo(&scene, &truths, target, &believed, &mut rng) {
+                    Ok(placement) => (placement, Some(target)),
+                    Err(e) => {
+                        last_error = Some(e);
+                        continue;
+                    }
                 }
-                Err(e) => {
-                    last_error = Some(e);
-                    continue;
+            } else {
+                let distance = match aim {
+                    Aim::Room => rng.random_range(0.8..4.0),
+                    Aim::Close => rng.random_range(0.45..0.9),
+                    Aim::Up => rng.random_range(1.0..3.0),
+                    _ => rng.random_range(0.8..2.5),
+                };
+                let yaw = rng.random_range(-0.6..0.6);
+                let lateral = rng.random_range(-0.3..0.3);
+                match place_facing(&scene, &truths, target, distance, yaw, lateral, &believed) {
+                    Ok(mut placement) => {
+                        // Aim near the handle, not at it: fronts cut by the border, the target off
+                        // centre (from further away, more loosely).
+                        let (pan, tilt) = match aim {
+                            Aim::Room => (0.45, 0.25),
+                            Aim::Close => (0.1, 0.08),
+                            Aim::Up => (0.3, 0.12),
+                            _ => (0.25, 0.15),
+                        };
+                        jitter_head(&mut placement.joints, (pan, tilt), &believed, &mut rng);
+                        (placement, Some(target))
+                    }
+                    Err(e) => {
+                        last_error = Some(e);
+                        continue;
+                    }
                 }
             }
         };
@@ -293,197 +314,10 @@ fn jitter_head(
         limits(DriverJoint::HeadTilt).clamp(joints.head_tilt + rng.random_range(-tilt..tilt));
 }
 
-fn depth_file_name(id: u64) -> String {
-    format!("depth/{id:07}.png")
-}
-
-/// The view's images (upright) and annotations, image id `id`, files named after it.
-fn annotate(
-    view: &View,
-    id: u64,
-    seed: u64,
-    first_annotation: u64,
-) -> Result<(CocoImage, Vec<CocoAnnotation>)> {
-    let (w, h) = (view.rendered.width, view.rendered.height);
-    // Upright: width and height swap.
-    let (uw, uh) = (h, w);
-    let image = CocoImage {
-        id,
-        file_name: format!("rgb/{id:07}.png"),
-        width: uw,
-        height: uh,
-        depth_file: Some(depth_file_name(id)),
-        intrinsics: Some(view.intrinsics.clone()),
-        seed: Some(seed),
-    };
-    let mut annotations = Vec::new();
-    for object in &view.labels.objects {
-        let Some(category_id) = category_id(object.kind) else {
-            continue;
-        };
-        let mask = upright(&decode_rle(&object.mask_rle, &object.id)?, w, h, 1);
-        let (mut x0, mut y0, mut x1, mut y1) = (usize::MAX, usize::MAX, 0, 0);
-        let mut area = 0usize;
-        for (i, _) in mask.iter().enumerate().filter(|(_, &m)| m) {
-            let (x, y) = (i % uw, i / uw);
-            (x0, y0, x1, y1) = (x0.min(x), y0.min(y), x1.max(x), y1.max(y));
-            area += 1;
-        }
-        let (u, v) = upright_from_raw(object.handle_px[0], object.handle_px[1], h);
-        if area == 0 || !(0.0..uw as f64).contains(&u) || !(0.0..uh as f64).contains(&v) {
-            continue;
-        }
-        annotations.push(CocoAnnotation {
-            id: first_annotation + annotations.len() as u64,
-            image_id: id,
-            category_id,
-            segmentation: Some(encode_rle(&mask, uw, uh)),
-            area: area as f64,
-            bbox: [
-                x0 as f64,
-                y0 as f64,
-                (x1 - x0 + 1) as f64,
-                (y1 - y0 + 1) as f64,
-            ],
-            iscrowd: 0,
-            keypoints: [u, v, if object.handle_visible { 2.0 } else { 1.0 }],
-            num_keypoints: 1,
-            handle_orientation: Some(object.handle_orientation),
-            truth: Some(CocoTruth {
-                handle_camera: object.handle_camera,
-                normal_camera: object.normal_camera,
-                axis_camera: object.axis_camera.as_ref().map(|a| [a.point, a.direction]),
-                radius: object.radius,
-            }),
-            front: Some(object.id.clone()),
-        });
-    }
-    Ok((image, annotations))
-}
-
-/// Renders `n` views from `seed` into `out` (`rgb/`, `depth/`, `annotations.json`); `progress`
-/// is called after each view. Views render in parallel; the files do not depend on the thread
-/// count.
-pub fn write_dataset(
-    n: usize,
-    seed: u64,
-    out: &Path,
-    progress: &(dyn Fn() + Sync),
-) -> Result<CocoDataset> {
-    write_dataset_among(n, seed, &[], None, out, progress)
-}
-
-/// [`write_dataset`] with imported URDF objects in one view of five ([`dataset_view_among`]).
-/// Each object is imported once first, so a file that does not import fails before any view.
-pub fn write_dataset_among(
-    n: usize,
-    seed: u64,
-    objects: &[PathBuf],
-    environment: Option<Environment>,
-    out: &Path,
-    progress: &(dyn Fn() + Sync),
-) -> Result<CocoDataset> {
-    for object in objects {
-        urdf_in_generated_room(object, seed)?;
-    }
-    let last = seed
-        .checked_add(n as u64)
-        .ok_or_else(|| Error::invalid("dataset seed", format!("{seed} + {n} overflows")))?;
-    if seed < EVALUATION_SEEDS_FROM && last > EVALUATION_SEEDS_FROM {
-        return Err(Error::invalid(
-            "dataset seeds",
-            format!(
-                "{seed}..{last} mixes training seeds with the evaluation seeds from {EVALUATION_SEEDS_FROM}"
-            ),
-        ));
-    }
-    for dir in ["rgb", "depth"] {
-        std::fs::create_dir_all(out.join(dir)).map_err(|e| Error::io(out.join(dir), e))?;
-    }
-    use rayon::prelude::*;
-    let results: Vec<Result<(CocoImage, Vec<CocoAnnotation>)>> = (0..n as u64)
-        .into_par_iter()
-        .map(|k| {
-            let view = dataset_view_among(seed + k, objects, environment)?;
-            // Ids are unique without coordination: 1,000 annotations per image at most.
-            let (image, annotations) = annotate(&view, k, seed + k, k * 1000)?;
-            let (w, h) = (view.rendered.width, view.rendered.height);
-            write_png_rgb8(
-                &out.join(&image.file_name),
-                h,
-                w,
-                &upright(&view.rgb, w, h, 3),
-            )?;
-            write_png_gray16(
-                &out.join(depth_file_name(k)),
-                h,
-                w,
-                &upright(&view.depth_mm, w, h, 1),
-            )?;
-            progress();
-            Ok((image, annotations))
-        })
-        .collect();
-    let mut dataset = CocoDataset {
-        info: CocoInfo {
-            version: DATASET_VERSION.into(),
-            description: {
-                let mut text = format!("ajar simulated views, seeds {seed}..{last}");
-                if let Some(environment) = environment {
-                    text += &format!(", every generated room a {environment:?}").to_lowercase();
-                }
-                if !objects.is_empty() {
-                    let names: Vec<String> =
-                        objects.iter().map(|p| p.display().to_string()).collect();
-                    text += &format!(
-                        ", imported objects in one view of {OBJECT_VIEW_EVERY}: {}",
-                        names.join(", ")
-                    );
-                }
-                text
-            },
-        },
-        images: Vec::with_capacity(n),
-        annotations: Vec::new(),
-        categories: dataset_categories(),
-    };
-    for r in results {
-        let (image, annotations) = r?;
-        dataset.images.push(image);
-        dataset.annotations.extend(annotations);
-    }
-    let path = out.join("annotations.json");
-    let text =
-        serde_json::to_string(&dataset).map_err(|e| Error::invalid("dataset", e.to_string()))?;
-    ajar_core::write_atomic(&path, text)?;
-    Ok(dataset)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn a_dataset_is_valid_coco_and_deterministic() {
-        let dir = std::env::temp_dir().join(format!("ajar-dataset-{}", std::process::id()));
-        let a = write_dataset(2, 40, &dir, &|| {}).unwrap();
-        let summary = ajar_core::validate_dataset(&a, "dataset").unwrap();
-        assert_eq!(summary.images, 2);
-        assert!(summary.annotations >= 2, "{summary:?}");
-        let again = write_dataset(2, 40, &dir.join("again"), &|| {}).unwrap();
-        assert_eq!(a, again);
-        assert!(dir.join("rgb/0000000.png").is_file() && dir.join("depth/0000001.png").is_file());
-        // Keypoints lie in their masks' boxes, in upright pixels.
-        for ann in &a.annotations {
-            let [x, y, w, h] = ann.bbox;
-            let [u, v, _] = ann.keypoints;
-            assert!(
-                u >= x - 2.0 && u <= x + w + 2.0 && v >= y - 2.0 && v <= y + h + 2.0,
-                "{ann:?}"
-            );
-        }
-        let _ = std::fs::remove_dir_all(dir);
-    }
+    use ajar_core::decode_rle;
 
     #[test]
     fn distractors_are_seen_and_never_labelled() {
@@ -559,57 +393,6 @@ mod tests {
     }
 
     #[test]
-    fn imported_objects_are_in_one_view_of_five_drawn_from_their_meshes() {
-        let objects =
-            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/examples/objects");
-        let objects = vec![
-            objects.join("cupboard.urdf"),
-            objects.join("partnet_dresser/mobility.urdf"),
-        ];
-        let dir = std::env::temp_dir().join(format!("ajar-objects-{}", std::process::id()));
-        // Seeds 40..46: 40 and 45 show the cupboard and the dresser, in turn.
-        let dataset = write_dataset_among(6, 40, &objects, None, &dir, &|| {}).unwrap();
-        let fronts_of = |image: u64| -> Vec<String> {
-            dataset
-                .annotations
-                .iter()
-                .filter(|a| a.image_id == dataset.images[image as usize].id)
-                .filter_map(|a| a.front.clone())
-                .collect()
-        };
-        assert!(fronts_of(0).iter().all(|f| f.starts_with("cupboard/")));
-        assert!(!fronts_of(0).is_empty());
-        assert!(fronts_of(5).iter().all(|f| f.starts_with("mobility/")));
-        assert!(!fronts_of(5).is_empty());
-        assert!(fronts_of(1).iter().all(|f| !f.starts_with("cupboard/")));
-        assert!(dataset.info.description.contains("cupboard.urdf"));
-        // The object's meshes are what the camera saw.
-        let view = dataset_view_among(45, &objects, None).unwrap();
-        assert!(view.solids.iter().any(|s| s.mesh.is_some()));
-        // A file that does not import fails before any view is drawn.
-        let err =
-            write_dataset_among(1, 41, &[dir.join("none.urdf")], None, &dir, &|| {}).unwrap_err();
-        assert!(err.to_string().contains("none.urdf"), "{err}");
-        std::fs::remove_dir_all(&dir).ok();
-    }
-
-    #[test]
-    fn a_view_with_no_front_is_written_with_no_annotations() {
-        let seed = (0..400u64)
-            .filter(|&s| DatasetLook::draw(s).aim == Aim::Away)
-            .take(12)
-            .find(|&s| dataset_view(s).is_ok_and(|v| v.labels.objects.is_empty()))
-            .expect("an away view with no front among the first twelve");
-        let dir = std::env::temp_dir().join(format!("ajar-dataset-empty-{}", std::process::id()));
-        let dataset = write_dataset(1, seed, &dir, &|| {}).unwrap();
-        assert_eq!(dataset.images.len(), 1);
-        assert!(dataset.annotations.is_empty());
-        ajar_core::validate_dataset(&dataset, "dataset").unwrap();
-        assert!(dir.join("rgb/0000000.png").is_file() && dir.join("depth/0000000.png").is_file());
-        let _ = std::fs::remove_dir_all(dir);
-    }
-
-    #[test]
     fn camera_effects_change_colour_only() {
         use crate::render::CameraEffects;
         let base = DatasetLook {
@@ -636,13 +419,6 @@ mod tests {
         assert_ne!(a.rgb, b.rgb);
         let again = dataset_view_with(12, &strong).unwrap();
         assert_eq!(again.rgb, b.rgb);
-    }
-
-    #[test]
-    fn training_and_evaluation_seeds_do_not_mix() {
-        let dir = std::env::temp_dir().join("ajar-dataset-mixed");
-        let err = write_dataset(10, EVALUATION_SEEDS_FROM - 5, &dir, &|| {}).unwrap_err();
-        assert!(err.to_string().contains("evaluation seeds"), "{err}");
     }
 
     #[test]

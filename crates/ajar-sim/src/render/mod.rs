@@ -25,7 +25,7 @@ mod shadow;
 mod texture;
 mod view;
 
-pub use self::camera::{capture, d435_intrinsics, SensorNoise};
+pub use self::camera::{capture, d435_intrinsics, photo_intrinsics, SensorNoise};
 pub use self::camera_effects::CameraEffects;
 pub use self::labels::{AxisLabel, Labels, ObjectLabel, MIN_VISIBLE_PIXELS};
 pub use self::raster::{render, RenderSettings, Rendered, NO_SOLID};
