@@ -34,16 +34,31 @@ use rand_chacha::ChaCha8Rng;
 use ajar_core::Result;
 use ajar_robot::StretchModel;
 
+use super::randomise::{Aim, DatasetLook};
 use crate::render::{place_facing, Placement};
 use crate::scene::{FrontTruth, Scene};
 
 #[cfg(doc)]
 use crate::render::photo_intrinsics;
 
-/// Whether view `seed` of a dataset asking for a share `share` of photos is a photo.
-pub(super) fn is_photo(seed: u64, share: f64) -> bool {
-    share > 0.0 && ChaCha8Rng::seed_from_u64(seed ^ 0x7068_6f74_6f73).random_bool(share.min(1.0))
+/// The look of view `seed` of a dataset asking for a share `share` of photos: `look` itself, or,
+/// for the views drawn to be photos, `look` with the aim [`Aim::Photo`] and, in
+/// [`FITTED_SHARE`] of them, fitted kitchens.
+pub(super) fn photo_look(seed: u64, share: f64, look: DatasetLook) -> DatasetLook {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x7068_6f74_6f73);
+    if share <= 0.0 || !rng.random_bool(share.min(1.0)) {
+        return look;
+    }
+    DatasetLook {
+        aim: Aim::Photo,
+        fitted_wall_units: rng.random_bool(FITTED_SHARE),
+        ..look
+    }
 }
+
+/// Share of photos whose kitchens are fitted, a wall unit over every base unit
+/// ([`crate::GenerateParams::fitted_wall_units`]): most photographed kitchens are.
+const FITTED_SHARE: f64 = 0.6;
 
 /// Closest a photo is taken to the target front (m).
 const NEAREST_M: f64 = 1.8;
@@ -106,11 +121,31 @@ mod tests {
 
     #[test]
     fn photos_are_drawn_at_the_share_asked_and_never_without_one() {
+        let is_photo =
+            |seed, share| photo_look(seed, share, DatasetLook::draw(seed)).aim == Aim::Photo;
         assert!((0..500).all(|s| !is_photo(s, 0.0)));
         assert!((0..500).all(|s| is_photo(s, 1.0)));
         let some = (0..2000).filter(|&s| is_photo(s, 0.3)).count();
         assert!((500..700).contains(&some), "{some} of 2000 at 0.3");
         assert_eq!(is_photo(77, 0.5), is_photo(77, 0.5));
+        // Not a photo: the look as drawn. A photo: the look but its aim and kitchens.
+        assert_eq!(
+            photo_look(5, 0.0, DatasetLook::draw(5)),
+            DatasetLook::draw(5)
+        );
+        let fitted = (0..200)
+            .filter(|&s| photo_look(s, 1.0, DatasetLook::draw(s)).fitted_wall_units)
+            .count();
+        assert!((90..150).contains(&fitted), "{fitted} of 200 photos fitted");
+        let photo = photo_look(5, 1.0, DatasetLook::draw(5));
+        assert_eq!(
+            DatasetLook {
+                aim: Aim::Photo,
+                fitted_wall_units: photo.fitted_wall_units,
+                ..DatasetLook::draw(5)
+            },
+            photo
+        );
     }
 
     #[test]

@@ -59,6 +59,9 @@ pub struct DatasetLook {
     /// Whether the room is generated with the wider front designs (edge bars, corner knobs,
     /// tall pull-outs: [`crate::GenerateParams::wider_designs`]).
     pub wider_designs: bool,
+    /// Whether kitchens are fitted, a wall unit over every base unit
+    /// ([`crate::GenerateParams::fitted_wall_units`]; only photo views turn it on).
+    pub fitted_wall_units: bool,
     /// Probability that a unit's fronts get panels (shaker, raised, glass).
     pub panels: f64,
     /// Probability that a front is left ajar (a few degrees or centimetres open).
@@ -83,6 +86,7 @@ impl DatasetLook {
         distractors: false,
         restyle: false,
         wider_designs: false,
+        fitted_wall_units: false,
         panels: 0.0,
         ajar: 0.0,
         lights: false,
@@ -114,6 +118,7 @@ impl DatasetLook {
             restyle: rng.random_bool(0.8),
             // Not a draw: the designs pass draws per unit from a stream of its own.
             wider_designs: true,
+            fitted_wall_units: false,
             panels: if rng.random_bool(0.5) {
                 rng.random_range(0.3..1.0)
             } else {

@@ -40,7 +40,7 @@ use ajar_core::{BasePose, Error, Result};
 use ajar_robot::{Configuration, DriverJoint, StretchModel};
 
 use super::distractors::{clear_around, distractors, Item};
-use super::photos::{is_photo, place_for_photo};
+use super::photos::{photo_look, place_for_photo};
 use super::randomise::{ajar_joints, frame_fronts, random_lights, restyle, Aim, DatasetLook};
 use crate::render::{
     base_fits, d435_intrinsics, handle_height_range, photo_intrinsics, place_facing,
@@ -72,6 +72,7 @@ pub fn dataset_view_with(seed: u64, look: &DatasetLook) -> Result<View> {
 fn generated_view(seed: u64, look: &DatasetLook, environment: Option<Environment>) -> Result<View> {
     let params = GenerateParams {
         wider_designs: look.wider_designs,
+        fitted_wall_units: look.fitted_wall_units,
         environment,
         ..GenerateParams::default()
     };
@@ -102,10 +103,7 @@ pub struct DatasetParams {
 /// view. `params.environment`, where given, is the kind of every generated room shown for
 /// itself (an object's room is drawn as `urdf_in_generated_room` draws it).
 pub fn dataset_view_among(seed: u64, params: &DatasetParams) -> Result<View> {
-    let mut look = DatasetLook::draw(seed);
-    if is_photo(seed, params.photo_share) {
-        look.aim = Aim::Photo;
-    }
+    let look = photo_look(seed, params.photo_share, DatasetLook::draw(seed));
     let objects = &params.objects;
     if objects.is_empty() || !seed.is_multiple_of(OBJECT_VIEW_EVERY) {
         return generated_view(seed, &look, params.environment);

@@ -31,6 +31,11 @@ pub struct GenerateParams {
     /// door's edge, corner knobs, tall pull-outs: see `designs.rs`). Off by default, so the
     /// study's rooms stay as published; detector training views turn it on.
     pub wider_designs: bool,
+    /// Fitted kitchens: a wall unit over every base unit, as wide as it, 0.6-0.95 m tall and
+    /// often with a row of small doors above it towards the ceiling, as most photographs of
+    /// kitchens show them ([`fitted_wall`]). Off by default (a wall unit over seven base units
+    /// in ten, the rooms as published); photo views of datasets turn it on for some kitchens.
+    pub fitted_wall_units: bool,
 }
 
 /// What a grid cell of a unit holds.
@@ -411,6 +416,29 @@ fn kitchen_wall(rng: &mut ChaCha8Rng) -> Layout {
     }
 }
 
+/// A fitted kitchen's wall unit over a base unit `width` wide in a room `ceiling` high: doors
+/// 0.6-0.95 m tall hung at 1.4-1.5 m, and in half of them a row of small doors above, up to
+/// 5 cm under the ceiling.
+fn fitted_wall(rng: &mut ChaCha8Rng, width: f64, ceiling: f64) -> Layout {
+    let elevation = rng.random_range(1.4..1.5);
+    let lower = rng.random_range(0.6..0.95);
+    let mut rows = vec![(lower - 0.01, doors(rng, width))];
+    let above = ceiling - 0.05 - elevation - lower;
+    if above > 0.3 && rng.random_bool(0.5) {
+        rows.push((rng.random_range(0.29..above.min(0.5)), doors(rng, width)));
+    }
+    Layout {
+        id_prefix: "wall",
+        width,
+        depth: rng.random_range(0.3..0.36),
+        height: rows.iter().map(|(h, _)| h).sum::<f64>() + 0.01,
+        elevation,
+        plinth: 0.0,
+        countertop: false,
+        rows,
+    }
+}
+
 fn filing_cabinet(rng: &mut ChaCha8Rng) -> Layout {
     let width = rng.random_range(0.4..0.5);
     let n = rng.random_range(2..5usize);
@@ -697,8 +725,14 @@ pub fn generate(seed: u64, params: &GenerateParams) -> Scene {
             }
         }
         units.push(unit);
-        // Kitchens get a wall cabinet above most base units.
-        if environment == Environment::Kitchen && rng.random_bool(0.7) {
+        // Kitchens get a wall cabinet above most base units (fitted: above all, as wide).
+        if environment == Environment::Kitchen && params.fitted_wall_units {
+            let wall = fitted_wall(&mut rng, layout.width, size[2]);
+            let wall_id = format!("wall_{k}");
+            units.push(build_unit(
+                &mut rng, &wall_id, centre_x, &wall, recoil_p, true,
+            ));
+        } else if environment == Environment::Kitchen && rng.random_bool(0.7) {
             let wall = kitchen_wall(&mut rng);
             if wall.width <= layout.width + 1e-9 {
                 let wall_id = format!("wall_{k}");
@@ -812,6 +846,52 @@ mod tests {
     use super::*;
 
     #[test]
+    fn fitted_kitchens_hang_a_wall_unit_as_wide_over_every_base_unit() {
+        let fitted = GenerateParams {
+            environment: Some(Environment::Kitchen),
+            fitted_wall_units: true,
+            ..GenerateParams::default()
+        };
+        let mut top_rows = 0;
+        for seed in 0..40u64 {
+            let scene = generate(seed, &fitted);
+            scene
+                .validate()
+                .unwrap_or_else(|e| panic!("seed {seed}: {e}"));
+            let ceiling = scene.room.size[2];
+            let bases: Vec<&Unit> = scene
+                .units
+                .iter()
+                .filter(|u| u.id.starts_with("base_"))
+                .collect();
+            assert!(!bases.is_empty());
+            for base in bases {
+                let k = base.id.trim_start_matches("base_");
+                let wall = scene
+                    .units
+                    .iter()
+                    .find(|u| u.id == format!("wall_{k}"))
+                    .unwrap_or_else(|| panic!("seed {seed}: no wall unit over {}", base.id));
+                assert!((wall.width - base.width).abs() < 1e-9);
+                assert!((wall.pose.x - base.pose.x).abs() < 1e-9);
+                assert!(
+                    wall.elevation >= 1.4 && wall.elevation + wall.height <= ceiling - 0.05 + 1e-9
+                );
+                let rows_of_doors = wall
+                    .fronts
+                    .iter()
+                    .map(|f| (f.height * 100.0).round() as i64)
+                    .collect::<std::collections::BTreeSet<_>>()
+                    .len();
+                if rows_of_doors > 1 {
+                    top_rows += 1;
+                }
+            }
+        }
+        assert!(top_rows > 10, "{top_rows} wall units with a top row");
+    }
+
+    #[test]
     fn generated_scenes_are_valid_deterministic_and_realistic() {
         for seed in 0..200u64 {
             let scene = generate(seed, &GenerateParams::default());
@@ -876,6 +956,7 @@ mod tests {
                     floor: Some(FloorType::Carpet),
                     recoil_probability: Some(0.0),
                     wider_designs: false,
+                    fitted_wall_units: false,
                 },
             );
             assert_eq!(scene.environment, environment);
