@@ -123,7 +123,8 @@ fn photos_are_landscape_views_and_their_share_is_checked() {
         "{description}"
     );
     for bad in ["1.5", "-0.1", "NaN"] {
-        let (ok, _, stderr) = ajar(&["dataset", "--n", "1", "--photos", bad, "--out", out]);
+        let photos = format!("--photos={bad}");
+        let (ok, _, stderr) = ajar(&["dataset", "--n", "1", &photos, "--out", out]);
         assert!(!ok && stderr.contains("--photos"), "{bad}: {stderr}");
     }
     let _ = std::fs::remove_dir_all(dir);

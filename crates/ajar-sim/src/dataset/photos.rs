@@ -115,7 +115,9 @@ fn free_distance(scene: &Scene, from: &Vector2<f64>, direction: &Vector2<f64>) -
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::dataset::views::{dataset_view, dataset_view_among, DatasetParams};
+    use crate::dataset::views::{
+        dataset_view, dataset_view_among, nearest_handle_m, DatasetParams,
+    };
     use crate::dataset::write::write_dataset_among;
     use crate::scene::{generate, Environment, GenerateParams};
 
@@ -184,12 +186,7 @@ mod tests {
             // Raw 480 x 640: upright, landscape 640 x 480.
             assert_eq!((photo.rendered.width, photo.rendered.height), (480, 640));
             assert_eq!(photo.rgb.len(), 480 * 640 * 3);
-            let nearest = photo
-                .labels
-                .objects
-                .iter()
-                .map(|o| o.handle_camera[2])
-                .fold(f64::INFINITY, f64::min);
+            let nearest = nearest_handle_m(&photo);
             assert!(nearest > 1.2, "seed {seed}: a handle {nearest} m away");
             in_photos += photo.labels.objects.len();
             let head = dataset_view_among(seed, &kitchens(0.0)).unwrap();

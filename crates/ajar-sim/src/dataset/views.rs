@@ -312,6 +312,16 @@ fn jitter_head(
         limits(DriverJoint::HeadTilt).clamp(joints.head_tilt + rng.random_range(-tilt..tilt));
 }
 
+/// How far the nearest labelled handle is from the camera (m; infinite in a view without one).
+#[cfg(test)]
+pub(super) fn nearest_handle_m(view: &View) -> f64 {
+    view.labels
+        .objects
+        .iter()
+        .map(|o| o.handle_camera[2])
+        .fold(f64::INFINITY, f64::min)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -379,13 +389,7 @@ mod tests {
             .collect();
         assert_eq!(seeds.len(), 4, "close views are drawn");
         for seed in seeds {
-            let view = dataset_view(seed).unwrap();
-            let nearest = view
-                .labels
-                .objects
-                .iter()
-                .map(|o| o.handle_camera[2])
-                .fold(f64::INFINITY, f64::min);
+            let nearest = nearest_handle_m(&dataset_view(seed).unwrap());
             assert!(nearest < 1.1, "seed {seed}: nearest handle {nearest} m");
         }
     }
