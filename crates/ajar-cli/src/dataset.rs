@@ -36,7 +36,7 @@ pub(crate) struct DatasetArgs {
     #[arg(long, value_enum)]
     environment: Option<RoomKind>,
     /// Share (0-1) of views taken as photos of the room instead of head-camera views: landscape
-    /// 640 x 480 through a 62-77 degree lens from across the room, as stock and phone photos show
+    /// 640 x 480 through a 61-77 degree lens from across the room, as stock and phone photos show
     /// whole runs of cabinets (0: none, the views the seeds always drew).
     #[arg(long, default_value_t = 0.0)]
     photos: f64,
@@ -219,11 +219,7 @@ fn describe(summary: &DatasetSummary) -> String {
 /// kind of room, a share of photos).
 fn generate(n: usize, seed: u64, params: &ajar_sim::DatasetParams, out: &Path) -> Result<String> {
     anyhow::ensure!(n > 0, "--n: must be at least 1");
-    anyhow::ensure!(
-        (0.0..=1.0).contains(&params.photo_share),
-        "--photos: {} is not a share between 0 and 1",
-        params.photo_share
-    );
+    params.validate().context("--photos")?;
     let bar = progress_bar(n, "views")?;
     let start = std::time::Instant::now();
     let dataset = ajar_sim::write_dataset_among(n, seed, params, out, &|| bar.inc(1))

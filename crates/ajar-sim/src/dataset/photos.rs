@@ -14,12 +14,12 @@
 //! ```text
 //!   wall of fronts  ==========[target]==========     base and wall units, 0.8-1.5 m aimed at
 //!                              \      .
-//!                     lateral   \    . normal          62-77 degrees across, landscape
+//!                     lateral   \    . normal          61-77 degrees across, landscape
 //!                    (+-1.2 m)   \  .
 //!                                 [o] camera, 1.8 m to the far wall - 0.6 m, head height
 //! ```
 //!
-//! [`photo_intrinsics`] (480 x 640 raw, so the upright image is 640 x 480) on the robot's head,
+//! [`photo_intrinsics`](crate::render::photo_intrinsics) (480 x 640 raw, so the upright image is 640 x 480) on the robot's head,
 //! the robot standing on the target front's normal, shifted along the front so the run is often
 //! seen at a slant, the head turned to a point 0.8-1.5 m up on the front's wall. The camera height
 //! is the head's, about 1.3 m, a little under a standing photographer's eye.
@@ -37,9 +37,6 @@ use ajar_robot::StretchModel;
 use super::randomise::{Aim, DatasetLook};
 use crate::render::{place_facing, Placement};
 use crate::scene::{FrontTruth, Scene};
-
-#[cfg(doc)]
-use crate::render::photo_intrinsics;
 
 /// The look of view `seed` of a dataset asking for a share `share` of photos: `look` itself, or,
 /// for the views drawn to be photos, `look` with the aim [`Aim::Photo`] and, in

@@ -38,7 +38,7 @@ pub enum Aim {
     /// edge; the other aims choose fronts within reach and leave those cabinets, if at all, at
     /// the top of the image. Rooms without wall units fall back to [`Aim::Front`].
     Up,
-    /// A photograph of the room rather than a head-camera view: a landscape lens of 62-77
+    /// A photograph of the room rather than a head-camera view: a landscape lens of 61-77
     /// degrees from 1.8 m to the far side of the room, held about level at a run of fronts
     /// (`photos.rs`). Never drawn by [`DatasetLook::draw`]; a dataset asks for a share of them
     /// (`ajar dataset --photos`).

@@ -95,6 +95,20 @@ pub struct DatasetParams {
     pub photo_share: f64,
 }
 
+impl DatasetParams {
+    /// Checks what a dataset cannot be made with: a photo share outside 0-1 (or NaN).
+    pub fn validate(&self) -> Result<()> {
+        if (0.0..=1.0).contains(&self.photo_share) {
+            Ok(())
+        } else {
+            Err(Error::invalid(
+                "dataset photo share",
+                format!("{} is not a share between 0 and 1", self.photo_share),
+            ))
+        }
+    }
+}
+
 /// One dataset view from `seed`: of an imported object (one of `params.objects`, in turn) in
 /// the room generated from the seed when the seed is a multiple of [`OBJECT_VIEW_EVERY`], else
 /// of the generated room; a photo ([`Aim::Photo`]) at the share `params.photo_share`, drawn
@@ -181,14 +195,8 @@ fn dataset_view_of(mut scene: Scene, seed: u64, look: &DatasetLook) -> Result<Vi
             let Some(&target) = candidates.get(rng.random_range(0..candidates.len().max(1))) else {
                 break;
             };
-            if aim == Aim::Photo {
-                match place_for_photo(&scene, &truths, target, &believed, &mut rng) {
-                    Ok(placement) => (placement, Some(target)),
-                    Err(e) => {
-                        last_error = Some(e);
-                        continue;
-                    }
-                }
+            let placed = if aim == Aim::Photo {
+                place_for_photo(&scene, &truths, target, &believed, &mut rng)
             } else {
                 let distance = match aim {
                     Aim::Room => rng.random_range(0.8..4.0),
@@ -198,10 +206,10 @@ fn dataset_view_of(mut scene: Scene, seed: u64, look: &DatasetLook) -> Result<Vi
                 };
                 let yaw = rng.random_range(-0.6..0.6);
                 let lateral = rng.random_range(-0.3..0.3);
-                match place_facing(&scene, &truths, target, distance, yaw, lateral, &believed) {
-                    Ok(mut placement) => {
-                        // Aim near the handle, not at it: fronts cut by the border, the target off
-                        // centre (from further away, more loosely).
+                place_facing(&scene, &truths, target, distance, yaw, lateral, &believed).map(
+                    |mut placement| {
+                        // Aim near the handle, not at it: fronts cut by the border, the target
+                        // off centre (from further away, more loosely).
                         let (pan, tilt) = match aim {
                             Aim::Room => (0.45, 0.25),
                             Aim::Close => (0.1, 0.08),
@@ -209,12 +217,15 @@ fn dataset_view_of(mut scene: Scene, seed: u64, look: &DatasetLook) -> Result<Vi
                             _ => (0.25, 0.15),
                         };
                         jitter_head(&mut placement.joints, (pan, tilt), &believed, &mut rng);
-                        (placement, Some(target))
-                    }
-                    Err(e) => {
-                        last_error = Some(e);
-                        continue;
-                    }
+                        placement
+                    },
+                )
+            };
+            match placed {
+                Ok(placement) => (placement, Some(target)),
+                Err(e) => {
+                    last_error = Some(e);
+                    continue;
                 }
             }
         };

@@ -111,12 +111,7 @@ pub fn write_dataset_among(
     out: &Path,
     progress: &(dyn Fn() + Sync),
 ) -> Result<CocoDataset> {
-    if !(0.0..=1.0).contains(&params.photo_share) {
-        return Err(Error::invalid(
-            "dataset photo share",
-            format!("{} is not a share between 0 and 1", params.photo_share),
-        ));
-    }
+    params.validate()?;
     let (objects, environment) = (&params.objects, params.environment);
     for object in objects {
         urdf_in_generated_room(object, seed)?;

@@ -41,8 +41,9 @@ pub fn d435_intrinsics(rng: &mut impl Rng) -> CameraIntrinsics {
 
 /// Intrinsics of a photographer's camera as a photo view uses it ([`crate::Aim::Photo`]): a
 /// pinhole of 480 x 640 raw pixels, so that the upright image the head camera's quarter turn
-/// makes of it is landscape, 640 x 480, and a focal length of 400-540 px, 62-77 degrees across
-/// (phone main cameras and stock photos of rooms: 24-28 mm equivalent, about 65-75 degrees across a 4:3 frame).
+/// makes of it is landscape, 640 x 480, and a focal length of 400-540 px, 61-77 degrees across
+/// (phone main cameras and stock photos of rooms: 24-28 mm equivalent, about 65-75 degrees
+/// across a 4:3 frame).
 pub fn photo_intrinsics(rng: &mut impl Rng) -> CameraIntrinsics {
     let f = rng.random_range(400.0..540.0);
     CameraIntrinsics::pinhole(

@@ -726,20 +726,20 @@ pub fn generate(seed: u64, params: &GenerateParams) -> Scene {
         }
         units.push(unit);
         // Kitchens get a wall cabinet above most base units (fitted: above all, as wide).
-        if environment == Environment::Kitchen && params.fitted_wall_units {
-            let wall = fitted_wall(&mut rng, layout.width, size[2]);
+        let wall = if environment != Environment::Kitchen {
+            None
+        } else if params.fitted_wall_units {
+            Some(fitted_wall(&mut rng, layout.width, size[2]))
+        } else if rng.random_bool(0.7) {
+            Some(kitchen_wall(&mut rng)).filter(|wall| wall.width <= layout.width + 1e-9)
+        } else {
+            None
+        };
+        if let Some(wall) = wall {
             let wall_id = format!("wall_{k}");
             units.push(build_unit(
                 &mut rng, &wall_id, centre_x, &wall, recoil_p, true,
             ));
-        } else if environment == Environment::Kitchen && rng.random_bool(0.7) {
-            let wall = kitchen_wall(&mut rng);
-            if wall.width <= layout.width + 1e-9 {
-                let wall_id = format!("wall_{k}");
-                units.push(build_unit(
-                    &mut rng, &wall_id, centre_x, &wall, recoil_p, true,
-                ));
-            }
         }
     }
     let mut scene = Scene {
