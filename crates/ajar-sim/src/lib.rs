@@ -37,11 +37,11 @@ pub use scene::{
     room_from_panel, room_from_unit, scene_with_urdf_object, scene_with_urdf_object_noted,
     scene_with_urdf_object_with, solids, urdf_in_generated_room, visible_solids, BarOrientation,
     Clutter, ClutterShape, CollisionBox, Countertop, Environment, FloorType, FramedPanel, Front,
-    FrontJoint, FrontKind, FrontTruth, GenerateParams, Handle, HandleKind, Hinge, Light, Material,
-    MaterialKind, PanelStyle, Part, Recoil, Room, Scene, Solid, Stile, Texture, Unit, UnitPose,
-    UpAxis, UrdfImport, VisualMesh, MAX_CLUTTER, MAX_COLLISION_BOXES, MAX_FRONTS, MAX_LIGHTS,
-    MAX_ROOM_SIDE_M, MAX_TEXTURE_SIDE, MAX_UNITS, MAX_VISUAL_TRIANGLES, RECOIL_PROBABILITY,
-    SCHEMA_VERSION,
+    FrontJoint, FrontKind, FrontTruth, GenerateParams, GlazingBars, Handle, HandleKind, Hinge,
+    Light, Material, MaterialKind, PanelStyle, Part, Recoil, Room, Scene, Solid, Stile, Texture,
+    Unit, UnitPose, UpAxis, UrdfImport, VisualMesh, MAX_CLUTTER, MAX_COLLISION_BOXES, MAX_FRONTS,
+    MAX_LIGHTS, MAX_ROOM_SIDE_M, MAX_TEXTURE_SIDE, MAX_UNITS, MAX_VISUAL_TRIANGLES,
+    RECOIL_PROBABILITY, SCHEMA_VERSION,
 };
 
 // The camera: rendering, the sensor, labels and views.

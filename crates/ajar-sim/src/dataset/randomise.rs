@@ -18,7 +18,8 @@ use rand_chacha::ChaCha8Rng;
 use crate::render::CameraEffects;
 use crate::scene::fitted_rail;
 use crate::scene::{
-    FramedPanel, FrontKind, FrontTruth, Light, Material, MaterialKind, PanelStyle, Scene,
+    FramedPanel, FrontKind, FrontTruth, GlazingBars, Light, Material, MaterialKind, PanelStyle,
+    Scene,
 };
 
 /// Where a dataset view looks.
@@ -348,11 +349,14 @@ pub(super) fn random_lights(scene: &Scene, rng: &mut ChaCha8Rng, extra: &[Light]
 /// Frames on fronts (shaker, raised, glass: [`FramedPanel`]), one style per unit with
 /// `probability`, set on the scene's fronts so they move with them and belong to their masks.
 /// `truths` are the fronts' truths at the view's joints (their panel sizes decide what fits).
+/// How glass looks (panes, lit from inside) is drawn from `glass_rng`, so that views without
+/// glass draw what they drew before glazing bars came.
 pub(super) fn frame_fronts(
     scene: &mut Scene,
     truths: &[FrontTruth],
     probability: f64,
     rng: &mut ChaCha8Rng,
+    glass_rng: &mut ChaCha8Rng,
 ) {
     // (unit, front) of each front in `Scene::fronts` order.
     let slots: Vec<(usize, usize)> = scene
@@ -387,21 +391,57 @@ pub(super) fn frame_fronts(
             continue;
         }
         let front = &mut scene.units[u].fronts[k];
-        let (style, glass) = match style {
-            2 => (PanelStyle::Raised, None),
-            3 if front.kind == FrontKind::Door && h > 0.4 => (
-                PanelStyle::Glass,
-                Some(mat(MaterialKind::Glass, [rng.random_range(0.15..0.6); 3])),
-            ),
-            _ => (PanelStyle::Shaker, None),
+        let (style, glass, glazing_bars) = match style {
+            2 => (PanelStyle::Raised, None, None),
+            3 if front.kind == FrontKind::Door && h > 0.4 => {
+                let dim = mat(MaterialKind::Glass, [rng.random_range(0.15..0.6); 3]);
+                let (glass, bars) = glass_look(dim, glass_rng);
+                (PanelStyle::Glass, Some(glass), bars)
+            }
+            _ => (PanelStyle::Shaker, None, None),
         };
         front.panel = Some(FramedPanel {
             style,
             rail,
             proud,
             glass,
+            glazing_bars,
         });
     }
+}
+
+/// How a glass door looks: in 40% of doors lit from inside (a warm cream, as a display
+/// cabinet's light shows through), else `dim`; in half of them divided into panes by glazing
+/// bars (2-3 columns and up to 4 rows, or 1 column of 2-4 rows), as a cottage or shaker kitchen's
+/// glazed wall units are.
+fn glass_look(dim: Material, rng: &mut ChaCha8Rng) -> (Material, Option<GlazingBars>) {
+    let glass = if rng.random_bool(0.4) {
+        let r = rng.random_range(0.7..0.95);
+        mat(
+            MaterialKind::Glass,
+            [
+                r,
+                r * rng.random_range(0.85..0.95),
+                r * rng.random_range(0.6..0.85),
+            ],
+        )
+    } else {
+        dim
+    };
+    let bars = rng.random_bool(0.5).then(|| {
+        let columns = rng.random_range(1..=3u32);
+        let rows = if columns == 1 {
+            rng.random_range(2..=4u32)
+        } else {
+            rng.random_range(1..=4u32)
+        };
+        GlazingBars {
+            columns,
+            rows,
+            width: rng.random_range(0.015..0.03),
+        }
+    });
+    (glass, bars)
 }
 
 /// Joint values with some fronts left ajar (each with `probability`): doors a few degrees,
@@ -466,7 +506,8 @@ mod tests {
             ajar.validate()
                 .unwrap_or_else(|e| panic!("seed {seed}: ajar {e}"));
             let truths = front_truths(&scene, &joints);
-            frame_fronts(&mut scene, &truths, 1.0, &mut rng);
+            let mut glass_rng = ChaCha8Rng::seed_from_u64(seed + 1);
+            frame_fronts(&mut scene, &truths, 1.0, &mut rng, &mut glass_rng);
             scene
                 .validate()
                 .unwrap_or_else(|e| panic!("seed {seed}: framed {e}"));
@@ -496,5 +537,27 @@ mod tests {
             }
         }
         assert!((kelvin(2700.0)[2] - 0.45).abs() < 1e-9 && kelvin(9000.0)[2] == 1.0);
+    }
+
+    #[test]
+    fn glass_doors_are_lit_or_dim_whole_or_in_panes() {
+        let dim = mat(MaterialKind::Glass, [0.3; 3]);
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        let looks: Vec<_> = (0..400).map(|_| glass_look(dim, &mut rng)).collect();
+        let lit = looks.iter().filter(|(g, _)| g.color != dim.color).count();
+        let barred = looks.iter().filter(|(_, b)| b.is_some()).count();
+        assert!((120..200).contains(&lit), "{lit} of 400 lit");
+        assert!((160..240).contains(&barred), "{barred} of 400 in panes");
+        for (glass, bars) in &looks {
+            assert_eq!(glass.kind, MaterialKind::Glass);
+            // Lit glass is warm: red over green over blue.
+            if glass.color != dim.color {
+                assert!(glass.color[0] >= glass.color[1] && glass.color[1] >= glass.color[2]);
+            }
+            if let Some(bars) = bars {
+                assert!(bars.columns * bars.rows > 1, "{bars:?} is one pane");
+                assert!((1..=3).contains(&bars.columns) && (1..=4).contains(&bars.rows));
+            }
+        }
     }
 }

@@ -160,7 +160,14 @@ fn dataset_view_of(mut scene: Scene, seed: u64, look: &DatasetLook) -> Result<Vi
     let true_model = believed.with_calibration(&calibration)?;
     let joints = ajar_joints(&scene, &initial_joints(&scene), look.ajar, &mut look_rng);
     let truths = front_truths(&scene, &joints);
-    frame_fronts(&mut scene, &truths, look.panels, &mut look_rng);
+    let mut glass_rng = ChaCha8Rng::seed_from_u64(look.seed ^ 0x67_6c61_7373);
+    frame_fronts(
+        &mut scene,
+        &truths,
+        look.panels,
+        &mut look_rng,
+        &mut glass_rng,
+    );
     let (low, high) = handle_height_range(&believed);
     let with_handle_where = |keep: &dyn Fn(f64) -> bool| -> Vec<usize> {
         truths

@@ -147,6 +147,7 @@ fn glaze_doors(unit: &mut Unit, rng: &mut ChaCha8Rng) {
             rail,
             proud,
             glass: tall.then_some(glass),
+            glazing_bars: None,
         });
     }
 }

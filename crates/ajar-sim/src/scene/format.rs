@@ -333,7 +333,8 @@ pub struct Front {
 ///   +--------------+
 ///   | +----------+ |   shaker: the centre is the flat panel itself
 ///   | |          | |   raised: a centre board stands out by 0.8 x proud
-///   | |          | |   glass:  a glass sheet fills the frame (`glass`, else dark glass)
+///   | |          | |   glass:  a glass sheet fills the frame (`glass`, else dark glass),
+///   | |          | |           whole or in panes ([`GlazingBars`])
 ///   | +----------+ |
 ///   +--------------+   <- rails `rail` wide
 /// ```
@@ -349,6 +350,34 @@ pub struct FramedPanel {
     /// The glass of a [`PanelStyle::Glass`] panel.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub glass: Option<Material>,
+    /// Bars that divide a [`PanelStyle::Glass`] panel's glass into panes; `None` for one sheet.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub glazing_bars: Option<GlazingBars>,
+}
+
+/// Glazing bars across a glass panel, in the front's material: `columns` x `rows` panes inside the
+/// rails, bars equally spaced, `width` wide and standing a little less proud than the rails.
+///
+/// ```text
+///   +--------------+
+///   | +---+--+---+ |   columns = 3, rows = 2
+///   | |   |  |   | |
+///   | +---+--+---+ |
+///   | |   |  |   | |
+///   | +---+--+---+ |
+///   +--------------+
+/// ```
+///
+/// Bars that would leave a pane under 3 cm across are not drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GlazingBars {
+    /// Panes across the panel's width (1-6).
+    pub columns: u32,
+    /// Panes up the panel's height (1-6).
+    pub rows: u32,
+    /// Width of a bar (m, at most 5 cm).
+    pub width: f64,
 }
 
 /// What fills a [`FramedPanel`].

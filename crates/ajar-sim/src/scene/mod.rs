@@ -37,9 +37,9 @@ mod validate;
 
 pub use self::format::{
     BarOrientation, Clutter, ClutterShape, CollisionBox, Countertop, Environment, FloorType,
-    FramedPanel, Front, FrontJoint, FrontKind, Handle, HandleKind, Hinge, Light, Material,
-    MaterialKind, PanelStyle, Recoil, Room, Scene, Stile, Texture, Unit, UnitPose, VisualMesh,
-    SCHEMA_VERSION,
+    FramedPanel, Front, FrontJoint, FrontKind, GlazingBars, Handle, HandleKind, Hinge, Light,
+    Material, MaterialKind, PanelStyle, Recoil, Room, Scene, Stile, Texture, Unit, UnitPose,
+    VisualMesh, SCHEMA_VERSION,
 };
 pub use self::generate::{
     generate, generated_environment, random_recoil, GenerateParams, RECOIL_PROBABILITY,

@@ -4,7 +4,8 @@
 //! The panel frame has its origin at the centre of the panel's outer face, x out of the face, y
 //! along its width and z along its height. The four rails lie on that face (x in `[0, proud]`),
 //! `rail` wide, around the whole panel; a raised centre board stands `0.8 proud` out inside them,
-//! 1.5 cm clear of the rails; a glass sheet 2 mm thick fills the frame just proud of the panel.
+//! 1.5 cm clear of the rails; a glass sheet 2 mm thick fills the frame just proud of the panel,
+//! and glazing bars, where the panel has them, stand on the glass between its panes.
 //!
 //! ```text
 //!        y ->
@@ -22,7 +23,7 @@ use nalgebra::{Isometry3, Vector3};
 
 use ajar_core::Shape;
 
-use super::format::{FramedPanel, Material, MaterialKind, PanelStyle, Stile, Unit};
+use super::format::{FramedPanel, GlazingBars, Material, MaterialKind, PanelStyle, Stile, Unit};
 
 /// The glass of a glass panel that names none: dark, as glass over a dim cabinet looks.
 const DEFAULT_GLASS: Material = Material {
@@ -84,13 +85,56 @@ pub(crate) fn framed_panel_pieces(
                 );
             }
         }
-        PanelStyle::Glass => add(
-            [0.001, 0.0, 0.0],
-            [0.002, w - 2.0 * rail + 0.004, h - 2.0 * rail + 0.004],
-            panel.glass.unwrap_or(DEFAULT_GLASS),
-        ),
+        PanelStyle::Glass => {
+            let (glass_w, glass_h) = (w - 2.0 * rail, h - 2.0 * rail);
+            add(
+                [0.001, 0.0, 0.0],
+                [0.002, glass_w + 0.004, glass_h + 0.004],
+                panel.glass.unwrap_or(DEFAULT_GLASS),
+            );
+            if let Some(bars) = &panel.glazing_bars {
+                for (centre, extent) in glazing_bar_boxes(bars, proud, glass_w, glass_h) {
+                    add(centre, extent, material);
+                }
+            }
+        }
     }
     pieces
+}
+
+/// The boxes (centre, extent) of `bars` across a `glass_w x glass_h` opening in the panel frame:
+/// full-height bars between the columns, full-width bars between the rows, standing 0.7 of
+/// `proud` out (behind the rails' face, in front of the glass). Empty where a pane would be under
+/// 3 cm across.
+fn glazing_bar_boxes(
+    bars: &GlazingBars,
+    proud: f64,
+    glass_w: f64,
+    glass_h: f64,
+) -> Vec<([f64; 3], [f64; 3])> {
+    let (columns, rows) = (bars.columns.max(1), bars.rows.max(1));
+    let pane =
+        |span: f64, panes: u32| (span - f64::from(panes - 1) * bars.width) / f64::from(panes);
+    if pane(glass_w, columns) < 0.03 || pane(glass_h, rows) < 0.03 {
+        return Vec::new();
+    }
+    let depth = 0.7 * proud;
+    let x = 0.002 + depth / 2.0;
+    let offset =
+        |span: f64, panes: u32, k: u32| -span / 2.0 + span * f64::from(k) / f64::from(panes);
+    let vertical = (1..columns).map(|k| {
+        (
+            [x, offset(glass_w, columns, k), 0.0],
+            [depth, bars.width, glass_h],
+        )
+    });
+    let horizontal = (1..rows).map(|k| {
+        (
+            [x, 0.0, offset(glass_h, rows, k)],
+            [depth, glass_w, bars.width],
+        )
+    });
+    vertical.chain(horizontal).collect()
 }
 
 /// The rail width a frame of `rail` takes on a `width x height` panel (at most 22% of its
@@ -126,6 +170,7 @@ mod tests {
             rail: 0.06,
             proud: 0.01,
             glass: None,
+            glazing_bars: None,
         }
     }
 
@@ -170,5 +215,63 @@ mod tests {
             ..framed(PanelStyle::Raised)
         };
         assert!(framed_panel_pieces(&panel, &drawer, paint()).is_empty());
+    }
+
+    #[test]
+    fn glazing_bars_divide_the_glass_into_equal_panes() {
+        let size = Vector3::new(0.018, 0.45, 0.7);
+        let panel = FramedPanel {
+            glazing_bars: Some(GlazingBars {
+                columns: 3,
+                rows: 2,
+                width: 0.02,
+            }),
+            ..framed(PanelStyle::Glass)
+        };
+        let pieces = framed_panel_pieces(&panel, &size, paint());
+        // Rails, glass, two bars between three columns and one between two rows.
+        assert_eq!(pieces.len(), 4 + 1 + 2 + 1);
+        let (glass_w, glass_h) = (size.y - 2.0 * 0.06, size.z - 2.0 * 0.06);
+        let mut column_edges = vec![-glass_w / 2.0, glass_w / 2.0];
+        for (shape, pose, material) in &pieces[5..] {
+            assert_eq!(
+                material.kind,
+                MaterialKind::Paint,
+                "bars are the front's own"
+            );
+            let Shape::Box { half_extents } = shape else {
+                panic!("boxes only");
+            };
+            let c = pose.translation.vector;
+            // In front of the glass, behind the rails' face, inside the opening.
+            assert!(c.x - half_extents.x >= 0.002 - 1e-9 && c.x + half_extents.x < 0.01);
+            assert!(c.y.abs() + half_extents.y <= glass_w / 2.0 + 1e-9);
+            assert!(c.z.abs() + half_extents.z <= glass_h / 2.0 + 1e-9);
+            if half_extents.z > half_extents.y {
+                column_edges.push(c.y);
+            } else {
+                assert!(c.z.abs() < 1e-9, "one row bar, at mid-height");
+            }
+        }
+        column_edges.sort_by(f64::total_cmp);
+        let widths: Vec<f64> = column_edges.windows(2).map(|e| e[1] - e[0]).collect();
+        for w in &widths {
+            assert!((w - glass_w / 3.0).abs() < 1e-9, "{widths:?}");
+        }
+    }
+
+    #[test]
+    fn glazing_bars_that_leave_panes_too_small_are_not_drawn() {
+        // 6 columns across 10 cm of glass leave panes under 3 cm: one sheet, no bars.
+        let size = Vector3::new(0.018, 0.22, 0.7);
+        let panel = FramedPanel {
+            glazing_bars: Some(GlazingBars {
+                columns: 6,
+                rows: 1,
+                width: 0.02,
+            }),
+            ..framed(PanelStyle::Glass)
+        };
+        assert_eq!(framed_panel_pieces(&panel, &size, paint()).len(), 5);
     }
 }

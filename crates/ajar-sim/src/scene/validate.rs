@@ -320,6 +320,36 @@ fn validate_panel(panel: &FramedPanel, at: &str) -> Result<()> {
         }
         color(&format!("{at}.glass.color"), &glass.color)?;
     }
+    if let Some(bars) = &panel.glazing_bars {
+        let field = format!("{at}.glazing_bars");
+        if panel.style != PanelStyle::Glass {
+            return Err(Error::invalid(
+                field,
+                format!(
+                    "only a glass panel has glazing bars (style is {:?})",
+                    panel.style
+                ),
+            ));
+        }
+        for (name, panes) in [("columns", bars.columns), ("rows", bars.rows)] {
+            if !(1..=6).contains(&panes) {
+                return Err(Error::invalid(
+                    format!("{field}.{name}"),
+                    format!("{panes} panes; a glazed door has 1 to 6"),
+                ));
+            }
+        }
+        positive(&format!("{field}.width"), bars.width)?;
+        if bars.width > 0.05 {
+            return Err(Error::invalid(
+                format!("{field}.width"),
+                format!(
+                    "{} m is wider than a glazing bar (at most 0.05 m)",
+                    bars.width
+                ),
+            ));
+        }
+    }
     Ok(())
 }
 
@@ -443,7 +473,7 @@ fn unique<'a>(seen: &mut HashSet<&'a str>, id: &'a str, field: &str) -> Result<(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scene::{generate, GenerateParams};
+    use crate::scene::{generate, GenerateParams, GlazingBars};
 
     fn sample() -> Scene {
         generate(5, &GenerateParams::default())
@@ -563,6 +593,7 @@ mod tests {
             rail: 0.06,
             proud: 0.2,
             glass: None,
+            glazing_bars: None,
         });
         let err = framed.validate().unwrap_err().to_string();
         assert!(err.contains("units[0].fronts[0].panel.proud"), "{err}");
@@ -572,6 +603,53 @@ mod tests {
         }
         let back = Scene::from_json_str(&framed.to_json(), "framed.json").unwrap();
         assert_eq!(back, framed);
+
+        // Glazing bars: only on glass, 1-6 panes each way, a bar at most 5 cm wide.
+        let bars = GlazingBars {
+            columns: 2,
+            rows: 3,
+            width: 0.02,
+        };
+        let mut glazed = framed.clone();
+        if let Some(panel) = glazed.units[0].fronts[0].panel.as_mut() {
+            panel.glazing_bars = Some(bars);
+        }
+        let err = glazed.validate().unwrap_err().to_string();
+        assert!(
+            err.contains("panel.glazing_bars") && err.contains("only a glass panel"),
+            "{err}"
+        );
+        for (bad, field) in [
+            (GlazingBars { rows: 0, ..bars }, "glazing_bars.rows"),
+            (GlazingBars { columns: 7, ..bars }, "glazing_bars.columns"),
+            (
+                GlazingBars {
+                    width: 0.08,
+                    ..bars
+                },
+                "glazing_bars.width",
+            ),
+            (
+                GlazingBars {
+                    width: f64::NAN,
+                    ..bars
+                },
+                "glazing_bars.width",
+            ),
+        ] {
+            if let Some(panel) = glazed.units[0].fronts[0].panel.as_mut() {
+                panel.style = PanelStyle::Glass;
+                panel.glazing_bars = Some(bad);
+            }
+            let err = glazed.validate().unwrap_err().to_string();
+            assert!(err.contains(field), "{field}: {err}");
+        }
+        if let Some(panel) = glazed.units[0].fronts[0].panel.as_mut() {
+            panel.glazing_bars = Some(bars);
+        }
+        glazed.validate().unwrap();
+        let back = Scene::from_json_str(&glazed.to_json(), "glazed.json").unwrap();
+        assert_eq!(back, glazed);
 
         let mut stile = sample();
         let width = stile.units[0].width;
