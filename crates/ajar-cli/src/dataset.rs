@@ -40,6 +40,11 @@ pub(crate) struct DatasetArgs {
     /// whole runs of cabinets (0: none, the views the seeds always drew).
     #[arg(long, default_value_t = 0.0)]
     photos: f64,
+    /// Share (0-1) of head-camera views whose room is a fitted kitchen: a wall unit as wide over
+    /// every base unit, half of them with a row of small doors above (kitchens only; photos
+    /// draw their own, 60%; 0: none).
+    #[arg(long, default_value_t = 0.0)]
+    fitted: f64,
 }
 
 /// The kinds of generated room (`--environment`).
@@ -193,6 +198,7 @@ pub(crate) fn run(args: DatasetArgs) -> Result<String> {
                     objects: args.objects,
                     environment: args.environment.map(Into::into),
                     photo_share: args.photos,
+                    fitted_share: args.fitted,
                 },
                 &out,
             ),
@@ -216,10 +222,10 @@ fn describe(summary: &DatasetSummary) -> String {
 }
 
 /// Renders `n` views from `seed` into `out` as `params` asks (objects in one view of five, one
-/// kind of room, a share of photos).
+/// kind of room, a share of photos, a share of fitted kitchens).
 fn generate(n: usize, seed: u64, params: &ajar_sim::DatasetParams, out: &Path) -> Result<String> {
     anyhow::ensure!(n > 0, "--n: must be at least 1");
-    params.validate().context("--photos")?;
+    params.validate().context("--photos or --fitted")?;
     let bar = progress_bar(n, "views")?;
     let start = std::time::Instant::now();
     let dataset = ajar_sim::write_dataset_among(n, seed, params, out, &|| bar.inc(1))

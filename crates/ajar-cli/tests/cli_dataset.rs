@@ -123,10 +123,32 @@ fn photos_are_landscape_views_and_their_share_is_checked() {
         "{description}"
     );
     for bad in ["1.5", "-0.1", "NaN"] {
-        let photos = format!("--photos={bad}");
-        let (ok, _, stderr) = ajar(&["dataset", "--n", "1", &photos, "--out", out]);
-        assert!(!ok && stderr.contains("--photos"), "{bad}: {stderr}");
+        for (flag, what) in [("--photos", "photo share"), ("--fitted", "fitted share")] {
+            let share = format!("{flag}={bad}");
+            let (ok, _, stderr) = ajar(&["dataset", "--n", "1", &share, "--out", out]);
+            assert!(
+                !ok && stderr.contains(flag) && stderr.contains(what),
+                "{share}: {stderr}"
+            );
+        }
     }
+    let (ok, _, stderr) = ajar(&[
+        "dataset",
+        "--n",
+        "2",
+        "--environment",
+        "kitchen",
+        "--fitted",
+        "1",
+        "--out",
+        out,
+    ]);
+    assert!(ok, "{stderr}");
+    let text = std::fs::read_to_string(dir.join("annotations.json")).unwrap();
+    assert!(
+        text.contains("a share 1 of head views in fitted kitchens"),
+        "{text}"
+    );
     let _ = std::fs::remove_dir_all(dir);
 }
 

@@ -53,6 +53,20 @@ pub(super) fn photo_look(seed: u64, share: f64, look: DatasetLook) -> DatasetLoo
     }
 }
 
+/// `look` (of view `seed`) in a fitted kitchen at the share `share` where it is a head-camera
+/// view; a photo keeps the kitchen [`photo_look`] drew. Drawn from a stream of its own, so share
+/// 0 leaves every view as it was.
+pub(super) fn fitted_look(seed: u64, share: f64, look: DatasetLook) -> DatasetLook {
+    if look.aim == Aim::Photo || share <= 0.0 {
+        return look;
+    }
+    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x6669_7474_6564);
+    DatasetLook {
+        fitted_wall_units: rng.random_bool(share.min(1.0)),
+        ..look
+    }
+}
+
 /// Share of photos whose kitchens are fitted, a wall unit over every base unit
 /// ([`crate::GenerateParams::fitted_wall_units`]): most photographed kitchens are.
 const FITTED_SHARE: f64 = 0.6;
@@ -148,6 +162,35 @@ mod tests {
     }
 
     #[test]
+    fn fitted_kitchens_are_drawn_for_head_views_at_the_share_asked() {
+        let look = |seed, photos, fitted| {
+            fitted_look(
+                seed,
+                fitted,
+                photo_look(seed, photos, DatasetLook::draw(seed)),
+            )
+        };
+        // Share 0: every look as drawn.
+        assert!((0..300).all(|s| look(s, 0.0, 0.0) == DatasetLook::draw(s)));
+        assert!((0..300).all(|s| look(s, 0.0, 1.0).fitted_wall_units));
+        let some = (0..2000)
+            .filter(|&s| look(s, 0.0, 0.4).fitted_wall_units)
+            .count();
+        assert!((700..900).contains(&some), "{some} of 2000 at 0.4");
+        // Photos keep the kitchens they drew; only the fitted flag changes in head views.
+        for s in 0..100 {
+            assert_eq!(look(s, 1.0, 1.0), photo_look(s, 1.0, DatasetLook::draw(s)));
+            assert_eq!(
+                look(s, 0.0, 1.0),
+                DatasetLook {
+                    fitted_wall_units: true,
+                    ..DatasetLook::draw(s)
+                }
+            );
+        }
+    }
+
+    #[test]
     fn the_free_distance_is_to_the_wall_the_direction_meets() {
         let scene = generate(
             3,
@@ -200,5 +243,11 @@ mod tests {
         let dir = std::env::temp_dir().join(format!("ajar-photos-{}", std::process::id()));
         let err = write_dataset_among(1, 0, &kitchens(1.5), &dir, &|| {}).unwrap_err();
         assert!(err.to_string().contains("photo share"), "{err}");
+        let fitted = DatasetParams {
+            fitted_share: f64::NAN,
+            ..DatasetParams::default()
+        };
+        let err = write_dataset_among(1, 0, &fitted, &dir, &|| {}).unwrap_err();
+        assert!(err.to_string().contains("fitted share"), "{err}");
     }
 }

@@ -40,7 +40,7 @@ use ajar_core::{BasePose, Error, Result};
 use ajar_robot::{Configuration, DriverJoint, StretchModel};
 
 use super::distractors::{clear_around, distractors, Item};
-use super::photos::{photo_look, place_for_photo};
+use super::photos::{fitted_look, photo_look, place_for_photo};
 use super::randomise::{ajar_joints, frame_fronts, random_lights, restyle, Aim, DatasetLook};
 use crate::render::{
     base_fits, d435_intrinsics, handle_height_range, photo_intrinsics, place_facing,
@@ -93,31 +93,42 @@ pub struct DatasetParams {
     pub environment: Option<Environment>,
     /// Share (0-1) of views taken as photos instead of head-camera views ([`Aim::Photo`]).
     pub photo_share: f64,
+    /// Share (0-1) of head-camera views whose room is a fitted kitchen, a wall unit as wide over
+    /// every base unit ([`crate::GenerateParams::fitted_wall_units`]); photos draw their own.
+    pub fitted_share: f64,
 }
 
 impl DatasetParams {
-    /// Checks what a dataset cannot be made with: a photo share outside 0-1 (or NaN).
+    /// Checks what a dataset cannot be made with: a photo or fitted share outside 0-1 (or NaN).
     pub fn validate(&self) -> Result<()> {
-        if (0.0..=1.0).contains(&self.photo_share) {
-            Ok(())
-        } else {
-            Err(Error::invalid(
-                "dataset photo share",
-                format!("{} is not a share between 0 and 1", self.photo_share),
-            ))
+        for (what, share) in [
+            ("dataset photo share", self.photo_share),
+            ("dataset fitted share", self.fitted_share),
+        ] {
+            if !(0.0..=1.0).contains(&share) {
+                return Err(Error::invalid(
+                    what,
+                    format!("{share} is not a share between 0 and 1"),
+                ));
+            }
         }
+        Ok(())
     }
 }
 
 /// One dataset view from `seed`: of an imported object (one of `params.objects`, in turn) in
 /// the room generated from the seed when the seed is a multiple of [`OBJECT_VIEW_EVERY`], else
 /// of the generated room; a photo ([`Aim::Photo`]) at the share `params.photo_share`, drawn
-/// per seed. An object view keeps the object's own looks (its meshes and colours: no
+/// per seed, and a head-camera view of a fitted kitchen at the share `params.fitted_share`. An object view keeps the object's own looks (its meshes and colours: no
 /// restyling, no added panels); lights, distractors and camera effects are drawn as for any
 /// view. `params.environment`, where given, is the kind of every generated room shown for
 /// itself (an object's room is drawn as `urdf_in_generated_room` draws it).
 pub fn dataset_view_among(seed: u64, params: &DatasetParams) -> Result<View> {
-    let look = photo_look(seed, params.photo_share, DatasetLook::draw(seed));
+    let look = fitted_look(
+        seed,
+        params.fitted_share,
+        photo_look(seed, params.photo_share, DatasetLook::draw(seed)),
+    );
     let objects = &params.objects;
     if objects.is_empty() || !seed.is_multiple_of(OBJECT_VIEW_EVERY) {
         return generated_view(seed, &look, params.environment);

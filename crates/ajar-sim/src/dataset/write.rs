@@ -165,6 +165,12 @@ pub fn write_dataset_among(
                 if params.photo_share > 0.0 {
                     text += &format!(", a share {} of views photos", params.photo_share);
                 }
+                if params.fitted_share > 0.0 {
+                    text += &format!(
+                        ", a share {} of head views in fitted kitchens",
+                        params.fitted_share
+                    );
+                }
                 if !objects.is_empty() {
                     let names: Vec<String> =
                         objects.iter().map(|p| p.display().to_string()).collect();
