@@ -10,10 +10,13 @@ use ajar_robot::{Configuration, DriverJoint, JointGoal, Robot, StretchModel};
 use super::SkillSettings;
 
 /// The base motion between two whole-body poses (both in one frame), as a navigation target in
-/// the first one's base frame.
+/// the first one's base frame. Its turn is the shorter way round, within [-pi, pi): a planner
+/// may hand back a yaw many turns away (the authors' solver, executed as returned, gave a step
+/// of 386 rad, 61.5 turns), and a turn of that size sent to a driver would spin the base on the
+/// spot.
 pub(super) fn relative(from: &BasePose, to: &BasePose) -> BasePose {
     let p = from.world_from_base().inverse() * Point3::new(to.x, to.y, 0.0);
-    BasePose::new(p.x, p.y, to.yaw - from.yaw)
+    BasePose::new(p.x, p.y, crate::navigate::wrap(to.yaw - from.yaw))
 }
 
 /// How far short of closed the fingers must have stopped for something to be between them
@@ -94,6 +97,27 @@ pub(super) fn arm_goals(model: &StretchModel, q: &Configuration) -> Vec<JointGoa
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_base_step_turns_the_shorter_way_whatever_whole_turns_the_plan_adds() {
+        let from = BasePose::new(0.5, -0.2, 0.3);
+        for turns in [-61.0, -1.0, 0.0, 1.0, 61.0] {
+            let to = BasePose::new(0.9, 0.1, 0.3 + 0.25 + turns * std::f64::consts::TAU);
+            let step = relative(&from, &to);
+            assert!(
+                (step.yaw - 0.25).abs() < 1e-6,
+                "{turns} turns: {}",
+                step.yaw
+            );
+            // The position part does not depend on the yaw's turns.
+            let (s, c) = 0.3f64.sin_cos();
+            let (dx, dy) = (0.4, 0.3);
+            assert!((step.x - (c * dx + s * dy)).abs() < 1e-9);
+            assert!((step.y - (-s * dx + c * dy)).abs() < 1e-9);
+        }
+        let back = relative(&from, &BasePose::new(0.5, -0.2, 0.3 - 3.0));
+        assert!((back.yaw + 3.0).abs() < 1e-9, "{}", back.yaw);
+    }
 
     #[test]
     fn without_the_dex_wrist_no_goal_names_pitch_or_roll() {
