@@ -13,8 +13,8 @@ use crate::common::{choice, load_detector};
 /// What `ajar demo` was asked.
 #[derive(clap::Args)]
 pub(crate) struct DemoArgs {
-    /// Scene seed (34: a lounge, carpet, a right-hinged sideboard door).
-    #[arg(long, default_value_t = 34)]
+    /// Scene seed (45: a kitchen, carpet, a left-hinged base-unit door).
+    #[arg(long, default_value_t = 45)]
     seed: u64,
     /// Detections: `model` (the shipped learned detector) or `gt2d` (the simulator's labels).
     #[arg(long, default_value = "model", value_parser = choice::<Perception>("source"))]

@@ -23,8 +23,8 @@ use crate::common::{choice, DriverChoice};
 /// What `ajar sim-driver` was asked.
 #[derive(clap::Args)]
 pub(crate) struct SimDriverArgs {
-    /// Episode seed (as `ajar demo --seed`).
-    #[arg(long, default_value_t = 34)]
+    /// Episode seed (as `ajar demo --seed`; its default is the demo's).
+    #[arg(long, default_value_t = 45)]
     seed: u64,
     /// ROS domain, 0 to 232 (default: $ROS_DOMAIN_ID, else 0).
     #[arg(long, value_parser = crate::common::ros_domain)]

@@ -15,8 +15,8 @@ fn the_demo_opens_the_default_door_and_writes_its_report() {
         serde_json::from_slice(&std::fs::read(out.join("episode.json")).unwrap()).unwrap();
     assert_eq!(episode["success"], true);
     assert!(episode["waypoints_executed"].as_u64().unwrap() >= 7);
-    // Seed 34: a right-hinged sideboard door on carpet, opened past the paper's 60 degrees.
-    assert_eq!(episode["kind"], "right_hinged");
+    // Seed 45: a left-hinged kitchen base-unit door on carpet, opened past the paper's 60 degrees.
+    assert_eq!(episode["kind"], "left_hinged");
     assert_eq!(episode["opening_unit"], "deg");
     assert!(
         episode["opening"].as_f64().unwrap() > 60.0,

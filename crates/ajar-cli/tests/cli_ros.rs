@@ -240,10 +240,10 @@ fn over_ros_the_demos_door_runs_the_whole_path_and_reports_it() {
     let _one = serial();
     let dir = temp("door");
     let report = dir.join("driver.json");
-    // Seed 34: the demo's right-hinged sideboard door on carpet.
-    let driver = sim_driver(34, 64, &report);
+    // Seed 45: the demo's left-hinged kitchen door on carpet.
+    let driver = sim_driver(45, 64, &report);
     let (_, attempt, world) = run_against(driver, 64, &dir, &report);
-    assert_eq!(world["target"]["kind"], "right_hinged");
+    assert_eq!(world["target"]["kind"], "left_hinged");
     // The whole path runs over ROS and attempt.json keeps the waypoints executed and, if it
     // failed, the stage and the reason. Not asserted: that it opens. Past 60 degrees in one of
     // three runs here (over ROS the motors run on the wall clock, so runs differ: a slip at
