@@ -19,10 +19,11 @@
 //!                                 [o] camera, 1.8 m to the far wall - 0.6 m, head height
 //! ```
 //!
-//! [`photo_intrinsics`](crate::render::photo_intrinsics) (480 x 640 raw, so the upright image is 640 x 480) on the robot's head,
-//! the robot standing on the target front's normal, shifted along the front so the run is often
-//! seen at a slant, the head turned to a point 0.8-1.5 m up on the front's wall. The camera height
-//! is the head's, about 1.3 m, a little under a standing photographer's eye.
+//! [`photo_intrinsics`](crate::render::photo_intrinsics) (480 x 640 raw, so the upright image
+//! is 640 x 480) on the robot's head, the robot standing on the target front's normal, shifted
+//! along the front so the run is often seen at a slant, the head turned to a point 0.8-1.5 m up
+//! on the front's wall. The camera height is the head's, about 1.3 m, a little under a standing
+//! photographer's eye.
 //!
 //! Which views are photos is drawn from the view's seed by a stream of its own, so a dataset
 //! with no photos (the default) holds the views it held before photos existed.

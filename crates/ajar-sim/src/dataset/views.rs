@@ -119,9 +119,9 @@ impl DatasetParams {
 /// One dataset view from `seed`: of an imported object (one of `params.objects`, in turn) in
 /// the room generated from the seed when the seed is a multiple of [`OBJECT_VIEW_EVERY`], else
 /// of the generated room; a photo ([`Aim::Photo`]) at the share `params.photo_share`, drawn
-/// per seed, and a head-camera view of a fitted kitchen at the share `params.fitted_share`. An object view keeps the object's own looks (its meshes and colours: no
-/// restyling, no added panels); lights, distractors and camera effects are drawn as for any
-/// view. `params.environment`, where given, is the kind of every generated room shown for
+/// per seed, and a head-camera view of a fitted kitchen at the share `params.fitted_share`. An
+/// object view keeps the object's own looks (its meshes and colours: no restyling, no added
+/// panels); lights, distractors and camera effects are drawn as for any view. `params.environment`, where given, is the kind of every generated room shown for
 /// itself (an object's room is drawn as `urdf_in_generated_room` draws it).
 pub fn dataset_view_among(seed: u64, params: &DatasetParams) -> Result<View> {
     let look = fitted_look(

@@ -218,7 +218,7 @@ mod tests {
     }
 
     #[test]
-    fn glazing_bars_divide_the_glass_into_equal_panes() {
+    fn glazing_bars_stand_equally_spaced_across_the_glass() {
         let size = Vector3::new(0.018, 0.45, 0.7);
         let panel = FramedPanel {
             glazing_bars: Some(GlazingBars {
