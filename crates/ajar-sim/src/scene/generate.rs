@@ -33,7 +33,7 @@ pub struct GenerateParams {
     pub wider_designs: bool,
     /// Fitted kitchens: a wall unit over every base unit, as wide as it, 0.6-0.95 m tall and
     /// often with a row of small doors above it towards the ceiling, as most photographs of
-    /// kitchens show them ([`fitted_wall`]). Off by default (a wall unit over seven base units
+    /// kitchens show them. Off by default (a wall unit over seven base units
     /// in ten, the rooms as published); photo views of datasets turn it on for some kitchens.
     pub fitted_wall_units: bool,
 }
