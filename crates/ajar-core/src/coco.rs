@@ -22,7 +22,7 @@ use std::collections::BTreeSet;
 
 use serde::{Deserialize, Serialize};
 
-use crate::mask::{decode_rle, CocoRle};
+use crate::mask::{rle_area, CocoRle};
 use crate::{ArticulationKind, CameraIntrinsics, Error, HandleOrientation, Result};
 
 /// Schema version written in `info.version`.
@@ -343,9 +343,8 @@ pub fn validate_dataset(dataset: &CocoDataset, source: &str) -> Result<DatasetSu
                     segmentation.size, image.height, image.width
                 )));
             }
-            let mask = decode_rle(segmentation, &format!("annotations[{k}].segmentation"))
+            let area = rle_area(segmentation, &format!("annotations[{k}].segmentation"))
                 .map_err(|e| e.within(source))?;
-            let area = mask.iter().filter(|&&m| m).count();
             if area == 0 || (area as f64 - a.area).abs() > 0.5 {
                 return Err(at(format!(
                     "area {} does not match the mask's {area} pixels",

@@ -37,7 +37,9 @@ pub use error::{ensure_finite, Error, Result};
 pub use files::{read_bounded, read_text, write_atomic, MAX_ANNOTATION_BYTES, MAX_TEXT_BYTES};
 pub use geometry::{distance_to_point, Primitive, Shape, PERCEIVED_TARGET};
 pub use joint_state::JointState;
-pub use mask::{decode_rle, encode_rle, CocoRle, RleCounts, MAX_IMAGE_SIDE, MAX_MASK_PIXELS};
+pub use mask::{
+    decode_rle, encode_rle, rle_area, CocoRle, RleCounts, MAX_IMAGE_SIDE, MAX_MASK_PIXELS,
+};
 pub use pose::{
     isometry_from_xyz_rpy, rotation_angle_between, rotation_from_rpy, rpy_from_rotation, BasePose,
     PoseJson,

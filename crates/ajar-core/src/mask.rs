@@ -104,8 +104,9 @@ pub const MAX_IMAGE_SIDE: usize = 8192;
 /// masks. 1,000 detections on a 640x480 frame are 0.3 G; on an 8192x8192 one, 16 fit.
 pub const MAX_MASK_PIXELS: usize = 1 << 30;
 
-/// Decodes to a row-major mask, checking that the runs fill the image exactly.
-pub fn decode_rle(rle: &CocoRle, input: &str) -> Result<Vec<bool>> {
+/// The runs of `rle`, checked: its sides within [`MAX_IMAGE_SIDE`], and the runs covering
+/// the mask exactly. Returns the runs with the mask's width and height.
+fn checked_runs(rle: &CocoRle, input: &str) -> Result<(Vec<u32>, usize, usize)> {
     let [height, width] = rle.size;
     if width > MAX_IMAGE_SIDE || height > MAX_IMAGE_SIDE {
         return Err(Error::invalid(
@@ -129,17 +130,41 @@ pub fn decode_rle(rle: &CocoRle, input: &str) -> Result<Vec<bool>> {
             ),
         ));
     }
+    Ok((counts, width, height))
+}
+
+/// Decodes to a row-major mask, checking that the runs fill the image exactly.
+pub fn decode_rle(rle: &CocoRle, input: &str) -> Result<Vec<bool>> {
+    let (counts, width, height) = checked_runs(rle, input)?;
     let mut mask = vec![false; width * height];
+    // Runs go down the columns (COCO's column-major order) and alternate background,
+    // foreground; only foreground runs are written, a column piece at a time.
     let mut index = 0usize;
     for (k, &run) in counts.iter().enumerate() {
-        let value = k % 2 == 1;
-        for _ in 0..run {
-            let (x, y) = (index / height, index % height);
-            mask[y * width + x] = value;
-            index += 1;
+        let run = run as usize;
+        if k % 2 == 1 {
+            let mut left = run;
+            let mut at = index;
+            while left > 0 {
+                let (x, y0) = (at / height, at % height);
+                let piece = left.min(height - y0);
+                for y in y0..y0 + piece {
+                    mask[y * width + x] = true;
+                }
+                at += piece;
+                left -= piece;
+            }
         }
+        index += run;
     }
     Ok(mask)
+}
+
+/// The foreground pixels of `rle` (the mask's area), with the checks of [`decode_rle`] but
+/// without decoding the mask.
+pub fn rle_area(rle: &CocoRle, input: &str) -> Result<usize> {
+    let (counts, _, _) = checked_runs(rle, input)?;
+    Ok(counts.iter().skip(1).step_by(2).map(|&c| c as usize).sum())
 }
 
 #[cfg(test)]
@@ -190,6 +215,10 @@ mod tests {
             .unwrap_err()
             .to_string()
             .contains("cover 3 pixels"));
+        assert!(rle_area(&bad, "labels.json")
+            .unwrap_err()
+            .to_string()
+            .contains("cover 3 pixels"));
     }
 
     proptest! {
@@ -199,6 +228,7 @@ mod tests {
             let mut mask = bits.clone();
             mask.resize(width * height, false);
             let rle = encode_rle(&mask, width, height);
+            prop_assert_eq!(rle_area(&rle, "m").unwrap(), mask.iter().filter(|&&m| m).count());
             prop_assert_eq!(decode_rle(&rle, "m").unwrap(), mask);
         }
     }
