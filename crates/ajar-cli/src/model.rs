@@ -1,4 +1,5 @@
-//! `ajar model ...`: change a trained model's post-processing (the weights stay).
+//! `ajar model ...`: change a trained model's post-processing (the weights stay), or average
+//! fine-tuned siblings into one model.
 
 use std::path::PathBuf;
 
@@ -53,6 +54,17 @@ enum ModelCommand {
         #[arg(long)]
         out: PathBuf,
     },
+    /// Write the element-wise mean of several models' weights (a uniform "model soup"):
+    /// models fine-tuned from one parent average into one usually steadier than each; models
+    /// trained apart do not. All must share one config; measure the result like any model.
+    Average {
+        /// A model to average (repeat: at least two).
+        #[arg(long = "model", required = true)]
+        models: Vec<PathBuf>,
+        /// Where to write the mean.
+        #[arg(long)]
+        out: PathBuf,
+    },
 }
 
 /// Runs `ajar model ...`.
@@ -64,6 +76,14 @@ pub(crate) fn run(args: ModelArgs) -> Result<String> {
                 "wrote {} with accept_score {:.2}\n",
                 out.display(),
                 config.accept_score
+            ))
+        }
+        ModelCommand::Average { models, out } => {
+            ajar_detector::average_weights(&models, &out)?;
+            Ok(format!(
+                "wrote {}: the mean of {} models\n",
+                out.display(),
+                models.len()
             ))
         }
         ModelCommand::Set {

@@ -1,7 +1,7 @@
 //! The detector's commands: `ajar train` writes weights, a log and loss curves and resumes from
 //! its checkpoint; `ajar detect-eval` reports the JSON keys on a held-out dataset with the
 //! shipped model; `ajar perceive` without `--detections` runs the model; training refuses
-//! evaluation seeds.
+//! evaluation seeds; `ajar model average` writes a mean that loads.
 
 mod common;
 
@@ -160,5 +160,37 @@ fn the_shipped_model_finds_fronts_in_held_out_views() {
     assert!(rows
         .iter()
         .all(|r| r["file_name"].as_str().unwrap().ends_with(".png")));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn model_average_writes_a_loadable_mean_and_refuses_a_single_model() {
+    let dir = temp("average");
+    let shipped = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../models/ajar-detector.safetensors");
+    let shipped = shipped.to_str().unwrap();
+    let out = dir.join("mean.safetensors");
+    let out = out.to_str().unwrap();
+    let (ok, stdout, stderr) = ajar(&[
+        "model", "average", "--model", shipped, "--model", shipped, "--out", out,
+    ]);
+    assert!(ok, "{stderr}");
+    assert!(stdout.contains("the mean of 2 models"), "{stdout}");
+    // The mean loads as a model (`model set` reads it whole).
+    let again = dir.join("again.safetensors");
+    let (ok, _, stderr) = ajar(&[
+        "model",
+        "set",
+        "--model",
+        out,
+        "--mirror-test",
+        "off",
+        "--out",
+        again.to_str().unwrap(),
+    ]);
+    assert!(ok, "{stderr}");
+    let (ok, _, stderr) = ajar(&["model", "average", "--model", shipped, "--out", out]);
+    assert!(!ok);
+    assert!(stderr.contains("1 models given"), "{stderr}");
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -7,7 +7,8 @@
 //! ([`train::train`]) on a weighted mix of COCO datasets of ajar's schema (simulated views
 //! from `ajar dataset`, labelled photographs from `ajar dataset import`, partly labelled ones
 //! too), starting its MobileNetV2 trunk ([`mobilenet`]) from the published ImageNet weights, and
-//! reads and writes its weights as safetensors with the config inside ([`weights`]).
+//! reads and writes its weights as safetensors with the config inside ([`weights`]), and
+//! averages fine-tuned siblings into one model ([`average_weights`]).
 //!
 //! Its support code lives here too: box IoU, non-maximum suppression and the CPU RoIAlign
 //! ([`boxes`]); reading and checking datasets ([`dataset`]) and importing COCO labels made
@@ -32,6 +33,7 @@ mod mobilenet;
 mod model;
 mod network;
 mod roi;
+mod soup;
 mod targets;
 mod train;
 mod weights;
@@ -50,6 +52,7 @@ pub use mobilenet::{MobileNetV2, MobileNetV2Classifier};
 pub use model::{Detector, RawDetection};
 pub use network::Network;
 pub use roi::roi_align_levels;
+pub use soup::{average_weights, MAX_SOUP_MEMBERS};
 pub use train::{
     dataset_samples, train, Augmentation, Start, StepLog, TrainData, TrainLog, TrainSettings,
     MAX_BATCH,

@@ -493,3 +493,86 @@ fn the_shipped_and_comparison_models_are_what_the_card_says() {
     // A detector loads from it, as `--model` would.
     ajar_detector::from_file(&path).unwrap();
 }
+
+#[test]
+fn an_average_of_models_is_their_tensor_mean_and_mismatched_members_are_refused() {
+    let dir = temp_dir("soup");
+    let (a_path, a, device) = saved_tiny(&dir);
+    device.seed(6);
+    let b = Detector::new(tiny(), &device);
+    let b_path = dir.join("tiny-b.safetensors");
+    ajar_detector::save_weights(&b, &b_path, &BTreeMap::new()).unwrap();
+    let soup = dir.join("soup.safetensors");
+    let config = ajar_detector::average_weights(&[a_path.clone(), b_path.clone()], &soup).unwrap();
+    assert_eq!(config, a.config);
+    let read = |p: &Path| std::fs::read(p).unwrap();
+    let (a_bytes, b_bytes, soup_bytes) = (read(&a_path), read(&b_path), read(&soup));
+    let tensors = |bytes: &[u8]| -> BTreeMap<String, Vec<f32>> {
+        let st = safetensors::SafeTensors::deserialize(bytes).unwrap();
+        st.tensors()
+            .into_iter()
+            .map(|(name, t)| {
+                let values = t
+                    .data()
+                    .chunks_exact(4)
+                    .map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]]))
+                    .collect();
+                (name, values)
+            })
+            .collect()
+    };
+    let (ta, tb, ts) = (tensors(&a_bytes), tensors(&b_bytes), tensors(&soup_bytes));
+    assert_eq!(ts.len(), ta.len());
+    let mut differing = 0;
+    for (name, mean) in &ts {
+        for ((m, x), y) in mean.iter().zip(&ta[name]).zip(&tb[name]) {
+            assert!(
+                (m - 0.5 * (x + y)).abs() <= 1e-6 * (1.0 + x.abs() + y.abs()),
+                "{name}"
+            );
+            differing += usize::from(x != y);
+        }
+    }
+    assert!(
+        differing > 1000,
+        "the two seeds gave nearly the same weights"
+    );
+    // The soup loads as a model, records its members, and is no checkpoint to resume.
+    let header = ajar_detector::read_weights_header(&soup_bytes, "soup").unwrap();
+    let record = &header.metadata["ajar_soup"];
+    assert!(record.contains("tiny.safetensors") && record.contains("tiny-b.safetensors"));
+    assert!(!header.metadata.contains_key("ajar_train_log"));
+    ajar_detector::load_weights(&soup, &device).unwrap();
+    // A model averaged with itself detects exactly as it does.
+    let same = dir.join("same.safetensors");
+    ajar_detector::average_weights(&[a_path.clone(), a_path.clone()], &same).unwrap();
+    assert_same_detections(
+        &a,
+        &ajar_detector::load_weights(&same, &device).unwrap(),
+        &device,
+    );
+    // One model, or members of other configs, are refused naming the fault.
+    let e = ajar_detector::average_weights(std::slice::from_ref(&a_path), &same)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("1 models given"), "{e}");
+    let switched = dir.join("switched.safetensors");
+    let mirror = ajar_detector::Switches {
+        mirror_test: Some(!a.config.flip_test),
+        ..Default::default()
+    };
+    ajar_detector::set_switches(&b_path, &switched, mirror).unwrap();
+    let e = ajar_detector::average_weights(&[a_path.clone(), switched.clone()], &same)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("switched.safetensors") && e.contains("flip_test"),
+        "{e}"
+    );
+    let missing = dir.join("missing.safetensors");
+    let e = ajar_detector::average_weights(&[a_path, missing], &same)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("missing.safetensors"), "{e}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
