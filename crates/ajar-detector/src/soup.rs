@@ -5,7 +5,9 @@
 //! loss, so their mean is itself a good model, and usually steadier than any one of them: the
 //! seeds' luck averages out. Models trained apart (from different starts) share no basin, and
 //! their mean detects nothing useful; this module cannot tell the two cases apart, so measure
-//! the result (`ajar detect-eval`, `ajar eval`) as any other candidate.
+//! the result (`ajar detect-eval`, `ajar eval`) as any other candidate: in round 7 of the
+//! shipped model (`models/README.md`) soups beat each member on the detector's figures and
+//! still opened fewer simulated fronts than the best member.
 //!
 //! Every member must have the same config (shape and post-processing alike: set switches with
 //! `ajar model set` first), so the soup loads with it. The soup's header keeps, under
