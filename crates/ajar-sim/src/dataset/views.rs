@@ -121,8 +121,9 @@ impl DatasetParams {
 /// of the generated room; a photo ([`Aim::Photo`]) at the share `params.photo_share`, drawn
 /// per seed, and a head-camera view of a fitted kitchen at the share `params.fitted_share`. An
 /// object view keeps the object's own looks (its meshes and colours: no restyling, no added
-/// panels); lights, distractors and camera effects are drawn as for any view. `params.environment`, where given, is the kind of every generated room shown for
-/// itself (an object's room is drawn as `urdf_in_generated_room` draws it).
+/// panels); lights, distractors and camera effects are drawn as for any view.
+/// `params.environment`, where given, is the kind of every generated room shown for itself (an
+/// object's room is drawn as `urdf_in_generated_room` draws it).
 pub fn dataset_view_among(seed: u64, params: &DatasetParams) -> Result<View> {
     let look = fitted_look(
         seed,
