@@ -160,6 +160,37 @@ fn the_shipped_model_finds_fronts_in_held_out_views() {
     assert!(rows
         .iter()
         .all(|r| r["file_name"].as_str().unwrap().ends_with(".png")));
+    // One row per detection, its verdict as the per-class AP counts it; the counts in
+    // metrics.json agree, and every true front of known type is hit at most once.
+    let detections: Vec<serde_json::Value> = std::fs::read_to_string(out.join("detections.jsonl"))
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(
+        detections.len() as u64,
+        m["detections"].as_u64().unwrap(),
+        "{stdout}"
+    );
+    let hits = detections.iter().filter(|d| d["verdict"] == "hit").count();
+    let counted: u64 = m["verdicts"]
+        .as_object()
+        .unwrap()
+        .values()
+        .filter_map(|by_verdict| by_verdict["hit"].as_u64())
+        .sum();
+    assert_eq!(hits as u64, counted);
+    assert!(hits > 0 && hits <= rows.len(), "{hits} of {}", rows.len());
+    assert!(detections.iter().all(|d| {
+        let verdict = d["verdict"].as_str().unwrap();
+        let overlap = d["best_overlap"].as_f64().unwrap();
+        match verdict {
+            "hit" | "duplicate" | "wrong_type" => overlap >= 0.5,
+            "localisation" => (0.1..0.5).contains(&overlap),
+            "background" => overlap < 0.1,
+            _ => false,
+        }
+    }));
     let _ = std::fs::remove_dir_all(&dir);
 }
 

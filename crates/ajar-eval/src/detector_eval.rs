@@ -17,8 +17,8 @@ use ajar_core::median;
 use ajar_core::HandleOrientation;
 use ajar_core::{CocoAnnotation, CocoDataset};
 use ajar_detector::metrics::{
-    choose_accept_score, evaluate, front_outcomes, AcceptedFigures, BoxMask, DetectionMetrics,
-    Figures, ImageResult, Instance,
+    choose_accept_score, detection_verdicts, evaluate, front_outcomes, verdict_counts,
+    AcceptedFigures, BoxMask, DetectionMetrics, Figures, ImageResult, Instance,
 };
 use ajar_detector::{kind_of, orientation_of};
 use ajar_detector::{Detector, Device};
@@ -88,11 +88,18 @@ impl DetectorEvaluation {
         value["detect_ms_median"] = self.detect_ms_median.into();
         value["accept_sweep"] = serde_json::to_value(&self.sweep)?;
         value["suggested_accept_score"] = self.suggested_accept_score.into();
+        // What the detections were, by class: all of them (what the AP sees), and those scoring at
+        // least the accept score.
+        value["verdicts"] = serde_json::to_value(verdict_counts(&self.results, 0.0))?;
+        value["verdicts_above_accept_score"] = serde_json::to_value(verdict_counts(
+            &self.results,
+            self.metrics.accepted.accept_score,
+        ))?;
         Ok(value)
     }
 
     /// Writes `metrics.json` (with each image's errors), `fronts.jsonl` (what became of each
-    /// true front) and overlays of the `worst` images into `dir`; `data` is the dataset's
+    /// true front), `detections.jsonl` (what each detection was) and overlays of the `worst` images into `dir`; `data` is the dataset's
     /// folder, `model` the detector's name.
     pub fn write(&self, dir: &Path, data: &Path, model: &str, worst: usize) -> Result<()> {
         std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
@@ -110,21 +117,48 @@ impl DetectorEvaluation {
             serde_json::to_string_pretty(&value)?,
         )?;
         ajar_core::write_atomic(&dir.join("fronts.jsonl"), self.fronts_jsonl()?)?;
+        ajar_core::write_atomic(&dir.join("detections.jsonl"), self.detections_jsonl()?)?;
         Ok(())
+    }
+
+    /// One JSON line per detection, best score first within each image
+    /// ([`ajar_detector::metrics::DetectionVerdict`]: a hit or which kind of false positive, with
+    /// its image's id and file name).
+    pub fn detections_jsonl(&self) -> Result<String> {
+        self.jsonl_rows(|result| {
+            detection_verdicts(result)
+                .iter()
+                .map(serde_json::to_value)
+                .collect()
+        })
     }
 
     /// One JSON line per true front at the model's accept score
     /// ([`ajar_detector::metrics::FrontOutcome`], with its image's id and file name): error
     /// analysis in numbers, which can be shared where a dataset's photos cannot.
     pub fn fronts_jsonl(&self) -> Result<String> {
+        let accept_score = self.metrics.accepted.accept_score;
+        self.jsonl_rows(|result| {
+            front_outcomes(result, accept_score)
+                .iter()
+                .map(serde_json::to_value)
+                .collect()
+        })
+    }
+
+    /// JSON lines of the rows `rows_of` makes of each image's result, each with the image's id
+    /// and file name (without its folder).
+    fn jsonl_rows(
+        &self,
+        rows_of: impl Fn(&ImageResult) -> serde_json::Result<Vec<serde_json::Value>>,
+    ) -> Result<String> {
         let mut text = String::new();
         for (image, result) in self.dataset.images.iter().zip(&self.results) {
             let file = Path::new(&image.file_name).file_name().map_or_else(
                 || image.file_name.clone(),
                 |f| f.to_string_lossy().into_owned(),
             );
-            for outcome in front_outcomes(result, self.metrics.accepted.accept_score) {
-                let mut row = serde_json::to_value(&outcome)?;
+            for mut row in rows_of(result)? {
                 row["image_id"] = image.id.into();
                 row["file_name"] = file.clone().into();
                 text += &serde_json::to_string(&row)?;

@@ -47,6 +47,8 @@ pub use accepted::{
     accepted, choose_accept_score, evaluate_accepted, front_outcomes, skill_target, target_is_ok,
     AcceptedClass, AcceptedFigures, FrontOutcome, ACCEPT_CANDIDATES, TARGET_HANDLE_FRACTION,
 };
+mod verdicts;
+pub use verdicts::{detection_verdicts, verdict_counts, DetectionVerdict};
 
 /// A binary mask kept inside its tight box (image pixel coordinates).
 #[derive(Debug, Clone, PartialEq, Eq)]
