@@ -113,6 +113,11 @@ pub struct CocoTruth {
     pub axis_camera: Option<[[f64; 3]; 2]>,
     /// Handle-to-axis distance, for doors.
     pub radius: Option<f64>,
+    /// The share of the front's face in view: visible panel pixels over the pixels the face
+    /// would cover unoccluded and uncropped by the image's edges (absent in datasets written
+    /// before it came).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub visible_fraction: Option<f64>,
 }
 
 /// One instance.

@@ -68,6 +68,12 @@ pub struct TrainSettings {
     pub zoom_out: f64,
     /// The smallest scale of a zoomed-out image, relative to the input.
     pub zoom_out_smallest: f32,
+    /// Simulated fronts with less of their face in view than this share (hidden by something
+    /// in front or cut by the image's edge; `CocoTruth::visible_fraction`) are left out and so
+    /// become background, as real labellers leave out fronts more than about half hidden
+    /// (`../shared/real-dev`'s rule). 0: every front in view is a front, as runs before this
+    /// setting trained. Fronts without the figure (photos, older datasets) are always kept.
+    pub min_visible_fraction: f64,
     /// The published MobileNetV2 weights (`pretrained/mobilenetv2/mobilenetv2_1.0_224_imagenet.safetensors`)
     /// a fresh MobileNetV2 network's trunk starts from; `None`: random initialisation.
     pub backbone_weights: Option<PathBuf>,
@@ -88,6 +94,7 @@ impl Default for TrainSettings {
             augment: true,
             zoom_out: 0.0,
             zoom_out_smallest: 0.4,
+            min_visible_fraction: 0.0,
             backbone_weights: None,
         }
     }
@@ -209,11 +216,13 @@ const ZOOM_OUT_LARGEST: f32 = 0.8;
 
 /// Reads one image and its instances and lays them on the canvas, augmented or not. With
 /// `canvas` given (the batch's, set by its first image) the image is scaled to fit inside it,
-/// so images of other sizes and shapes share one batch.
+/// so images of other sizes and shapes share one batch. Fronts with less than
+/// `min_visible_fraction` of their face in view are left out (see [`TrainSettings`]).
 fn sample(
     entry: &Entry,
     detector: &Detector,
     augment: Option<Augmentation>,
+    min_visible_fraction: f64,
     rng: &mut impl Rng,
     canvas: Option<(usize, usize)>,
 ) -> Result<TrainSample> {
@@ -282,6 +291,10 @@ fn sample(
             negatives.push(clipped);
             continue;
         }
+        let visible = a.truth.as_ref().and_then(|t| t.visible_fraction);
+        if visible.is_some_and(|v| v < min_visible_fraction) {
+            continue;
+        }
         if !a.is_front() {
             return Err(Error::invalid(
                 &at,
@@ -323,12 +336,14 @@ fn sample(
 }
 
 /// The first `n` images of the dataset in `dir` as training samples (un-augmented when
-/// `augment` is `None`; `seed` drives the augmentation otherwise).
+/// `augment` is `None`; `seed` drives the augmentation otherwise), without the fronts that
+/// show less than `min_visible_fraction` of their face.
 pub fn dataset_samples(
     dir: &Path,
     detector: &Detector,
     n: usize,
     augment: Option<Augmentation>,
+    min_visible_fraction: f64,
     seed: u64,
 ) -> Result<Vec<TrainSample>> {
     let dataset = crate::dataset::read_dataset(dir)?;
@@ -336,7 +351,7 @@ pub fn dataset_samples(
     entries(dir, &dataset)?
         .iter()
         .take(n)
-        .map(|e| sample(e, detector, augment, &mut rng, None))
+        .map(|e| sample(e, detector, augment, min_visible_fraction, &mut rng, None))
         .collect()
 }
 
@@ -474,6 +489,7 @@ pub fn train(
                 entry,
                 &detector,
                 settings.augmentation(),
+                settings.min_visible_fraction,
                 &mut rng,
                 canvas,
             )?);
@@ -557,6 +573,12 @@ impl TrainSettings {
             return fault(format!(
                 "zoom_out_smallest {} must be at least 0.1 and below {ZOOM_OUT_LARGEST}",
                 self.zoom_out_smallest
+            ));
+        }
+        if !(0.0..=1.0).contains(&self.min_visible_fraction) {
+            return fault(format!(
+                "min_visible_fraction {} is a share of a front's face: it must be within 0..=1",
+                self.min_visible_fraction
             ));
         }
         if !(self.checkpoint_minutes.is_finite() && self.checkpoint_minutes > 0.0) {

@@ -44,7 +44,7 @@ fn training_steps_reduce_the_loss_on_a_tiny_batch() {
     let device = Device::flex().autodiff();
     device.seed(3);
     let mut detector = Detector::new(tiny(), &device);
-    let batch = dataset_samples(&data, &detector, 2, None, 0).unwrap();
+    let batch = dataset_samples(&data, &detector, 2, None, 0.0, 0).unwrap();
     assert!(batch.iter().any(|s| !s.instances.is_empty()));
     let mut optimizer = AdamWConfig::new().init();
     let mut first = None;
@@ -68,7 +68,7 @@ fn training_steps_reduce_the_loss_on_a_tiny_batch() {
 fn zoomed_out_samples_show_every_front_smaller_and_whole() {
     let data = rendered_dataset("zoom", 3, 40);
     let detector = Detector::new(tiny(), &Device::flex());
-    let plain = dataset_samples(&data, &detector, 3, None, 0).unwrap();
+    let plain = dataset_samples(&data, &detector, 3, None, 0.0, 0).unwrap();
     let zoom = ajar_detector::Augmentation {
         zoom_out: 1.0,
         zoom_out_smallest: 0.4,
@@ -76,7 +76,7 @@ fn zoomed_out_samples_show_every_front_smaller_and_whole() {
     let width = |b: &[f32; 4]| b[2] - b[0];
     let mut fronts = 0;
     for seed in 0..4 {
-        let zoomed = dataset_samples(&data, &detector, 3, Some(zoom), seed).unwrap();
+        let zoomed = dataset_samples(&data, &detector, 3, Some(zoom), 0.0, seed).unwrap();
         for (p, z) in plain.iter().zip(&zoomed) {
             assert_eq!(p.canvas, z.canvas);
             // Smaller than the canvas, so nothing is cropped away: every front stays.
@@ -105,6 +105,55 @@ fn zoomed_out_samples_show_every_front_smaller_and_whole() {
         }
     }
     assert!(fronts > 0);
+    let _ = std::fs::remove_dir_all(&data);
+}
+
+/// Sets every front's `visible_fraction` in a rendered dataset (`None`: as photos and older
+/// datasets have it).
+fn set_visible_fraction(dir: &Path, visible: Option<f64>) {
+    let path = dir.join("annotations.json");
+    let mut dataset: ajar_core::CocoDataset =
+        serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    for a in &mut dataset.annotations {
+        a.truth.as_mut().unwrap().visible_fraction = visible;
+    }
+    std::fs::write(&path, serde_json::to_string(&dataset).unwrap()).unwrap();
+}
+
+#[test]
+fn fronts_mostly_hidden_are_left_out_at_min_visible_fraction() {
+    let data = rendered_dataset("visible", 4, 40);
+    let detector = Detector::new(tiny(), &Device::flex());
+    let fronts = |min_visible: f64| -> usize {
+        dataset_samples(&data, &detector, 4, None, min_visible, 0)
+            .unwrap()
+            .iter()
+            .map(|s| s.instances.len())
+            .sum()
+    };
+    // The renderer writes each front's share in view.
+    let dataset: ajar_core::CocoDataset =
+        serde_json::from_str(&std::fs::read_to_string(data.join("annotations.json")).unwrap())
+            .unwrap();
+    let shares: Vec<f64> = dataset
+        .annotations
+        .iter()
+        .map(|a| a.truth.as_ref().unwrap().visible_fraction.unwrap())
+        .collect();
+    assert!(shares.iter().all(|v| *v > 0.0 && *v <= 1.0), "{shares:?}");
+    let all = fronts(0.0);
+    assert!(all > 0);
+    let counts: Vec<usize> = [0.25, 0.5, 0.75, 1.0].map(fronts).to_vec();
+    assert!(
+        counts.windows(2).all(|c| c[1] <= c[0]) && counts[0] <= all,
+        "a higher bar keeps fewer: {all} {counts:?}"
+    );
+    // Every front under the bar goes, every one over it stays, and fronts without the figure
+    // (photos) always stay.
+    set_visible_fraction(&data, Some(0.4));
+    assert_eq!((fronts(0.5), fronts(0.4)), (0, all));
+    set_visible_fraction(&data, None);
+    assert_eq!(fronts(1.0), all);
     let _ = std::fs::remove_dir_all(&data);
 }
 
@@ -147,7 +196,7 @@ fn box_only_fronts_of_unknown_type_train_only_what_they_have() {
     let device = Device::flex().autodiff();
     device.seed(3);
     let mut detector = Detector::new(tiny(), &device);
-    let batch = dataset_samples(&data, &detector, 2, None, 0).unwrap();
+    let batch = dataset_samples(&data, &detector, 2, None, 0.0, 0).unwrap();
     assert_eq!(
         batch[0].negatives.len(),
         1,

@@ -82,6 +82,7 @@ fn annotate(
                 normal_camera: object.normal_camera,
                 axis_camera: object.axis_camera.as_ref().map(|a| [a.point, a.direction]),
                 radius: object.radius,
+                visible_fraction: Some(object.visible_fraction),
             }),
             front: Some(object.id.clone()),
         });
