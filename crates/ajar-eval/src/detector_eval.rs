@@ -99,8 +99,8 @@ impl DetectorEvaluation {
     }
 
     /// Writes `metrics.json` (with each image's errors), `fronts.jsonl` (what became of each
-    /// true front), `detections.jsonl` (what each detection was) and overlays of the `worst` images into `dir`; `data` is the dataset's
-    /// folder, `model` the detector's name.
+    /// true front), `detections.jsonl` (what each detection was) and overlays of the `worst`
+    /// images into `dir`; `data` is the dataset's folder, `model` the detector's name.
     pub fn write(&self, dir: &Path, data: &Path, model: &str, worst: usize) -> Result<()> {
         std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
         write_worst(
