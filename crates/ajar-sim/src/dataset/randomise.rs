@@ -411,19 +411,28 @@ pub(super) fn frame_fronts(
 }
 
 /// How a glass door looks: in 40% of doors lit from inside (a warm cream, as a display
-/// cabinet's light shows through), else `dim`; in half of them divided into panes by glazing
-/// bars (2-3 columns and up to 4 rows, or 1 column of 2-4 rows), as a cottage or shaker kitchen's
-/// glazed wall units are.
+/// cabinet's light shows through), else unlit; lit doors and half the unlit ones show the
+/// cabinet's inside (shelves and things on them, [`MaterialKind::DisplayGlass`]; unlit, in a dim
+/// grey or wood tone), the other unlit ones `dim` glass that shows only a reflection. In half
+/// of them the glass is divided into panes by glazing bars (2-3 columns and up to 4 rows, or 1
+/// column of 2-4 rows), as a cottage or shaker kitchen's glazed wall units are.
 fn glass_look(dim: Material, rng: &mut ChaCha8Rng) -> (Material, Option<GlazingBars>) {
     let glass = if rng.random_bool(0.4) {
         let r = rng.random_range(0.7..0.95);
         mat(
-            MaterialKind::Glass,
+            MaterialKind::DisplayGlass,
             [
                 r,
                 r * rng.random_range(0.85..0.95),
                 r * rng.random_range(0.6..0.85),
             ],
+        )
+    } else if rng.random_bool(0.5) {
+        let r = rng.random_range(0.3..0.6);
+        let warmth = rng.random_range(0.7..1.0);
+        mat(
+            MaterialKind::DisplayGlass,
+            [r, r * (0.5 + 0.5 * warmth), r * warmth * 0.8],
         )
     } else {
         dim
@@ -544,15 +553,25 @@ mod tests {
         let dim = mat(MaterialKind::Glass, [0.3; 3]);
         let mut rng = ChaCha8Rng::seed_from_u64(5);
         let looks: Vec<_> = (0..400).map(|_| glass_look(dim, &mut rng)).collect();
-        let lit = looks.iter().filter(|(g, _)| g.color != dim.color).count();
+        let shows_inside = |g: &Material| g.kind == MaterialKind::DisplayGlass;
+        let lit = looks
+            .iter()
+            .filter(|(g, _)| shows_inside(g) && g.color[0] >= 0.7)
+            .count();
+        let inside = looks.iter().filter(|(g, _)| shows_inside(g)).count();
         let barred = looks.iter().filter(|(_, b)| b.is_some()).count();
         assert!((120..200).contains(&lit), "{lit} of 400 lit");
+        assert!(
+            (200..280).contains(&inside),
+            "{inside} of 400 show the inside"
+        );
         assert!((160..240).contains(&barred), "{barred} of 400 in panes");
         for (glass, bars) in &looks {
-            assert_eq!(glass.kind, MaterialKind::Glass);
-            // Lit glass is warm: red over green over blue.
-            if glass.color != dim.color {
+            // Insides are warm or neutral: red over green over blue; plain glass is `dim`.
+            if shows_inside(glass) {
                 assert!(glass.color[0] >= glass.color[1] && glass.color[1] >= glass.color[2]);
+            } else {
+                assert_eq!(*glass, dim);
             }
             if let Some(bars) = bars {
                 assert!(bars.columns * bars.rows > 1, "{bars:?} is one pane");

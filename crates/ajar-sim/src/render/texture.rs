@@ -1,5 +1,5 @@
 //! Procedural surface appearance: wood, laminate, paint, metal, tile, carpet, plaster, plastic,
-//! and for dataset views lacquer, glass, oak, fabric and pictures.
+//! and for dataset views lacquer, glass, display glass, oak, fabric and pictures.
 //!
 //! Every texture is a function of the point in the solid's own frame (metres), so patterns stick
 //! to moving fronts and need no UV maps. Noise is value noise on a hashed integer lattice, cheap
@@ -137,6 +137,7 @@ pub(super) fn surface(
                 shininess_log2: 7,
             }
         }
+        MaterialKind::DisplayGlass => display_glass(color, p[1], p[2], pattern_seed),
         MaterialKind::Oak => {
             // Straight open grain: stripes across the grain axis, wobbled, with dark pores.
             let wobble = noise2(along * 1.2, a * 4.0, pattern_seed) * 0.6;
@@ -176,12 +177,83 @@ pub(super) fn surface(
     }
 }
 
+/// A cabinet's inside seen through its glass door, at `across` (m, along the sheet) and `up`
+/// (m) in the sheet's frame: a rasteriser cannot see through glass, so the inside is painted
+/// on it.
+///
+/// ```text
+///   |  ##   []  ||| |   <- things on a shelf: hashed widths, heights, colours, some gaps
+///   |==================|   <- the shelf's front edge, lit, with its shadow above
+///   |   []  ##      || |
+///   |==================|
+/// ```
+///
+/// Shelves stand every 0.24-0.38 m (a seed's pitch and phase); each shelf's row is cut into
+/// cells 6-14 cm wide, three in four holding a thing 25-85% of the shelf's clear height. Things
+/// are shaded as cylinders (dark at their sides), the back panel darkens under each shelf, and
+/// a soft streak of reflection lies over all.
+fn display_glass(inside: [f32; 3], across: f32, up: f32, seed: i32) -> Surface {
+    let pitch = 0.24 + 0.14 * hash(seed, 11, 0);
+    let phase = pitch * hash(seed, 12, 0);
+    let level = ((up - phase) / pitch).floor();
+    let shelf = level as i32;
+    // 0 at this shelf's top, 1 under the next shelf.
+    let in_height = (up - phase) / pitch - level;
+    let tone = |f: f32| [inside[0] * f, inside[1] * f, inside[2] * f];
+    let edge = 0.018 / pitch;
+    let mut albedo = if in_height < edge {
+        // The shelf's front edge catches the light.
+        tone(1.15)
+    } else {
+        let cell_width = 0.06 + 0.08 * hash(seed, shelf, 1);
+        let x = across / cell_width + 3.0 * hash(seed, shelf, 2);
+        let cell = x.floor() as i32;
+        let in_width = x - x.floor();
+        let draw = |k: i32| hash(seed * 31 + cell, shelf, k);
+        let share = 0.55 + 0.35 * draw(3);
+        let height = 0.25 + 0.6 * draw(4);
+        let off_centre = (in_width - 0.5).abs() * 2.0;
+        let thing = draw(5) < 0.75 && off_centre < share && in_height - edge < height;
+        if thing {
+            let round = 0.6 + 0.4 * (1.0 - (off_centre / share).powi(2)).max(0.0).sqrt();
+            let colour = match (draw(6) * 5.0) as u32 {
+                // Plates and bowls, glasses (the inside through them), mugs and jars, books.
+                0 | 1 => [0.86, 0.85, 0.82],
+                2 => tone(1.25),
+                3 => [
+                    0.2 + 0.7 * draw(7),
+                    0.2 + 0.6 * draw(8),
+                    0.15 + 0.6 * draw(9),
+                ],
+                _ => [
+                    0.1 + 0.4 * draw(7),
+                    0.08 + 0.3 * draw(8),
+                    0.06 + 0.3 * draw(9),
+                ],
+            };
+            colour.map(|c| c * round)
+        } else {
+            // The back panel, in the shelf above's shadow near its top.
+            tone(0.55 + 0.3 * (1.0 - in_height).min(0.8))
+        }
+    };
+    let streak = noise2(across * 2.0 + up * 3.0, across * 0.5, seed + 9);
+    for c in &mut albedo {
+        *c = (*c * 0.85 + 0.2 * streak * streak).clamp(0.0, 1.0);
+    }
+    Surface {
+        albedo,
+        specular: 1.0,
+        shininess_log2: 7,
+    }
+}
+
 /// Whether the D435's active stereo tends to lose this surface (dark or shiny).
 pub(super) fn loses_depth(kind: MaterialKind, color: [f64; 3]) -> f64 {
     let luminance = 0.2126 * color[0] + 0.7152 * color[1] + 0.0722 * color[2];
     let shiny = match kind {
         MaterialKind::Metal => 0.35,
-        MaterialKind::Glass => 0.45,
+        MaterialKind::Glass | MaterialKind::DisplayGlass => 0.45,
         MaterialKind::Lacquer => 0.1,
         MaterialKind::Plastic => 0.05,
         _ => 0.0,
@@ -208,8 +280,20 @@ mod tests {
     fn every_material_stays_in_range() {
         use MaterialKind::*;
         for kind in [
-            Wood, Laminate, Paint, Metal, Tile, Carpet, Plaster, Plastic, Lacquer, Glass, Oak,
-            Fabric, Picture,
+            Wood,
+            Laminate,
+            Paint,
+            Metal,
+            Tile,
+            Carpet,
+            Plaster,
+            Plastic,
+            Lacquer,
+            Glass,
+            DisplayGlass,
+            Oak,
+            Fabric,
+            Picture,
         ] {
             for i in 0..200 {
                 let p = [i as f32 * 0.013, i as f32 * 0.007, i as f32 * 0.021];
@@ -220,5 +304,39 @@ mod tests {
                 );
             }
         }
+    }
+
+    #[test]
+    fn display_glass_shows_shelves_and_things_that_differ_by_seed() {
+        // A 40 x 80 cm pane sampled every centimetre.
+        let pane = |seed| -> Vec<f32> {
+            let mut out = Vec::new();
+            for i in 0..40 {
+                for j in 0..80 {
+                    let p = [0.0, -0.2 + i as f32 * 0.01, -0.4 + j as f32 * 0.01];
+                    let s = surface(
+                        MaterialKind::DisplayGlass,
+                        [0.9, 0.8, 0.6],
+                        p,
+                        [2, 0, 1],
+                        seed,
+                    );
+                    out.push(s.albedo.iter().sum::<f32>() / 3.0);
+                }
+            }
+            out
+        };
+        let a = pane(3);
+        let (lo, hi) = a
+            .iter()
+            .fold((1f32, 0f32), |(lo, hi), &v| (lo.min(v), hi.max(v)));
+        assert!(hi - lo > 0.3, "a flat pane: {lo}..{hi}");
+        // Shelf edges: rows of one bright tone across the whole width, at least two in 80 cm.
+        let edge_rows = (0..80)
+            .filter(|&j| (0..40).all(|i| a[i * 80 + j] > 0.6))
+            .count();
+        assert!(edge_rows >= 2, "{edge_rows} shelf-edge rows");
+        assert_eq!(a, pane(3));
+        assert_ne!(a, pane(4));
     }
 }

@@ -141,6 +141,10 @@ pub enum MaterialKind {
     Lacquer,
     /// Dark glass with a sky-and-room reflection gradient (dataset views).
     Glass,
+    /// Glass over a cabinet's inside: shelves and what stands on them (plates, jars, mugs,
+    /// books) seen through it under a faint reflection; the colour is the inside's tone, warm
+    /// where a display light is on (dataset views).
+    DisplayGlass,
     /// Open straight grain, coarser than [`MaterialKind::Wood`] (dataset views).
     Oak,
     /// Woven cloth: sofas, beds, curtains (dataset views).
