@@ -1,6 +1,6 @@
 //! Things in real rooms that look like cabinet fronts but are not, for dataset views: framed
 //! pictures, mirrors, TVs and windows on the walls, room doors with lever handles, fridges,
-//! dishwashers and ovens, beds with footboards, sofas, chairs with backs, tables, bookcases,
+//! dishwashers, ovens, washers and dryers, microwaves on worktops, beds with footboards, sofas, chairs with backs, tables, bookcases,
 //! radiators, bins, boxes and curtains.
 //!
 //! Every piece is a [`Solid`] of [`Part::Clutter`], so it is rendered, occludes fronts and casts
@@ -165,6 +165,32 @@ pub(super) fn distractors(scene: &Scene, rng: &mut ChaCha8Rng) -> Vec<Item> {
             }
         }
     }
+    // A microwave on one worktop in four, against the wall.
+    for unit in scene.units.iter().filter(|u| u.elevation < 0.1) {
+        let Some(countertop) = unit.countertop else {
+            continue;
+        };
+        if !rng.random_bool(0.25) {
+            continue;
+        }
+        let mut parts = super::appliances::microwave(rng);
+        if parts.width > unit.width - 0.05 {
+            continue;
+        }
+        parts.raise(unit.height + countertop.thickness);
+        let slack = (unit.width - parts.width) / 2.0 - 0.02;
+        let wall = Wall {
+            start: [unit.pose.x + rng.random_range(-slack..=slack), 0.0],
+            along: [-1.0, 0.0],
+            length: 0.0,
+            yaw: std::f64::consts::FRAC_PI_2,
+        };
+        let t = -parts.width / 2.0;
+        let mut item = place(parts, &wall, t);
+        // It stands on the unit, not on the floor: nothing for the robot to keep out of.
+        item.footprint = None;
+        items.push(item);
+    }
     // Above low cabinets (dressers, sideboards, desks): a picture, mirror, TV or window.
     for unit in scene.units.iter().filter(|u| u.elevation < 0.1) {
         let top = unit.height + unit.countertop.map_or(0.0, |c| c.thickness);
@@ -273,5 +299,43 @@ mod tests {
             assert!(items.iter().zip(&same).all(|(a, b)| a.solids == b.solids));
         }
         assert!(total > 100, "{total}");
+    }
+
+    #[test]
+    fn kitchens_get_washers_and_microwaves_that_stand_on_a_worktop() {
+        let params = GenerateParams {
+            environment: Some(crate::scene::Environment::Kitchen),
+            ..GenerateParams::default()
+        };
+        let (mut washers, mut microwaves) = (0, 0);
+        for seed in 0..30u64 {
+            let scene = generate(seed, &params);
+            let mut rng = ChaCha8Rng::seed_from_u64(seed);
+            for item in distractors(&scene, &mut rng) {
+                washers += usize::from(item.name.starts_with("washer"));
+                if item.name != "microwave" {
+                    continue;
+                }
+                microwaves += 1;
+                assert!(item.footprint.is_none(), "a microwave blocks the floor");
+                // Its body, the first solid, sits on the worktop.
+                let body = &item.solids[0];
+                let c = body.room_from_shape.translation.vector;
+                let ajar_core::Shape::Box { half_extents } = body.shape else {
+                    panic!("a microwave's body is {:?}", body.shape);
+                };
+                let bottom = c.z - half_extents.z;
+                let standing_on = scene.units.iter().find(|u| {
+                    let top = u.height + u.countertop.map_or(f64::NAN, |t| t.thickness);
+                    (c.x - u.pose.x).abs() < u.width / 2.0 && (bottom - top).abs() < 1e-9
+                });
+                assert!(
+                    standing_on.is_some(),
+                    "seed {seed}: a microwave at {c:?} stands on no worktop"
+                );
+            }
+        }
+        assert!(washers >= 5, "{washers} washers in 30 kitchens");
+        assert!(microwaves >= 5, "{microwaves} microwaves in 30 kitchens");
     }
 }

@@ -9,7 +9,7 @@ use super::furniture::{mat, Parts};
 use super::randomise::{fabric, metal, paint, wood_any};
 use crate::scene::{Material, MaterialKind};
 
-fn appliance_material(rng: &mut ChaCha8Rng) -> Material {
+pub(super) fn appliance_material(rng: &mut ChaCha8Rng) -> Material {
     match rng.random_range(0..3) {
         0 => mat(MaterialKind::Metal, [0.7, 0.71, 0.72]),
         1 => mat(MaterialKind::Lacquer, [0.9, 0.9, 0.89]),

@@ -8,6 +8,7 @@ use rand_chacha::ChaCha8Rng;
 
 use ajar_core::Shape;
 
+use super::appliances::washer;
 use super::furnishings::{appliance, bed, bin, bookcase, fridge, radiator, sofa, table};
 use super::randomise::{fabric, kelvin, metal, paint, wood_any};
 use crate::scene::{Material, MaterialKind};
@@ -25,6 +26,8 @@ pub(super) enum Kind {
     Fridge,
     /// A dishwasher or oven under a worktop.
     Appliance,
+    /// A front-loading washer or dryer, or the two stacked.
+    Washer,
     /// A bed with head- and footboard, head to the wall.
     Bed,
     /// A sofa.
@@ -147,6 +150,7 @@ pub(super) fn pick_kind(rng: &mut ChaCha8Rng, beside_cabinets: bool) -> Kind {
         &[
             (Fridge, 4),
             (Appliance, 4),
+            (Washer, 2),
             (Door, 3),
             (Bin, 2),
             (Bookcase, 1),
@@ -159,6 +163,7 @@ pub(super) fn pick_kind(rng: &mut ChaCha8Rng, beside_cabinets: bool) -> Kind {
             (Door, 3),
             (Fridge, 1),
             (Appliance, 1),
+            (Washer, 1),
             (Bed, 2),
             (Sofa, 2),
             (Table, 3),
@@ -187,6 +192,7 @@ pub(super) fn build(kind: Kind, rng: &mut ChaCha8Rng, ceiling: f64) -> Parts {
         Kind::Door => door(rng),
         Kind::Fridge => fridge(rng),
         Kind::Appliance => appliance(rng),
+        Kind::Washer => washer(rng),
         Kind::Bed => bed(rng),
         Kind::Sofa => sofa(rng),
         Kind::Table => table(rng),

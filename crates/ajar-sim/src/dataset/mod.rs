@@ -9,14 +9,15 @@
 //!   fronts, fronts left ajar, lights, shadows, distractors and camera effects.
 //! * `photos.rs` — photo views ([`Aim::Photo`]): a room as people photograph it, landscape
 //!   through a wider lens from across the room, for a share of a dataset's views.
-//! * `distractors.rs`, with `furniture.rs` and `furnishings.rs` — things in real rooms that look
-//!   like fronts but are never labelled (pictures, TVs, room doors, fridges, beds, sofas...),
-//!   built as solids in their own item frames.
+//! * `distractors.rs`, with `furniture.rs`, `furnishings.rs` and `appliances.rs` — things in
+//!   real rooms that look like fronts but are never labelled (pictures, TVs, room doors,
+//!   fridges, washers, microwaves, beds, sofas...), built as solids in their own item frames.
 //!
 //! None of this changes the scene the study runs on: looks, distractors and panels are extra
 //! solids and settings for one view. Not here: the renderer and camera models themselves
 //! ([`crate::render`]) and the scene format and generator ([`crate::scene`]).
 
+mod appliances;
 mod distractors;
 mod furnishings;
 mod furniture;
