@@ -50,6 +50,11 @@ enum ModelCommand {
         /// Detections kept per image (config key `max_detections`; unchanged when not given).
         #[arg(long)]
         max_detections: Option<usize>,
+        /// The input's longer side in pixels (config key `input_long_side`; unchanged when not
+        /// given): a test-time scale. Larger finds smaller fronts at about the square of the
+        /// ratio in time per frame.
+        #[arg(long)]
+        input_long_side: Option<usize>,
         /// Where to write the copy (may be --model itself).
         #[arg(long)]
         out: PathBuf,
@@ -92,6 +97,7 @@ pub(crate) fn run(args: ModelArgs) -> Result<String> {
             hinge_from_handle,
             proposals,
             max_detections,
+            input_long_side,
             out,
         } => {
             let on = |s: Option<String>| s.map(|s| s == "on");
@@ -100,17 +106,19 @@ pub(crate) fn run(args: ModelArgs) -> Result<String> {
                 hinge_from_handle: on(hinge_from_handle),
                 test_proposals: proposals,
                 max_detections,
+                input_long_side,
             };
             let config = ajar_detector::set_switches(&model, &out, switches)?;
             let word = |on: bool| if on { "on" } else { "off" };
             Ok(format!(
                 "wrote {}: mirror test {}, hinge from handle {}, {} proposals, at most {} \
-                 detections\n",
+                 detections, input {} px on the long side\n",
                 out.display(),
                 word(config.flip_test),
                 word(config.hinge_from_handle),
                 config.test_proposals,
-                config.max_detections
+                config.max_detections,
+                config.input_long_side
             ))
         }
     }

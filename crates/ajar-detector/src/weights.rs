@@ -291,6 +291,10 @@ pub struct Switches {
     pub test_proposals: Option<usize>,
     /// Detections kept per image ([`DetectorConfig::max_detections`]).
     pub max_detections: Option<usize>,
+    /// The input's longer side in pixels ([`DetectorConfig::input_long_side`]): a test-time
+    /// scale. Larger finds smaller fronts (a far kitchen's wall of doors) at about the square
+    /// of the ratio in time; the weights were trained at their own size (scaled 0.8-1.25).
+    pub input_long_side: Option<usize>,
 }
 
 /// Copies the model at `path` to `out` with `switches` set, keeping every tensor and the
@@ -308,6 +312,9 @@ pub fn set_switches(path: &Path, out: &Path, switches: Switches) -> Result<Detec
         }
         if let Some(n) = switches.max_detections {
             config.max_detections = n;
+        }
+        if let Some(n) = switches.input_long_side {
+            config.input_long_side = n;
         }
         config.validate(&path.display().to_string())
     })

@@ -302,6 +302,7 @@ fn post_processing_is_switched_and_nothing_else() {
         hinge_from_handle: Some(true),
         test_proposals: Some(detector.config.test_proposals + 7),
         max_detections: Some(detector.config.max_detections + 3),
+        input_long_side: Some(detector.config.input_long_side + 32),
     };
     let config = ajar_detector::set_switches(&path, &out, switch(flipped)).unwrap();
     assert_eq!(config.flip_test, flipped);
@@ -313,6 +314,7 @@ fn post_processing_is_switched_and_nothing_else() {
             hinge_from_handle: true,
             test_proposals: detector.config.test_proposals + 7,
             max_detections: detector.config.max_detections + 3,
+            input_long_side: detector.config.input_long_side + 32,
             ..detector.config.clone()
         }
     );
@@ -333,6 +335,14 @@ fn post_processing_is_switched_and_nothing_else() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("max_detections"), "{e}");
+    let tiny_input = ajar_detector::Switches {
+        input_long_side: Some(10),
+        ..Default::default()
+    };
+    let e = ajar_detector::set_switches(&path, &dir.join("tiny.safetensors"), tiny_input)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("input_long_side 10"), "{e}");
     // Switched back, it detects exactly as the original.
     let back = dir.join("back.safetensors");
     let undo = ajar_detector::Switches {
@@ -340,6 +350,7 @@ fn post_processing_is_switched_and_nothing_else() {
         hinge_from_handle: Some(false),
         test_proposals: Some(detector.config.test_proposals),
         max_detections: Some(detector.config.max_detections),
+        input_long_side: Some(detector.config.input_long_side),
     };
     ajar_detector::set_switches(&out, &back, undo).unwrap();
     let restored = ajar_detector::load_weights(&back, &device).unwrap();
