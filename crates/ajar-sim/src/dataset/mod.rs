@@ -12,6 +12,7 @@
 //! * `distractors.rs`, with `furniture.rs`, `furnishings.rs` and `appliances.rs` — things in
 //!   real rooms that look like fronts but are never labelled (pictures, TVs, room doors,
 //!   fridges, washers, microwaves, beds, sofas...), built as solids in their own item frames.
+//! * `false_fronts.rs` — sink false fronts: the fixed, unlabelled panel over a sink base's doors.
 //!
 //! None of this changes the scene the study runs on: looks, distractors and panels are extra
 //! solids and settings for one view. Not here: the renderer and camera models themselves
@@ -19,6 +20,7 @@
 
 mod appliances;
 mod distractors;
+mod false_fronts;
 mod furnishings;
 mod furniture;
 mod photos;

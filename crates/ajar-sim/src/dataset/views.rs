@@ -40,6 +40,7 @@ use ajar_core::{BasePose, Error, Result};
 use ajar_robot::{Configuration, DriverJoint, StretchModel};
 
 use super::distractors::{clear_around, distractors, Item};
+use super::false_fronts::{false_front_rng, sink_false_fronts};
 use super::photos::{fitted_look, photo_look, place_for_photo};
 use super::randomise::{ajar_joints, frame_fronts, random_lights, restyle, Aim, DatasetLook};
 use crate::render::{
@@ -153,6 +154,11 @@ fn dataset_view_of(mut scene: Scene, seed: u64, look: &DatasetLook) -> Result<Vi
     if look.restyle {
         restyle(&mut scene, &mut look_rng);
     }
+    let false_fronts = if look.distractors {
+        sink_false_fronts(&mut scene, &mut false_front_rng(look.seed))
+    } else {
+        Vec::new()
+    };
     let mut items = if look.distractors {
         distractors(&scene, &mut look_rng)
     } else {
@@ -269,6 +275,10 @@ fn dataset_view_of(mut scene: Scene, seed: u64, look: &DatasetLook) -> Result<Vi
             target_front: target,
         };
         let mut view = render_view_with(request, extra);
+        // A false front is not a front: its pixels are background.
+        view.labels
+            .objects
+            .retain(|object| !false_fronts.contains(&object.id));
         let (w, h) = (view.rendered.width, view.rendered.height);
         look.camera.apply(&mut view.rgb, w, h, seed ^ 0x6566_6663);
         return Ok(view);
@@ -356,6 +366,52 @@ pub(super) fn nearest_handle_m(view: &View) -> f64 {
 mod tests {
     use super::*;
     use ajar_core::decode_rle;
+
+    #[test]
+    fn sink_false_fronts_are_seen_and_never_labelled() {
+        use crate::scene::Part;
+        let (mut seen, mut labelled) = (0usize, 0usize);
+        for seed in 0..24u64 {
+            let look = DatasetLook {
+                distractors: true,
+                aim: Aim::Photo,
+                ..DatasetLook::draw(seed)
+            };
+            let environment = Some(Environment::Kitchen);
+            let view = generated_view(seed, &look, environment).unwrap();
+            let params = GenerateParams {
+                wider_designs: look.wider_designs,
+                fitted_wall_units: look.fitted_wall_units,
+                environment,
+                ..GenerateParams::default()
+            };
+            let mut scene = generate(seed, &params);
+            let ids = sink_false_fronts(&mut scene, &mut false_front_rng(look.seed));
+            for (k, (_, front)) in scene.fronts().enumerate() {
+                if !ids.contains(&front.id) {
+                    continue;
+                }
+                assert!(
+                    view.labels.objects.iter().all(|o| o.id != front.id),
+                    "seed {seed}: false front {} labelled",
+                    front.id
+                );
+                seen += view
+                    .rendered
+                    .solid
+                    .iter()
+                    .filter(|&&id| {
+                        view.solids
+                            .get(id as usize)
+                            .is_some_and(|s| s.part == Part::Front(k))
+                    })
+                    .count();
+            }
+            labelled += view.labels.objects.len();
+        }
+        assert!(seen > 1000, "false fronts seen in {seen} pixels");
+        assert!(labelled > 100, "{labelled} fronts labelled");
+    }
 
     #[test]
     fn distractors_are_seen_and_never_labelled() {
