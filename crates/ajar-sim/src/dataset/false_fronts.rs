@@ -28,7 +28,7 @@ pub(super) const FALSE_FRONT_SHARE: f64 = 0.35;
 /// draw what they drew before false fronts came.
 pub(super) fn false_front_rng(look_seed: u64) -> ChaCha8Rng {
     use rand::SeedableRng;
-    ChaCha8Rng::seed_from_u64(look_seed ^ 0x6661_6c73_65)
+    ChaCha8Rng::seed_from_u64(look_seed ^ 0x0066_616c_7365)
 }
 
 /// Makes the full-width top drawer of a share of `scene`'s drawer-over-doors base units a false
