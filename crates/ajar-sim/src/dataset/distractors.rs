@@ -1,7 +1,7 @@
 //! Things in real rooms that look like cabinet fronts but are not, for dataset views: framed
 //! pictures, mirrors, TVs and windows on the walls, room doors with lever handles, fridges,
-//! dishwashers, ovens, washers and dryers, microwaves on worktops, beds with footboards, sofas, chairs with backs, tables, bookcases,
-//! radiators, bins, boxes and curtains.
+//! dishwashers, ovens, washers and dryers, microwaves on worktops, beds with footboards, sofas,
+//! chairs with backs, tables, bookcases, radiators, bins, boxes and curtains.
 //!
 //! Every piece is a [`Solid`] of [`Part::Clutter`], so it is rendered, occludes fronts and casts
 //! shadows, but is never labelled. Items stand along the walls the generator leaves bare (and
@@ -61,6 +61,17 @@ struct Wall {
 }
 
 impl Wall {
+    /// The cabinet run's wall (y = 0) at `x`, for an item centred there at t = -width / 2:
+    /// above or on a unit of the run.
+    fn behind_unit_at(x: f64) -> Self {
+        Self {
+            start: [x, 0.0],
+            along: [-1.0, 0.0],
+            length: 0.0,
+            yaw: std::f64::consts::FRAC_PI_2,
+        }
+    }
+
     fn frame(&self, t: f64) -> Isometry3<f64> {
         Isometry3::from_parts(
             Translation3::new(
@@ -179,12 +190,7 @@ pub(super) fn distractors(scene: &Scene, rng: &mut ChaCha8Rng) -> Vec<Item> {
         }
         parts.raise(unit.height + countertop.thickness);
         let slack = (unit.width - parts.width) / 2.0 - 0.02;
-        let wall = Wall {
-            start: [unit.pose.x + rng.random_range(-slack..=slack), 0.0],
-            along: [-1.0, 0.0],
-            length: 0.0,
-            yaw: std::f64::consts::FRAC_PI_2,
-        };
+        let wall = Wall::behind_unit_at(unit.pose.x + rng.random_range(-slack..=slack));
         let t = -parts.width / 2.0;
         let mut item = place(parts, &wall, t);
         // It stands on the unit, not on the floor: nothing for the robot to keep out of.
@@ -206,12 +212,7 @@ pub(super) fn distractors(scene: &Scene, rng: &mut ChaCha8Rng) -> Vec<Item> {
             continue;
         }
         parts.raise(lift);
-        let wall = Wall {
-            start: [unit.pose.x, 0.0],
-            along: [-1.0, 0.0],
-            length: 0.0,
-            yaw: std::f64::consts::FRAC_PI_2,
-        };
+        let wall = Wall::behind_unit_at(unit.pose.x);
         let t = -parts.width / 2.0;
         items.push(place(parts, &wall, t));
     }

@@ -46,23 +46,17 @@ pub(super) fn sink_false_fronts(scene: &mut Scene, rng: &mut ChaCha8Rng) -> Vec<
             .iter()
             .map(|f| f.bottom + f.height)
             .fold(f64::NEG_INFINITY, f64::max);
-        let full_width = unit.width * 0.9;
-        let drawers_on_top: Vec<usize> = unit
+        // The unit's one drawer, on top of everything and (nearly) as wide as the unit.
+        let mut drawers = unit
             .fronts
             .iter()
             .enumerate()
-            .filter(|(_, f)| f.kind == FrontKind::Drawer && f.bottom + f.height >= top - 1e-6)
-            .map(|(k, _)| k)
-            .collect();
-        let [k] = drawers_on_top[..] else {
+            .filter(|(_, f)| f.kind == FrontKind::Drawer);
+        let (Some((k, drawer)), None) = (drawers.next(), drawers.next()) else {
             continue;
         };
-        let drawers = unit
-            .fronts
-            .iter()
-            .filter(|f| f.kind == FrontKind::Drawer)
-            .count();
-        if !has_door || drawers != 1 || unit.fronts[k].width < full_width {
+        let on_top = drawer.bottom + drawer.height >= top - 1e-6;
+        if !has_door || !on_top || drawer.width < unit.width * 0.9 {
             continue;
         }
         if !rng.random_bool(FALSE_FRONT_SHARE) {

@@ -71,13 +71,17 @@ pub fn dataset_view_with(seed: u64, look: &DatasetLook) -> Result<View> {
 /// A view of the room generated from `seed`, of the kind `environment` where given, else of the
 /// kind the seed draws.
 fn generated_view(seed: u64, look: &DatasetLook, environment: Option<Environment>) -> Result<View> {
-    let params = GenerateParams {
+    dataset_view_of(generate(seed, &room_params(look, environment)), seed, look)
+}
+
+/// What the generator is asked for a view with `look`, of kind `environment` where given.
+fn room_params(look: &DatasetLook, environment: Option<Environment>) -> GenerateParams {
+    GenerateParams {
         wider_designs: look.wider_designs,
         fitted_wall_units: look.fitted_wall_units,
         environment,
         ..GenerateParams::default()
-    };
-    dataset_view_of(generate(seed, &params), seed, look)
+    }
 }
 
 /// How often a dataset with imported objects shows one: every view whose seed is a multiple
@@ -379,13 +383,7 @@ mod tests {
             };
             let environment = Some(Environment::Kitchen);
             let view = generated_view(seed, &look, environment).unwrap();
-            let params = GenerateParams {
-                wider_designs: look.wider_designs,
-                fitted_wall_units: look.fitted_wall_units,
-                environment,
-                ..GenerateParams::default()
-            };
-            let mut scene = generate(seed, &params);
+            let mut scene = generate(seed, &room_params(&look, environment));
             let ids = sink_false_fronts(&mut scene, &mut false_front_rng(look.seed));
             for (k, (_, front)) in scene.fronts().enumerate() {
                 if !ids.contains(&front.id) {
